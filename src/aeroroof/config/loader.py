@@ -1,0 +1,109 @@
+"""Loading mission files: YAML in, a validated :class:`MissionConfig` out.
+
+Every problem (missing file, malformed YAML, unknown field, wrong type, value out of range)
+becomes a :class:`ConfigError` whose message names the file, the field, the value and what
+is allowed, so the CLI can print one line and exit with code 2.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import ValidationError
+
+from aeroroof.config.models import MissionConfig
+
+__all__ = [
+    "ConfigError",
+    "DEFAULT_MISSION_NAME",
+    "default_mission_text",
+    "load_mission",
+    "mission_from_dict",
+    "format_validation_error",
+]
+
+DEFAULT_MISSION_NAME = "paper_default.yaml"
+
+
+class ConfigError(ValueError):
+    """A mission or campaign file that cannot be used; the message is for the user."""
+
+
+def default_mission_text() -> str:
+    """Text of the bundled default mission (the paper's setup)."""
+    return resources.files("aeroroof.config.data").joinpath(DEFAULT_MISSION_NAME).read_text()
+
+
+def format_validation_error(err: ValidationError, source: str) -> str:
+    """One line per problem: ``source: field 'a.b': got <value>: <what is allowed>``."""
+    lines = []
+    for e in err.errors():
+        loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        msg = e["msg"].removeprefix("Value error, ")
+        if e["type"] == "extra_forbidden":
+            msg = "unknown field (check the spelling; see `aeroroof init` for all fields)"
+        value = e.get("input")
+        shown = repr(value) if not isinstance(value, dict) else "{...}"
+        lines.append(f"{source}: field '{loc}': got {shown}: {msg}")
+    return "\n".join(lines)
+
+
+def _apply_overrides(data: dict[str, Any], slope_deg: float | None) -> dict[str, Any]:
+    if slope_deg is None:
+        return data
+    data = dict(data)
+    roof = dict(data.get("roof") or {})
+    roof["slope_deg"] = slope_deg
+    data["roof"] = roof
+    # delta follows alpha unless the file fixes mount_angle_deg: nothing else to change.
+    return data
+
+
+def mission_from_dict(
+    data: dict[str, Any], source: str = "<mission>", slope_deg: float | None = None
+) -> MissionConfig:
+    """Validate a mission given as a mapping; ``slope_deg`` overrides ``roof.slope_deg``."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: expected a mapping of sections at the top level, got "
+                          f"{type(data).__name__}")
+    try:
+        return MissionConfig.model_validate(_apply_overrides(data, slope_deg))
+    except ValidationError as err:
+        raise ConfigError(format_validation_error(err, source)) from None
+
+
+def load_mission(path: str | Path | None = None, slope_deg: float | None = None) -> MissionConfig:
+    """Load and validate a mission file; the bundled default when ``path`` is None.
+
+    Parameters
+    ----------
+    path
+        YAML mission file, or None for the bundled paper mission.
+    slope_deg
+        Optional override of the roof slope alpha (deg); the mount angle follows it when the
+        mission leaves ``tool.mount_angle_deg`` unset.
+    """
+    if path is None:
+        source, text = f"<bundled {DEFAULT_MISSION_NAME}>", default_mission_text()
+    else:
+        p = Path(path)
+        source = str(p)
+        if not p.is_file():
+            raise ConfigError(f"{source}: mission file not found")
+        try:
+            text = p.read_text()
+        except (OSError, UnicodeDecodeError) as err:
+            raise ConfigError(f"{source}: cannot read mission file: {err}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise ConfigError(f"{source}: malformed YAML{where}: {problem}") from None
+    if data is None:
+        data = {}
+    return mission_from_dict(data, source, slope_deg)

@@ -1,0 +1,42 @@
+"""Frames, rotations, the roof, nail points and the tool."""
+
+from aeroroof.geometry.roof import R_R2G_from_roof, T_R2G_from_roof, nail_points_G, nail_points_R
+from aeroroof.geometry.rotations import (
+    euler_zyx_from_matrix,
+    euler_zyx_from_quat,
+    matrix_from_euler_zyx,
+    matrix_from_quat,
+    quat_from_euler_zyx,
+    quat_from_matrix,
+    rot_x,
+    rot_y,
+    rot_z,
+)
+from aeroroof.geometry.tool import (
+    nailing_velocity,
+    tool_axis_in_vehicle,
+    tooltip_in_vehicle,
+    vehicle_position_for_nailing,
+)
+from aeroroof.geometry.transforms import Transform
+
+__all__ = [
+    "R_R2G_from_roof",
+    "T_R2G_from_roof",
+    "Transform",
+    "euler_zyx_from_matrix",
+    "euler_zyx_from_quat",
+    "matrix_from_euler_zyx",
+    "matrix_from_quat",
+    "nail_points_G",
+    "nail_points_R",
+    "nailing_velocity",
+    "quat_from_euler_zyx",
+    "quat_from_matrix",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "tool_axis_in_vehicle",
+    "tooltip_in_vehicle",
+    "vehicle_position_for_nailing",
+]
