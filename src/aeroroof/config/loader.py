@@ -17,12 +17,12 @@ from pydantic import ValidationError
 from aeroroof.config.models import MissionConfig
 
 __all__ = [
-    "ConfigError",
     "DEFAULT_MISSION_NAME",
+    "ConfigError",
     "default_mission_text",
+    "format_validation_error",
     "load_mission",
     "mission_from_dict",
-    "format_validation_error",
 ]
 
 DEFAULT_MISSION_NAME = "paper_default.yaml"
@@ -41,8 +41,11 @@ def format_validation_error(err: ValidationError, source: str) -> str:
     """One line per problem: ``source: field 'a.b': got <value>: <what is allowed>``."""
     lines = []
     for e in err.errors():
-        loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        loc = ".".join(str(p) for p in e["loc"])
         msg = e["msg"].removeprefix("Value error, ")
+        if not loc:  # whole-mission checks name their fields in the message
+            lines.append(f"{source}: {msg}")
+            continue
         if e["type"] == "extra_forbidden":
             msg = "unknown field (check the spelling; see `aeroroof init` for all fields)"
         value = e.get("input")
@@ -67,8 +70,9 @@ def mission_from_dict(
 ) -> MissionConfig:
     """Validate a mission given as a mapping; ``slope_deg`` overrides ``roof.slope_deg``."""
     if not isinstance(data, dict):
-        raise ConfigError(f"{source}: expected a mapping of sections at the top level, got "
-                          f"{type(data).__name__}")
+        raise ConfigError(
+            f"{source}: expected a mapping of sections at the top level, got {type(data).__name__}"
+        )
     try:
         return MissionConfig.model_validate(_apply_overrides(data, slope_deg))
     except ValidationError as err:

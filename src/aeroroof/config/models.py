@@ -16,13 +16,13 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 __all__ = [
     "Frozen",
-    "VehicleConfig",
-    "ToolConfig",
-    "RoofConfig",
-    "NailPattern",
-    "ShingleConfig",
     "GuidanceConfig",
     "MissionConfig",
+    "NailPattern",
+    "RoofConfig",
+    "ShingleConfig",
+    "ToolConfig",
+    "VehicleConfig",
 ]
 
 Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
@@ -239,9 +239,7 @@ class GuidanceConfig(Frozen):
         2.0, ge=0.0, le=60.0, description="hover at each safety point before an approach (s)"
     )
     waypoint_hold_s: float = Field(2.0, ge=0.0, le=60.0, description="hover at the hold waypoint")
-    takeoff_G_m: Vec3 = Field(
-        [0.0, 0.0, 0.0], description="take-off point on the ground, NED (m)"
-    )
+    takeoff_G_m: Vec3 = Field([0.0, 0.0, 0.0], description="take-off point on the ground, NED (m)")
     hold_waypoint_G_m: Vec3 = Field(
         [0.0, 0.0, -2.5], description="hold waypoint of the vehicle after take-off, NED (m)"
     )
@@ -280,21 +278,28 @@ class MissionConfig(Frozen):
 
         s, r = self.shingle, self.roof
         x0, y0 = s.origin_R_m
-        if x0 < 0 or y0 < 0 or x0 + s.height_m > r.deck_length_m or y0 + s.length_m > r.deck_width_m:
+        if (
+            x0 < 0
+            or y0 < 0
+            or x0 + s.height_m > r.deck_length_m
+            or y0 + s.length_m > r.deck_width_m
+        ):
             raise ValueError(
-                f"shingle.origin_R_m {s.origin_R_m} with size {s.height_m} x {s.length_m} m must "
-                f"lie on the deck [0, {r.deck_length_m}] x [0, {r.deck_width_m}] m"
+                f"shingle.origin_R_m: got {s.origin_R_m}; with size {s.height_m} x "
+                f"{s.length_m} m the shingle must lie on the deck "
+                f"[0, {r.deck_length_m}] x [0, {r.deck_width_m}] m"
             )
         for i, p in enumerate(nail_points_R(s), start=1):
             if not (x0 <= p[0] <= x0 + s.height_m and y0 <= p[1] <= y0 + s.length_m):
                 raise ValueError(
-                    f"nail {i} at (x_R, y_R) = ({p[0]:.4g}, {p[1]:.4g}) m is off the shingle "
-                    f"[{x0:.4g}, {x0 + s.height_m:.4g}] x [{y0:.4g}, {y0 + s.length_m:.4g}] m"
+                    f"shingle nail points: nail {i} at (x_R, y_R) = ({p[0]:.4g}, {p[1]:.4g}) m "
+                    f"is off the shingle [{x0:.4g}, {x0 + s.height_m:.4g}] x "
+                    f"[{y0:.4g}, {y0 + s.length_m:.4g}] m"
                 )
         if self.vehicle.mass_kg <= self.tool.mass_kg:
             raise ValueError(
-                f"vehicle.mass_kg (total, {self.vehicle.mass_kg}) must exceed tool.mass_kg "
-                f"({self.tool.mass_kg})"
+                f"vehicle.mass_kg: got {self.vehicle.mass_kg} (total mass): must exceed "
+                f"tool.mass_kg ({self.tool.mass_kg})"
             )
         return self
 

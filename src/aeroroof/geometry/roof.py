@@ -8,7 +8,7 @@ from aeroroof.config.models import NailPattern, RoofConfig, ShingleConfig
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.geometry.transforms import Transform
 
-__all__ = ["R_R2G_from_roof", "T_R2G_from_roof", "nail_points_R", "nail_points_G"]
+__all__ = ["R_R2G_from_roof", "T_R2G_from_roof", "nail_points_G", "nail_points_R"]
 
 
 def R_R2G_from_roof(roof: RoofConfig) -> np.ndarray:

@@ -13,15 +13,15 @@ import math
 import numpy as np
 
 __all__ = [
+    "euler_zyx_from_matrix",
+    "euler_zyx_from_quat",
+    "matrix_from_euler_zyx",
+    "matrix_from_quat",
+    "quat_from_euler_zyx",
+    "quat_from_matrix",
     "rot_x",
     "rot_y",
     "rot_z",
-    "matrix_from_euler_zyx",
-    "euler_zyx_from_matrix",
-    "quat_from_matrix",
-    "matrix_from_quat",
-    "quat_from_euler_zyx",
-    "euler_zyx_from_quat",
 ]
 
 

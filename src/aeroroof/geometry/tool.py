@@ -7,14 +7,14 @@ import math
 import numpy as np
 
 __all__ = [
-    "tooltip_in_vehicle",
-    "tool_axis_in_vehicle",
-    "vehicle_position_for_nailing",
     "nailing_velocity",
+    "tool_axis_in_vehicle",
+    "tooltip_in_vehicle",
+    "vehicle_position_for_nailing",
 ]
 
 
-def tooltip_in_vehicle(w: float, l: float, h: float, delta: float) -> np.ndarray:  # noqa: E741
+def tooltip_in_vehicle(w: float, l: float, h: float, delta: float) -> np.ndarray:
     """Tooltip position ``r_t^V`` in the vehicle frame V (m), shape (3,).
 
     ``r_t^V = [w cos(delta) + l sin(delta), 0, h - w sin(delta) + l cos(delta)]``: the mount

@@ -36,7 +36,7 @@ from aeroroof.guidance.segments import (
     quintic_segment,
 )
 
-__all__ = ["NailWindow", "TrajectorySamples", "MissionPlan", "plan_mission"]
+__all__ = ["MissionPlan", "NailWindow", "TrajectorySamples", "plan_mission"]
 
 
 @dataclass(frozen=True)
@@ -124,9 +124,7 @@ class MissionPlan:
     @property
     def time_per_nail(self) -> float:
         """From the first hold at safety_1 to the end of the last retract, per nail (s)."""
-        first = next(
-            k for k, s in enumerate(self.segments) if s.kind is SegmentKind.APPROACH
-        )
+        first = next(k for k, s in enumerate(self.segments) if s.kind is SegmentKind.APPROACH)
         t0 = self.segments[first - 1].t_start if first > 0 else self.segments[first].t_start
         t1 = max(s.t_end for s in self.segments if s.kind is SegmentKind.RETRACT)
         return (t1 - t0) / max(1, self.nail_count)
@@ -162,7 +160,9 @@ class MissionPlan:
             c = self._coeffs[j]
             tau = np.clip(ts[lo:hi] - self._starts[j], 0.0, self._durs[j])[:, None]
             p[lo:hi] = ((((c[5] * tau + c[4]) * tau + c[3]) * tau + c[2]) * tau + c[1]) * tau + c[0]
-            v[lo:hi] = (((5 * c[5] * tau + 4 * c[4]) * tau + 3 * c[3]) * tau + 2 * c[2]) * tau + c[1]
+            v[lo:hi] = (((5 * c[5] * tau + 4 * c[4]) * tau + 3 * c[3]) * tau + 2 * c[2]) * tau + c[
+                1
+            ]
             a[lo:hi] = ((20 * c[5] * tau + 12 * c[4]) * tau + 6 * c[3]) * tau + 2 * c[2]
         seg = self._seg_of_piece[k]
         if order is not None:

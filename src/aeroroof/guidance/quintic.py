@@ -19,13 +19,13 @@ import math
 import numpy as np
 
 __all__ = [
-    "quintic_matrix",
-    "solve_quintic",
-    "rest_to_rest_duration",
-    "quintic_duration",
-    "poly_eval",
-    "PEAK_SPEED_FACTOR",
     "PEAK_ACCEL_FACTOR",
+    "PEAK_SPEED_FACTOR",
+    "poly_eval",
+    "quintic_duration",
+    "quintic_matrix",
+    "rest_to_rest_duration",
+    "solve_quintic",
 ]
 
 PEAK_SPEED_FACTOR = 15.0 / 8.0

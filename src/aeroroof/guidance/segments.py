@@ -10,7 +10,7 @@ import numpy as np
 from aeroroof.guidance.profile import ConstantVelocityProfile
 from aeroroof.guidance.quintic import poly_eval, quintic_duration, solve_quintic
 
-__all__ = ["SegmentKind", "Piece", "Segment", "quintic_segment", "hold_segment", "line_segment"]
+__all__ = ["Piece", "Segment", "SegmentKind", "hold_segment", "line_segment", "quintic_segment"]
 
 
 class SegmentKind(str, Enum):

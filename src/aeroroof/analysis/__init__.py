@@ -1,0 +1,1 @@
+"""Analysis: plots and reports of plans and flights."""
