@@ -14,7 +14,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["FlightMode", "Setpoint", "VehicleState", "FireEvent", "Autopilot", "Nailer"]
+__all__ = ["Autopilot", "FireEvent", "FlightMode", "Nailer", "Setpoint", "VehicleState"]
 
 
 class FlightMode(str, Enum):
