@@ -1,0 +1,123 @@
+"""Nail placement errors in the roof frame, as the paper measured them.
+
+Horizontal error ``e_h = y_d - y_a`` and vertical error ``e_v = x_d - x_a`` (m), with
+``(x_d, y_d)`` the commanded nail point and ``(x_a, y_a)`` where the nail went, both in R. A nail
+is good when it is above the shingle line (covered by the next course) and below the tar line
+(the sealing strip).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from aeroroof.config.models import ShingleConfig
+
+__all__ = ["NAILS_COLUMNS", "NailHitR", "NailResult", "nail_results", "summarize_errors"]
+
+NAILS_COLUMNS = (
+    "nail", "x_d", "y_d", "fired", "t_fire", "x_a", "y_a", "e_h", "e_v",
+    "above_shingle_line", "below_tar_line",
+)  # fmt: skip
+"""Leading columns of nails.csv (R frame, metres, seconds)."""
+
+
+@dataclass(frozen=True)
+class NailHitR:
+    """Where a fired nail went: nail index (from 1), fire time (s), point in R (m)."""
+
+    nail: int
+    t: float
+    x_R: float
+    y_R: float
+
+
+@dataclass(frozen=True)
+class NailResult:
+    """One row of nails.csv: a planned nail and, when fired, where it went and its errors."""
+
+    nail: int
+    x_d: float
+    y_d: float
+    fired: bool
+    t_fire: float | None = None
+    x_a: float | None = None
+    y_a: float | None = None
+    e_h: float | None = None
+    e_v: float | None = None
+    above_shingle_line: bool | None = None
+    below_tar_line: bool | None = None
+
+    @property
+    def in_band(self) -> bool:
+        """Fired, above the shingle line and below the tar line."""
+        return bool(self.fired and self.above_shingle_line and self.below_tar_line)
+
+    def as_row(self) -> dict:
+        """Mapping in :data:`NAILS_COLUMNS` order."""
+        return asdict(self)
+
+
+def nail_results(
+    planned_R: Sequence[Sequence[float]] | np.ndarray,
+    hits: Iterable[NailHitR],
+    shingle: ShingleConfig,
+) -> list[NailResult]:
+    """A row per planned nail (from 1); the first hit recorded for a nail counts.
+
+    Parameters
+    ----------
+    planned_R
+        Commanded nail points in R, shape (N, 2) or (N, 3) (m); row i is nail i + 1.
+    hits
+        Fired nails with their actual points in R.
+    shingle
+        For the shingle line and tar line.
+    """
+    by_nail: dict[int, NailHitR] = {}
+    for h in hits:
+        by_nail.setdefault(h.nail, h)
+    out = []
+    for i, p in enumerate(np.asarray(planned_R, float), start=1):
+        x_d, y_d = float(p[0]), float(p[1])
+        h = by_nail.get(i)
+        if h is None:
+            out.append(NailResult(i, x_d, y_d, False))
+            continue
+        out.append(
+            NailResult(
+                nail=i,
+                x_d=x_d,
+                y_d=y_d,
+                fired=True,
+                t_fire=h.t,
+                x_a=h.x_R,
+                y_a=h.y_R,
+                e_h=y_d - h.y_R,
+                e_v=x_d - h.x_R,
+                above_shingle_line=h.x_R > shingle.shingle_line_x_m,
+                below_tar_line=h.x_R < shingle.tar_line_x_m,
+            )
+        )
+    return out
+
+
+def summarize_errors(results: Sequence[NailResult]) -> dict[str, float]:
+    """Mean/median/max |error| (m) over fired nails and the in-band rate (NaN when none)."""
+    fired = [r for r in results if r.fired]
+    if not fired:
+        nan = math.nan
+        return {"e_h_mean": nan, "e_v_mean": nan, "abs_err_max": nan, "in_band_rate": nan}
+    eh = np.array([r.e_h for r in fired], float)
+    ev = np.array([r.e_v for r in fired], float)
+    return {
+        "e_h_mean": float(eh.mean()),
+        "e_v_mean": float(ev.mean()),
+        "e_h_median": float(np.median(eh)),
+        "e_v_median": float(np.median(ev)),
+        "abs_err_max": float(np.hypot(eh, ev).max()),
+        "in_band_rate": sum(r.in_band for r in fired) / len(results),
+    }
