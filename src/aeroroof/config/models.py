@@ -35,6 +35,11 @@ class Frozen(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True)
 
 
+# Imported after Frozen on purpose: aeroroof.config.sim builds on Frozen, and MissionConfig
+# below holds a SimConfig (the package __init__ always imports this module first).
+from aeroroof.config.sim import SimConfig  # noqa: E402
+
+
 class VehicleConfig(Frozen):
     """The multirotor as the planner sees it (the paper's DJI S1000 with nailgun)."""
 
@@ -270,6 +275,7 @@ class MissionConfig(Frozen):
     roof: RoofConfig = RoofConfig()
     shingle: ShingleConfig = ShingleConfig()
     guidance: GuidanceConfig = GuidanceConfig()
+    sim: SimConfig = SimConfig()
 
     @model_validator(mode="after")
     def _check_layout(self) -> MissionConfig:

@@ -1,0 +1,288 @@
+"""Simulator parameters: airframe, loop rates, sensors, wind, contact, battery, gains.
+
+The ``sim:`` section of a mission file. Everything is SI (field names carry the unit) except
+:class:`GainsConfig`, whose fields are ArduPilot parameter names with ArduPilot's own (legacy
+4.x, cm-based) units so that a ``.param`` file maps onto it one to one; the only conversion to
+SI lives in :mod:`aeroroof.sim.gains`.
+
+Values marked ESTIMATE follow ``reference/vehicle.md`` (DJI S1000 with the paper's nailgun).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import Field, model_validator
+
+from aeroroof.config.models import Frozen
+
+__all__ = [
+    "AirframeConfig",
+    "RatesConfig",
+    "SensorConfig",
+    "WindConfig",
+    "GroundEffectConfig",
+    "ContactConfig",
+    "BatteryConfig",
+    "LandDetectConfig",
+    "GainsConfig",
+    "SimConfig",
+]
+
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
+
+
+class AirframeConfig(Frozen):
+    """Rigid body, rotors and landing gear of the simulated vehicle (mass is ``vehicle.mass_kg``)."""
+
+    inertia_kg_m2: Vec3 = Field(
+        [0.60, 0.65, 0.50], description="principal inertia (Ixx, Iyy, Izz) about the CoM, FRD"
+    )
+    com_V_m: Vec3 = Field(
+        [0.02, 0.0, 0.10],
+        description="centre of mass in V, FRD (m): nailgun and battery hang below the rotors",
+    )
+    rotor_thrust_max_N: float = Field(
+        27.5, gt=0.0, le=500.0, description="static thrust of one rotor at full actuator (N)"
+    )
+    rotor_torque_ratio_m: float = Field(
+        0.015, ge=0.0, le=0.1, description="rotor drag torque / thrust (m)"
+    )
+    motor_time_constant_s: float = Field(
+        0.06, gt=0.0, le=1.0, description="first-order motor-propeller thrust lag (s)"
+    )
+    thrust_expo: float = Field(
+        0.65, ge=0.0, le=1.0, description="physical thrust curve T/Tmax = (1-e) x + e x^2"
+    )
+    actuator_zero_thrust: float = Field(
+        0.15, ge=0.0, lt=1.0, description="actuator fraction where thrust starts (ESC range low)"
+    )
+    actuator_full_thrust: float = Field(
+        0.95, gt=0.0, le=1.0, description="actuator fraction of full thrust (ESC range high)"
+    )
+    thrust_axis_tilt_deg: float = Field(
+        2.0,
+        ge=-15.0,
+        le=15.0,
+        description="all rotor axes tilted about y_V so the thrust leans aft; the vehicle then "
+        "hovers nose-down by this angle (the paper's measured -2 deg hover pitch)",
+    )
+    gear_half_span_m: float = Field(
+        0.25, gt=0.0, le=2.0, description="landing-gear feet at (+-s, +-s) in V (m)"
+    )
+    foot_radius_m: float = Field(0.02, gt=0.0, le=0.2, description="landing-gear foot radius (m)")
+    tip_mass_kg: float = Field(
+        0.05, gt=0.0, le=1.0, description="moving nose piece of the nailgun (m), part of the total"
+    )
+    tip_radius_m: float = Field(0.005, gt=0.0, le=0.05, description="tooltip sphere radius (m)")
+    tip_damping_N_s_m: float = Field(
+        8.0, ge=0.0, le=1000.0, description="viscous damping of the tooltip slide (N s/m)"
+    )
+    drag_area_m2: float = Field(
+        0.15, ge=0.0, le=10.0, description="quadratic drag C_d A of the airframe (m^2)"
+    )
+    linear_drag_N_s_m: float = Field(
+        0.4, ge=0.0, le=100.0, description="rotor induced (linear) drag per airspeed (N s/m)"
+    )
+
+    @model_validator(mode="after")
+    def _check_range(self) -> AirframeConfig:
+        if self.actuator_full_thrust <= self.actuator_zero_thrust:
+            raise ValueError(
+                f"actuator_full_thrust ({self.actuator_full_thrust}) must exceed "
+                f"actuator_zero_thrust ({self.actuator_zero_thrust})"
+            )
+        return self
+
+
+class RatesConfig(Frozen):
+    """Loop rates; each must divide the one above it (commands are held between ticks)."""
+
+    physics_hz: float = Field(1200.0, ge=1000.0, le=20000.0, description="MuJoCo step rate (Hz)")
+    rate_ctrl_hz: float = Field(
+        400.0, ge=50.0, le=2000.0, description="main loop: attitude/rate control and mixer (Hz)"
+    )
+    pos_ctrl_hz: float = Field(400.0, ge=10.0, le=2000.0, description="position control (Hz)")
+    mocap_hz: float = Field(100.0, ge=1.0, le=1000.0, description="motion-capture rate (Hz)")
+
+    @model_validator(mode="after")
+    def _check_divisible(self) -> RatesConfig:
+        for name, hi, lo in (
+            ("physics_hz / rate_ctrl_hz", self.physics_hz, self.rate_ctrl_hz),
+            ("rate_ctrl_hz / pos_ctrl_hz", self.rate_ctrl_hz, self.pos_ctrl_hz),
+            ("rate_ctrl_hz / mocap_hz", self.rate_ctrl_hz, self.mocap_hz),
+        ):
+            ratio = hi / lo
+            if ratio < 1.0 or abs(ratio - round(ratio)) > 1e-9:
+                raise ValueError(f"{name} must be a whole number >= 1, got {ratio:.6g}")
+        return self
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per controller tick."""
+        return round(self.physics_hz / self.rate_ctrl_hz)
+
+
+class SensorConfig(Frozen):
+    """Motion capture, IMU and the position estimator."""
+
+    noise_enabled: bool = Field(True, description="add sensor noise (seeded)")
+    mocap_position_noise_m: float = Field(
+        0.001, ge=0.0, le=0.1, description="motion-capture position noise, 1 sigma per axis (m)"
+    )
+    mocap_latency_s: float = Field(
+        0.0075, ge=0.0, le=0.5, description="motion-capture latency (s), rounded to ticks"
+    )
+    mocap_timeout_s: float = Field(
+        0.2, gt=0.0, le=5.0, description="estimate unhealthy when mocap is older than this (s)"
+    )
+    gyro_noise_rad_s: float = Field(0.003, ge=0.0, le=1.0, description="gyro noise, 1 sigma")
+    accel_noise_m_s2: float = Field(0.05, ge=0.0, le=10.0, description="accel noise, 1 sigma")
+    estimator_bandwidth_rad_s: float = Field(
+        6.0, gt=0.0, le=100.0, description="position/velocity observer natural frequency (rad/s)"
+    )
+
+
+class WindConfig(Frozen):
+    """Mean wind plus first-order Gauss-Markov turbulence (each axis), in G."""
+
+    mean_G_m_s: Vec3 = Field([0.0, 0.0, 0.0], description="mean wind velocity in G, NED (m/s)")
+    turbulence_std_m_s: float = Field(
+        0.0, ge=0.0, le=20.0, description="turbulence 1 sigma per axis (m/s)"
+    )
+    turbulence_time_constant_s: float = Field(
+        2.0, gt=0.0, le=100.0, description="turbulence correlation time (s)"
+    )
+    air_density_kg_m3: float = Field(1.225, gt=0.0, le=2.0, description="air density (kg/m^3)")
+
+
+class GroundEffectConfig(Frozen):
+    """Cheeseman-Bennett ground effect T/T_inf = 1 / (1 - (R / 4 z)^2) over the ground plane."""
+
+    enabled: bool = Field(True, description="apply ground effect")
+    max_gain: float = Field(1.3, ge=1.0, le=2.0, description="cap on the thrust gain")
+
+
+class ContactConfig(Frozen):
+    """Tooltip contact with the roof deck and the ground."""
+
+    friction_mu: float = Field(
+        0.7, ge=0.0, le=3.0, description="tooltip-on-shingle Coulomb friction coefficient"
+    )
+    ground_friction_mu: float = Field(1.0, ge=0.0, le=3.0, description="feet on the ground")
+    solref_time_constant_s: float = Field(
+        0.004,
+        gt=0.0,
+        le=0.1,
+        description="MuJoCo contact time constant (s); fixed so results do not depend on the "
+        "physics rate (needs >= 2 physics steps)",
+    )
+
+
+class BatteryConfig(Frozen):
+    """Energy-counting battery: drains with (thrust / hover thrust)^1.5."""
+
+    initial_fraction: float = Field(1.0, ge=0.0, le=1.0, description="charge at start, 0..1")
+    hover_endurance_s: float = Field(
+        720.0, gt=0.0, le=36000.0, description="hover time from full to empty (s)"
+    )
+    arming_min_fraction: float = Field(
+        0.3, ge=0.0, le=1.0, description="arming check: refuse to arm below this charge"
+    )
+
+
+class LandDetectConfig(Frozen):
+    """ArduPilot-style land detector (LAND_DETECTOR_TRIGGER_SEC and friends)."""
+
+    trigger_s: float = Field(1.0, gt=0.0, le=10.0, description="conditions held this long (s)")
+    throttle_ratio: float = Field(
+        0.25, gt=0.0, le=1.0, description="throttle below this fraction of hover throttle"
+    )
+    speed_max_m_s: float = Field(0.3, gt=0.0, le=5.0, description="speed below this (m/s)")
+
+
+class GainsConfig(Frozen):
+    """ArduPilot Copter parameters of the controller model (names and units as ArduPilot 4.x).
+
+    Units are ArduPilot's, so a ``.param`` file can be copied in: cm, cm/s, cm/s^2 for the
+    limits, centidegrees for angles, Hz for filters; P/I/D gains are unit-free ratios (the
+    position gains are the same in cm and m). :func:`aeroroof.sim.gains.si_params` converts.
+    """
+
+    PSC_POSXY_P: float = Field(1.0, ge=0.0, le=10.0, description="xy position P (1/s)")
+    PSC_VELXY_P: float = Field(2.0, ge=0.0, le=20.0, description="xy velocity P (1/s)")
+    PSC_VELXY_I: float = Field(1.0, ge=0.0, le=20.0, description="xy velocity I (1/s^2)")
+    PSC_VELXY_D: float = Field(0.5, ge=0.0, le=10.0, description="xy velocity D (-)")
+    PSC_VELXY_IMAX: float = Field(1000.0, ge=0.0, le=5000.0, description="xy I limit (cm/s^2)")
+    PSC_VELXY_FLTE: float = Field(5.0, ge=0.0, le=100.0, description="xy error filter (Hz)")
+    PSC_VELXY_FLTD: float = Field(5.0, ge=0.0, le=100.0, description="xy D filter (Hz)")
+    PSC_POSZ_P: float = Field(1.0, ge=0.0, le=10.0, description="z position P (1/s)")
+    PSC_VELZ_P: float = Field(5.0, ge=0.0, le=20.0, description="z velocity P (1/s)")
+    PSC_ACCZ_P: float = Field(0.5, ge=0.0, le=5.0, description="z accel P (throttle per 1000 cm/s^2)")
+    PSC_ACCZ_I: float = Field(1.0, ge=0.0, le=10.0, description="z accel I (throttle per 1000 cm/s^2 s)")
+    PSC_ACCZ_D: float = Field(0.0, ge=0.0, le=1.0, description="z accel D")
+    PSC_ACCZ_IMAX: float = Field(800.0, ge=0.0, le=1000.0, description="z I limit (throttle/1000)")
+    PSC_ACCZ_FLTE: float = Field(20.0, ge=0.0, le=100.0, description="z accel error filter (Hz)")
+    WPNAV_ACCEL: float = Field(250.0, gt=0.0, le=2000.0, description="xy accel limit (cm/s^2)")
+    WPNAV_ACCEL_Z: float = Field(100.0, gt=0.0, le=1000.0, description="z accel limit (cm/s^2)")
+    WPNAV_SPEED_UP: float = Field(250.0, gt=0.0, le=1000.0, description="climb limit (cm/s)")
+    WPNAV_SPEED_DN: float = Field(150.0, gt=0.0, le=500.0, description="descent limit (cm/s)")
+    LAND_SPEED: float = Field(50.0, gt=0.0, le=200.0, description="final descent in LAND (cm/s)")
+    ATC_ANG_RLL_P: float = Field(4.5, ge=0.0, le=20.0, description="roll angle P (1/s)")
+    ATC_ANG_PIT_P: float = Field(4.5, ge=0.0, le=20.0, description="pitch angle P (1/s)")
+    ATC_ANG_YAW_P: float = Field(4.5, ge=0.0, le=20.0, description="yaw angle P (1/s)")
+    ATC_RAT_RLL_P: float = Field(0.135, ge=0.0, le=2.0, description="roll rate P (per rad/s)")
+    ATC_RAT_RLL_I: float = Field(0.135, ge=0.0, le=2.0, description="roll rate I")
+    ATC_RAT_RLL_D: float = Field(0.0036, ge=0.0, le=0.2, description="roll rate D")
+    ATC_RAT_RLL_IMAX: float = Field(0.5, ge=0.0, le=1.0, description="roll rate I limit")
+    ATC_RAT_RLL_FLTD: float = Field(20.0, ge=0.0, le=200.0, description="roll D filter (Hz)")
+    ATC_RAT_PIT_P: float = Field(0.135, ge=0.0, le=2.0, description="pitch rate P")
+    ATC_RAT_PIT_I: float = Field(0.135, ge=0.0, le=2.0, description="pitch rate I")
+    ATC_RAT_PIT_D: float = Field(0.0036, ge=0.0, le=0.2, description="pitch rate D")
+    ATC_RAT_PIT_IMAX: float = Field(0.5, ge=0.0, le=1.0, description="pitch rate I limit")
+    ATC_RAT_PIT_FLTD: float = Field(20.0, ge=0.0, le=200.0, description="pitch D filter (Hz)")
+    ATC_RAT_YAW_P: float = Field(0.18, ge=0.0, le=5.0, description="yaw rate P")
+    ATC_RAT_YAW_I: float = Field(0.018, ge=0.0, le=5.0, description="yaw rate I")
+    ATC_RAT_YAW_D: float = Field(0.0, ge=0.0, le=0.2, description="yaw rate D")
+    ATC_RAT_YAW_IMAX: float = Field(0.5, ge=0.0, le=1.0, description="yaw rate I limit")
+    ATC_RAT_YAW_FLTE: float = Field(2.5, ge=0.0, le=200.0, description="yaw error filter (Hz)")
+    ATC_ACCEL_R_MAX: float = Field(110000.0, ge=0.0, le=500000.0, description="cdeg/s^2")
+    ATC_ACCEL_P_MAX: float = Field(110000.0, ge=0.0, le=500000.0, description="cdeg/s^2")
+    ATC_ACCEL_Y_MAX: float = Field(27000.0, ge=0.0, le=500000.0, description="cdeg/s^2")
+    ATC_SLEW_YAW: float = Field(6000.0, gt=0.0, le=100000.0, description="yaw slew (cdeg/s)")
+    ATC_INPUT_TC: float = Field(0.15, ge=0.0, le=1.0, description="attitude input time constant")
+    ANGLE_MAX: float = Field(3000.0, ge=1000.0, le=8000.0, description="lean limit (cdeg)")
+    INS_GYRO_FILTER: float = Field(20.0, gt=0.0, le=500.0, description="gyro low-pass (Hz)")
+    MOT_THST_EXPO: float = Field(0.65, ge=0.0, le=1.0, description="thrust curve expo")
+    MOT_SPIN_ARM: float = Field(0.10, ge=0.0, le=0.5, description="actuator when armed idle")
+    MOT_SPIN_MIN: float = Field(0.15, ge=0.0, le=0.5, description="actuator at zero throttle")
+    MOT_SPIN_MAX: float = Field(0.95, gt=0.5, le=1.0, description="actuator at full throttle")
+    MOT_THST_HOVER: float = Field(0.35, gt=0.1, le=0.8, description="hover throttle (initial)")
+    MOT_HOVER_LEARN: int = Field(2, ge=0, le=2, description="0 off, 1 learn, 2 learn and save")
+
+    @model_validator(mode="after")
+    def _check_spin(self) -> GainsConfig:
+        if not self.MOT_SPIN_ARM <= self.MOT_SPIN_MIN < self.MOT_SPIN_MAX:
+            raise ValueError(
+                "need MOT_SPIN_ARM <= MOT_SPIN_MIN < MOT_SPIN_MAX, got "
+                f"{self.MOT_SPIN_ARM}, {self.MOT_SPIN_MIN}, {self.MOT_SPIN_MAX}"
+            )
+        return self
+
+
+class SimConfig(Frozen):
+    """All simulator parameters (the ``sim:`` section of a mission file)."""
+
+    gains: str = Field(
+        "set2",
+        min_length=1,
+        description="bundled gain set (set1 = ArduPilot defaults, set2 = tuned) or a YAML path",
+    )
+    airframe: AirframeConfig = AirframeConfig()
+    rates: RatesConfig = RatesConfig()
+    sensors: SensorConfig = SensorConfig()
+    wind: WindConfig = WindConfig()
+    ground_effect: GroundEffectConfig = GroundEffectConfig()
+    contact: ContactConfig = ContactConfig()
+    battery: BatteryConfig = BatteryConfig()
+    land_detect: LandDetectConfig = LandDetectConfig()
