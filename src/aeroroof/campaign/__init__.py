@@ -1,0 +1,1 @@
+"""Campaigns: experiment designs over many simulated flights, run locally or on Ray."""

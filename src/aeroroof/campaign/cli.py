@@ -1,0 +1,114 @@
+"""``aeroroof campaign``: run a campaign and write its tables, statistics and plots."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from aeroroof.config.loader import ConfigError
+
+__all__ = ["add_campaign_parser", "finish_campaign"]
+
+CM = 100.0
+
+
+def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``aeroroof campaign``."""
+    p = sub.add_parser(
+        "campaign",
+        help="run many simulated flights (an experiment design) and analyse them",
+        description=(
+            "Run a campaign: the full matrix of its conditions (slope, gain set, wind, mount "
+            "angle, guidance overrides) times its seeds, flown as single tests or with the "
+            "paper's bias correction (first test, then the nail setpoints shifted by the mean "
+            "vertical error, then a second test; more iterations make it run-to-run). Flights "
+            "run in a local process pool on all cores, or on Ray with --ray. Rerunning with the "
+            "same DIR continues a campaign that was stopped. Writes DIR/results/{flights,nails,"
+            "summaries}.parquet, DIR/group_stats.csv and plots in DIR/plots/."
+        ),
+    )
+    p.add_argument("campaign", nargs="?", type=Path, help="campaign YAML file")
+    p.add_argument(
+        "--builtin", metavar="NAME", help="a bundled campaign: smoke (8 flights) or paper-test-sets"
+    )
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="campaign dir")
+    p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="run on Ray: 'local' starts a local cluster, else the address of a running one",
+    )
+    p.set_defaults(func=_cmd_campaign)
+
+
+def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
+    from aeroroof.campaign.runner import run_campaign
+    from aeroroof.campaign.spec import builtin_campaign, load_campaign
+
+    if (args.campaign is None) == (args.builtin is None):
+        raise ConfigError("give a campaign file or --builtin NAME (exactly one)")
+    if args.builtin is not None:
+        spec, mission_path = builtin_campaign(args.builtin), None
+    else:
+        spec, mission_path = load_campaign(args.campaign)
+    backend = "local pool" if args.ray is None else f"Ray ({args.ray})"
+    console.print(
+        f"campaign '{spec.name}': {spec.flight_count} flights "
+        f"({len(spec.conditions())} conditions x {len(spec.seed_list)} seeds x "
+        f"{spec.stages} tests) on {backend}"
+    )
+    with Progress(
+        TextColumn("[bold]flights"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=console,
+    ) as bar:
+        task = bar.add_task("flights", total=spec.flight_count)
+
+        def progress(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        records = run_campaign(spec, args.output, mission_path, args.workers, args.ray, progress)
+    finish_campaign(records, args.output, mission_path, console)
+    return 0
+
+
+def finish_campaign(
+    records: dict, out: Path, mission_path: Path | None, console: Console | None = None
+) -> None:
+    """Tables, statistics, plots and the summary table of a finished campaign."""
+    from aeroroof.campaign.analysis import group_stats
+    from aeroroof.campaign.plots import campaign_plots
+    from aeroroof.campaign.store import tables_from_records, write_tables
+    from aeroroof.config.loader import load_mission
+
+    tables = tables_from_records(records)
+    paths = write_tables(tables, out)
+    stats = group_stats(tables["nails"])
+    stats.to_csv(out / "group_stats.csv", index=False)
+    plots = campaign_plots(tables["nails"], load_mission(mission_path), out / "plots")
+    if console is None:
+        return
+    t = Table(title="per condition and test (errors in cm, fired nails)")
+    for col in ("slope", "gains", "wind", "test", "flights", "deployed", "in band",
+                "e_h median", "e_v median", "e_v bias", "e_v IQR"):  # fmt: skip
+        t.add_column(col, justify="right")
+
+    def cm(x: float) -> str:
+        return "" if not math.isfinite(x) else f"{x * CM:+.1f}"
+
+    for _, r in stats.iterrows():
+        t.add_row(
+            f"{r['slope_deg']:g}", str(r["gains"]), str(r["wind"]), str(r["stage"]),
+            str(r["flights"]), f"{r['deployment_rate']:.0%}", f"{r['within_band_rate']:.0%}",
+            cm(r["e_h_median"]), cm(r["e_v_median"]), cm(r["e_v_bias"]), cm(r["e_v_iqr"]),
+        )  # fmt: skip
+    console.print(t)
+    console.print("tables: " + ", ".join(str(p) for p in paths.values()))
+    console.print("plots: " + ", ".join(str(p) for p in plots.values()))

@@ -1,0 +1,220 @@
+"""Running a campaign: local process pool by default, a Ray cluster when asked; resumable.
+
+Flights are flown stage by stage (the bias-corrected tests need the errors of the test before
+them). Each finished flight leaves one record file, written atomically, so a campaign killed
+mid-way continues on rerun with no flight lost or recorded twice. The final tables are built
+from the records sorted by flight id, so they are the same whatever the worker count, the
+backend or the order in which flights finished.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from aeroroof.campaign.flight import FlightTask, fly_task, result_path
+from aeroroof.campaign.spec import CampaignSpec, Condition, FlightSpec
+from aeroroof.config.loader import ConfigError, load_mission
+
+__all__ = ["plan_stage", "run_campaign", "load_records", "stage_shift", "default_workers"]
+
+SPEC_FILE = "campaign.yaml"
+
+
+def default_workers() -> int:
+    """All cores of this machine."""
+    return os.cpu_count() or 1
+
+
+def load_records(out: Path) -> dict[str, dict[str, Any]]:
+    """Finished flight records by flight id."""
+    folder = out / "flights"
+    recs = {}
+    if folder.is_dir():
+        for p in sorted(folder.glob("*.json")):
+            recs[p.stem] = json.loads(p.read_text())
+    return recs
+
+
+def stage_shift(
+    records: Iterable[dict[str, Any]], previous: tuple[float, float], horizontal: bool
+) -> tuple[float, float]:
+    """Next commanded-point shift from one test's nails: previous + mean error (m).
+
+    With nails landing at ``x_cmd - b`` the vertical error is ``e_v = -shift + b``, so adding
+    the mean e_v to the shift cancels the bias b (the paper's correction); repeated, it is a
+    run-to-run (integral) correction. The horizontal error is used only when asked.
+    """
+    ev, eh = [], []
+    for r in records:
+        for n in r["nails"]:
+            if n["fired"]:
+                ev.append(n["e_v"])
+                eh.append(n["e_h"])
+    if not ev:
+        return previous
+    dx = float(np.mean(ev))
+    dy = float(np.mean(eh)) if horizontal else 0.0
+    # e_h = y_d - y_a: a nail landing right of target (y_a > y_d) needs a shift to the left.
+    return previous[0] + dx, previous[1] + dy
+
+
+def plan_stage(
+    spec: CampaignSpec,
+    base: dict[str, Any],
+    out: Path,
+    stage: int,
+    records: dict[str, dict[str, Any]],
+) -> list[FlightTask]:
+    """Tasks of one stage (all conditions x seeds), shifts from the stage before."""
+    tasks = []
+    h = spec.content_hash()
+    for cond in spec.conditions():
+        shift = (0.0, 0.0)
+        for k in range(1, stage):
+            prev = [records[FlightSpec(campaign_hash=h, condition=cond, stage=k, seed=s).flight_id]
+                    for s in spec.seed_list]  # fmt: skip
+            shift = stage_shift(prev, shift, spec.correct_horizontal)
+        for seed in spec.seed_list:
+            fs = FlightSpec(campaign_hash=h, condition=cond, stage=stage, seed=seed)
+            tasks.append(_task(spec, base, out, fs, cond, shift))
+    return tasks
+
+
+def _task(
+    spec: CampaignSpec,
+    base: dict[str, Any],
+    out: Path,
+    fs: FlightSpec,
+    cond: Condition,
+    shift: tuple[float, float],
+) -> FlightTask:
+    return {
+        "flight_id": fs.flight_id,
+        "campaign": spec.name,
+        "campaign_hash": fs.campaign_hash,
+        "condition": cond.model_dump(mode="json"),
+        "condition_key": cond.key,
+        "condition_label": cond.label,
+        "stage": fs.stage,
+        "seed": fs.seed,
+        "shift_R": [shift[0], shift[1]],
+        "base_mission": base,
+        "out": str(out),
+    }
+
+
+def _run_local(tasks: list[FlightTask], workers: int, tick: Callable[[], None]) -> None:
+    if workers == 1:
+        for t in tasks:
+            fly_task(t)
+            tick()
+        return
+    ctx = multiprocessing.get_context("spawn")  # MuJoCo and numba state must not be forked
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        futures = [pool.submit(fly_task, t) for t in tasks]
+        for f in as_completed(futures):
+            f.result()
+            tick()
+
+
+def _run_ray(tasks: list[FlightTask], address: str, workers: int, tick: Callable[[], None]) -> None:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError(
+            "--ray: Ray is not installed; install the extra: pip install 'aeroroof[ray]'"
+        ) from None
+    started = False
+    if not ray.is_initialized():
+        if address == "local":
+            ray.init(
+                num_cpus=workers,
+                include_dashboard=False,
+                log_to_driver=False,
+                configure_logging=False,
+            )
+        else:
+            ray.init(address=address, log_to_driver=False)
+        started = True
+    try:
+        remote = ray.remote(num_cpus=1)(fly_task)
+        pending = [remote.remote(t) for t in tasks]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            ray.get(done)
+            tick()
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def run_campaign(
+    spec: CampaignSpec,
+    out: Path,
+    mission_path: Path | None = None,
+    workers: int | None = None,
+    ray_address: str | None = None,
+    on_progress: Callable[[int, int], None] | None = None,
+) -> dict[str, dict[str, Any]]:
+    """Fly every flight of ``spec`` not yet recorded in ``out``; returns all records.
+
+    Parameters
+    ----------
+    spec
+        The campaign.
+    out
+        Campaign folder; holds ``campaign.yaml``, ``flights/*.json`` and later ``results/``.
+    mission_path
+        Base mission (bundled when None).
+    workers
+        Processes (or Ray CPUs for ``--ray local``); all cores by default.
+    ray_address
+        None for the local pool, ``"local"`` to start a local Ray cluster, else an address.
+    on_progress
+        Called with (flights done, flights total) after each flight.
+    """
+    workers = workers or default_workers()
+    if workers < 1:
+        raise ConfigError(f"--workers: got {workers}: must be at least 1")
+    out.mkdir(parents=True, exist_ok=True)
+    spec_file = out / SPEC_FILE
+    dump = spec.model_dump(mode="json")
+    if spec_file.exists():
+        old = yaml.safe_load(spec_file.read_text())
+        if old != dump:
+            raise ConfigError(
+                f"{out}: holds a different campaign ({old.get('name')!r}); use a new folder"
+            )
+    else:
+        spec_file.write_text(yaml.safe_dump(dump, sort_keys=False))
+    base = load_mission(mission_path).model_dump(mode="json")
+    records = load_records(out)
+    total = spec.flight_count
+    done = [sum(1 for _ in records)]
+
+    def tick() -> None:
+        done[0] += 1
+        if on_progress is not None:
+            on_progress(done[0], total)
+
+    if on_progress is not None:
+        on_progress(done[0], total)
+    for stage in range(1, spec.stages + 1):
+        tasks = plan_stage(spec, base, out, stage, records)
+        todo = [t for t in tasks if not result_path(out, t["flight_id"]).exists()]
+        if todo:
+            if ray_address is None:
+                _run_local(todo, workers, tick)
+            else:
+                _run_ray(todo, ray_address, workers, tick)
+        records = load_records(out)
+    return records

@@ -1,0 +1,197 @@
+"""Campaign files: an experiment design over many simulated flights.
+
+A campaign is a matrix of conditions (slope, gain set, wind, mount angle, guidance overrides)
+times seeds, flown with a procedure: ``single`` (one test per condition) or ``bias_corrected``
+(the paper's: fly a first test, shift the nail setpoints by the mean error of its nails, fly
+a second test; with ``iterations: K`` the correction is repeated run to run, K tests in all).
+Every flight gets a stable id from its content, so results do not depend on the order or the
+worker that ran it, and a rerun knows what is done.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from enum import Enum
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import Field, ValidationError, model_validator
+
+from aeroroof.config.loader import ConfigError, format_validation_error
+from aeroroof.config.models import Frozen
+
+__all__ = [
+    "BUILTIN_CAMPAIGNS",
+    "Procedure",
+    "CampaignSpec",
+    "Condition",
+    "FlightSpec",
+    "load_campaign",
+    "builtin_campaign",
+]
+
+BUILTIN_CAMPAIGNS = ("smoke", "paper-test-sets")
+
+
+class Procedure(str, Enum):
+    """How each condition is flown."""
+
+    SINGLE = "single"
+    BIAS_CORRECTED = "bias_corrected"
+
+
+class Matrix(Frozen):
+    """The factors; the campaign flies their full cross product."""
+
+    slope_deg: list[float] = Field([30.0], min_length=1, description="roof slopes (deg)")
+    gains: list[str] = Field(["set2"], min_length=1, description="gain sets (set1, set2)")
+    wind: list[str] = Field(["calm"], min_length=1, description="wind specs (see --wind)")
+    mount_angle_deg: list[float | None] = Field(
+        [None], min_length=1, description="mount angles (deg); null: delta = alpha"
+    )
+    guidance: list[dict[str, float]] = Field(
+        [{}], min_length=1, description="guidance overrides, e.g. {v_f_m_s: 0.2}"
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> Matrix:
+        for g in self.gains:
+            if g not in ("set1", "set2"):
+                raise ValueError(f"matrix.gains: got {g!r}: expected set1 or set2")
+        for s in self.slope_deg:
+            if not 0.0 <= s < 90.0:
+                raise ValueError(f"matrix.slope_deg: got {s}: must be in [0, 90) deg")
+        return self
+
+
+class CampaignSpec(Frozen):
+    """A campaign file."""
+
+    name: str = Field(..., min_length=1, description="campaign name")
+    description: str = Field("", description="what the campaign is for")
+    mission: str | None = Field(
+        None, description="mission file (relative to the campaign file); null: bundled"
+    )
+    matrix: Matrix = Matrix()
+    seeds: list[int] | None = Field(None, description="explicit seeds; else 0..repetitions-1")
+    repetitions: int = Field(1, ge=1, le=10000, description="flights per condition and test")
+    procedure: Procedure = Procedure.SINGLE
+    iterations: int = Field(
+        2, ge=2, le=20, description="bias_corrected: tests per condition (2 = the paper's)"
+    )
+    correct_horizontal: bool = Field(
+        False, description="bias_corrected: also shift by the mean horizontal error"
+    )
+
+    @property
+    def seed_list(self) -> list[int]:
+        """Seeds flown per condition and test."""
+        return list(self.seeds) if self.seeds else list(range(self.repetitions))
+
+    @property
+    def stages(self) -> int:
+        """Tests per condition."""
+        return self.iterations if self.procedure is Procedure.BIAS_CORRECTED else 1
+
+    def conditions(self) -> list[Condition]:
+        """Every condition of the matrix, in a fixed order."""
+        m = self.matrix
+        out = []
+        for slope, gains, wind, mount, guid in itertools.product(
+            m.slope_deg, m.gains, m.wind, m.mount_angle_deg, m.guidance
+        ):
+            out.append(
+                Condition(
+                    slope_deg=slope,
+                    gains=gains,
+                    wind=wind,
+                    mount_angle_deg=mount,
+                    guidance=dict(sorted(guid.items())),
+                )
+            )
+        return out
+
+    def content_hash(self) -> str:
+        """Hash of the campaign's content (not its file name), 12 hex digits."""
+        return _hash(self.model_dump(mode="json"))
+
+    @property
+    def flight_count(self) -> int:
+        """Total flights."""
+        return len(self.conditions()) * len(self.seed_list) * self.stages
+
+
+def _hash(obj: Any) -> str:
+    return hashlib.sha256(json.dumps(obj, sort_keys=True).encode()).hexdigest()[:12]
+
+
+class Condition(Frozen):
+    """One cell of the matrix."""
+
+    slope_deg: float
+    gains: str
+    wind: str
+    mount_angle_deg: float | None
+    guidance: dict[str, float]
+
+    @property
+    def key(self) -> str:
+        """Stable id of the condition, 12 hex digits."""
+        return _hash(self.model_dump(mode="json"))
+
+    @property
+    def label(self) -> str:
+        """Human-readable label."""
+        mount = "" if self.mount_angle_deg is None else f" mount {self.mount_angle_deg:g}"
+        guid = "".join(f" {k}={v:g}" for k, v in self.guidance.items())
+        return f"slope {self.slope_deg:g} {self.gains} {self.wind}{mount}{guid}"
+
+
+class FlightSpec(Frozen):
+    """One flight of a campaign (before any bias correction is known)."""
+
+    campaign_hash: str
+    condition: Condition
+    stage: int = Field(..., ge=1, description="test number within the condition (1 = first)")
+    seed: int
+
+    @property
+    def flight_id(self) -> str:
+        """Stable id: condition, stage and seed."""
+        return f"{self.condition.key}-s{self.stage}-{self.seed}"
+
+
+def _parse(data: Any, source: str) -> CampaignSpec:
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: expected a mapping at the top level")
+    try:
+        return CampaignSpec.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(format_validation_error(err, source)) from None
+
+
+def load_campaign(path: Path) -> tuple[CampaignSpec, Path | None]:
+    """Load a campaign file; returns the spec and the resolved mission path (or None)."""
+    if not path.is_file():
+        raise ConfigError(f"{path}: campaign file not found")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise ConfigError(f"{path}: malformed YAML: {err}") from None
+    spec = _parse(data, str(path))
+    mission = None if spec.mission is None else (path.parent / spec.mission).resolve()
+    return spec, mission
+
+
+def builtin_campaign(name: str) -> CampaignSpec:
+    """A bundled campaign by name (see :data:`BUILTIN_CAMPAIGNS`)."""
+    if name not in BUILTIN_CAMPAIGNS:
+        raise ConfigError(
+            f"--builtin: got {name!r}: expected one of {', '.join(BUILTIN_CAMPAIGNS)}"
+        )
+    text = resources.files("aeroroof.campaign.data").joinpath(f"{name}.yaml").read_text()
+    return _parse(yaml.safe_load(text), f"<bundled {name}.yaml>")

@@ -1,0 +1,61 @@
+"""The campaign results store: Parquet tables of flights, nails and per-flight summaries.
+
+``results/flights.parquet`` (one row per flight: condition, test, seed, shift),
+``results/nails.parquet`` (one row per planned nail of every flight: targets, commanded
+points, where it went, errors, band flags) and ``results/summaries.parquet`` (one row per
+flight: summary.json fields). Every row carries ``campaign_hash``, ``config_hash`` and
+``aeroroof_version``. Rows are sorted by flight id (then nail).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+__all__ = ["tables_from_records", "write_tables", "read_tables", "TABLES"]
+
+TABLES = ("flights", "nails", "summaries")
+_KEYS = ("flight_id", "campaign_hash", "config_hash", "aeroroof_version")
+_COND = ("condition_key", "condition", "slope_deg", "gains", "wind", "mount_angle_deg",
+         "guidance", "stage", "seed")  # fmt: skip
+
+
+def tables_from_records(records: dict[str, dict[str, Any]]) -> dict[str, pd.DataFrame]:
+    """The three tables from flight records (see :func:`aeroroof.campaign.flight.fly_task`)."""
+    flights, nails, sums = [], [], []
+    for fid in sorted(records):
+        r = records[fid]
+        f = r["flight"]
+        flights.append(f)
+        keys = {k: f[k] for k in _KEYS + _COND}
+        sums.append({**{k: f[k] for k in _KEYS}, **r["summary"]})
+        for n in r["nails"]:
+            nails.append({**keys, **n})
+    out = {
+        "flights": pd.DataFrame(flights),
+        "nails": pd.DataFrame(nails),
+        "summaries": pd.DataFrame(sums),
+    }
+    if not out["nails"].empty:
+        for col in ("fired", "above_shingle_line", "below_tar_line"):
+            out["nails"][col] = out["nails"][col].astype("boolean")
+    return out
+
+
+def write_tables(tables: dict[str, pd.DataFrame], out: Path) -> dict[str, Path]:
+    """Write ``out/results/<name>.parquet``; returns the paths."""
+    folder = out / "results"
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = {}
+    for name in TABLES:
+        p = folder / f"{name}.parquet"
+        tables[name].to_parquet(p, index=False)
+        paths[name] = p
+    return paths
+
+
+def read_tables(out: Path) -> dict[str, pd.DataFrame]:
+    """Read the three tables of a campaign folder."""
+    return {name: pd.read_parquet(out / "results" / f"{name}.parquet") for name in TABLES}

@@ -1,0 +1,106 @@
+"""Campaign files: expansion of the matrix, stable ids, bundled designs, bias-correction step."""
+
+import numpy as np
+import pytest
+
+from aeroroof.campaign.runner import stage_shift
+from aeroroof.campaign.spec import (
+    BUILTIN_CAMPAIGNS,
+    CampaignSpec,
+    FlightSpec,
+    Procedure,
+    builtin_campaign,
+    load_campaign,
+)
+from aeroroof.config.loader import ConfigError
+
+
+def test_matrix_expansion_and_counts():
+    spec = CampaignSpec.model_validate(
+        {
+            "name": "t",
+            "matrix": {"slope_deg": [0, 15, 30], "gains": ["set1", "set2"], "wind": ["calm"]},
+            "repetitions": 4,
+            "procedure": "bias_corrected",
+            "iterations": 3,
+        }
+    )
+    assert len(spec.conditions()) == 6
+    assert spec.seed_list == [0, 1, 2, 3]
+    assert spec.stages == 3
+    assert spec.flight_count == 6 * 4 * 3
+    keys = {c.key for c in spec.conditions()}
+    assert len(keys) == 6
+
+
+def test_ids_are_content_based_and_stable():
+    a = CampaignSpec.model_validate({"name": "a", "matrix": {"slope_deg": [30]}})
+    b = CampaignSpec.model_validate({"name": "a", "matrix": {"slope_deg": [30.0]}})
+    assert a.content_hash() == b.content_hash()
+    c = a.conditions()[0]
+    f1 = FlightSpec(campaign_hash=a.content_hash(), condition=c, stage=1, seed=3)
+    assert f1.flight_id == f"{c.key}-s1-3"
+    assert (
+        a.content_hash()
+        != CampaignSpec.model_validate({"name": "a", "repetitions": 2}).content_hash()
+    )
+
+
+@pytest.mark.parametrize("name", BUILTIN_CAMPAIGNS)
+def test_builtin_campaigns(name):
+    spec = builtin_campaign(name)
+    if name == "smoke":
+        assert spec.flight_count <= 8
+    else:
+        # the paper's design: 4 slopes x calm/windy x set1/set2 x first and corrected tests
+        assert sorted(spec.matrix.slope_deg) == [0, 15, 30, 45]
+        assert set(spec.matrix.wind) == {"calm", "windy"}
+        assert set(spec.matrix.gains) == {"set1", "set2"}
+        assert spec.procedure is Procedure.BIAS_CORRECTED and spec.stages == 2
+
+
+def test_bad_campaign_files(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text("name: x\nmatrix:\n  gains: [set9]\n")
+    with pytest.raises(ConfigError, match="set9"):
+        load_campaign(p)
+    p.write_text("name: x\nmatrix:\n  slope_deg: [95]\n")
+    with pytest.raises(ConfigError, match="95"):
+        load_campaign(p)
+    p.write_text("name: x\nrepetitons: 3\n")
+    with pytest.raises(ConfigError, match="repetitons"):
+        load_campaign(p)
+    with pytest.raises(ConfigError, match="not found"):
+        load_campaign(tmp_path / "none.yaml")
+    with pytest.raises(ConfigError, match="smoke"):
+        builtin_campaign("nope")
+
+
+def _rec(ev, eh, fired=True):
+    return {"nails": [{"fired": fired, "e_v": v, "e_h": h} for v, h in zip(ev, eh, strict=True)]}
+
+
+def test_stage_shift_cancels_a_constant_bias():
+    # Nails land 2 cm below the commanded line (e_v = +0.02 with no shift): the next test
+    # commands 2 cm higher; a second step with zero mean error keeps the shift.
+    first = [_rec([0.02, 0.03, 0.01], [0.005, -0.005, 0.0])]
+    s1 = stage_shift(first, (0.0, 0.0), horizontal=False)
+    assert s1 == pytest.approx((0.02, 0.0))
+    s2 = stage_shift([_rec([0.0, 0.0], [0.0, 0.0])], s1, horizontal=False)
+    assert s2 == pytest.approx(s1)
+    s3 = stage_shift(first, (0.0, 0.0), horizontal=True)
+    assert s3 == pytest.approx((0.02, 0.0))
+    # unfired nails do not count; no fired nail keeps the previous shift
+    assert stage_shift([_rec([0.5], [0.5], fired=False)], (0.01, 0.0), False) == (0.01, 0.0)
+
+
+def test_iterative_correction_converges_on_a_linear_process():
+    # A process that lands nails at x_cmd - b with b = 3 cm: run-to-run the error goes to 0.
+    b, shift = 0.03, (0.0, 0.0)
+    errors = []
+    for _ in range(4):
+        x_d = 0.2429
+        x_a = (x_d + shift[0]) - b
+        errors.append(x_d - x_a)
+        shift = stage_shift([_rec([x_d - x_a], [0.0])], shift, False)
+    np.testing.assert_allclose(errors, [0.03, 0.0, 0.0, 0.0], atol=1e-15)
