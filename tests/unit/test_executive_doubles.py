@@ -54,6 +54,8 @@ class Faults:
     """The physical roof is this far (m) along +z_R from where the plan believes it is."""
     slip_velocity_R: tuple[float, float] = (0.0, 0.0)
     """In-plane velocity (x_R, y_R) of the vehicle while the tip is pressed (m/s)."""
+    slip_from: float = 0.0
+    slip_until: float = math.inf
     switch_dropout_every_s: float | None = None
     """While pressed, the switch reads open for one physics step this often (s)."""
     arm_refused: bool = False
@@ -145,13 +147,16 @@ class KinematicWorld:
             if self._on_deck(tip) and depth > self.travel:
                 p_new = p_new - (depth - self.travel) * self.n_G
                 depth = self.travel
-            if self._on_deck(tip) and depth >= self.switch_at:
+            slipping = f.active(f.slip_from, t, f.slip_until)
+            if slipping and self._on_deck(tip) and depth >= self.switch_at:
                 vx, vy = f.slip_velocity_R
                 p_new = p_new + self.T_R2G.rotate(np.array([vx, vy, 0.0])) * self.dt
             p_new[2] = min(p_new[2], self.ground_z)
             self.v = (p_new - self.p) / self.dt
             self.p = p_new
-            self.compression = float(np.clip(depth, 0.0, self.travel)) if self._on_deck(tip) else 0.0
+            self.compression = (
+                float(np.clip(depth, 0.0, self.travel)) if self._on_deck(tip) else 0.0
+            )
         else:
             self.v = np.zeros(3)
         self.battery = max(0.0, self.battery - f.battery_drain_per_s * self.dt)

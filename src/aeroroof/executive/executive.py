@@ -551,6 +551,9 @@ class NailingExecutive:
         assert self._t_offset is not None
         seg = self.plan.segments[self._k]
         tau = t - self._t_offset
+        nail = self._nail
+        if self.state in NAILING_STATES and nail in self._reported and not self._pressing(nail):
+            return self._nailer_fired("the nailer reported a fire and the press ended")
         if self.state is S.APPROACH:
             return self._approach(t, st, switch, seg, tau)
         if self.state is S.CONTACT:
@@ -662,13 +665,7 @@ class NailingExecutive:
         i = self._nail
         assert i is not None
         if i in self._reported:
-            # The nailer says it fired: never arm this nail again, go on as after a fire.
-            self._blocked.add(i)
-            self._record_fire(
-                i, self._t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT
-            )
-            self._transition(S.FIRED, Reason.NAILER_REPORTED_FIRE, f"{reason.value}: {detail}")
-            return self._last_sp
+            return self._nailer_fired(f"{reason.value}: {detail}")
         self._failures[i] += 1
         if policy is FaultPolicy.RETRY and self._failures[i] < self.config.max_attempts_per_nail:
             target, k = self.index.safety_p[i], self.index.retry_resume[i]
@@ -679,6 +676,19 @@ class NailingExecutive:
             detail += "; skip"
         nxt = _Next(_state_of(self.plan.segments[k]), k)
         return self._start_local(SegmentKind.RETRACT, st, target, S.RETRACT, reason, detail, nxt)
+
+    def _pressing(self, nail: int | None) -> bool:
+        m = self.interlock.memory
+        return m.relay_closed and m.press_nail == nail
+
+    def _nailer_fired(self, detail: str) -> Setpoint | None:
+        """The nailer reported a fire the count did not complete: never arm the nail again."""
+        i = self._nail
+        assert i is not None
+        self._blocked.add(i)
+        self._record_fire(i, self._t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT)
+        self._transition(S.FIRED, Reason.NAILER_REPORTED_FIRE, detail)
+        return self._last_sp
 
     def _retract_after_fire(self, st: VehicleState) -> Setpoint:
         i = self._nail
@@ -802,7 +812,10 @@ class NailingExecutive:
                 tilt=st.tilt,
                 estimate_healthy=bool(st.position_healthy),
                 in_window=in_window,
-                nail_fired=nail in self._blocked,
+                # A reported fire blocks every later press of the nail; a press under way may
+                # still complete its count.
+                nail_fired=nail in self._blocked
+                or (nail in self._reported and not self._pressing(nail)),
                 nailing_enabled=self._nailing_enabled,
             )
         )
