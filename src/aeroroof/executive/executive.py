@@ -43,6 +43,7 @@ from enum import Enum
 import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig, FaultPolicy
+from aeroroof.executive.faults import FaultOutcome, detect_fault
 from aeroroof.executive.interlock import Interlock, InterlockInputs
 from aeroroof.executive.monitors import in_plane, tip_estimate_G, tracking_error
 from aeroroof.executive.paths import index_plan, path_from_state, stop_point
@@ -82,12 +83,6 @@ _STATE_OF_KIND = {
     SegmentKind.LAND: S.LAND,
 }
 _NEAR_ROOF = frozenset({S.APPROACH, S.CONTACT, S.FIRED, S.RETRACT})
-_NOMINAL_FLIGHT = frozenset(
-    {S.TAKEOFF, S.HOLD, S.TRANSFER, S.APPROACH, S.CONTACT, S.FIRED, S.RETRACT, S.RETURN}
-)
-_BATTERY_SCOPE = _NOMINAL_FLIGHT - {S.RETURN}
-_STUCK_SCOPE = frozenset({S.TAKEOFF, S.HOLD, S.TRANSFER})
-_GUST_SCOPE = frozenset({S.TAKEOFF, S.HOLD, S.TRANSFER, S.APPROACH, S.RETRACT, S.RETURN})
 
 
 class _HoldPurpose(str, Enum):
@@ -369,50 +364,24 @@ class NailingExecutive:
             s is S.ABORT_HOLD and self._hold_purpose is _HoldPurpose.ESTIMATE
         ):
             return
-        age = t - st.t
-        if age > self.config.max_state_age_s:
-            self._lost_abort(
-                Reason.LINK_LOST, f"state age {age:.3f} s > {self.config.max_state_age_s} s"
-            )
+        fault, self._gust_since = detect_fault(
+            s, t, st, switch, self._last_sp, self.config, self._roof_n_G, self._gust_since
+        )
+        if fault is None:
             return
-        if not st.position_healthy:
-            self._lost_abort(Reason.ESTIMATE_LOST, "position estimate unhealthy")
-            return
-        if s not in _NOMINAL_FLIGHT:
-            return
-        c = self.config
-        if not st.tilt <= c.max_tilt:
-            detail = f"tilt {np.degrees(st.tilt):.2f} deg > {c.max_tilt_deg} deg"
+        outcome = fault.outcome
+        if outcome is FaultOutcome.HOLD_THEN_LAND_MODE:
+            self._lost_abort(fault.reason, fault.detail)
+        elif outcome is FaultOutcome.RETRACT_HOLD_RETURN:
             self._abort(
-                Reason.EXCESSIVE_TILT, detail, st, _Next(S.ABORT_HOLD, None, _HoldPurpose.TILT)
+                fault.reason, fault.detail, st, _Next(S.ABORT_HOLD, None, _HoldPurpose.TILT)
             )
-            return
-        if s in _BATTERY_SCOPE and st.battery_fraction < c.min_battery_fraction:
-            detail = f"battery {st.battery_fraction:.3f} < {c.min_battery_fraction}"
-            self._abort(Reason.LOW_BATTERY, detail, st, _Next(S.ABORT_RETURN))
-            return
-        if s in _STUCK_SCOPE and switch:
+        elif outcome is FaultOutcome.RETRACT_RETURN:
+            self._abort(fault.reason, fault.detail, st, _Next(S.ABORT_RETURN))
+        else:
             self._abort(
-                Reason.STUCK_SWITCH, f"switch pressed in {s.value}", st, _Next(S.ABORT_RETURN)
+                fault.reason, fault.detail, st, _Next(S.ABORT_HOLD, None, _HoldPurpose.GUST)
             )
-            return
-        if s in _GUST_SCOPE and self._last_sp is not None:
-            normal = self._roof_n_G if s is S.APPROACH else None
-            ep, ev = tracking_error(self._last_sp, st, normal)
-            if ep > c.max_position_error_m or ev > c.max_velocity_error_m_s:
-                if self._gust_since is None:
-                    self._gust_since = t
-                if t - self._gust_since >= c.gust_persist_s:
-                    self._gust_since = None
-                    detail = (
-                        f"tracking error {ep:.3f} m (limit {c.max_position_error_m}), "
-                        f"{ev:.3f} m/s (limit {c.max_velocity_error_m_s})"
-                    )
-                    self._abort(
-                        Reason.GUST, detail, st, _Next(S.ABORT_HOLD, None, _HoldPurpose.GUST)
-                    )
-            else:
-                self._gust_since = None
 
     def _abort(self, reason: Reason, detail: str, st: VehicleState, nxt: _Next) -> None:
         """Leave nominal flight: retract or stop from the actual state, then ``nxt``."""
