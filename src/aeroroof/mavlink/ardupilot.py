@@ -1,0 +1,66 @@
+"""ArduPilot Copter's MAVLink vocabulary in one place: dialect, modes, masks, named values.
+
+Everything that talks MAVLink imports the dialect from here, so the choice of
+``ardupilotmega`` (MAVLink 2) is made once. The nailer's limit switch, relay state and fire
+counter travel as NAMED_VALUE_INT messages (:class:`NailerValue`): on a real ArduPilot a Lua
+script reads the switch with ``gpio:read`` and sends ``gcs:send_named_float``; our simulated
+vehicle sends them itself. The relay is driven with MAV_CMD_DO_SET_RELAY.
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+
+from pymavlink.dialects.v20 import ardupilotmega as mavlink2
+
+from aeroroof.executive.protocols import FlightMode
+
+__all__ = [
+    "ARMABLE_MODES",
+    "GCS_COMPONENT_ID",
+    "GCS_SYSTEM_ID",
+    "MS_PER_S",
+    "NailerValue",
+    "POS_VEL_ACC_YAW_MASK",
+    "US_PER_S",
+    "VEHICLE_COMPONENT_ID",
+    "VEHICLE_SYSTEM_ID",
+    "flight_mode_from_number",
+    "mavlink2",
+]
+
+GCS_SYSTEM_ID = 255
+"""System id of a ground station (ArduPilot's SYSID_MYGCS default)."""
+GCS_COMPONENT_ID = mavlink2.MAV_COMP_ID_MISSIONPLANNER
+"""Component id of the ground station (190)."""
+VEHICLE_SYSTEM_ID = 1
+"""System id of the vehicle (SYSID_THISMAV default)."""
+VEHICLE_COMPONENT_ID = mavlink2.MAV_COMP_ID_AUTOPILOT1
+"""Component id of the autopilot (1)."""
+MS_PER_S = 1000.0
+US_PER_S = 1_000_000.0
+
+POS_VEL_ACC_YAW_MASK = mavlink2.POSITION_TARGET_TYPEMASK_YAW_RATE_IGNORE
+"""SET_POSITION_TARGET_LOCAL_NED type_mask using position, velocity, acceleration and yaw:
+only the yaw-rate bit (11) is set; the force bit (9) is clear, so ``af*`` are accelerations."""
+
+ARMABLE_MODES = frozenset({FlightMode.STABILIZE, FlightMode.GUIDED, FlightMode.LOITER})
+"""Modes in which Copter allows arming (not RTL, LAND or BRAKE)."""
+
+_BY_NUMBER = {m.ardupilot_number: m for m in FlightMode}
+
+
+def flight_mode_from_number(custom_mode: int) -> FlightMode | None:
+    """The :class:`FlightMode` of an ArduCopter custom_mode number, None when not one of ours."""
+    return _BY_NUMBER.get(int(custom_mode))
+
+
+class NailerValue(str, Enum):
+    """NAMED_VALUE_INT names (at most 10 characters) the vehicle reports for the nailer."""
+
+    SWITCH = "NAILSW"
+    """Tooltip limit switch, 1 pressed (debounced)."""
+    RELAY = "NAILRLY"
+    """Trigger relay, 1 closed."""
+    FIRES = "NAILFIRE"
+    """Fires since boot (counter)."""

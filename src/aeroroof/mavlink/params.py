@@ -1,0 +1,132 @@
+"""ArduPilot-style parameters of the simulated vehicle: the controller gains and a few of its own.
+
+The gains are :class:`~aeroroof.config.sim.GainsConfig` (ArduPilot names and units); a
+PARAM_SET is validated by that model (the field's range) and handed to ``on_gains`` so the
+simulator uses it from its next tick. The vehicle's own parameters (GCS failsafe, guided
+timeout, ids) have ArduPilot's names, defaults and ranges.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from pydantic import ValidationError
+
+from aeroroof.config.sim import GainsConfig
+
+__all__ = ["FsGcsAction", "ParamSpec", "ParamStore", "VEHICLE_PARAMS"]
+
+
+class FsGcsAction:
+    """FS_GCS_ENABLE values we implement (ArduPilot Copter numbering)."""
+
+    DISABLED = 0
+    RTL = 1
+    LAND = 5
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """A vehicle parameter: default, allowed range and whether it is an integer."""
+
+    default: float
+    lo: float
+    hi: float
+    integer: bool = False
+    doc: str = ""
+
+
+VEHICLE_PARAMS: dict[str, ParamSpec] = {
+    "SYSID_THISMAV": ParamSpec(1, 1, 255, True, "our MAVLink system id"),
+    "SYSID_MYGCS": ParamSpec(255, 1, 255, True, "only this GCS's heartbeats count"),
+    "FS_GCS_ENABLE": ParamSpec(1, 0, 5, True, "GCS failsafe: 0 off, 1 RTL, 5 LAND"),
+    "FS_GCS_TIMEOUT": ParamSpec(5.0, 2.0, 120.0, False, "GCS heartbeat timeout (s)"),
+    "GUID_TIMEOUT": ParamSpec(3.0, 0.1, 5.0, False, "guided vel/acc target timeout (s)"),
+    "ARMING_CHECK": ParamSpec(1, 0, 1, True, "1: check position and battery before arming"),
+    "RELAY_PIN_NAIL": ParamSpec(0, 0, 5, True, "relay instance of the nailgun trigger"),
+}
+"""The vehicle's own parameters (ArduPilot names; RELAY_PIN_NAIL is ours)."""
+
+
+class ParamStore:
+    """Name -> value store in a fixed order (PARAM_VALUE's param_index).
+
+    Parameters
+    ----------
+    gains
+        The simulator's controller gains (None: no gain parameters).
+    on_gains
+        Called with the new :class:`GainsConfig` after a gain is set.
+    overrides
+        Initial values of vehicle parameters (validated like a PARAM_SET).
+    """
+
+    def __init__(
+        self,
+        gains: GainsConfig | None = None,
+        on_gains: Callable[[GainsConfig], None] | None = None,
+        overrides: dict[str, float] | None = None,
+    ) -> None:
+        self._gains = gains
+        self._on_gains = on_gains
+        self._vehicle = {k: float(s.default) for k, s in VEHICLE_PARAMS.items()}
+        gain_names = list(GainsConfig.model_fields) if gains is not None else []
+        self._names = list(self._vehicle) + gain_names
+        for k, v in (overrides or {}).items():
+            if self.set(k, v) is None:
+                spec = VEHICLE_PARAMS.get(k)
+                allowed = f"[{spec.lo:g}, {spec.hi:g}]" if spec else "a known parameter"
+                raise ValueError(f"parameter {k}: got {v!r}: expected {allowed}")
+
+    def names(self) -> list[str]:
+        """All parameter names in index order."""
+        return list(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    def index(self, name: str) -> int:
+        """Index of ``name`` (-1 when unknown)."""
+        return self._names.index(name) if name in self._names else -1
+
+    def get(self, name: str) -> float | None:
+        """Value of ``name`` (None when unknown)."""
+        if name in self._vehicle:
+            return self._vehicle[name]
+        if self._gains is not None and name in GainsConfig.model_fields:
+            return float(getattr(self._gains, name))
+        return None
+
+    def is_integer(self, name: str) -> bool:
+        """True for integer-valued parameters."""
+        spec = VEHICLE_PARAMS.get(name)
+        if spec is not None:
+            return spec.integer
+        return GainsConfig.model_fields[name].annotation is int
+
+    def set(self, name: str, value: float) -> float | None:
+        """Set ``name``; the stored value, or None when unknown or out of range (unchanged)."""
+        spec = VEHICLE_PARAMS.get(name)
+        if spec is not None:
+            v = float(value)
+            if not spec.lo <= v <= spec.hi:
+                return None
+            self._vehicle[name] = float(round(v)) if spec.integer else v
+            return self._vehicle[name]
+        if self._gains is None or name not in GainsConfig.model_fields:
+            return None
+        v = round(value) if GainsConfig.model_fields[name].annotation is int else float(value)
+        try:
+            new = GainsConfig.model_validate({**self._gains.model_dump(), name: v})
+        except ValidationError:
+            return None
+        self._gains = new
+        if self._on_gains is not None:
+            self._on_gains(new)
+        return float(getattr(new, name))
+
+    @property
+    def gains(self) -> GainsConfig | None:
+        """Current gains."""
+        return self._gains
