@@ -33,7 +33,7 @@ Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 
 
 class AirframeConfig(Frozen):
-    """Rigid body, rotors and landing gear of the simulated vehicle (mass is ``vehicle.mass_kg``)."""
+    """Rigid body, rotors and landing gear of the simulated vehicle (mass: ``vehicle.mass_kg``)."""
 
     inertia_kg_m2: Vec3 = Field(
         [0.60, 0.65, 0.50], description="principal inertia (Ixx, Iyy, Izz) about the CoM, FRD"
@@ -218,13 +218,18 @@ class GainsConfig(Frozen):
     PSC_VELXY_FLTD: float = Field(5.0, ge=0.0, le=100.0, description="xy D filter (Hz)")
     PSC_POSZ_P: float = Field(1.0, ge=0.0, le=10.0, description="z position P (1/s)")
     PSC_VELZ_P: float = Field(5.0, ge=0.0, le=20.0, description="z velocity P (1/s)")
-    PSC_ACCZ_P: float = Field(0.5, ge=0.0, le=5.0, description="z accel P (throttle per 1000 cm/s^2)")
-    PSC_ACCZ_I: float = Field(1.0, ge=0.0, le=10.0, description="z accel I (throttle per 1000 cm/s^2 s)")
+    PSC_ACCZ_P: float = Field(
+        0.5, ge=0.0, le=5.0, description="z accel P (throttle per 1000 cm/s^2)"
+    )
+    PSC_ACCZ_I: float = Field(
+        1.0, ge=0.0, le=10.0, description="z accel I (throttle per 1000 cm/s^2 s)"
+    )
     PSC_ACCZ_D: float = Field(0.0, ge=0.0, le=1.0, description="z accel D")
     PSC_ACCZ_IMAX: float = Field(800.0, ge=0.0, le=1000.0, description="z I limit (throttle/1000)")
     PSC_ACCZ_FLTE: float = Field(20.0, ge=0.0, le=100.0, description="z accel error filter (Hz)")
     WPNAV_ACCEL: float = Field(250.0, gt=0.0, le=2000.0, description="xy accel limit (cm/s^2)")
     WPNAV_ACCEL_Z: float = Field(100.0, gt=0.0, le=1000.0, description="z accel limit (cm/s^2)")
+    WPNAV_SPEED: float = Field(500.0, gt=0.0, le=2000.0, description="xy speed, RTL (cm/s)")
     WPNAV_SPEED_UP: float = Field(250.0, gt=0.0, le=1000.0, description="climb limit (cm/s)")
     WPNAV_SPEED_DN: float = Field(150.0, gt=0.0, le=500.0, description="descent limit (cm/s)")
     LAND_SPEED: float = Field(50.0, gt=0.0, le=200.0, description="final descent in LAND (cm/s)")

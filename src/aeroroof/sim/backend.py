@@ -1,0 +1,229 @@
+"""The simulator as the executive sees it: :class:`SimAutopilot` (the ``Autopilot`` Protocol)
+and :class:`SimNailer` (the ``Nailer`` Protocol), both over one :class:`SimWorld`.
+
+Modes follow ArduCopter: GUIDED follows the last setpoint; BRAKE and LOITER hold the position
+where they were entered; LAND descends at LAND_SPEED holding x/y and disarms once the land
+detector triggers; RTL climbs to the hold altitude, flies above the take-off point and lands.
+As in ArduPilot (FS_EKF_ACTION = 1) an unhealthy position estimate for FS_EKF_DELAY_S switches
+to LAND.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from aeroroof.executive.protocols import FireEvent, FlightMode, Setpoint, VehicleState
+from aeroroof.sim.gains import CM_PER_M
+from aeroroof.sim.ramp import LineRamp
+from aeroroof.sim.world import SimWorld
+
+__all__ = ["SimAutopilot", "SimNailer", "FS_EKF_DELAY_S"]
+
+#: Seconds of unhealthy estimate before the EKF failsafe lands (ArduPilot: about 1 s).
+FS_EKF_DELAY_S = 1.0
+#: Clock comparisons tolerate this much rounding (s).
+TIME_EPS_S = 1e-9
+#: RTL: horizontal arrival tolerance before the final descent (m).
+RTL_ARRIVE_M = 0.05
+
+_Target = Callable[[float], Setpoint]
+
+
+class SimAutopilot:
+    """ArduPilot-like autopilot over a :class:`SimWorld` (implements ``Autopilot``)."""
+
+    def __init__(self, world: SimWorld, ekf_failsafe: bool = True) -> None:
+        self.world = world
+        self.ekf_failsafe = ekf_failsafe
+        self._mode = FlightMode.GUIDED
+        world.mode = self._mode
+        self._guided: Setpoint | None = None
+        self._target: _Target | None = None
+        self._unhealthy_since: float | None = None
+        self._rtl_phase = 0
+        self._rtl_ramp: LineRamp | None = None
+        self._land: _Target | None = None
+
+    # ------------------------------------------------------------------ clock
+    def time_s(self) -> float:
+        """Sim time (s)."""
+        return self.world.t
+
+    def wait_until(self, t_s: float) -> None:
+        """Step the world at the controller rate until its clock reaches ``t_s``."""
+        w = self.world
+        while w.t < t_s - TIME_EPS_S:
+            self._tick()
+
+    def _tick(self) -> None:
+        w = self.world
+        sp: Setpoint | None
+        if self._target is not None:
+            sp = self._target(w.t)
+        else:
+            sp = self._guided
+        w.step(sp)
+        if self.ekf_failsafe and w.armed:
+            self._check_ekf()
+        if self._mode in (FlightMode.LAND, FlightMode.RTL) and w.armed and w.landed:
+            if self._mode is FlightMode.LAND or self._rtl_phase == 2:
+                w.disarm()
+
+    def _check_ekf(self) -> None:
+        S = self.world
+        if S.position_healthy:
+            self._unhealthy_since = None
+            return
+        if self._unhealthy_since is None:
+            self._unhealthy_since = S.t
+        elif S.t - self._unhealthy_since >= FS_EKF_DELAY_S and self._mode is not FlightMode.LAND:
+            self.set_mode(FlightMode.LAND)
+
+    # ------------------------------------------------------------------ state, arming
+    def state(self) -> VehicleState:
+        """Estimated state (what ArduPilot's EKF reports)."""
+        return self.world.estimated_state()
+
+    def arm(self) -> bool:
+        """Arm when landed, the estimate is healthy and the battery above the threshold."""
+        return self.world.arm()
+
+    def disarm(self) -> None:
+        """Disarm (motors off)."""
+        self.world.disarm()
+
+    @property
+    def mode(self) -> FlightMode:
+        """Current flight mode."""
+        return self._mode
+
+    # ------------------------------------------------------------------ modes
+    def _hold_here(self) -> Setpoint:
+        st = self.world.estimated_state()
+        return Setpoint(p_G=st.p_G.copy(), yaw=float(st.euler[0]))
+
+    def set_mode(self, mode: FlightMode) -> bool:
+        """Change mode; STABILIZE (manual) is refused."""
+        w = self.world
+        if mode is FlightMode.STABILIZE:
+            return False
+        self._target = None
+        if mode is FlightMode.GUIDED:
+            if self._guided is None:
+                self._guided = self._hold_here()
+        elif mode in (FlightMode.BRAKE, FlightMode.LOITER):
+            self._guided = self._hold_here()
+        elif mode is FlightMode.LAND:
+            self._target = self._land_target()
+        elif mode is FlightMode.RTL:
+            self._rtl_phase = 0
+            self._rtl_ramp = None
+            self._target = self._rtl_target
+        self._mode = mode
+        w.mode = mode
+        return True
+
+    def _land_target(self) -> _Target:
+        w = self.world
+        hold = self._hold_here()
+        xy = hold.p_G[:2].copy()
+        yaw = hold.yaw
+        speed = w.gains.LAND_SPEED / CM_PER_M
+
+        def target(t: float) -> Setpoint:
+            # Velocity control in z as ArduPilot's LAND: the position target follows the estimate.
+            z = float(w.p_est_G[2])
+            return Setpoint(
+                p_G=np.array([xy[0], xy[1], z]), v_G=np.array([0.0, 0.0, speed]), yaw=yaw
+            )
+
+        return target
+
+    def _rtl_target(self, t: float) -> Setpoint:
+        w = self.world
+        g = w.gains
+        est = w.p_est_G
+        yaw = w.yaw0
+        if self._rtl_ramp is None:
+            p0 = np.array(est)
+            z_rtl = min(float(p0[2]), float(w.takeoff_G[2] - w.hold_altitude_m))
+            climb = np.array([p0[0], p0[1], z_rtl])
+            self._rtl_ramp = LineRamp(
+                p0, climb, g.WPNAV_SPEED_UP / CM_PER_M, g.WPNAV_ACCEL_Z / CM_PER_M, t
+            )
+        ramp = self._rtl_ramp
+        if t >= ramp.t_end and self._rtl_phase == 0:
+            home = np.array([w.takeoff_G[0], w.takeoff_G[1], ramp.p1[2]])
+            self._rtl_ramp = LineRamp(
+                ramp.p1, home, g.WPNAV_SPEED / CM_PER_M, g.WPNAV_ACCEL / CM_PER_M, t
+            )
+            self._rtl_phase = 1
+            ramp = self._rtl_ramp
+        if self._rtl_phase == 1 and t >= ramp.t_end:
+            d = np.linalg.norm(np.asarray(est[:2]) - ramp.p1[:2])
+            if d <= RTL_ARRIVE_M or t >= ramp.t_end + FS_EKF_DELAY_S:
+                self._rtl_phase = 2
+                self._land = self._land_target()
+        if self._rtl_phase == 2 and self._land is not None:
+            return self._land(t)
+        p, v, a = ramp.at(t)
+        return Setpoint(p_G=p, v_G=v, a_G=a, yaw=yaw)
+
+    def takeoff(self, altitude_m: float) -> bool:
+        """Climb to ``altitude_m`` above the take-off point in GUIDED (armed, landed)."""
+        w = self.world
+        if not w.armed or self._mode is not FlightMode.GUIDED or altitude_m <= 0.0:
+            return False
+        g = w.gains
+        p0 = w.p_est_G
+        p1 = np.array([p0[0], p0[1], float(w.takeoff_G[2]) - altitude_m])
+        ramp = LineRamp(p0, p1, g.WPNAV_SPEED_UP / CM_PER_M, g.WPNAV_ACCEL_Z / CM_PER_M, w.t)
+        yaw = w.yaw0
+        self._guided = Setpoint(p_G=p1, yaw=yaw)
+
+        def target(t: float) -> Setpoint:
+            if t >= ramp.t_end:
+                self._target = None
+            p, v, a = ramp.at(t)
+            return Setpoint(p_G=p, v_G=v, a_G=a, yaw=yaw)
+
+        self._target = target
+        return True
+
+    def send_setpoint(self, sp: Setpoint) -> None:
+        """GUIDED target (held until the next); ignored in other modes, as ArduPilot does."""
+        if self._mode is FlightMode.GUIDED:
+            self._guided = sp
+            self._target = None
+
+
+class SimNailer:
+    """The nailgun's relay and limit switch on a :class:`SimWorld` (implements ``Nailer``).
+
+    The world models the sequential trigger: with the relay closed and the switch pressed
+    together for ``hold_s`` it fires once (``world.fire``) and re-arms after the switch
+    releases. ``nail`` labels the fires (the executive may set it before closing the relay).
+    """
+
+    def __init__(self, world: SimWorld, hold_s: float | None = None) -> None:
+        self.world = world
+        world.set_fire_hold(world.mission.tool.fire_hold_s if hold_s is None else hold_s)
+        self.nail: int | None = None
+
+    def switch_pressed(self) -> bool:
+        """Limit switch (including an injected stuck fault)."""
+        return self.world.switch_pressed
+
+    def set_relay(self, closed: bool) -> None:
+        """Close or open the trigger relay."""
+        self.world.set_relay(closed, self.nail)
+
+    def relay_closed(self) -> bool:
+        """Commanded relay state."""
+        return self.world.relay_closed
+
+    def poll_fired(self) -> list[FireEvent]:
+        """Fires since the last poll."""
+        return self.world.pop_fire_events()

@@ -1,0 +1,1 @@
+"""Bundled gain sets (ArduPilot parameter files as YAML)."""

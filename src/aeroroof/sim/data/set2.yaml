@@ -1,0 +1,70 @@
+# set2: tuned for the simulated S1000 with nailgun. ArduPilot 4.x legacy names and units
+# (cm, cm/s, cm/s^2, centidegrees, Hz). Parameters not listed as changed are set1's.
+#
+# How it was tuned (2 steps, reproducible with aeroroof.sim.world + aeroroof.sim.flight):
+# 1. Loop shaping on the model. Roll/pitch authority is about 31.5 N m per unit mixer output
+#    (8 rotors x 27.5 N on a 0.52 m ring, factors normalised to 0.5), i.e. ~50 rad/s^2 on
+#    I ~ 0.6-0.65 kg m^2. Rate P 0.35 puts the rate-loop crossover near 17 rad/s, at the motor
+#    pole (1 / 0.06 s) with D = 0.012 adding phase there; rate I 1.0 (zero at ~3 rad/s)
+#    rejects the 3-6 N m pitch moment of the tooltip contact within a second (with set1 the
+#    vehicle pitches nose-up ~6-12 deg while pressing, tilts its thrust back and slides the tip
+#    down the slope). Angle P 6 keeps the attitude loop ~3x slower than the rate loop. Yaw
+#    authority is weak (~1.7 N m per unit); rate P 0.6 / I 0.06 give ~2 rad/s yaw bandwidth.
+# 2. A small grid over (rate P, rate I, PSC_VELZ_P, PSC_POS*_P) flying the bundled mission's
+#    take-off, transfer and first approach at 0/30/45 deg, seed 1: cost = transfer RMS,
+#    time from contact to switch, tip slip while in contact, fired or not. Chosen point:
+#    transfer RMS 0.3-0.8 cm, switch closes 60-80 ms after contact at every slope, slip
+#    2.3 cm at 30 deg (during the contact bounce) and 6-9 cm at 45 deg (the paper also saw the
+#    tip slip at the steepest slope); PSC_POS*_P 1.5 and PSC_VELZ_P 3.5 press harder on the
+#    beyond-point error so the switch is held the 0.5 s the nailgun needs.
+PSC_POSXY_P: 1.5  # set1: 1.0
+PSC_VELXY_P: 2.5  # set1: 2.0
+PSC_VELXY_I: 1.0
+PSC_VELXY_D: 0.5
+PSC_VELXY_IMAX: 1000.0
+PSC_VELXY_FLTE: 5.0
+PSC_VELXY_FLTD: 5.0
+PSC_POSZ_P: 1.5  # set1: 1.0
+PSC_VELZ_P: 3.5  # set1: 5.0
+PSC_ACCZ_P: 0.5
+PSC_ACCZ_I: 1.0
+PSC_ACCZ_D: 0.0
+PSC_ACCZ_IMAX: 800.0
+PSC_ACCZ_FLTE: 20.0
+WPNAV_ACCEL: 250.0
+WPNAV_ACCEL_Z: 100.0
+WPNAV_SPEED: 500.0
+WPNAV_SPEED_UP: 250.0
+WPNAV_SPEED_DN: 150.0
+LAND_SPEED: 50.0
+ATC_ANG_RLL_P: 6.0  # set1: 4.5
+ATC_ANG_PIT_P: 6.0  # set1: 4.5
+ATC_ANG_YAW_P: 4.5
+ATC_RAT_RLL_P: 0.35  # set1: 0.135
+ATC_RAT_RLL_I: 1.0  # set1: 0.135
+ATC_RAT_RLL_D: 0.012  # set1: 0.0036
+ATC_RAT_RLL_IMAX: 0.5
+ATC_RAT_RLL_FLTD: 20.0
+ATC_RAT_PIT_P: 0.35  # set1: 0.135
+ATC_RAT_PIT_I: 1.0  # set1: 0.135
+ATC_RAT_PIT_D: 0.012  # set1: 0.0036
+ATC_RAT_PIT_IMAX: 0.5
+ATC_RAT_PIT_FLTD: 20.0
+ATC_RAT_YAW_P: 0.6  # set1: 0.18
+ATC_RAT_YAW_I: 0.06  # set1: 0.018
+ATC_RAT_YAW_D: 0.0
+ATC_RAT_YAW_IMAX: 0.5
+ATC_RAT_YAW_FLTE: 2.5
+ATC_ACCEL_R_MAX: 110000.0
+ATC_ACCEL_P_MAX: 110000.0
+ATC_ACCEL_Y_MAX: 27000.0
+ATC_SLEW_YAW: 6000.0
+ATC_INPUT_TC: 0.15
+ANGLE_MAX: 3000.0
+INS_GYRO_FILTER: 20.0
+MOT_THST_EXPO: 0.65
+MOT_SPIN_ARM: 0.10
+MOT_SPIN_MIN: 0.15
+MOT_SPIN_MAX: 0.95
+MOT_THST_HOVER: 0.35
+MOT_HOVER_LEARN: 2

@@ -1,0 +1,115 @@
+"""Scripted flights without the executive: follow a mission plan open loop, close the relay
+inside the nail windows, log at a chosen rate. Used by tests, the benchmark and the batch."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aeroroof.guidance.plan import MissionPlan, plan_mission
+from aeroroof.sim.records import SETPOINT_SIZE, NailHit
+from aeroroof.sim.world import SimWorld
+
+__all__ = ["FlightLog", "plan_setpoints", "fly_plan"]
+
+
+@dataclass
+class FlightLog:
+    """Samples of a flight at ``log_hz``.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Sim time (s).
+    p_ref, p_true, p_est : ndarray, shape (n, 3)
+        Planned, true and estimated vehicle position in G (m).
+    euler : ndarray, shape (n, 3)
+        True attitude (yaw, pitch, roll) (rad).
+    compression : ndarray, shape (n,)
+        Tooltip compression (m).
+    segment : ndarray, shape (n,)
+        Plan segment index.
+    nails : list of NailHit
+        Nails fired.
+    """
+
+    t: np.ndarray
+    p_ref: np.ndarray
+    p_true: np.ndarray
+    p_est: np.ndarray
+    euler: np.ndarray
+    compression: np.ndarray
+    segment: np.ndarray
+    nails: list[NailHit] = field(default_factory=list)
+    min_prop_clearance_m: float = float("inf")
+    prop_strike: bool = False
+
+
+def plan_setpoints(plan: MissionPlan, ctrl_hz: float, t_end: float | None = None) -> np.ndarray:
+    """The plan sampled at every controller tick, shape (n, 10): p, v, a (G), yaw."""
+    t_end = plan.duration if t_end is None else t_end
+    t = np.arange(round(t_end * ctrl_hz)) / ctrl_hz
+    s = plan.sample(t)
+    out = np.empty((t.size, SETPOINT_SIZE))
+    out[:, 0:3], out[:, 3:6], out[:, 6:9], out[:, 9] = s.p, s.v, s.a, s.yaw
+    return out
+
+
+def fly_plan(
+    world: SimWorld,
+    plan: MissionPlan | None = None,
+    t_end: float | None = None,
+    log_hz: float = 50.0,
+    use_relay: bool = True,
+) -> FlightLog:
+    """Arm and follow ``plan`` (default: the world's mission plan) from t = 0 to ``t_end``.
+
+    The relay is closed (labelled with the nail) while a nail window is open, so the
+    sequential trigger fires once the switch has been held ``fire_hold_s``. The world must be
+    fresh (t = 0).
+    """
+    if world.t != 0.0:
+        raise ValueError(f"fly_plan needs a fresh world at t = 0, got t = {world.t} s")
+    plan = plan_mission(world.mission) if plan is None else plan
+    sps = plan_setpoints(plan, world.ctrl_hz, t_end)
+    seg = plan.sample(np.arange(sps.shape[0]) / world.ctrl_hz).segment_index
+    if not world.arm():
+        raise RuntimeError(f"arming refused: {world.arming_failure()}")
+    every = max(1, round(world.ctrl_hz / log_hz))
+    n_log = (sps.shape[0] + every - 1) // every
+    log = FlightLog(
+        t=np.empty(n_log),
+        p_ref=np.empty((n_log, 3)),
+        p_true=np.empty((n_log, 3)),
+        p_est=np.empty((n_log, 3)),
+        euler=np.empty((n_log, 3)),
+        compression=np.empty(n_log),
+        segment=np.empty(n_log, dtype=int),
+    )
+    ticks = np.arange(sps.shape[0])
+    relay = np.zeros(sps.shape[0], dtype=int)
+    for win in plan.windows:
+        inside = (ticks / world.ctrl_hz >= win.t_open) & (ticks / world.ctrl_hz <= win.t_close)
+        relay[inside] = win.nail
+    j = 0
+    for k in range(sps.shape[0]):
+        if use_relay:
+            nail = int(relay[k])
+            if (nail > 0) != world.relay_closed:
+                world.set_relay(nail > 0, nail if nail > 0 else None)
+        if k % every == 0:
+            st = world.true_state()
+            log.t[j] = world.t
+            log.p_ref[j] = sps[k, 0:3]
+            log.p_true[j] = st.p_G
+            log.p_est[j] = world.p_est_G
+            log.euler[j] = st.euler
+            log.compression[j] = world.tip_compression_m
+            log.segment[j] = seg[k]
+            j += 1
+        world.step_array(sps[k])
+    log.nails = list(world.nails)
+    log.min_prop_clearance_m = world.min_prop_clearance_m
+    log.prop_strike = world.prop_strike
+    return log

@@ -1,0 +1,180 @@
+"""One controller tick of a world as a pure numba function (crazyflow's ``sim/functional.py``).
+
+``tick`` reads the MuJoCo state, runs the estimator, wind, controller, mixer, rotor model,
+drag, battery, land detector, clearance and nailgun, and writes MuJoCo's ``ctrl`` (rotor thrust
+targets, N) and the vehicle's ``xfrc_applied`` row (drag, W). The caller then advances the
+physics by one tick. ``tick_batch`` does the same for many worlds in one call.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from aeroroof.sim.clearance import prop_clearance
+from aeroroof.sim.control import (
+    actuator_to_thrust,
+    attitude_control,
+    mix,
+    position_control,
+    rate_control,
+)
+from aeroroof.sim.environment import aero_force, battery_step, ground_effect_gain, wind_step
+from aeroroof.sim.estimator import estimator_step, mocap_lost
+from aeroroof.sim.frames import force_mj_from_ned_nb, state_ned_from_mj_nb
+from aeroroof.sim.nailgun import nailgun_step
+from aeroroof.sim.nbmath import rpy_from_quat
+
+__all__ = ["tick", "tick_record", "matrix_from_quat_nb"]
+
+#: The land detector clears once the throttle exceeds this fraction of the hover throttle.
+LIFTOFF_THROTTLE_RATIO = 0.8
+
+
+@njit(cache=True, nogil=True)
+def matrix_from_quat_nb(q: np.ndarray, R: np.ndarray) -> None:
+    """Rotation matrix (3, 3) of a unit quaternion (w, x, y, z), in place."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    R[0, 1] = 2.0 * (x * y - w * z)
+    R[0, 2] = 2.0 * (x * z + w * y)
+    R[1, 0] = 2.0 * (x * y + w * z)
+    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    R[1, 2] = 2.0 * (y * z - w * x)
+    R[2, 0] = 2.0 * (x * z - w * y)
+    R[2, 1] = 2.0 * (y * z + w * x)
+    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+
+
+@njit(cache=True, nogil=True)
+def _relax(S: np.void, rpy: np.ndarray) -> None:
+    """Controllers idle (disarmed or ground idle): integrators and filters to rest."""
+    for k in range(3):
+        S.rpy_tgt[k] = rpy[k]
+        S.rpy_rate_tgt[k] = 0.0
+        S.rate_tgt[k] = 0.0
+        S.rate_i[k] = 0.0
+        S.rate_ef[k] = 0.0
+        S.rate_df[k] = 0.0
+        S.rpy_out[k] = 0.0
+    for k in range(2):
+        S.vxy_i[k] = 0.0
+        S.vxy_ef[k] = 0.0
+        S.vxy_df[k] = 0.0
+    S.accz_i = 0.0
+    S.accz_ef = 0.0
+    S.throttle = 0.0
+
+
+@njit(cache=True, nogil=True)
+def _land_detector(P: np.void, S: np.void) -> None:
+    if S.armed == 0:
+        S.landed = 1
+        S.land_timer = 0.0
+        return
+    if S.landed == 1:
+        if S.spool == 1 and S.throttle > LIFTOFF_THROTTLE_RATIO * S.thr_hover:
+            S.landed = 0
+            S.land_timer = 0.0
+        return
+    speed = math.sqrt(S.v_hat[0] ** 2 + S.v_hat[1] ** 2 + S.v_hat[2] ** 2)
+    if S.throttle < P.land_thr_ratio * S.thr_hover and speed < P.land_speed_max:
+        S.land_timer += P.dt
+        if S.land_timer >= P.land_trigger:
+            S.landed = 1
+    else:
+        S.land_timer = 0.0
+
+
+@njit(cache=True, nogil=True)
+def tick_record(
+    P: np.void,
+    S: np.void,
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    sp: np.ndarray,
+    nz: np.ndarray,
+    gusts: np.ndarray,
+    losses: np.ndarray,
+    ctrl: np.ndarray,
+    xfrc: np.ndarray,
+) -> bool:
+    """One tick for one world's records; returns True when the nailgun fires this tick.
+
+    Parameters
+    ----------
+    P, S : numpy records
+        Constants and state (:data:`aeroroof.sim.records.PARAMS_DTYPE`, ``STATE_DTYPE``).
+    qpos, qvel : ndarray
+        MuJoCo state (read).
+    sp : ndarray, shape (10,)
+        Setpoint p_G (m), v_G (m/s), a_G (m/s^2) in NED, yaw (rad).
+    nz : ndarray, shape (12,)
+        This tick's standard normal draws.
+    gusts : ndarray, shape (n, 5)
+        Injected gusts ``(t0, duration, v_G)``.
+    losses : ndarray, shape (m, 2)
+        Motion-capture loss windows ``(t_start, t_end)`` (s).
+    ctrl : ndarray, shape (8,)
+        MuJoCo actuator controls (written): rotor thrust targets (N).
+    xfrc : ndarray, shape (6,)
+        The vehicle's ``xfrc_applied`` row (written): drag force in W, no torque.
+    """
+    dt = P.dt
+    S.t = S.tick * dt
+    state_ned_from_mj_nb(qpos, qvel, S.p, S.v, S.q, S.w)
+    rpy = np.empty(3)
+    rpy_from_quat(S.q, rpy)
+    R = np.empty((3, 3))
+    matrix_from_quat_nb(S.q, R)
+    estimator_step(P, S, nz, not mocap_lost(S.t, losses))
+    wind_step(P, S, nz, gusts)
+    if S.armed == 1 and S.spool == 1:
+        if S.tick % P.pos_div == 0:
+            position_control(P, S, sp, rpy, dt * P.pos_div)
+        attitude_control(P, S, sp[9], rpy, dt)
+        rate_control(P, S, dt)
+    else:
+        _relax(S, rpy)
+    mix(P, S)
+    total = 0.0
+    for i in range(ctrl.shape[0]):
+        z_rotor = S.p[2] + R[2, 0] * P.rotor_V[i, 0] + R[2, 1] * P.rotor_V[i, 1]
+        gain = ground_effect_gain(P, P.ground_z - z_rotor)
+        thrust = (
+            P.t_max * gain * actuator_to_thrust(S.actuator[i], P.expo_phys, P.u0_phys, P.u1_phys)
+        )
+        ctrl[i] = thrust
+        total += thrust
+    aero_force(P, S, S.f_aero)
+    force_mj_from_ned_nb(S.f_aero, xfrc)
+    battery_step(P, S, total)
+    _land_detector(P, S)
+    S.clearance = prop_clearance(P, S, R)
+    if S.clearance < S.min_clearance:
+        S.min_clearance = S.clearance
+    if S.clearance <= 0.0:
+        S.strike = 1
+    fired = nailgun_step(P, S, max(qpos[P.tool_q], 0.0))
+    S.tick += 1
+    return fired
+
+
+@njit(cache=True, nogil=True)
+def tick(
+    params: np.ndarray,
+    state: np.ndarray,
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    sp: np.ndarray,
+    noise: np.ndarray,
+    row: int,
+    gusts: np.ndarray,
+    losses: np.ndarray,
+    ctrl: np.ndarray,
+    xfrc: np.ndarray,
+) -> bool:
+    """:func:`tick_record` on ``params[0]``, ``state[0]`` with noise row ``noise[row]``."""
+    return tick_record(params[0], state[0], qpos, qvel, sp, noise[row], gusts, losses, ctrl, xfrc)

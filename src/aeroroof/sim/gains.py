@@ -1,0 +1,130 @@
+"""Gain sets: ArduPilot parameters from YAML, and their conversion to SI (the one place).
+
+``set1`` is ArduPilot Copter's defaults, ``set2`` the set tuned for this airframe (see the
+header of ``sim/data/set2.yaml`` for how). A gain set file is a flat mapping of ArduPilot
+parameter names to values in ArduPilot's units; missing names take the ArduPilot default.
+"""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+from pathlib import Path
+
+import yaml
+from pydantic import ValidationError
+
+from aeroroof.config.loader import ConfigError, format_validation_error
+from aeroroof.config.sim import GainsConfig
+
+__all__ = ["BUNDLED_GAIN_SETS", "load_gains", "si_gains"]
+
+BUNDLED_GAIN_SETS = ("set1", "set2")
+#: ArduPilot's legacy units: centimetres and centidegrees.
+CM_PER_M = 100.0
+CDEG_PER_DEG = 100.0
+#: AC_PosControl scales the z-accel PID output (cm/s^2 in, throttle * 1000 out).
+ACCZ_OUTPUT_SCALE = 1000.0
+#: AC_AttitudeControl limits of the angle-error sqrt controller (deg/s^2).
+ACCEL_RP_CONTROLLER_MIN_DEG_S2 = 40.0
+ACCEL_RP_CONTROLLER_MAX_DEG_S2 = 720.0
+ACCEL_Y_CONTROLLER_MIN_DEG_S2 = 10.0
+ACCEL_Y_CONTROLLER_MAX_DEG_S2 = 120.0
+
+
+def load_gains(name_or_path: str) -> GainsConfig:
+    """A bundled gain set (``"set1"``, ``"set2"``) or a YAML file of ArduPilot parameters."""
+    if name_or_path in BUNDLED_GAIN_SETS:
+        source = f"<bundled {name_or_path}.yaml>"
+        text = resources.files("aeroroof.sim.data").joinpath(f"{name_or_path}.yaml").read_text()
+    else:
+        p = Path(name_or_path)
+        if not p.is_file():
+            raise ConfigError(
+                f"gain set {name_or_path!r}: expected one of {BUNDLED_GAIN_SETS} or a YAML file"
+            )
+        source, text = str(p), p.read_text()
+    data = yaml.safe_load(text) or {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: expected a mapping of ArduPilot parameter names")
+    try:
+        return GainsConfig.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(format_validation_error(err, source)) from None
+
+
+def _rad(cdeg: float) -> float:
+    return math.radians(cdeg / CDEG_PER_DEG)
+
+
+def si_gains(g: GainsConfig) -> dict[str, float]:
+    """Controller constants in SI (m, s, rad; throttle 0..1) keyed by controller field name."""
+    acc_r, acc_p, acc_y = _rad(g.ATC_ACCEL_R_MAX), _rad(g.ATC_ACCEL_P_MAX), _rad(g.ATC_ACCEL_Y_MAX)
+    rp_lo, rp_hi = (
+        math.radians(ACCEL_RP_CONTROLLER_MIN_DEG_S2),
+        math.radians(ACCEL_RP_CONTROLLER_MAX_DEG_S2),
+    )
+    y_lo, y_hi = (
+        math.radians(ACCEL_Y_CONTROLLER_MIN_DEG_S2),
+        math.radians(ACCEL_Y_CONTROLLER_MAX_DEG_S2),
+    )
+    return {
+        "posxy_p": g.PSC_POSXY_P,
+        "velxy_p": g.PSC_VELXY_P,
+        "velxy_i": g.PSC_VELXY_I,
+        "velxy_d": g.PSC_VELXY_D,
+        "velxy_imax": g.PSC_VELXY_IMAX / CM_PER_M,
+        "velxy_flte_hz": g.PSC_VELXY_FLTE,
+        "velxy_fltd_hz": g.PSC_VELXY_FLTD,
+        "posz_p": g.PSC_POSZ_P,
+        "velz_p": g.PSC_VELZ_P,
+        # throttle = P * err[cm/s^2] / 1000 = P * err[m/s^2] * 100 / 1000
+        "accz_p": g.PSC_ACCZ_P * CM_PER_M / ACCZ_OUTPUT_SCALE,
+        "accz_i": g.PSC_ACCZ_I * CM_PER_M / ACCZ_OUTPUT_SCALE,
+        "accz_d": g.PSC_ACCZ_D * CM_PER_M / ACCZ_OUTPUT_SCALE,
+        "accz_imax": g.PSC_ACCZ_IMAX / ACCZ_OUTPUT_SCALE,
+        "accz_flte_hz": g.PSC_ACCZ_FLTE,
+        "accel_xy_max": g.WPNAV_ACCEL / CM_PER_M,
+        "accel_z_max": g.WPNAV_ACCEL_Z / CM_PER_M,
+        "speed_xy": g.WPNAV_SPEED / CM_PER_M,
+        "speed_up": g.WPNAV_SPEED_UP / CM_PER_M,
+        "speed_dn": g.WPNAV_SPEED_DN / CM_PER_M,
+        "land_speed": g.LAND_SPEED / CM_PER_M,
+        "ang_p_r": g.ATC_ANG_RLL_P,
+        "ang_p_p": g.ATC_ANG_PIT_P,
+        "ang_p_y": g.ATC_ANG_YAW_P,
+        "rat_p_r": g.ATC_RAT_RLL_P,
+        "rat_i_r": g.ATC_RAT_RLL_I,
+        "rat_d_r": g.ATC_RAT_RLL_D,
+        "rat_imax_r": g.ATC_RAT_RLL_IMAX,
+        "rat_fltd_r": g.ATC_RAT_RLL_FLTD,
+        "rat_flte_r": 0.0,
+        "rat_p_p": g.ATC_RAT_PIT_P,
+        "rat_i_p": g.ATC_RAT_PIT_I,
+        "rat_d_p": g.ATC_RAT_PIT_D,
+        "rat_imax_p": g.ATC_RAT_PIT_IMAX,
+        "rat_fltd_p": g.ATC_RAT_PIT_FLTD,
+        "rat_flte_p": 0.0,
+        "rat_p_y": g.ATC_RAT_YAW_P,
+        "rat_i_y": g.ATC_RAT_YAW_I,
+        "rat_d_y": g.ATC_RAT_YAW_D,
+        "rat_imax_y": g.ATC_RAT_YAW_IMAX,
+        "rat_fltd_y": 0.0,
+        "rat_flte_y": g.ATC_RAT_YAW_FLTE,
+        "acc_max_r": acc_r,
+        "acc_max_p": acc_p,
+        "acc_max_y": acc_y,
+        "ang_acc_r": min(max(acc_r / 2.0, rp_lo), rp_hi),
+        "ang_acc_p": min(max(acc_p / 2.0, rp_lo), rp_hi),
+        "ang_acc_y": min(max(acc_y / 2.0, y_lo), y_hi),
+        "slew_yaw": _rad(g.ATC_SLEW_YAW),
+        "input_tc": g.ATC_INPUT_TC,
+        "angle_max": _rad(g.ANGLE_MAX),
+        "gyro_filt_hz": g.INS_GYRO_FILTER,
+        "mot_expo": g.MOT_THST_EXPO,
+        "spin_arm": g.MOT_SPIN_ARM,
+        "spin_min": g.MOT_SPIN_MIN,
+        "spin_max": g.MOT_SPIN_MAX,
+        "thr_hover0": g.MOT_THST_HOVER,
+        "hover_learn": float(g.MOT_HOVER_LEARN > 0),
+    }

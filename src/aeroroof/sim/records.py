@@ -1,0 +1,267 @@
+"""Data containers of the simulator (crazyflow's ``sim/data.py``): no behaviour here.
+
+The numba tick works on two structured numpy records per world: ``params`` (constants: rates,
+airframe, gains in SI, roof pose) and ``state`` (everything that evolves: estimator, controller
+integrators and filters, motors, land detector, battery, wind, nailgun, clearance). Field
+names are the contract between :mod:`aeroroof.sim.functional` and :mod:`aeroroof.sim.world`.
+Vectors are in G (NED) or V (FRD) as their names say.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from aeroroof.config.models import MissionConfig
+from aeroroof.config.sim import GainsConfig
+from aeroroof.geometry.roof import T_R2G_from_roof
+from aeroroof.sim.frames import GRAVITY_M_S2
+from aeroroof.sim.gains import si_gains
+from aeroroof.sim.model import SimModel
+
+__all__ = [
+    "NOISE_COLUMNS",
+    "MOCAP_BUFFER",
+    "PARAMS_DTYPE",
+    "STATE_DTYPE",
+    "SETPOINT_SIZE",
+    "NailHit",
+    "make_params",
+    "make_state",
+]
+
+#: Gaussian draws per controller tick: gyro (3), accel (3), mocap (3), turbulence (3).
+NOISE_COLUMNS = 12
+#: Ring buffer length (ticks) for motion-capture latency; the latency must fit in it.
+MOCAP_BUFFER = 64
+#: Setpoint vector: p_G (3), v_G (3), a_G (3), yaw.
+SETPOINT_SIZE = 10
+ROTORS = 8
+#: ArduPilot's hover-throttle learning time constant (AP_MOTORS_THST_HOVER_TC, s).
+HOVER_LEARN_TC_S = 10.0
+
+_GAIN_FIELDS = tuple(si_gains(GainsConfig()).keys())
+
+PARAMS_DTYPE = np.dtype(
+    [
+        ("dt", "f8"),
+        ("pos_div", "i8"),
+        ("mocap_div", "i8"),
+        ("mocap_delay", "i8"),
+        ("mass", "f8"),
+        ("weight", "f8"),
+        ("t_max", "f8"),
+        ("expo_phys", "f8"),
+        ("u0_phys", "f8"),
+        ("u1_phys", "f8"),
+        ("rotor_V", "f8", (ROTORS, 3)),
+        ("roll_f", "f8", (ROTORS,)),
+        ("pitch_f", "f8", (ROTORS,)),
+        ("yaw_f", "f8", (ROTORS,)),
+        ("prop_radius", "f8"),
+        ("ground_z", "f8"),
+        ("ge_on", "f8"),
+        ("ge_max", "f8"),
+        ("drag_quad", "f8"),
+        ("drag_lin", "f8"),
+        ("wind_mean", "f8", (3,)),
+        ("turb_std", "f8"),
+        ("turb_tau", "f8"),
+        ("noise_on", "f8"),
+        ("mocap_sigma", "f8"),
+        ("gyro_sigma", "f8"),
+        ("accel_sigma", "f8"),
+        ("est_kp", "f8"),
+        ("est_kv", "f8"),
+        ("mocap_timeout", "f8"),
+        ("land_trigger", "f8"),
+        ("land_thr_ratio", "f8"),
+        ("land_speed_max", "f8"),
+        ("endurance", "f8"),
+        ("hover_learn_tc", "f8"),
+        ("R_G2R", "f8", (3, 3)),
+        ("t_R2G", "f8", (3,)),
+        ("deck_len", "f8"),
+        ("deck_wid", "f8"),
+        ("tool_q", "i8"),
+        ("switch_q", "f8"),
+        ("hold_s", "f8"),
+    ]
+    + [(name, "f8") for name in _GAIN_FIELDS]
+)
+
+STATE_DTYPE = np.dtype(
+    [
+        ("tick", "i8"),
+        ("t", "f8"),
+        ("armed", "i8"),
+        ("spool", "i8"),
+        ("landed", "i8"),
+        ("land_timer", "f8"),
+        # truth, converted from MuJoCo at the start of each tick
+        ("p", "f8", (3,)),
+        ("v", "f8", (3,)),
+        ("q", "f8", (4,)),
+        ("w", "f8", (3,)),
+        ("v_prev", "f8", (3,)),
+        # estimator
+        ("p_hat", "f8", (3,)),
+        ("v_hat", "f8", (3,)),
+        ("a_meas", "f8", (3,)),
+        ("gyro_f", "f8", (3,)),
+        ("mocap_t", "f8"),
+        ("healthy", "i8"),
+        ("buf_true", "f8", (MOCAP_BUFFER, 3)),
+        ("buf_hat", "f8", (MOCAP_BUFFER, 3)),
+        # position controller
+        ("vxy_ef", "f8", (2,)),
+        ("vxy_ef_prev", "f8", (2,)),
+        ("vxy_df", "f8", (2,)),
+        ("vxy_i", "f8", (2,)),
+        ("accz_ef", "f8"),
+        ("accz_i", "f8"),
+        ("thr_hover", "f8"),
+        ("roll_cmd", "f8"),
+        ("pitch_cmd", "f8"),
+        ("throttle", "f8"),
+        ("a_cmd", "f8", (3,)),
+        # attitude and rate controllers
+        ("rpy_tgt", "f8", (3,)),  # shaped attitude target (roll, pitch, yaw), rad
+        ("rpy_rate_tgt", "f8", (3,)),  # its Euler rates, rad/s
+        ("rate_tgt", "f8", (3,)),
+        ("rate_ef", "f8", (3,)),
+        ("rate_ef_prev", "f8", (3,)),
+        ("rate_df", "f8", (3,)),
+        ("rate_i", "f8", (3,)),
+        ("rpy_out", "f8", (3,)),
+        # motors
+        ("actuator", "f8", (ROTORS,)),
+        ("thrust_cmd", "f8", (ROTORS,)),
+        # environment
+        ("battery", "f8"),
+        ("turb", "f8", (3,)),
+        ("wind", "f8", (3,)),
+        ("f_aero", "f8", (3,)),
+        # propeller clearance
+        ("clearance", "f8"),
+        ("min_clearance", "f8"),
+        ("strike", "i8"),
+        # nailgun (sequential trigger)
+        ("relay", "i8"),
+        ("switch_stuck", "i8"),
+        ("switch", "i8"),
+        ("press_t0", "f8"),
+        ("fire_ready", "i8"),
+    ]
+)
+
+
+@dataclass(frozen=True)
+class NailHit:
+    """A nail fired by the simulated nailgun.
+
+    Attributes
+    ----------
+    t : float
+        Sim time of the fire (s).
+    nail : int | None
+        Nail index the relay was closed for (from 1), if known.
+    p_R : ndarray, shape (3,)
+        Tooltip contact point in R at the fire (m); z_R is about 0 when on the deck.
+    in_contact : bool
+        The tooltip touched the roof deck (False: a nail into the air).
+    """
+
+    t: float
+    nail: int | None
+    p_R: np.ndarray
+    in_contact: bool
+
+
+def make_params(mission: MissionConfig, sm: SimModel, gains: GainsConfig) -> np.ndarray:
+    """Fill the constant record of one world, shape (1,) of :data:`PARAMS_DTYPE`."""
+    sim = mission.sim
+    af, rates, sens = sim.airframe, sim.rates, sim.sensors
+    p = np.zeros(1, PARAMS_DTYPE)[0]
+    dt = 1.0 / rates.rate_ctrl_hz
+    p["dt"] = dt
+    p["pos_div"] = round(rates.rate_ctrl_hz / rates.pos_ctrl_hz)
+    p["mocap_div"] = round(rates.rate_ctrl_hz / rates.mocap_hz)
+    delay = round(sens.mocap_latency_s * rates.rate_ctrl_hz)
+    if delay >= MOCAP_BUFFER:
+        raise ValueError(
+            f"sim.sensors.mocap_latency_s {sens.mocap_latency_s} s is {delay} ticks; at most "
+            f"{MOCAP_BUFFER - 1} ticks ({(MOCAP_BUFFER - 1) * dt:.4g} s) are buffered"
+        )
+    p["mocap_delay"] = delay
+    p["mass"] = mission.vehicle.mass_kg
+    p["weight"] = mission.vehicle.mass_kg * GRAVITY_M_S2
+    p["t_max"] = af.rotor_thrust_max_N
+    p["expo_phys"] = af.thrust_expo
+    p["u0_phys"] = af.actuator_zero_thrust
+    p["u1_phys"] = af.actuator_full_thrust
+    p["rotor_V"] = sm.mixer.p_rotor_V
+    p["roll_f"] = sm.mixer.roll
+    p["pitch_f"] = sm.mixer.pitch
+    p["yaw_f"] = sm.mixer.yaw
+    p["prop_radius"] = mission.vehicle.prop_radius_m
+    p["ground_z"] = sm.ground_z_G
+    p["ge_on"] = float(sim.ground_effect.enabled)
+    p["ge_max"] = sim.ground_effect.max_gain
+    p["drag_quad"] = 0.5 * sim.wind.air_density_kg_m3 * af.drag_area_m2
+    p["drag_lin"] = af.linear_drag_N_s_m
+    p["wind_mean"] = sim.wind.mean_G_m_s
+    p["turb_std"] = sim.wind.turbulence_std_m_s
+    p["turb_tau"] = sim.wind.turbulence_time_constant_s
+    p["noise_on"] = float(sens.noise_enabled)
+    p["mocap_sigma"] = sens.mocap_position_noise_m
+    p["gyro_sigma"] = sens.gyro_noise_rad_s
+    p["accel_sigma"] = sens.accel_noise_m_s2
+    # Second-order observer p' = v + 2 w (z - p), v' = a + w^2 (z - p), fused at mocap rate.
+    h = 1.0 / rates.mocap_hz
+    wn = sens.estimator_bandwidth_rad_s
+    p["est_kp"] = min(1.0, 2.0 * wn * h)
+    p["est_kv"] = wn * wn * h
+    p["mocap_timeout"] = sens.mocap_timeout_s
+    p["land_trigger"] = sim.land_detect.trigger_s
+    p["land_thr_ratio"] = sim.land_detect.throttle_ratio
+    p["land_speed_max"] = sim.land_detect.speed_max_m_s
+    p["endurance"] = sim.battery.hover_endurance_s
+    p["hover_learn_tc"] = HOVER_LEARN_TC_S
+    T = T_R2G_from_roof(mission.roof)
+    p["R_G2R"] = T.R.T
+    p["t_R2G"] = T.t
+    p["deck_len"] = mission.roof.deck_length_m
+    p["deck_wid"] = mission.roof.deck_width_m
+    p["tool_q"] = sm.tool_qpos
+    p["switch_q"] = mission.tool.switch_fraction * mission.tool.travel_m
+    p["hold_s"] = mission.tool.fire_hold_s
+    for k, v in si_gains(gains).items():
+        p[k] = v
+    out = np.zeros(1, PARAMS_DTYPE)
+    out[0] = p
+    return out
+
+
+def make_state(params: np.ndarray, p0_G: np.ndarray, yaw0: float, battery: float) -> np.ndarray:
+    """Initial state record, landed and disarmed at ``p0_G`` (m, G) with yaw ``yaw0`` (rad)."""
+    s = np.zeros(1, STATE_DTYPE)
+    r = s[0]
+    r["landed"] = 1
+    r["p"] = p0_G
+    r["q"] = [math.cos(yaw0 / 2.0), 0.0, 0.0, math.sin(yaw0 / 2.0)]
+    r["p_hat"] = p0_G
+    r["buf_true"] = np.tile(p0_G, (MOCAP_BUFFER, 1))
+    r["buf_hat"] = np.tile(p0_G, (MOCAP_BUFFER, 1))
+    r["healthy"] = 1
+    r["thr_hover"] = params[0]["thr_hover0"]
+    r["rpy_tgt"] = [0.0, 0.0, yaw0]
+    r["battery"] = battery
+    r["clearance"] = np.inf
+    r["min_clearance"] = np.inf
+    r["switch_stuck"] = -1
+    r["press_t0"] = -1.0
+    r["fire_ready"] = 1
+    return s
