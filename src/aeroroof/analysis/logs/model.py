@@ -234,6 +234,40 @@ def check_file(path: Path, what: str) -> int:
     return size
 
 
+MAX_PLAUSIBLE_POSITION_M = 1.0e5
+"""Largest |position| (m) from the local origin believed in a log (damaged bytes give more)."""
+MAX_PLAUSIBLE_SPEED_M_S = 1.0e3
+"""Largest |velocity| component (m/s) believed in a log."""
+
+
+def _check_plausible(source: Path, base: Stream) -> None:
+    """:class:`LogError` for estimate values no flight has: the bytes were damaged.
+
+    DataFlash and ULog carry no checksums, so damage inside a message is only visible in the
+    values it produces.
+    """
+    limits = {"est_x": MAX_PLAUSIBLE_POSITION_M, "est_y": MAX_PLAUSIBLE_POSITION_M,
+              "est_z": MAX_PLAUSIBLE_POSITION_M, "est_vx": MAX_PLAUSIBLE_SPEED_M_S,
+              "est_vy": MAX_PLAUSIBLE_SPEED_M_S, "est_vz": MAX_PLAUSIBLE_SPEED_M_S}  # fmt: skip
+    if not np.all(np.isfinite(base.t)):
+        raise LogError(f"{source}: timestamps are not finite: the log is damaged")
+    for name, lim in limits.items():
+        v = base.columns.get(name)
+        if v is None:
+            continue
+        # NaN is how an autopilot logs an invalid estimate (PX4 before a position lock):
+        # allowed, as long as some samples are valid.
+        if not np.isfinite(v).any():
+            raise LogError(f"{source}: {name} is never valid (all NaN): no estimate to analyse")
+        bad = np.abs(v) > lim
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise LogError(
+                f"{source}: implausible {name} = {v[k]!r} at t = {base.t[k]:.3f} s "
+                f"(limit {lim:g}): the log is damaged"
+            )
+
+
 def assemble(
     source: Path,
     base: Stream,
@@ -246,6 +280,7 @@ def assemble(
     """
     if len(base) == 0:
         raise LogError(f"{source}: no {what} found: nothing to analyse")
+    _check_plausible(source, base)
     tel: dict[str, np.ndarray] = {"t": base.t.copy()}
     tel.update({k: np.asarray(v, float) for k, v in base.columns.items()})
     for stream, how in others:
