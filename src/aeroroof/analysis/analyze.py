@@ -25,6 +25,7 @@ import argparse
 import csv
 import json
 import math
+import textwrap
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -50,6 +51,8 @@ __all__ = [
 MEASURED_REQUIRED = ("nail", "x_a", "y_a")
 """Columns a measured-nails CSV must have."""
 MEASURED_OPTIONAL = ("x_d", "y_d", "t_fire")
+HELP_WIDTH = 78
+"""Characters per line of the command's description."""
 MIN_PLOT_ROWS = 2
 """Fewest samples a path needs to be drawn."""
 
@@ -278,22 +281,28 @@ def _cmd_analyze(args: argparse.Namespace, console: Console) -> int:
     return 0
 
 
+def _paragraphs(*pars: str) -> str:
+    """Help text paragraphs wrapped to the terminal-friendly width argparse uses."""
+    return "\n\n".join(textwrap.fill(p, HELP_WIDTH) for p in pars)
+
+
 def add_analyze_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``aeroroof analyze LOG [--mocap CSV] [--nails CSV] [mission options] -o DIR``."""
     p = subparsers.add_parser(
         "analyze",
         help="analyse a real flight log (and motion capture, measured nails) like a simulation",
-        description=(
+        description=_paragraphs(
             "Read a real flight's autopilot log (ArduPilot DataFlash .bin or MAVLink .tlog, PX4 "
             ".ulg), optionally an OptiTrack Motive CSV of the vehicle's rigid body (the flown "
             "state, time-aligned to the log) and the nail positions measured on the shingle, "
             "and write the run directory DIR: telemetry.parquet, events.jsonl (mode changes), "
             "tracking.png, path3d.png, summary.json and, with --nails, nails.csv (errors in the "
             "roof frame, e_h = y_d - y_a, e_v = x_d - x_a, shingle/tar line flags), nails.png "
-            "and report.html.\n\nMeasured-nails CSV: a header 'nail,x_a,y_a' (optionally "
+            "and report.html.",
+            "Measured-nails CSV: a header 'nail,x_a,y_a' (optionally "
             "x_d,y_d,t_fire) and a row per nail, nail from 1 in the mission's order, x_a/y_a in "
             "the roof frame R in metres (x_R up the slope, y_R along the eave), empty for a "
-            "nail not deployed."
+            "nail not deployed.",
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
