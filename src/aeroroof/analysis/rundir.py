@@ -18,6 +18,7 @@ import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
+from enum import Enum
 from pathlib import Path
 from typing import Any
 
@@ -93,11 +94,16 @@ class RunData:
 # --------------------------------------------------------------------------- telemetry
 
 
+def _text(x: Any) -> str:
+    """A telemetry cell as text: an Enum member by its value (state names), else str()."""
+    return str(x.value) if isinstance(x, Enum) else str(x)
+
+
 def write_telemetry_parquet(columns: Mapping[str, np.ndarray], path: Path) -> Path:
     """Write flat telemetry columns (each shape (N,), same N) to a Parquet file.
 
     Float, integer and bool arrays keep their dtype; anything else (e.g. state names) is
-    stored as strings.
+    stored as strings, Enum members by their value.
     """
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -115,7 +121,7 @@ def write_telemetry_parquet(columns: Mapping[str, np.ndarray], path: Path) -> Pa
         if a.dtype.kind in "fiub":
             arrays.append(pa.array(a))
         else:
-            arrays.append(pa.array([str(x) for x in a], type=pa.string()))
+            arrays.append(pa.array([_text(x) for x in a], type=pa.string()))
         names.append(name)
     pq.write_table(pa.Table.from_arrays(arrays, names=names), Path(path))
     return Path(path)
