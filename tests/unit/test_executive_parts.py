@@ -201,13 +201,13 @@ def test_tilt_battery_and_stuck_switch_scopes(state: MissionState) -> None:
 
 @pytest.mark.parametrize("state", sorted(GUST_SCOPE - {S.APPROACH}, key=lambda s: s.value))
 def test_gust_needs_to_persist(state: MissionState) -> None:
-    off = vs(p_G=np.array([0.31, 0.0, 0.0]))
+    off = vs(p_G=np.array([0.51, 0.0, 0.0]))
     fault, since = detect(state, est=off)
     assert fault is None and since == 10.0
     fault, since = detect(state, est=off, t=10.0 + 0.19, gust_since=10.0)
     assert fault is None and since == 10.0
     fault, since = detect(
-        state, est=vs(t=10.25, p_G=np.array([0.31, 0, 0])), t=10.25, gust_since=10.0
+        state, est=vs(t=10.25, p_G=np.array([0.51, 0, 0])), t=10.25, gust_since=10.0
     )
     assert fault is not None and fault.reason is Reason.GUST and since is None
     assert fault.outcome is FaultOutcome.RETRACT_HOLD_UNTIL_CALM
@@ -216,9 +216,9 @@ def test_gust_needs_to_persist(state: MissionState) -> None:
 
 
 def test_gust_in_approach_ignores_the_error_along_the_roof_normal() -> None:
-    along_normal = vs(p_G=np.array([0.0, 0.0, 0.5]))
+    along_normal = vs(p_G=np.array([0.0, 0.0, 0.6]))
     assert detect(S.APPROACH, est=along_normal, gust_since=9.0) == (None, None)
-    across = vs(p_G=np.array([0.5, 0.0, 0.0]))
+    across = vs(p_G=np.array([0.6, 0.0, 0.0]))
     fault, _ = detect(S.APPROACH, est=across, gust_since=9.0)
     assert fault is not None and fault.reason is Reason.GUST
 

@@ -77,7 +77,7 @@ class ExecutiveConfig(Frozen):
         ),
     )
     max_position_error_m: float = Field(
-        0.3, gt=0.0, le=10.0, description="setpoint tracking error that counts as a gust (m)"
+        0.5, gt=0.0, le=10.0, description="setpoint tracking error that counts as a gust (m)"
     )
     max_velocity_error_m_s: float = Field(
         0.5, gt=0.0, le=10.0, description="velocity tracking error that counts as a gust (m/s)"
@@ -131,7 +131,7 @@ class ExecutiveConfig(Frozen):
         5.0, gt=0.0, le=600.0, description="arming may take this long to be accepted (s)"
     )
     land_timeout_s: float = Field(
-        5.0,
+        2.0,
         gt=0.0,
         le=600.0,
         description="after the planned descent, wait this long for touchdown, then LAND mode (s)",

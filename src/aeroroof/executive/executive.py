@@ -587,8 +587,8 @@ class NailingExecutive:
                     st, Reason.EARLY_CONTACT, detail, self.config.on_no_contact
                 )
             self._attempt.pressed = True
-            if self._attempt.tip0_G is None:
-                self._attempt.tip0_G = tip_estimate_G(st, self.plan.p_tip_V)
+            # Slip is drift while pressed: measured from the start of each press.
+            self._attempt.tip0_G = tip_estimate_G(st, self.plan.p_tip_V)
             self._transition(S.CONTACT, Reason.SWITCH_PRESSED, f"plan time {tau:.3f} s")
             return self._contact(t, st, switch, seg, tau)
         if tau >= seg.t_end:
