@@ -16,6 +16,9 @@ __all__ = ["build_parser", "main"]
 
 EXIT_USAGE = 2
 """Exit code for bad input (argparse's convention)."""
+PROGRESS_STEP_S = 0.5
+"""Sim time between progress-bar updates (s)."""
+GAIN_SETS = ("set1", "set2")
 
 DESCRIPTION = """\
 aeroroof: plan, simulate and fly autonomous roof-nailing missions for a nailgun-equipped
@@ -76,13 +79,69 @@ def _cmd_plan(args: argparse.Namespace, console: Console) -> int:
     return 0
 
 
-def _cmd_demo(args: argparse.Namespace, console: Console) -> int:
-    from aeroroof.guidance.plan import plan_mission
-    from aeroroof.guidance.summary import print_plan_summary
+def _simulate_and_write(
+    mission_path: Path | None,
+    slope: float | None,
+    seed: int,
+    gains: str,
+    wind_spec: str | None,
+    out: Path,
+    plots: bool,
+    console: Console,
+) -> int:
+    """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    plan = plan_mission(load_mission(None, args.slope))
-    print_plan_summary(plan, console)
+    from aeroroof.guidance.plan import plan_mission
+    from aeroroof.run_summary import print_run_summary
+    from aeroroof.runs import parse_wind, simulate_mission, summary_of, write_run
+
+    mission = load_mission(mission_path, slope)
+    wind = parse_wind(wind_spec)
+    planned = plan_mission(mission).duration
+    with Progress(
+        TextColumn("[bold]simulating[/bold] {task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed:.0f}/{task.total:.0f} sim s"),
+        TimeRemainingColumn(),
+        console=console,
+        transient=False,
+    ) as bar:
+        task = bar.add_task(
+            f"{mission.name} at {mission.roof.slope_deg:g} deg, {gains}, seed {seed}",
+            total=planned,
+        )
+        last = [0.0]
+
+        def progress(t: float) -> None:
+            if t - last[0] >= PROGRESS_STEP_S:
+                last[0] = t
+                bar.update(task, completed=min(t, planned))
+
+        run = simulate_mission(mission, seed=seed, gains=gains, wind=wind, progress=progress)
+        bar.update(task, completed=planned)
+    paths = write_run(run, out, plots=plots)
+    print_run_summary(summary_of(run), run.nails, console)
+    console.print(f"run directory: {out}")
+    if plots:
+        console.print(
+            "plots: "
+            + ", ".join(str(paths[k]) for k in ("tracking", "nails_plot", "path3d") if k in paths)
+        )
     return 0
+
+
+def _cmd_simulate(args: argparse.Namespace, console: Console) -> int:
+    return _simulate_and_write(
+        args.mission, args.slope, args.seed, args.gains, args.wind, args.output,
+        not args.no_plots, console,
+    )  # fmt: skip
+
+
+def _cmd_demo(args: argparse.Namespace, console: Console) -> int:
+    return _simulate_and_write(
+        None, args.slope, args.seed, "set2", None, args.output, True, console
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -125,12 +184,56 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser(
+        "simulate",
+        help="fly a mission in the MuJoCo simulator with the nailing executive",
+        description=(
+            "Simulate the mission end to end (take-off, the four-nail sequence, landing) with the "
+            "nailing executive and interlock flying an ArduPilot-style controlled octocopter in "
+            "MuJoCo, and write the run directory DIR: telemetry.parquet, events.jsonl, nails.csv, "
+            "summary.json, mission.yaml, plan.json and the plots tracking.png, nails.png, "
+            "path3d.png."
+        ),
+    )
+    _add_mission_args(p)
+    p.add_argument("--seed", type=int, default=0, help="seed of sensor noise and turbulence")
+    p.add_argument(
+        "--gains", choices=GAIN_SETS, default="set2",
+        help="controller gains: set1 = ArduPilot defaults, set2 = tuned for this vehicle",
+    )  # fmt: skip
+    p.add_argument(
+        "--wind",
+        metavar="SPEC",
+        help="'calm' (default), 'windy', or SPEED_M_S[,FROM_DEG[,TURB_M_S]]: mean wind blowing "
+        "from FROM_DEG (clockwise from north) with turbulence of TURB_M_S (1 sigma)",
+    )
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser(
         "demo",
-        help="run the bundled paper mission end to end and print its summary",
-        description="Plan the bundled paper mission and print its summary.",
+        help="simulate the bundled paper mission at 30 deg end to end and print its summary",
+        description=(
+            "The main job: the bundled paper mission at 30 deg, gains set2, no wind, simulated "
+            "end to end. Prints the summary (nails deployed/attempted, errors, time per nail, "
+            "total time) and writes the run directory with its plots."
+        ),
     )
     p.add_argument("--slope", type=float, default=30.0, metavar="DEG", help="roof slope (deg)")
+    p.add_argument("--seed", type=int, default=0, help="seed of sensor noise")
+    p.add_argument(
+        "-o", "--output", type=Path, default=Path("runs/demo"), metavar="DIR",
+        help="run directory (default: runs/demo)",
+    )  # fmt: skip
     p.set_defaults(func=_cmd_demo)
+
+    from aeroroof.analysis.analyze import add_analyze_parser
+    from aeroroof.analysis.report import add_report_parser
+    from aeroroof.campaign.cli import add_campaign_parser
+
+    add_campaign_parser(sub)
+    add_analyze_parser(sub)
+    add_report_parser(sub)
     return parser
 
 

@@ -35,7 +35,7 @@ def flown_prefix(tel: Columns) -> str:
 def _shade_states(ax: plt.Axes, tel: Columns) -> None:
     if "state" not in tel:
         return
-    t, st = np.asarray(tel["t"]), np.asarray(tel["state"]).astype(str)
+    t, st = np.asarray(tel["t"]), np.char.upper(np.asarray(tel["state"]).astype(str))
     for name, color in _STATE_COLORS.items():
         on = st == name
         if not on.any():
@@ -169,7 +169,9 @@ def plot_path_3d(
         hits = to_display(T @ np.array([[n.x_a, n.y_a, 0.0] for n in fired]))
         ax.scatter(*hits.T, color="gold", edgecolor="k", s=40, label="nails", depthshade=False)
     allp = np.vstack(pts)
-    mid, half = (allp.max(0) + allp.min(0)) / 2, (allp.max(0) - allp.min(0)).max() / 2
+    allp = allp[np.isfinite(allp).all(axis=1)]  # streams may start late or end early (NaN)
+    hi, lo = allp.max(0), allp.min(0)
+    mid, half = (hi + lo) / 2, (hi - lo).max() / 2
     ax.set_xlim(mid[0] - half, mid[0] + half)
     ax.set_ylim(mid[1] - half, mid[1] + half)
     ax.set_zlim(max(0.0, mid[2] - half), mid[2] + half)

@@ -96,9 +96,9 @@ def finish_campaign(
     if console is None:
         return
     t = Table(title="per condition and test (errors in cm, fired nails)")
-    for col in ("slope", "gains", "wind", "test", "flights", "deployed", "in band",
-                "e_h median", "e_v median", "e_v bias", "e_v IQR"):  # fmt: skip
-        t.add_column(col, justify="right")
+    for col in ("slope", "gains", "wind", "test", "n", "deploy", "band",
+                "e_h med", "e_v med", "e_v bias", "e_v IQR"):  # fmt: skip
+        t.add_column(col, justify="right", no_wrap=True)
 
     def cm(x: float) -> str:
         return "" if not math.isfinite(x) else f"{x * CM:+.1f}"

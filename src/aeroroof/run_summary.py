@@ -1,0 +1,65 @@
+"""Terminal summary of a simulated (or flown) run: a rich table per nail and totals."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+from aeroroof.analysis.errors import NailResult
+
+__all__ = ["run_tables", "print_run_summary"]
+
+CM_PER_M = 100.0
+
+
+def _cm(x: float | None) -> str:
+    return "" if x is None or not math.isfinite(x) else f"{x * CM_PER_M:+.1f}"
+
+
+def run_tables(summary: dict[str, Any], nails: list[NailResult]) -> tuple[Table, Table]:
+    """(per-nail table, totals table)."""
+    per = Table(title="nails (roof frame; errors e_h = y_d - y_a, e_v = x_d - x_a)")
+    for col in ("nail", "fired", "t_fire s", "e_h cm", "e_v cm", "above shingle line",
+                "below tar line"):  # fmt: skip
+        per.add_column(col, justify="right")
+    for n in nails:
+        per.add_row(
+            str(n.nail),
+            "yes" if n.fired else "[red]no[/red]",
+            "" if n.t_fire is None else f"{n.t_fire:.2f}",
+            _cm(n.e_h),
+            _cm(n.e_v),
+            "" if n.above_shingle_line is None else ("yes" if n.above_shingle_line else "[red]no"),
+            "" if n.below_tar_line is None else ("yes" if n.below_tar_line else "[yellow]no"),
+        )
+    tot = Table(title="run summary", show_header=False)
+    tot.add_column("what")
+    tot.add_column("value", justify="right")
+    counts = (summary["nails_deployed"], summary["nails_attempted"], summary["nails_planned"])
+    rows = [
+        ("nails deployed / attempted / planned", " / ".join(str(c) for c in counts)),
+        ("nails within the band", str(summary["nails_in_band"])),
+        ("mean e_h, e_v (cm)", f"{_cm(summary.get('e_h_mean'))}, {_cm(summary.get('e_v_mean'))}"),
+        ("largest |error| (cm)", _cm(summary.get("abs_err_max")).lstrip("+")),
+        ("time per nail (s)", f"{summary['time_per_nail_s']:.1f}"),
+        ("flight time (s)", f"{summary['flight_time_s']:.1f}"),
+        ("final state", f"{summary['final_state']} ({summary['exit_reason']})"),
+        ("landed / armed", f"{summary['landed']} / {summary['armed']}"),
+        ("min propeller clearance (cm)", f"{summary['min_prop_clearance_m'] * CM_PER_M:.1f}"
+         + (" [red]STRIKE" if summary["prop_strike"] else "")),
+    ]  # fmt: skip
+    for k, v in rows:
+        tot.add_row(k, v)
+    return per, tot
+
+
+def print_run_summary(
+    summary: dict[str, Any], nails: list[NailResult], console: Console | None = None
+) -> None:
+    """Print both tables."""
+    console = console or Console()
+    for t in run_tables(summary, nails):
+        console.print(t)
