@@ -192,7 +192,8 @@ class ExecutiveResult:
     exit_reason : ExitReason
         How the run ended.
     abort_reason : Reason | None
-        The fault that started the abort path or failure, None for a nominal run.
+        The first fault that left nominal flight (or the failure), None for a nominal run;
+        after a gust hold that ended calm the mission may still be DONE.
     fires : tuple[NailFire, ...]
         Nails counted as fired, in order.
     nailer_fires : tuple[FireEvent, ...]
