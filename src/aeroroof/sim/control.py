@@ -55,10 +55,10 @@ HOVER_LEARN_TILT_MAX_RAD = math.radians(5.0)
 def thrust_to_actuator(thrust: float, expo: float, spin_min: float, spin_max: float) -> float:
     """ArduPilot's thrust linearisation: actuator fraction for a thrust fraction 0..1."""
     thrust = min(max(thrust, 0.0), 1.0)
-    if expo <= 0.0:
-        ratio = thrust
-    else:
-        ratio = ((expo - 1.0) + math.sqrt((1.0 - expo) ** 2 + 4.0 * expo * thrust)) / (2.0 * expo)
+    # ((e - 1) + sqrt((1 - e)^2 + 4 e T)) / (2 e), rationalised: exact and stable at e -> 0
+    root = math.sqrt((1.0 - expo) ** 2 + 4.0 * expo * thrust)
+    den = (1.0 - expo) + root
+    ratio = 2.0 * thrust / den if den > 0.0 else 0.0
     return spin_min + (spin_max - spin_min) * ratio
 
 

@@ -335,6 +335,11 @@ class SimWorld:
         return P["R_G2R"] @ (self.p_tip_G - P["t_R2G"])
 
     @property
+    def R_R2G(self) -> np.ndarray:
+        """Roof frame rotation R_R2G, shape (3, 3)."""
+        return self._params[0]["R_G2R"].T.copy()
+
+    @property
     def prop_clearance_m(self) -> float:
         """Propeller-disc to deck clearance at the last tick (m); negative: cutting the deck."""
         return float(self._S["clearance"])

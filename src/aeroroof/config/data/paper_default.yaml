@@ -74,3 +74,59 @@ guidance:
   takeoff_G_m: [0.0, 0.0, 0.0]
   hold_waypoint_G_m: [0.0, 0.0, -2.5]
   window_lead_m: 0.05       # nail window opens 5 cm before the planned contact
+
+# Simulator (aeroroof.sim, MuJoCo + ArduPilot-style controller). SI units; the gain sets are
+# ArduPilot parameter files in ArduPilot's units (src/aeroroof/sim/data/set1.yaml = defaults,
+# set2.yaml = tuned). ESTIMATES for the S1000 with nailgun (reference/vehicle.md).
+sim:
+  gains: set2               # set1 | set2 | path to a YAML of ArduPilot parameters
+  airframe:
+    inertia_kg_m2: [0.60, 0.65, 0.50]   # ESTIMATE: rotor ring + hanging nailgun
+    com_V_m: [0.02, 0.0, 0.10]          # ESTIMATE: CoM ahead of and below the rotor plane (FRD)
+    rotor_thrust_max_N: 27.5            # ESTIMATE: 15 in props on 6S; hover ~41 %
+    rotor_torque_ratio_m: 0.015         # drag torque / thrust
+    motor_time_constant_s: 0.06
+    thrust_expo: 0.65                   # physical thrust curve (matches MOT_THST_EXPO)
+    actuator_zero_thrust: 0.15
+    actuator_full_thrust: 0.95
+    thrust_axis_tilt_deg: 2.0           # reproduces the measured -2 deg hover pitch
+    gear_half_span_m: 0.25              # retractable gear: touches the ground only
+    foot_radius_m: 0.02
+    tip_mass_kg: 0.05                   # moving nose piece of the nailgun
+    tip_radius_m: 0.005
+    tip_damping_N_s_m: 8.0
+    drag_area_m2: 0.15
+    linear_drag_N_s_m: 0.4
+  rates:
+    physics_hz: 1200.0                  # MuJoCo step (3 per control tick)
+    rate_ctrl_hz: 400.0                 # ArduPilot main loop
+    pos_ctrl_hz: 400.0
+    mocap_hz: 100.0
+  sensors:
+    noise_enabled: true
+    mocap_position_noise_m: 0.001
+    mocap_latency_s: 0.0075
+    mocap_timeout_s: 0.2                # estimate unhealthy beyond this
+    gyro_noise_rad_s: 0.003
+    accel_noise_m_s2: 0.05
+    estimator_bandwidth_rad_s: 6.0
+  wind:
+    mean_G_m_s: [0.0, 0.0, 0.0]         # calm; e.g. [0, 2, 0] for 2 m/s from the west
+    turbulence_std_m_s: 0.0
+    turbulence_time_constant_s: 2.0
+    air_density_kg_m3: 1.225
+  ground_effect:
+    enabled: true
+    max_gain: 1.3
+  contact:
+    friction_mu: 0.7                    # ESTIMATE: tip on asphalt shingle (0.5-0.8)
+    ground_friction_mu: 1.0
+    solref_time_constant_s: 0.004
+  battery:
+    initial_fraction: 1.0
+    hover_endurance_s: 720.0            # ~10 min of flight leaves a reserve
+    arming_min_fraction: 0.3
+  land_detect:
+    trigger_s: 1.0
+    throttle_ratio: 0.25
+    speed_max_m_s: 0.3

@@ -1,0 +1,93 @@
+"""Benchmark: how much faster than real time the MuJoCo simulator runs.
+
+Three figures, each sim seconds per wall second:
+
+- ``raw_rtf``: the baseline, MuJoCo alone stepping the vehicle model free-floating (gravity
+  and rotors off, so it stays airborne without a controller), one ``mj_step(m, d, substeps)``
+  call per controller tick;
+- ``closed_loop_rtf``: one :class:`aeroroof.sim.SimWorld` flying the bundled mission's plan
+  (take-off, transfer, the four nail approaches with contact, return, landing), controller,
+  estimator, wind, nailgun and logging included;
+- ``batch_rtf``: aggregate over ``--jobs`` such flights run by :func:`aeroroof.sim.run_batch`
+  on ``--workers`` processes.
+
+Prints the ratios to the baseline, then the contract line
+``raw_rtf=<x> closed_loop_rtf=<x> batch_rtf=<x>``. Targets on the 2-core machine: closed loop
+>= 100, batch >= 300. Run: ``python bench/sim_speed.py [--seconds S] [--jobs N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+
+import mujoco
+
+from aeroroof.config import load_mission
+from aeroroof.guidance import plan_mission
+from aeroroof.sim import BatchJob, SimWorld, fly_plan, run_batch
+
+#: Altitude of the floating raw baseline (m above the ground, z up in MuJoCo).
+RAW_HOVER_ALT_M = 3.0
+
+
+def raw_rtf(seconds: float) -> float:
+    """MuJoCo alone: the world's model floating (no gravity), stepped one tick at a time."""
+    world = SimWorld(load_mission(), seed=0)
+    m, d = world.model, world.data
+    m.opt.gravity[:] = 0.0
+    d.qpos[2] = RAW_HOVER_ALT_M
+    substeps = round(world.physics_hz / world.ctrl_hz)
+    n = round(seconds * world.ctrl_hz)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        mujoco.mj_step(m, d, substeps)
+    return seconds / (time.perf_counter() - t0)
+
+
+def closed_loop_rtf(t_end: float | None) -> tuple[float, float]:
+    """One world flying the mission plan; returns (rtf, sim seconds)."""
+    mission = load_mission()
+    world = SimWorld(mission, seed=0)
+    world.step()  # numba dispatch warm-up outside the timing
+    world = SimWorld(mission, seed=0)
+    sim_s = plan_mission(mission).duration if t_end is None else t_end
+    t0 = time.perf_counter()
+    fly_plan(world, t_end=t_end, log_hz=10.0)
+    return sim_s / (time.perf_counter() - t0), sim_s
+
+
+def batch_rtf(jobs: int, workers: int, t_end: float | None) -> float:
+    """Aggregate rate of ``jobs`` flights (different seeds) on ``workers`` processes."""
+    mission = load_mission()
+    sim_s = plan_mission(mission).duration if t_end is None else t_end
+    batch = [BatchJob(mission, seed=s, t_end=t_end) for s in range(jobs)]
+    t0 = time.perf_counter()
+    run_batch(batch, workers=workers)
+    return jobs * sim_s / (time.perf_counter() - t0)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=60.0, help="raw baseline sim time (s)")
+    ap.add_argument("--t-end", type=float, default=None, help="fly the plan up to this time")
+    ap.add_argument("--jobs", type=int, default=8, help="flights in the batch")
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    args = ap.parse_args()
+    raw = raw_rtf(args.seconds)
+    closed, sim_s = closed_loop_rtf(args.t_end)
+    batch = batch_rtf(args.jobs, args.workers, args.t_end)
+    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores")
+    print(f"raw MuJoCo hover (baseline): {raw:.0f}x real time")
+    print(f"closed loop, one world, {sim_s:.1f} s mission: {closed:.0f}x ({closed / raw:.2f} raw)")
+    print(
+        f"batch, {args.jobs} flights on {args.workers} processes: {batch:.0f}x aggregate "
+        f"({batch / raw:.2f} raw, {batch / closed:.2f} single)"
+    )
+    print(f"raw_rtf={raw:.1f} closed_loop_rtf={closed:.1f} batch_rtf={batch:.1f}")
+
+
+if __name__ == "__main__":
+    main()

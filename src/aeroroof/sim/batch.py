@@ -1,0 +1,137 @@
+"""Many worlds at once: lock-step in one process (:class:`BatchWorld`) or whole scripted
+flights spread over processes (:func:`run_batch`). Each world owns its seeded noise, so a
+world in a batch gives exactly the result of the same world stepped alone."""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from aeroroof.config.models import MissionConfig
+from aeroroof.config.sim import GainsConfig, WindConfig
+from aeroroof.executive.protocols import Setpoint
+from aeroroof.sim.flight import FlightLog, fly_plan
+from aeroroof.sim.records import SETPOINT_SIZE
+from aeroroof.sim.world import SimWorld
+
+__all__ = ["BatchWorld", "BatchJob", "run_batch", "run_job"]
+
+
+class BatchWorld:
+    """N worlds stepped together, one controller tick per :meth:`step`.
+
+    Parameters
+    ----------
+    missions : MissionConfig or sequence of MissionConfig
+        One mission for all worlds, or one per world.
+    seeds : sequence of int
+        One seed per world (its length is N).
+    gains, wind, physics_hz
+        As for :class:`SimWorld`, the same for every world.
+    """
+
+    def __init__(
+        self,
+        missions: MissionConfig | Sequence[MissionConfig],
+        seeds: Sequence[int],
+        gains: str | GainsConfig | None = "set2",
+        wind: WindConfig | None = None,
+        physics_hz: float | None = None,
+    ) -> None:
+        seeds = list(seeds)
+        if isinstance(missions, MissionConfig):
+            missions = [missions] * len(seeds)
+        if len(missions) != len(seeds):
+            raise ValueError(
+                f"need one mission per seed: got {len(missions)} missions, {len(seeds)} seeds"
+            )
+        self.worlds = [
+            SimWorld(m, seed=s, gains=gains, wind=wind, physics_hz=physics_hz)
+            for m, s in zip(missions, seeds, strict=True)
+        ]
+
+    def __len__(self) -> int:
+        return len(self.worlds)
+
+    @property
+    def t(self) -> float:
+        """Common sim time (s)."""
+        return self.worlds[0].t
+
+    def arm(self) -> np.ndarray:
+        """Arm every world; shape (N,) bool, True where arming succeeded."""
+        return np.array([w.arm() for w in self.worlds])
+
+    def step(self, setpoints: Sequence[Setpoint | None] | np.ndarray | None = None) -> None:
+        """One tick for every world: a setpoint per world (None: keep), or an (N, 10) array
+        of p_G, v_G, a_G (NED) and yaw, or None for all."""
+        if setpoints is None:
+            for w in self.worlds:
+                w.step(None)
+        elif isinstance(setpoints, np.ndarray):
+            if setpoints.shape != (len(self.worlds), SETPOINT_SIZE):
+                raise ValueError(
+                    f"setpoint array must have shape ({len(self.worlds)}, {SETPOINT_SIZE}), "
+                    f"got {setpoints.shape}"
+                )
+            for w, sp in zip(self.worlds, setpoints, strict=True):
+                w.step_array(sp)
+        else:
+            for w, sp in zip(self.worlds, setpoints, strict=True):
+                w.step(sp)
+
+    def true_positions(self) -> np.ndarray:
+        """True vehicle positions in G (m), shape (N, 3)."""
+        return np.stack([w.true_state().p_G for w in self.worlds])
+
+
+@dataclass(frozen=True)
+class BatchJob:
+    """One scripted flight: follow the mission plan (see :func:`aeroroof.sim.flight.fly_plan`).
+
+    Attributes
+    ----------
+    mission : MissionConfig
+        Mission to fly.
+    seed : int
+        World seed.
+    gains : str or GainsConfig or None
+        Gain set.
+    wind : WindConfig or None
+        Wind override.
+    t_end : float or None
+        Stop after this sim time (s); None flies the whole plan.
+    log_hz : float
+        Log rate (Hz).
+    """
+
+    mission: MissionConfig
+    seed: int = 0
+    gains: str | GainsConfig | None = "set2"
+    wind: WindConfig | None = None
+    t_end: float | None = None
+    log_hz: float = 10.0
+
+
+def run_job(job: BatchJob) -> FlightLog:
+    """Fly one job in this process."""
+    world = SimWorld(job.mission, seed=job.seed, gains=job.gains, wind=job.wind)
+    return fly_plan(world, t_end=job.t_end, log_hz=job.log_hz)
+
+
+def run_batch(jobs: Sequence[BatchJob], workers: int | None = None) -> list[FlightLog]:
+    """Fly ``jobs`` in a process pool (``workers`` processes, default the CPU count); the
+    logs come back in job order and equal :func:`run_job` of each job alone."""
+    jobs = list(jobs)
+    workers = (os.cpu_count() or 1) if workers is None else workers
+    if workers <= 1 or len(jobs) <= 1:
+        return [run_job(j) for j in jobs]
+    methods = multiprocessing.get_all_start_methods()
+    ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx) as pool:
+        return list(pool.map(run_job, jobs))

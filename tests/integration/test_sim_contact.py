@@ -1,0 +1,92 @@
+"""Tooltip contact: compression, force, attitude balance, friction, rate independence, strike."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from aeroroof.guidance.plan import plan_mission
+from aeroroof.sim import SimWorld, fly_plan
+from aeroroof.sim.scenarios import (
+    balance_thrust_direction_G,
+    fly_first_approach,
+    mission_at,
+    thrust_direction_G,
+)
+
+#: Quasi-static while pressing: slower than these (m/s, rad/s).
+QS_SPEED_M_S = 0.005
+QS_RATE_RAD_S = 0.01
+#: ... and accelerating less than this (m/s^2): at 30 deg the roof carries half the weight, so
+#: the thrust is ~45 N and 0.5 N of unbalanced force already turns it by ~0.6 deg.
+QS_ACCEL_M_S2 = 0.05
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("slope_deg", [0.0, 15.0, 30.0])
+def test_approach_presses_switch_fires_and_balances(slope_deg: float) -> None:
+    a = fly_first_approach(mission_at(slope_deg))
+    tool = a.world.mission.tool
+    k, c = tool.spring_k_N_m, tool.travel_m
+    assert a.switch.any() and a.compression.max() >= tool.switch_fraction * c
+    # spring force: near full travel (before the stop takes load) the normal force is ~ k c
+    near_full = a.in_contact & (a.compression > 0.95 * c) & (a.compression < 0.999 * c)
+    assert near_full.any()
+    assert np.median(a.force_R[near_full, 2]) == pytest.approx(k * c, rel=0.15)
+    # the sequential trigger fired once, on the roof, near the nail point
+    hits = a.world.nails
+    assert len(hits) == 1 and hits[0].in_contact
+    assert np.linalg.norm(hits[0].p_R[:2] - a.plan.windows[0].p_nail_R[:2]) < 0.03
+    # attitude while pressing vs the static balance of thrust, weight and contact force
+    accel = np.gradient(a.v, a.t, axis=0)
+    qs = (
+        a.switch
+        & (np.linalg.norm(accel, axis=1) < QS_ACCEL_M_S2)
+        & (np.linalg.norm(a.v, axis=1) < QS_SPEED_M_S)
+        & (np.linalg.norm(a.omega, axis=1) < QS_RATE_RAD_S)
+    )
+    assert qs.sum() >= 5
+    err_deg = []
+    for i in np.where(qs)[0]:
+        b = thrust_direction_G(a.world, a.euler[i])
+        b_bal = balance_thrust_direction_G(a.world, a.force_R[i])
+        err_deg.append(np.degrees(np.arccos(np.clip(b @ b_bal, -1.0, 1.0))))
+    assert max(err_deg) < 1.0
+
+
+@pytest.mark.slow
+def test_friction_cone_and_slip_with_mu() -> None:
+    slips = {}
+    for mu in (0.15, 1.2):
+        m = mission_at(45.0, sim={"contact": {"friction_mu": mu}})
+        a = fly_first_approach(m, relay=False)
+        touch = a.in_contact & (a.force_R[:, 2] > 1.0)
+        ratio = np.linalg.norm(a.force_R[touch, :2], axis=1) / a.force_R[touch, 2]
+        assert ratio.max() <= mu * (1 + 1e-3)  # Coulomb: never outside the cone
+        # sliding distance while touching (bounces, where the tip is off the roof, excluded)
+        both = touch[1:] & touch[:-1]
+        step = np.linalg.norm(np.diff(a.p_tip_R[:, :2], axis=0), axis=1)
+        slips[mu] = step[both].sum()
+    assert slips[0.15] > 0.05  # slides down the 45 deg deck
+    assert slips[1.2] < 0.01  # sticks
+
+
+@pytest.mark.slow
+def test_physics_rate_doubling_moves_contact_point_less_than_2mm() -> None:
+    m = mission_at(30.0)
+    pts = []
+    for hz in (m.sim.rates.physics_hz, 2 * m.sim.rates.physics_hz):
+        a = fly_first_approach(m, physics_hz=hz)
+        assert len(a.world.nails) == 1
+        pts.append(a.world.nails[0].p_R)
+    assert np.linalg.norm(pts[0] - pts[1]) < 0.002
+
+
+@pytest.mark.slow
+def test_prop_strike_at_45deg_when_tool_too_short() -> None:
+    short = mission_at(45.0, tool={"l_m": 0.15})
+    log = fly_plan(SimWorld(short, seed=1), t_end=plan_mission(short).windows[0].t_close)
+    assert log.prop_strike and log.min_prop_clearance_m <= 0.0
+    normal = mission_at(45.0)
+    log = fly_plan(SimWorld(normal, seed=1), t_end=plan_mission(normal).windows[0].t_close)
+    assert not log.prop_strike and 0.0 < log.min_prop_clearance_m < 0.3
