@@ -1,0 +1,1 @@
+"""Companion-computer hardware: the GPIO nailer."""

@@ -1,0 +1,349 @@
+"""Subcommands ``aeroroof sitl``, ``aeroroof fly`` and ``aeroroof physics-server``.
+
+:func:`add_sitl_parser`, :func:`add_fly_parser` and :func:`add_physics_server_parser` add them
+to the main CLI; each sets ``func(args, console) -> int``. Bad input raises ConfigError (exit
+code 2 with one message). ``python -m aeroroof.mavlink.cli COMMAND ...`` runs them directly.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+import threading
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+
+from aeroroof.config.loader import ConfigError, load_mission
+
+__all__ = ["add_fly_parser", "add_physics_server_parser", "add_sitl_parser", "main"]
+
+EXIT_USAGE = 2
+
+
+def _mission_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("mission", nargs="?", type=Path, help="mission YAML (default: bundled)")
+    p.add_argument("--slope", type=float, metavar="DEG", help="override the roof slope (deg)")
+
+
+def _key(path: Path | None) -> Any:
+    if path is None:
+        return None
+    from aeroroof.mavlink.signing import load_signing_key
+
+    return load_signing_key(path)
+
+
+def _stop_on_signals(stop: Any) -> None:
+    if threading.current_thread() is not threading.main_thread():
+        return
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda _s, _f: stop())
+
+
+# ---------------------------------------------------------------------------------- sitl
+def _parse_params(items: Sequence[str]) -> dict[str, float]:
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not name.strip():
+            raise ConfigError(f"--param: got {item!r}: expected NAME=NUMBER")
+    return out
+
+
+def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
+    from aeroroof.guidance.plan import plan_mission
+    from aeroroof.mavlink.params import ParamStore
+    from aeroroof.mavlink.sitl import SitlConfig, SitlServer
+    from aeroroof.mavlink.url import parse_url
+
+    if args.speedup <= 0:
+        raise ConfigError(f"--speedup: got {args.speedup}: must be positive")
+    url = parse_url(args.mavlink)
+    mission = load_mission(args.mission, args.slope)
+    overrides = _parse_params(args.param or [])
+    world = None
+    if args.vehicle == "kinematic":
+        from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
+
+        plan = plan_mission(mission)
+        ap: Any = KinematicVehicle(plan)
+        nailer: Any = KinematicNailer(ap, plan)
+        gains = None
+        on_gains = None
+    else:
+        from aeroroof.mavlink.sim_vehicle import apply_gains
+        from aeroroof.sim.backend import SimAutopilot, SimNailer
+        from aeroroof.sim.world import SimWorld
+
+        world = SimWorld(mission, seed=args.seed, gains=args.gains)
+        ap = SimAutopilot(world)
+        nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
+        gains = world.gains
+
+        def on_gains(g: Any) -> None:
+            apply_gains(world, g)
+
+    gain_names = {
+        k: v for k, v in overrides.items() if gains is not None and k in type(gains).model_fields
+    }
+    vehicle_params = {k: v for k, v in overrides.items() if k not in gain_names}
+    try:
+        params = ParamStore(gains, on_gains, vehicle_params)
+    except ValueError as err:
+        raise ConfigError(f"--param: {err}") from None
+    for k, v in gain_names.items():
+        if params.set(k, v) is None:
+            raise ConfigError(f"--param {k}={v}: outside the allowed range")
+    tlog_dir = args.tlog_dir or (args.record if args.record else None)
+    server = SitlServer(
+        ap, nailer, url, params, SitlConfig(speedup=args.speedup), _key(args.signing_key), tlog_dir
+    )
+    _stop_on_signals(server.stop)
+    console.print(
+        f"aeroroof sitl: {args.vehicle} vehicle on {url} at {args.speedup:g} x real time"
+        + (", signing required" if args.signing_key else "")
+    )
+    server.serve(args.duration)
+    if args.record:
+        from aeroroof.mavlink.sim_vehicle import write_vehicle_record
+
+        write_vehicle_record(server, world, args.record)
+    console.print(f"aeroroof sitl: stopped at t = {ap.time_s():.3f} s, {server.fires} fires")
+    return 0
+
+
+def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add ``sitl``: the simulator behind an ArduPilot-Copter-like MAVLink endpoint."""
+    p = subparsers.add_parser(
+        "sitl",
+        help="serve the simulated vehicle over MAVLink like ArduPilot Copter SITL",
+        description=(
+            "Run the MuJoCo world and ArduPilot-style controller behind a MAVLink endpoint that "
+            "a GCS or `aeroroof fly` can use: HEARTBEAT (octorotor, Copter modes), COMMAND_ACK, "
+            "arming checks, GUIDED/LOITER/BRAKE/RTL/LAND, GUID_TIMEOUT, streams, parameters "
+            "(the controller gains), the nailer relay (MAV_CMD_DO_SET_RELAY), GCS failsafe, "
+            "lock-step time at N x real time."
+        ),
+    )
+    _mission_args(p)
+    p.add_argument(
+        "--mavlink",
+        required=True,
+        metavar="URL",
+        help="where to serve: udpin:HOST:PORT, udpout:HOST:PORT, tcpin:HOST:PORT",
+    )
+    p.add_argument(
+        "--speedup",
+        type=float,
+        default=1.0,
+        metavar="N",
+        help="vehicle clock / wall clock (default 1)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="sensor noise and turbulence seed")
+    p.add_argument("--gains", default="set2", help="gain set (set1, set2) or a YAML path")
+    p.add_argument(
+        "--vehicle",
+        choices=("sim", "kinematic"),
+        default="sim",
+        help="sim: MuJoCo physics; kinematic: point-mass stand-in for link tests",
+    )
+    p.add_argument(
+        "--signing-key",
+        type=Path,
+        metavar="FILE",
+        help="require MAVLink2 signing with this key (hex, raw or passphrase file)",
+    )
+    p.add_argument("--tlog-dir", type=Path, metavar="DIR", help="one .tlog per peer here")
+    p.add_argument(
+        "--record",
+        type=Path,
+        metavar="DIR",
+        help="on exit write vehicle_events.jsonl and vehicle_nails.csv (and tlogs)",
+    )
+    p.add_argument(
+        "--duration",
+        type=float,
+        metavar="S",
+        help="stop after S seconds of vehicle time (default: until SIGINT/SIGTERM)",
+    )
+    p.add_argument(
+        "--param",
+        action="append",
+        metavar="NAME=VALUE",
+        help="set a parameter at start (repeatable), e.g. FS_GCS_TIMEOUT=2",
+    )
+    p.set_defaults(func=_cmd_sitl)
+    return p
+
+
+# ---------------------------------------------------------------------------------- fly
+def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
+    from pydantic import ValidationError
+
+    from aeroroof.config.loader import format_validation_error
+    from aeroroof.mavlink.fly import TLOG_NAME, RelayKind, fly_mission, write_fly_run
+    from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction
+    from aeroroof.mavlink.url import parse_url
+
+    url = parse_url(args.connect)
+    mission = load_mission(args.mission, args.slope)
+    key = _key(args.signing_key)
+    if args.require_signed and key is None:
+        raise ConfigError("--require-signed needs --signing-key FILE")
+    try:
+        gcs = GcsConfig(
+            system_id=args.system_id,
+            setpoint_hz=args.setpoint_hz,
+            link_timeout_s=args.link_timeout,
+            link_loss_action=LinkLossAction(args.link_loss.upper()),
+            require_signed=args.require_signed,
+            connect_timeout_s=args.connect_timeout,
+        )
+    except ValidationError as err:
+        raise ConfigError(format_validation_error(err, "fly options")) from None
+    relay = RelayKind(args.relay)
+    out: Path = args.output
+    out.mkdir(parents=True, exist_ok=True)
+    gpio = None
+    if relay is RelayKind.GPIO:
+        from aeroroof.hw.gpio_nailer import GpioNailer, GpioNailerConfig
+
+        gpio = GpioNailer(
+            GpioNailerConfig(
+                chip=args.gpio_chip, relay_line=args.relay_line, switch_line=args.switch_line
+            )
+        )
+    try:
+        run = fly_mission(mission, url, gcs, key, relay, gpio, None, out / TLOG_NAME, args.max_time)
+    finally:
+        if gpio is not None:
+            gpio.close()
+    write_fly_run(run, out, plots=not args.no_plot)
+    fired = sum(n.fired for n in run.nails)
+    console.print(
+        f"aeroroof fly: {fired}/{len(run.nails)} nails, final state "
+        f"{run.result.final_state.value}; wrote {out}"
+    )
+    return 0
+
+
+def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add ``fly``: the executive over MAVLink (ArduPilot in GUIDED or ``aeroroof sitl``)."""
+    p = subparsers.add_parser(
+        "fly",
+        help="fly the nailing mission over MAVLink (ArduPilot GUIDED or aeroroof sitl)",
+        description=(
+            "Run the nailing executive against a vehicle over MAVLink and write the same run "
+            "directory as `aeroroof simulate` (plus link.tlog). Link loss opens the relay, "
+            "stops nailing, commands BRAKE and then RTL or LAND."
+        ),
+    )
+    _mission_args(p)
+    p.add_argument(
+        "--connect",
+        required=True,
+        metavar="URL",
+        help="vehicle link: udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT, serial:DEVICE[:BAUD]",
+    )
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
+    p.add_argument("--signing-key", type=Path, metavar="FILE", help="MAVLink2 signing key file")
+    p.add_argument("--require-signed", action="store_true", help="drop unsigned telemetry")
+    p.add_argument(
+        "--relay",
+        choices=("mavlink", "gpio"),
+        default="mavlink",
+        help="who drives the trigger relay (default: the autopilot)",
+    )
+    p.add_argument("--gpio-chip", default="/dev/gpiochip0", help="GPIO chip (--relay gpio)")
+    p.add_argument("--relay-line", type=int, default=17, help="relay line offset")
+    p.add_argument("--switch-line", type=int, default=27, help="limit-switch line offset")
+    p.add_argument("--system-id", type=int, default=255, help="our GCS system id")
+    p.add_argument("--setpoint-hz", type=float, default=20.0, help="setpoint rate (Hz, <= 50)")
+    p.add_argument(
+        "--link-timeout",
+        type=float,
+        default=1.5,
+        metavar="S",
+        help="no heartbeat/position for S s (wall) is a link loss",
+    )
+    p.add_argument(
+        "--link-loss", choices=("rtl", "land"), default="rtl", help="after BRAKE on link loss"
+    )
+    p.add_argument("--connect-timeout", type=float, default=30.0, metavar="S")
+    p.add_argument("--max-time", type=float, metavar="S", help="executive limit (vehicle s)")
+    p.add_argument("--no-plot", action="store_true", help="skip the plots")
+    p.set_defaults(func=_cmd_fly)
+    return p
+
+
+# ---------------------------------------------------------------------------------- physics
+def _cmd_physics_server(args: argparse.Namespace, console: Console) -> int:
+    from aeroroof.mavlink.physics_server import PhysicsServer, hover_pwm
+
+    mission = load_mission(args.mission, args.slope)
+    host, _, port = args.bind.rpartition(":")
+    try:
+        port_n = int(port)
+    except ValueError:
+        raise ConfigError(f"--bind: got {args.bind!r}: expected HOST:PORT") from None
+    server = PhysicsServer(mission, host or "127.0.0.1", port_n, args.start_altitude)
+    _stop_on_signals(server._stop.set)
+    console.print(
+        f"aeroroof physics-server on {server.address[0]}:{server.address[1]} "
+        f"(hover PWM {hover_pwm(mission):.0f} us); start ArduPilot with --model JSON:{host}"
+    )
+    server.serve(args.duration)
+    console.print(f"aeroroof physics-server: {server.frames} frames, {server.bad_packets} bad")
+    return 0
+
+
+def add_physics_server_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add ``physics-server``: the MuJoCo world for ArduPilot SITL's JSON backend."""
+    p = subparsers.add_parser(
+        "physics-server",
+        help="serve the MuJoCo world to ArduPilot SITL (JSON backend, UDP 9002)",
+        description=(
+            "Answer ArduPilot SITL's binary servo packets (<HHI16H, magic 18458) with one JSON "
+            "state line each, lock-step, so ArduPilot's own controller flies our contact "
+            "physics: sim_vehicle.py -v ArduCopter -f octa --model JSON:127.0.0.1"
+        ),
+    )
+    _mission_args(p)
+    p.add_argument("--bind", default="127.0.0.1:9002", metavar="HOST:PORT")
+    p.add_argument(
+        "--start-altitude",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="start this far above the landed pose (m)",
+    )
+    p.add_argument("--duration", type=float, metavar="S", help="stop after S s (wall)")
+    p.set_defaults(func=_cmd_physics_server)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m aeroroof.mavlink.cli {sitl,fly,physics-server} ...``."""
+    parser = argparse.ArgumentParser(prog="aeroroof")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    add_sitl_parser(sub)
+    add_fly_parser(sub)
+    add_physics_server_parser(sub)
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args, Console(stderr=True)))
+    except ConfigError as err:
+        print(f"aeroroof {args.command}: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+
+
+if __name__ == "__main__":
+    sys.exit(main())
