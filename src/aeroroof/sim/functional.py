@@ -3,7 +3,12 @@
 ``tick`` reads the MuJoCo state, runs the estimator, wind, controller, mixer, rotor model,
 drag, battery, land detector, clearance and nailgun, and writes MuJoCo's ``ctrl`` (rotor thrust
 targets, N) and the vehicle's ``xfrc_applied`` row (drag, W). The caller then advances the
-physics by one tick. ``tick_batch`` does the same for many worlds in one call.
+physics by one tick.
+
+All numba functions use ``cache=True`` (about 7 s to compile once, then loaded from
+``__pycache__``). Numba's cache does not see edits to functions called from *other* modules:
+after changing one of the ``aeroroof.sim`` numba modules, delete
+``src/aeroroof/sim/__pycache__/*.nbi`` and ``*.nbc`` (fresh checkouts and CI are unaffected).
 """
 
 from __future__ import annotations
