@@ -117,8 +117,11 @@ def test_killed_campaign_resumes_to_the_same_tables(campaign_file, reference, tm
 def test_finish_writes_tables_and_plots(reference, campaign_file, tmp_path):
     spec, mission = load_campaign(campaign_file)
     recs = run_campaign(spec, tmp_path, mission, workers=1)  # nothing new to fly: resumes
-    finish_campaign(recs, tmp_path, mission)
+    finish_campaign(recs, tmp_path)
     assert_same(read_tables(tmp_path), reference)
+    html = (tmp_path / "report.html").read_text()
+    assert html.count("data:image/png;base64,") == 3 and "http" not in html
+    assert "Bias correction" in html
 
 
 def test_folder_of_another_campaign_is_refused(campaign_file, tmp_path):

@@ -21,7 +21,7 @@ from aeroroof.analysis.rundir import (
     write_nails_csv,
     write_telemetry_parquet,
 )
-from aeroroof.config.loader import load_mission
+from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.geometry.roof import nail_points_R
 from aeroroof.guidance.export import write_plan_json
 from aeroroof.guidance.plan import plan_mission
@@ -100,7 +100,8 @@ def test_report_to_another_file_and_bad_dirs(run_dir: Path, tmp_path: Path) -> N
     with pytest.raises(RunDirError, match="not a run directory"):
         write_report(tmp_path / "nope")
     (tmp_path / "camp" / "results").mkdir(parents=True)
-    with pytest.raises(RunDirError, match="campaign directory"):
+    # a folder that looks like a campaign but has no campaign.yaml is refused clearly
+    with pytest.raises(ConfigError, match="not a campaign folder"):
         write_report(tmp_path / "camp")
 
 

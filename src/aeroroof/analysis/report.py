@@ -19,7 +19,7 @@ from typing import Any
 
 from rich.console import Console
 
-from aeroroof.analysis.rundir import RunData, RunDirError, read_run_dir
+from aeroroof.analysis.rundir import RunData, read_run_dir
 
 __all__ = [
     "add_report_parser",
@@ -197,10 +197,9 @@ def write_report(run_dir: Path, out_html: Path | None = None) -> Path:
     """
     run_dir = Path(run_dir)
     if (run_dir / "results").is_dir() and not (run_dir / "telemetry.parquet").exists():
-        raise RunDirError(
-            f"{run_dir}: this is a campaign directory; `aeroroof report` takes one run "
-            "directory (a folder with telemetry.parquet, nails.csv, summary.json)"
-        )
+        from aeroroof.campaign.report import write_campaign_report
+
+        return write_campaign_report(run_dir, out_html)
     run = read_run_dir(run_dir)
     out = Path(out_html) if out_html is not None else run_dir / REPORT_FILE
     title = f"aeroroof run: {run.mission.name}"
@@ -223,7 +222,9 @@ def add_report_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
         help="turn a run directory into one self-contained HTML report",
         description=(
             "Write one HTML file for a run directory (from `aeroroof simulate`, `aeroroof fly` "
-            "or `aeroroof analyze`): the summary, a table of the nails with their errors in the "
+            "or `aeroroof analyze`) or a campaign folder (from `aeroroof campaign`: statistics "
+            "per condition, error box plots per slope, rates, nails per test, bias corrections). "
+            "For a run: the summary, a table of the nails with their errors in the "
             "roof frame (e_h = y_d - y_a, e_v = x_d - x_a) and the shingle-line/tar-line flags, "
             "and the plots, embedded as images. It needs no network and no other files."
         ),

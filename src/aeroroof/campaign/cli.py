@@ -75,24 +75,25 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
             bar.update(task, completed=done, total=total)
 
         records = run_campaign(spec, args.output, mission_path, args.workers, args.ray, progress)
-    finish_campaign(records, args.output, mission_path, console)
+    finish_campaign(records, args.output, console)
     return 0
 
 
 def finish_campaign(
-    records: dict, out: Path, mission_path: Path | None, console: Console | None = None
+    records: dict, out: Path, console: Console | None = None
 ) -> None:
-    """Tables, statistics, plots and the summary table of a finished campaign."""
+    """Tables, statistics, plots, the report and the summary table of a finished campaign."""
     from aeroroof.campaign.analysis import group_stats
-    from aeroroof.campaign.plots import campaign_plots
     from aeroroof.campaign.store import tables_from_records, write_tables
-    from aeroroof.config.loader import load_mission
 
     tables = tables_from_records(records)
     paths = write_tables(tables, out)
     stats = group_stats(tables["nails"])
     stats.to_csv(out / "group_stats.csv", index=False)
-    plots = campaign_plots(tables["nails"], load_mission(mission_path), out / "plots")
+    from aeroroof.campaign.report import write_campaign_report
+
+    report = write_campaign_report(out)  # also draws the plots into out/plots
+    plots = sorted((out / "plots").glob("*.png"))
     if console is None:
         return
     t = Table(title="per condition and test (errors in cm, fired nails)")
@@ -111,4 +112,5 @@ def finish_campaign(
         )  # fmt: skip
     console.print(t)
     console.print("tables: " + ", ".join(str(p) for p in paths.values()))
-    console.print("plots: " + ", ".join(str(p) for p in plots.values()))
+    console.print("plots: " + ", ".join(str(p) for p in plots))
+    console.print(f"report: {report}")

@@ -27,6 +27,7 @@ from aeroroof.config.loader import ConfigError, load_mission
 __all__ = ["plan_stage", "run_campaign", "load_records", "stage_shift", "default_workers"]
 
 SPEC_FILE = "campaign.yaml"
+MISSION_FILE = "mission.yaml"
 
 
 def default_workers() -> int:
@@ -197,6 +198,8 @@ def run_campaign(
     else:
         spec_file.write_text(yaml.safe_dump(dump, sort_keys=False))
     base = load_mission(mission_path).model_dump(mode="json")
+    # The base mission travels with the results, so the folder is self-describing.
+    (out / MISSION_FILE).write_text(yaml.safe_dump(base, sort_keys=False))
     records = load_records(out)
     total = spec.flight_count
     done = [sum(1 for _ in records)]
