@@ -252,7 +252,8 @@ class MavlinkAutopilot:
     # ------------------------------------------------------------------ receive thread
     def _run(self) -> None:
         assert self._transport is not None
-        last_hb = -math.inf
+        last_hb_wall = last_hb_vehicle = -math.inf
+        period = 1.0 / self.config.heartbeat_hz
         while not self._stop.is_set():
             try:
                 chunks = self._transport.recv(_RECV_POLL_S)
@@ -268,10 +269,11 @@ class MavlinkAutopilot:
             now = time.monotonic()
             # heartbeat_hz on whichever clock is faster: a vehicle at N x real time counts
             # its GCS failsafe on its own clock.
-            period = 1.0 / (self.config.heartbeat_hz * max(self._rate(), 1.0))
-            if now - last_hb >= period and self._channel is not None:
+            vehicle_t = self._tel.vehicle_t
+            due = now - last_hb_wall >= period or vehicle_t - last_hb_vehicle >= period
+            if due and self._channel is not None:
                 self._send_heartbeat()
-                last_hb = now
+                last_hb_wall, last_hb_vehicle = now, vehicle_t
             self._watch_link(now)
 
     def _send_heartbeat(self) -> None:

@@ -57,6 +57,8 @@ class MavlinkNailer:
         self._last_cmd_wall = -float("inf")
         self.relay_opened_wall: float | None = None
         """``time.monotonic()`` of the last command that opened the relay (s)."""
+        self.link_loss_open_wall: float | None = None
+        """``time.monotonic()`` of the open command sent at a link loss (s)."""
         autopilot.on_named_value(self._on_value)
         autopilot.on_link_lost(self._on_link_lost)
 
@@ -77,7 +79,10 @@ class MavlinkNailer:
             self._command(self._closed)
 
     def _on_link_lost(self) -> None:
-        self.set_relay(False)
+        with self._lock:
+            self._closed = False
+        self._command(False)
+        self.link_loss_open_wall = self._last_cmd_wall
 
     def _command(self, closed: bool) -> None:
         self._last_cmd_wall = time.monotonic()
