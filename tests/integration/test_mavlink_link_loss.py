@@ -140,10 +140,8 @@ def test_link_cut_during_approach(tmp_path: Path) -> None:
         nailer = MavlinkNailer(ap)
         result = NailingExecutive(plan, ap, nailer).run(plan.duration)
         ap.close()
-        assert proxy.cut_wall is not None, (
-            f"the approach never reached the cut point: {result.final_state} "
-            f"{[(round(tr.t, 2), tr.to_state.value, tr.reason.value, tr.detail) for tr in result.transitions]}"
-        )
+        path = [(round(tr.t, 2), tr.to_state.value, tr.detail) for tr in result.transitions]
+        assert proxy.cut_wall is not None, f"the approach never reached the cut point: {path}"
         lost = [e for e in ap.events if e.kind == "link_lost"]
         assert len(lost) == 1
         # GCS side: the relay command goes out at the detection.
