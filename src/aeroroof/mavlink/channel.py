@@ -23,6 +23,24 @@ UNSIGNED_ALLOWED_IDS = frozenset(
 """Unsigned messages a signing vehicle still accepts (ArduPilot: the radio's own reports)."""
 
 
+class _MAVLink(mavlink2.MAVLink):
+    """pymavlink's MAVLink with one fix: a packet whose signature fails does not move its
+    stream's replay timestamp. pymavlink records the timestamp before checking the hash, so a
+    sender with a wrong key and a future timestamp could make the real GCS's packets look like
+    replays (a denial of service)."""
+
+    def check_signature(self, msgbuf: bytearray, srcSystem: int, srcComponent: int) -> bool:
+        stream = (msgbuf[-13], srcSystem, srcComponent)
+        before = self.signing.stream_timestamps.get(stream)
+        ok = bool(super().check_signature(msgbuf, srcSystem, srcComponent))
+        if not ok:
+            if before is None:
+                self.signing.stream_timestamps.pop(stream, None)
+            else:
+                self.signing.stream_timestamps[stream] = before
+        return ok
+
+
 class _Writer:
     """File-like adapter so pymavlink's ``MAVLink.send`` writes to our transport."""
 
@@ -52,6 +70,9 @@ class Channel:
         given.
     link_id
         MAVLink2 signing link id of our outgoing packets.
+    datagram
+        Every :meth:`feed` holds whole packets (UDP): a partial packet left at the end of
+        one is noise and is dropped, so it cannot swallow the next datagram's packets.
     """
 
     def __init__(
@@ -63,8 +84,10 @@ class Channel:
         key: SigningKey | None = None,
         require_signed: bool = True,
         link_id: int = 0,
+        datagram: bool = False,
     ) -> None:
-        self.mav = mavlink2.MAVLink(_Writer(send_bytes), system_id, component_id)
+        self.datagram = datagram
+        self.mav = _MAVLink(_Writer(send_bytes), system_id, component_id)
         self.mav.robust_parsing = True
         self.tlog = tlog
         self.rejected = 0
@@ -85,17 +108,23 @@ class Channel:
         assert self.tlog is not None
         self.tlog.write(msg.get_msgbuf())
 
+    def _reset_parser(self) -> None:
+        self.mav.buf = bytearray()
+        self.mav.buf_index = 0
+        self.mav.expected_length = mavlink2.HEADER_LEN_V1 + 2
+
     def feed(self, data: bytes) -> list[mavlink2.MAVLink_message]:
         """Parse bytes from the peer; good messages in order (bad ones counted, dropped)."""
         try:
             msgs = self.mav.parse_buffer(data) or []
         except (mavlink2.MAVError, ValueError, IndexError, TypeError):
             # robust_parsing turns most errors into BAD_DATA; anything left is noise too.
-            self.mav.buf = bytearray()
-            self.mav.buf_index = 0
-            self.mav.expected_length = mavlink2.HEADER_LEN_V1 + 2
+            self._reset_parser()
             self.rejected += 1
             return []
+        if self.datagram and len(self.mav.buf) > self.mav.buf_index:
+            self._reset_parser()
+            self.rejected += 1
         good = []
         for m in msgs:
             kind = m.get_type()

@@ -42,7 +42,7 @@ from aeroroof.mavlink.channel import Channel
 from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction, MocapMessage
 from aeroroof.mavlink.signing import SigningKey
 from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.transport import PeerKey, Transport, open_transport
+from aeroroof.mavlink.transport import PeerKey, Transport, UdpTransport, open_transport
 from aeroroof.mavlink.url import LinkKind, LinkUrl, parse_url
 
 __all__ = ["LinkEvent", "MavlinkAutopilot"]
@@ -203,6 +203,7 @@ class MavlinkAutopilot:
             self.tlog,
             self._key,
             require_signed=self.config.require_signed,
+            datagram=isinstance(transport, UdpTransport),
         )
 
     def _request_streams(self) -> None:

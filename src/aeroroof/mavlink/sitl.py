@@ -258,6 +258,7 @@ class SitlServer:
                 tlog,
                 self._key,
                 require_signed=True,
+                datagram=isinstance(transport, UdpTransport),
             )
             peer = _Peer(channel, dict(DEFAULT_INTERVALS_S), {}, time.monotonic(), tlog, [])
             self._peers[key] = peer
