@@ -230,10 +230,14 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.analysis.analyze import add_analyze_parser
     from aeroroof.analysis.report import add_report_parser
     from aeroroof.campaign.cli import add_campaign_parser
+    from aeroroof.mavlink.cli import add_fly_parser, add_physics_server_parser, add_sitl_parser
 
     add_campaign_parser(sub)
     add_analyze_parser(sub)
     add_report_parser(sub)
+    add_sitl_parser(sub)
+    add_fly_parser(sub)
+    add_physics_server_parser(sub)
     return parser
 
 
