@@ -8,6 +8,15 @@ control = thrust (N) along the site's z axis, and the drag torque ``+-k_m T`` ab
 Only the world geoms (ground, deck) and the vehicle's contact geoms (feet, tip) collide; the
 feet touch the ground only: the S1000's landing gear retracts in flight, so it never meets the
 deck (with it down, the front feet would reach a 30 deg roof before the tooltip).
+
+The scene: the ground plane; the deck on its hinge, a thin cylinder along the deck's lower
+edge (x_R = 0), which rests on two sawhorses (boxes from the ground up to the hinge, so the
+deck corner sits at the mission's ``roof.corner_G_m``; none when the corner is within
+SAWHORSE_MIN_HEIGHT_M of the ground); a take-off pad marker (visual only) at the take-off
+point. The sawhorses and the hinge are obstacles: they collide with the vehicle's hub and its
+propeller discs (an S1000 hitting the stand while approaching the eave), not with the feet
+(retracted in flight) or the tip. The propeller discs do not collide with the deck: a strike
+on the deck is detected geometrically (:mod:`aeroroof.sim.clearance`) and reported.
 """
 
 from __future__ import annotations
@@ -36,6 +45,22 @@ __all__ = ["SimModel", "build_model", "mjcf_text"]
 #: Collision bits: ground and deck (contype) against feet and tip (conaffinity).
 GROUND_BIT = 1
 DECK_BIT = 2
+#: Obstacles (sawhorses, hinge) against the vehicle's hub and propeller discs.
+OBSTACLE_BIT = 4
+#: Sawhorses: positions along the eave (fractions of the deck width), beam length along the
+#: eave and depth across it (m); none below this corner height (m): the deck lies on the ground.
+SAWHORSE_Y_FRACTIONS = (0.2, 0.8)
+SAWHORSE_LENGTH_M = 0.4
+SAWHORSE_DEPTH_M = 0.09
+SAWHORSE_MIN_HEIGHT_M = 0.05
+#: Take-off pad marker: radius and half thickness (m), visual only.
+PAD_RADIUS_M = 0.5
+PAD_HALF_THICKNESS_M = 0.001
+#: Vehicle hub (centre plate and electronics) as a cylinder: radius and half height (m).
+HUB_RADIUS_M = 0.15
+HUB_HALF_HEIGHT_M = 0.04
+#: Half thickness of a propeller-disc geom (m).
+PROP_DISC_HALF_THICKNESS_M = 0.005
 #: Noslip solver passes: remove the creep of MuJoCo's soft friction, so a tooltip that sticks
 #: (|F_t| < mu F_n) does not drift down a slope (the light tip makes the creep large).
 NOSLIP_ITERATIONS = 4
@@ -67,8 +92,12 @@ class SimModel:
         Unit tool axis in V, pointing out of the tip.
     tool_qpos : int
         qpos index of the tooltip compression (m, >= 0).
-    tip_geom, deck_geom, ground_geom : int
+    tip_geom, deck_geom, ground_geom, hinge_geom, pad_geom : int
         Geom ids.
+    sawhorse_geoms, prop_geoms : tuple of int
+        Geom ids of the sawhorses (possibly none) and of the 8 propeller discs (motor order).
+    hub_geom : int
+        Geom id of the vehicle hub.
     tip_body : int
         Body id of the tooltip.
     ground_z_G : float
@@ -85,6 +114,17 @@ class SimModel:
     ground_geom: int
     tip_body: int
     ground_z_G: float
+    hinge_geom: int = -1
+    pad_geom: int = -1
+    hub_geom: int = -1
+    sawhorse_geoms: tuple[int, ...] = ()
+    prop_geoms: tuple[int, ...] = ()
+
+
+def _rz(yaw: float) -> np.ndarray:
+    """Rotation about z_G by ``yaw`` (rad), shape (3, 3)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def _fmt(v: np.ndarray | list[float] | tuple[float, ...]) -> str:
@@ -139,6 +179,33 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
     friction_gnd = f"{sim.contact.ground_friction_mu:g} {TORSIONAL_FRICTION_M} {ROLLING_FRICTION_M}"
     t_max = af.rotor_thrust_max_N * sim.ground_effect.max_gain
 
+    # hinge along the lower edge, centred in the deck's thickness; sawhorses up to its bottom
+    r_h = roof.deck_thickness_m / 2.0
+    hinge_a_G = T_R2G @ np.array([0.0, 0.0, r_h])
+    hinge_b_G = T_R2G @ np.array([0.0, roof.deck_width_m, r_h])
+    scene = [
+        f'    <geom name="hinge" type="cylinder" size="{r_h:.12g}" '
+        f'fromto="{_fmt(mj_from_ned(hinge_a_G))} {_fmt(mj_from_ned(hinge_b_G))}" '
+        f'contype="{OBSTACLE_BIT}" conaffinity="0"/>',
+        f'    <geom name="takeoff_pad" type="cylinder" size="{PAD_RADIUS_M:g} '
+        f'{PAD_HALF_THICKNESS_M:g}" pos="{_fmt(mj_from_ned(takeoff))}" contype="0" '
+        'conaffinity="0" rgba="0.9 0.6 0.1 1"/>',
+    ]
+    yaw_quat = quat_from_matrix(mj_frame_rot_from_ned(_rz(roof.psi)))
+    for j, frac in enumerate(SAWHORSE_Y_FRACTIONS):
+        top_G = T_R2G @ np.array([0.0, frac * roof.deck_width_m, r_h])
+        top_G[2] += r_h  # NED: the hinge's lowest point
+        height = ground_z_G - top_G[2]
+        if height < SAWHORSE_MIN_HEIGHT_M:
+            continue
+        centre_G = np.array([top_G[0], top_G[1], top_G[2] + height / 2.0])
+        size = [SAWHORSE_DEPTH_M / 2.0, SAWHORSE_LENGTH_M / 2.0, height / 2.0]
+        scene.append(
+            f'    <geom name="sawhorse{j}" type="box" size="{_fmt(size)}" '
+            f'pos="{_fmt(mj_from_ned(centre_G))}" quat="{_fmt(yaw_quat)}" '
+            f'contype="{OBSTACLE_BIT}" conaffinity="0" rgba="0.7 0.55 0.35 1"/>'
+        )
+
     lines = [
         '<mujoco model="aeroroof">',
         '  <compiler angle="radian" autolimits="true"/>',
@@ -150,11 +217,16 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
         f'    <geom name="deck" type="box" size="{_fmt(half)}" '
         f'pos="{_fmt(mj_from_ned(deck_centre_G))}" quat="{_fmt(deck_quat)}" '
         f'contype="{DECK_BIT}" conaffinity="0" friction="{friction_deck}" solref="{solref}"/>',
+        *scene,
         f'    <body name="vehicle" pos="{_fmt(mj_from_ned(p0_G))}" quat="{_fmt(q0)}">',
         '      <freejoint name="root"/>',
         f'      <inertial pos="{_fmt(mj_body_from_frd(np.asarray(af.com_V_m)))}" '
         f'mass="{body_mass:.12g}" diaginertia="{_fmt(af.inertia_kg_m2)}"/>',
     ]
+    lines.append(
+        f'      <geom name="hub" type="cylinder" size="{HUB_RADIUS_M:g} {HUB_HALF_HEIGHT_M:g}" '
+        f'contype="0" conaffinity="{OBSTACLE_BIT}" mass="0"/>'
+    )
     for i, p in enumerate(feet):
         lines.append(
             f'      <geom name="foot{i}" type="sphere" size="{r_f:g}" pos="{_fmt(p)}" '
@@ -164,6 +236,12 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
         lines.append(
             f'      <site name="rotor{i + 1}" pos="{_fmt(mj_body_from_frd(p))}" '
             f'zaxis="{_fmt(rotor_z_B)}" size="{veh.prop_radius_m:g} 0.005" type="cylinder"/>'
+        )
+        lines.append(
+            f'      <geom name="prop{i + 1}" type="cylinder" pos="{_fmt(mj_body_from_frd(p))}" '
+            f'zaxis="{_fmt(rotor_z_B)}" size="{veh.prop_radius_m:g} '
+            f'{PROP_DISC_HALF_THICKNESS_M:g}" contype="0" conaffinity="{OBSTACLE_BIT}" '
+            'mass="0" rgba="0.2 0.2 0.2 0.3"/>'
         )
     lines += [
         f'      <body name="tip" pos="{_fmt(mj_body_from_frd(tip_centre_V))}">',
@@ -198,6 +276,10 @@ def build_model(mission: MissionConfig, physics_hz: float | None = None) -> SimM
     tool = mission.tool
     delta = mission.delta
     jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "tool")
+
+    def gid(name: str) -> int:
+        return int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name))
+
     return SimModel(
         model=m,
         mixer=octo_x_mixer(mission.vehicle.arm_radius_m),
@@ -209,4 +291,11 @@ def build_model(mission: MissionConfig, physics_hz: float | None = None) -> SimM
         ground_geom=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "ground"),
         tip_body=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "tip"),
         ground_z_G=float(mission.guidance.takeoff_G_m[2]),
+        hinge_geom=gid("hinge"),
+        pad_geom=gid("takeoff_pad"),
+        hub_geom=gid("hub"),
+        sawhorse_geoms=tuple(
+            g for g in (gid(f"sawhorse{j}") for j in range(len(SAWHORSE_Y_FRACTIONS))) if g >= 0
+        ),
+        prop_geoms=tuple(gid(f"prop{i + 1}") for i in range(8)),
     )
