@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from aeroroof.config import load_mission
 from aeroroof.executive.protocols import Setpoint
 from aeroroof.sim import BatchJob, BatchWorld, SimWorld, run_batch, run_job
+from aeroroof.sim.batch import BatchMode
 
 SEEDS = (3, 4, 5)
 TICKS = 2000
@@ -30,9 +32,25 @@ def test_batch_world_equals_single_worlds() -> None:
     assert np.array_equal(batch.true_positions()[1], singles[1].true_state().p_G)
 
 
-def test_run_batch_in_processes_equals_run_job() -> None:
+def test_batch_world_blocks_in_threads_equal_single_worlds() -> None:
+    missions = [load_mission(slope_deg=s) for s in (0.0, 15.0, 30.0)]
+    sp = np.tile([0.5, 0.0, -2.0, 0, 0, 0, 0, 0, 0, 0.0], (len(SEEDS), TICKS, 1))
+    batch = BatchWorld(missions, SEEDS)
+    assert batch.arm().all()
+    batch.run_block(sp, workers=2)
+    for bw, m, s in zip(batch.worlds, missions, SEEDS, strict=True):
+        w = SimWorld(m, seed=s)
+        assert w.arm()
+        for k in range(TICKS):
+            w.step_array(sp[0, k])
+        assert np.array_equal(bw.data.qpos, w.data.qpos)
+        assert np.array_equal(bw.estimated_state().p_G, w.estimated_state().p_G)
+
+
+@pytest.mark.parametrize("mode", list(BatchMode))
+def test_run_batch_equals_run_job(mode: BatchMode) -> None:
     jobs = [BatchJob(load_mission(), seed=s, t_end=8.0) for s in SEEDS[:2]]
-    logs = run_batch(jobs, workers=2)
+    logs = run_batch(jobs, workers=2, mode=mode)
     for job, log in zip(jobs, logs, strict=True):
         alone = run_job(job)
         assert np.array_equal(log.p_true, alone.p_true)

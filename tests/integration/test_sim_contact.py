@@ -8,18 +8,29 @@ import pytest
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.sim import SimWorld, fly_plan
 from aeroroof.sim.scenarios import (
+    balance_rotor_thrusts,
     balance_thrust_direction_G,
+    contact_moment_V,
     fly_first_approach,
     mission_at,
+    rotor_moment_V,
     thrust_direction_G,
 )
 
-#: Quasi-static while pressing: slower than these (m/s, rad/s).
-QS_SPEED_M_S = 0.005
-QS_RATE_RAD_S = 0.01
-#: ... and accelerating less than this (m/s^2): at 30 deg the roof carries half the weight, so
-#: the thrust is ~45 N and 0.5 N of unbalanced force already turns it by ~0.6 deg.
+#: Quasi-static while pressing: accelerating less than this (m/s^2): at 30 deg the roof
+#: carries half the weight, so the thrust is ~45 N and 0.5 N of unbalanced force already turns
+#: it by ~0.6 deg ...
 QS_ACCEL_M_S2 = 0.05
+#: ... with an angular acceleration below this (rad/s^2; 0.065 N m on I ~ 0.65 kg m^2) ...
+QS_ANG_ACCEL_RAD_S2 = 0.1
+#: ... and slower than this (m/s): the static balance has no velocity terms, the airframe drag
+#: at 2 cm/s is ~10 mN. (While the position loop leans into the beyond point the vehicle pivots
+#: about the pinned tip at ~1 cm/s and ~0.02 rad/s, steadily: no acceleration.)
+QS_SPEED_M_S = 0.02
+#: Moment balance about the CoM: residual of tip moment + rotor moment (N m), against tip
+#: moments of 2-11 N m; rotor thrusts from the balance vs the simulated ones (N, of ~6-8 N).
+MOMENT_RESIDUAL_N_M = 0.1
+ROTOR_THRUST_TOL_N = 0.5
 
 
 @pytest.mark.slow
@@ -37,21 +48,34 @@ def test_approach_presses_switch_fires_and_balances(slope_deg: float) -> None:
     hits = a.world.nails
     assert len(hits) == 1 and hits[0].in_contact
     assert np.linalg.norm(hits[0].p_R[:2] - a.plan.windows[0].p_nail_R[:2]) < 0.03
-    # attitude while pressing vs the static balance of thrust, weight and contact force
+    # attitude while pressing vs the static force-and-moment balance of thrust, weight and
+    # contact force
     accel = np.gradient(a.v, a.t, axis=0)
+    ang_accel = np.gradient(a.omega, a.t, axis=0)
     qs = (
         a.switch
         & (np.linalg.norm(accel, axis=1) < QS_ACCEL_M_S2)
+        & (np.linalg.norm(ang_accel, axis=1) < QS_ANG_ACCEL_RAD_S2)
         & (np.linalg.norm(a.v, axis=1) < QS_SPEED_M_S)
-        & (np.linalg.norm(a.omega, axis=1) < QS_RATE_RAD_S)
     )
     assert qs.sum() >= 5
-    err_deg = []
+    err_deg, residual, thrust_err, tip_moment = [], [], [], []
     for i in np.where(qs)[0]:
         b = thrust_direction_G(a.world, a.euler[i])
         b_bal = balance_thrust_direction_G(a.world, a.force_R[i])
         err_deg.append(np.degrees(np.arccos(np.clip(b @ b_bal, -1.0, 1.0))))
+        m_tip = contact_moment_V(a.world, a.euler[i], a.com[i], a.p_tip_R[i], a.force_R[i])
+        m_rot = rotor_moment_V(a.world, a.euler[i], a.p[i], a.com[i], a.thrust[i])
+        t_bal, _ = balance_rotor_thrusts(
+            a.world, a.euler[i], a.p[i], a.com[i], a.p_tip_R[i], a.force_R[i]
+        )
+        tip_moment.append(np.linalg.norm(m_tip))
+        residual.append(np.linalg.norm(m_tip + m_rot))
+        thrust_err.append(np.abs(t_bal - a.thrust[i]).max())
     assert max(err_deg) < 1.0
+    assert min(tip_moment) > 1.0  # the tip's moment is substantial ...
+    assert max(residual) < MOMENT_RESIDUAL_N_M  # ... and the rotors cancel it
+    assert max(thrust_err) < ROTOR_THRUST_TOL_N
 
 
 @pytest.mark.slow

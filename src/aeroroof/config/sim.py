@@ -10,6 +10,7 @@ Values marked ESTIMATE follow ``reference/vehicle.md`` (DJI S1000 with the paper
 
 from __future__ import annotations
 
+from enum import Enum
 from typing import Annotated
 
 from pydantic import Field, model_validator
@@ -17,6 +18,7 @@ from pydantic import Field, model_validator
 from aeroroof.config.models import Frozen
 
 __all__ = [
+    "TurbulenceModel",
     "AirframeConfig",
     "RatesConfig",
     "SensorConfig",
@@ -141,23 +143,103 @@ class SensorConfig(Frozen):
     estimator_bandwidth_rad_s: float = Field(
         6.0, gt=0.0, le=100.0, description="position/velocity observer natural frequency (rad/s)"
     )
+    gyro_bias_rad_s: float = Field(
+        0.003,
+        ge=0.0,
+        le=0.2,
+        description="gyro turn-on bias, 1 sigma per axis (rad/s, V); drawn once per seed and "
+        "held constant (MEMS gyros of flight controllers: ~0.1-0.5 deg/s)",
+    )
+    accel_bias_m_s2: float = Field(
+        0.05,
+        ge=0.0,
+        le=2.0,
+        description="accelerometer bias after calibration, 1 sigma per axis (m/s^2, V); drawn "
+        "once per seed and held constant",
+    )
+    mocap_yaw_noise_rad: float = Field(
+        0.002, ge=0.0, le=0.5, description="motion-capture heading noise, 1 sigma (rad)"
+    )
+    attitude_kp_rad_s: float = Field(
+        1.0,
+        gt=0.0,
+        le=10.0,
+        description="complementary filter: proportional correction rate of the attitude "
+        "estimate towards the accelerometer tilt and the mocap heading (1/s); well below the "
+        "position observer's bandwidth, whose innovation it uses",
+    )
+    attitude_ki_rad_s2: float = Field(
+        0.25,
+        ge=0.0,
+        le=10.0,
+        description="complementary filter: gyro-bias integral gain (1/s^2); with kp 1/s the "
+        "bias loop is critically damped (kp^2 = 4 ki)",
+    )
+    accel_bias_gain_1_s: float = Field(
+        0.2,
+        ge=0.0,
+        le=10.0,
+        description="estimator: rate of the z_V accelerometer-bias estimate (1/s), ~5 s",
+    )
+
+
+class TurbulenceModel(str, Enum):
+    """Continuous turbulence model of :class:`WindConfig`."""
+
+    DRYDEN = "dryden"
+    """MIL-F-8785C / MIL-HDBK-1797 Dryden, low-altitude form (u first, v and w second order)."""
+    GAUSS_MARKOV = "gauss_markov"
+    """First-order Gauss-Markov per G axis with ``turbulence_time_constant_s`` (legacy)."""
 
 
 class WindConfig(Frozen):
-    """Mean wind plus first-order Gauss-Markov turbulence (each axis), in G."""
+    """Mean wind, continuous turbulence and (through the world's API) discrete gusts, in G.
 
-    mean_G_m_s: Vec3 = Field([0.0, 0.0, 0.0], description="mean wind velocity in G, NED (m/s)")
-    turbulence_std_m_s: float = Field(
-        0.0, ge=0.0, le=20.0, description="turbulence 1 sigma per axis (m/s)"
+    Dryden (the default): scale lengths from the altitude h above the ground (clamped to the
+    model's 10 ft floor): L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2 (h in ft);
+    intensities sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4 with
+    sigma_w = 0.1 W_20, W_20 the mean wind speed at 20 ft (6 m), taken as the norm of
+    ``mean_G_m_s`` (MIL-F-8785C, light turbulence), unless ``turbulence_std_m_s`` fixes
+    sigma_u. The frozen field is carried past the vehicle at the mean wind speed, no slower
+    than ``dryden_speed_min_m_s``.
+    """
+
+    mean_G_m_s: Vec3 = Field(
+        [0.0, 0.0, 0.0], description="mean wind velocity in G, NED (m/s); its norm is W_20"
+    )
+    turbulence_model: TurbulenceModel = Field(
+        TurbulenceModel.DRYDEN, description="dryden (MIL-F-8785C) or gauss_markov (legacy)"
+    )
+    turbulence_std_m_s: float | None = Field(
+        None,
+        ge=0.0,
+        le=20.0,
+        description="Dryden: horizontal intensity sigma_u = sigma_v (m/s), sigma_w follows the "
+        "altitude ratio; null: from the mean wind (sigma_w = 0.1 W_20). Gauss-Markov: 1 sigma "
+        "per axis (null: 0)",
     )
     turbulence_time_constant_s: float = Field(
-        2.0, gt=0.0, le=100.0, description="turbulence correlation time (s)"
+        2.0, gt=0.0, le=100.0, description="Gauss-Markov correlation time (s); unused by Dryden"
+    )
+    dryden_speed_min_m_s: float = Field(
+        1.0,
+        gt=0.0,
+        le=50.0,
+        description="Dryden: the turbulence is advected past the vehicle at the mean wind speed, "
+        "but no slower than this (m/s), so a calm hover keeps finite time scales L / V",
     )
     air_density_kg_m3: float = Field(1.225, gt=0.0, le=2.0, description="air density (kg/m^3)")
 
 
 class GroundEffectConfig(Frozen):
-    """Cheeseman-Bennett ground effect T/T_inf = 1 / (1 - (R / 4 z)^2) over the ground plane."""
+    """Ground effect per rotor, Cheeseman & Bennett (1955), ARC R&M 3021:
+    T / T_inf = 1 / (1 - (R / 4 z)^2), z the distance from the rotor along its axis to the
+    surface below it: the roof deck where the axis meets the deck, else the ground; the
+    nearer surface (the stronger effect) wins. Derived from a method-of-images source model
+    for a single rotor over an infinite plane parallel to the disc; it agrees with
+    measurements for z / R >~ 0.5 and diverges at z = R / 4, so the gain is capped
+    (``max_gain``); a sloped deck and the neighbouring rotors are outside its assumptions.
+    """
 
     enabled: bool = Field(True, description="apply ground effect")
     max_gain: float = Field(1.3, ge=1.0, le=2.0, description="cap on the thrust gain")

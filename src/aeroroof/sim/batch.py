@@ -1,14 +1,19 @@
 """Many worlds at once: lock-step in one process (:class:`BatchWorld`) or whole scripted
-flights spread over processes (:func:`run_batch`). Each world owns its seeded noise, so a
-world in a batch gives exactly the result of the same world stepped alone."""
+flights spread over threads or processes (:func:`run_batch`). Each world owns its seeded
+noise, so a world in a batch gives exactly the result of the same world stepped alone.
+
+Threads are the default: a flight advances in blocks of ticks in compiled code that releases
+the GIL (:meth:`aeroroof.sim.SimWorld.run_block`), so worlds in threads run in parallel on
+the cores without the start-up and transfer costs of processes."""
 
 from __future__ import annotations
 
 import multiprocessing
 import os
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass
+from enum import Enum
 
 import numpy as np
 
@@ -19,7 +24,14 @@ from aeroroof.sim.flight import FlightLog, fly_plan
 from aeroroof.sim.records import SETPOINT_SIZE
 from aeroroof.sim.world import SimWorld
 
-__all__ = ["BatchWorld", "BatchJob", "run_batch", "run_job"]
+__all__ = ["BatchWorld", "BatchJob", "BatchMode", "run_batch", "run_job"]
+
+
+class BatchMode(str, Enum):
+    """How :func:`run_batch` spreads its jobs."""
+
+    THREADS = "threads"
+    PROCESSES = "processes"
 
 
 class BatchWorld:
@@ -85,6 +97,22 @@ class BatchWorld:
             for w, sp in zip(self.worlds, setpoints, strict=True):
                 w.step(sp)
 
+    def run_block(self, sps: np.ndarray, workers: int | None = None) -> None:
+        """Advance every world ``sps.shape[1]`` ticks with its setpoints ``sps[i]`` (N, n, 10)
+        in ``workers`` threads (default: the CPU count); equals :meth:`step` tick by tick."""
+        if sps.ndim != 3 or sps.shape[0] != len(self.worlds) or sps.shape[2] != SETPOINT_SIZE:
+            raise ValueError(
+                f"setpoint blocks must have shape ({len(self.worlds)}, n, {SETPOINT_SIZE}), "
+                f"got {sps.shape}"
+            )
+        workers = (os.cpu_count() or 1) if workers is None else workers
+        if workers <= 1:
+            for w, block in zip(self.worlds, sps, strict=True):
+                w.run_block(block)
+            return
+        with ThreadPoolExecutor(max_workers=min(workers, len(self.worlds))) as pool:
+            list(pool.map(lambda wb: wb[0].run_block(wb[1]), zip(self.worlds, sps, strict=True)))
+
     def true_positions(self) -> np.ndarray:
         """True vehicle positions in G (m), shape (N, 3)."""
         return np.stack([w.true_state().p_G for w in self.worlds])
@@ -124,14 +152,22 @@ def run_job(job: BatchJob) -> FlightLog:
     return fly_plan(world, t_end=job.t_end, log_hz=job.log_hz)
 
 
-def run_batch(jobs: Sequence[BatchJob], workers: int | None = None) -> list[FlightLog]:
-    """Fly ``jobs`` in a process pool (``workers`` processes, default the CPU count); the
-    logs come back in job order and equal :func:`run_job` of each job alone."""
+def run_batch(
+    jobs: Sequence[BatchJob],
+    workers: int | None = None,
+    mode: BatchMode = BatchMode.THREADS,
+) -> list[FlightLog]:
+    """Fly ``jobs`` on ``workers`` threads or processes (default: the CPU count); the logs
+    come back in job order and equal :func:`run_job` of each job alone."""
     jobs = list(jobs)
     workers = (os.cpu_count() or 1) if workers is None else workers
     if workers <= 1 or len(jobs) <= 1:
         return [run_job(j) for j in jobs]
+    n = min(workers, len(jobs))
+    if BatchMode(mode) is BatchMode.THREADS:
+        with ThreadPoolExecutor(max_workers=n) as pool:
+            return list(pool.map(run_job, jobs))
     methods = multiprocessing.get_all_start_methods()
     ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx) as pool:
+    with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as pool:
         return list(pool.map(run_job, jobs))

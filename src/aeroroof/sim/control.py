@@ -144,7 +144,8 @@ def position_control(P: np.void, S: np.void, sp: np.ndarray, rpy: np.ndarray, dt
 
 @njit(cache=True, nogil=True)
 def attitude_control(P: np.void, S: np.void, yaw_cmd: float, rpy: np.ndarray, dt: float) -> None:
-    """Shape the attitude target and compute body-rate targets ``S.rate_tgt`` (rad/s, FRD)."""
+    """Shape the attitude target and compute body-rate targets ``S.rate_tgt`` (rad/s, FRD)
+    from the attitude estimate ``S.q_hat``; ``rpy`` is its (roll, pitch, yaw) (rad)."""
     # input shaping towards the commanded lean angles and heading
     er = wrap_pi(S.roll_cmd - S.rpy_tgt[0])
     ep = wrap_pi(S.pitch_cmd - S.rpy_tgt[1])
@@ -167,7 +168,7 @@ def attitude_control(P: np.void, S: np.void, yaw_cmd: float, rpy: np.ndarray, dt
     q_inv = np.empty(4)
     q_err = np.empty(4)
     quat_from_rpy(S.rpy_tgt[0], S.rpy_tgt[1], S.rpy_tgt[2], q_tgt)
-    quat_conj(S.q, q_inv)
+    quat_conj(S.q_hat, q_inv)
     quat_mul(q_inv, q_tgt, q_err)
     e = np.empty(3)
     rotvec_from_quat(q_err, e)

@@ -1,19 +1,45 @@
-"""Motion capture + IMU position estimate (a stand-in for EKF3 with external navigation).
+"""IMU, motion capture and the estimate the controller uses (a stand-in for EKF3 with
+external navigation), as pure numba functions.
 
-A second-order observer per axis: predicted with the measured acceleration every tick,
-corrected with motion capture at ``mocap_hz``; the latency is compensated by comparing each
-measurement with the estimate stored for the same instant (as EKF3 does with
-EK3_EXTNAV_DELAY). The attitude estimate is the true attitude (an EKF with IMU and motion
-capture holds it to a small fraction of a degree); the rate loops see the gyro with noise and
+IMU: the gyro reads ``omega_V + b_g + noise``, the accelerometer the specific force
+``R_V2G^T (a_G - g_G) + b_a + noise`` (V), with constant seeded biases b_g, b_a.
+
+Attitude: a complementary filter (Mahony, Hamel & Pflimlin, IEEE TAC 2008, "passive"
+form with gyro-bias integral) integrates the bias-corrected gyro and is corrected at the
+motion-capture rate by
+
+- tilt: the accelerometer's specific force rotated into G by the estimate, checked against
+  the motion-capture trajectory. The check uses the position observer's velocity innovation
+  rate ``a_innov = kv e / h``: for a small attitude error delta (G) the accelerations the
+  estimate explains are off by ``delta x f_G``, so ``(f_G x a_innov) / |f_G|^2 = -delta``
+  (the acceleration-compensated tilt correction of ArduPilot's DCM, which compares with GPS
+  velocity, not with gravity, so it stays unbiased while the vehicle accelerates);
+- heading: the motion-capture heading (seeded noise ``mocap_yaw_sigma``; taken without the
+  position's latency: at the slow heading rates of a nailing flight, 7.5 ms are negligible).
+
+The correction ``kp e`` is applied as a body rate until the next update, and the gyro bias
+estimate integrates ``-ki e``. An accelerometer bias is not separable from tilt in hover: its
+horizontal part tilts the estimate by about |b_a| / g (0.3 deg for 0.05 m/s^2), as in any
+flight controller; its part along the thrust axis z_V is estimated (as EKF3 estimates the
+z accelerometer bias) from the innovation along z_V, with gain ``accel_bias_k``. Without
+motion capture the filter dead-reckons on the bias-corrected IMU (no corrections).
+
+Position: a second-order observer per axis, predicted with the IMU acceleration
+``R_hat f + g`` every tick and corrected with motion capture at ``mocap_hz``; the latency is
+compensated by comparing each measurement with the estimate stored for the same instant (as
+EKF3 does with EK3_EXTNAV_DELAY). The rate loops see the bias-corrected gyro through
 INS_GYRO_FILTER. The estimate is unhealthy when motion capture is older than the timeout.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
-from aeroroof.sim.nbmath import lpf_alpha
+from aeroroof.sim.frames import GRAVITY_M_S2
+from aeroroof.sim.nbmath import lpf_alpha, wrap_pi
 
 __all__ = ["estimator_step", "mocap_lost"]
 
@@ -21,6 +47,9 @@ __all__ = ["estimator_step", "mocap_lost"]
 COL_GYRO = 0
 COL_ACCEL = 3
 COL_MOCAP = 6
+COL_MOCAP_YAW = 14
+#: Tilt is only corrected while the specific force is at least this (m/s^2): not in free fall.
+TILT_SPECIFIC_FORCE_MIN_M_S2 = 0.5 * GRAVITY_M_S2
 
 
 @njit(cache=True, nogil=True)
@@ -33,29 +62,130 @@ def mocap_lost(t: float, losses: np.ndarray) -> bool:
 
 
 @njit(cache=True, nogil=True)
-def estimator_step(P: np.void, S: np.void, nz: np.ndarray, mocap_ok: bool) -> None:
-    """One estimator tick on the truth in ``S`` (p, v, w) with this tick's noise row ``nz``."""
+def _matrix_from_quat(q: np.ndarray, R: np.ndarray) -> None:
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    R[0, 1] = 2.0 * (x * y - w * z)
+    R[0, 2] = 2.0 * (x * z + w * y)
+    R[1, 0] = 2.0 * (x * y + w * z)
+    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    R[1, 2] = 2.0 * (y * z - w * x)
+    R[2, 0] = 2.0 * (x * z - w * y)
+    R[2, 1] = 2.0 * (y * z + w * x)
+    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+
+
+@njit(cache=True, nogil=True)
+def _integrate_quat(q: np.ndarray, wx: float, wy: float, wz: float, dt: float) -> None:
+    """``q <- q * exp(omega dt / 2)`` for a body rate omega (rad/s, V), exact for a constant
+    rate over ``dt``; renormalised."""
+    n = math.sqrt(wx * wx + wy * wy + wz * wz)
+    half = 0.5 * n * dt
+    if n > 0.0:
+        s = math.sin(half) / n
+        a, b, c, d = math.cos(half), wx * s, wy * s, wz * s
+    else:
+        a, b, c, d = 1.0, 0.5 * wx * dt, 0.5 * wy * dt, 0.5 * wz * dt
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    q0 = w * a - x * b - y * c - z * d
+    q1 = w * b + x * a + y * d - z * c
+    q2 = w * c - x * d + y * a + z * b
+    q3 = w * d + x * c - y * b + z * a
+    m = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    q[0], q[1], q[2], q[3] = q0 * m, q1 * m, q2 * m, q3 * m
+
+
+@njit(cache=True, nogil=True)
+def estimator_step(
+    P: np.void, S: np.void, nz: np.ndarray, mocap_ok: bool, R_V2G: np.ndarray
+) -> None:
+    """One estimator tick on the truth in ``S`` (p, v, w, q) with this tick's noise row ``nz``.
+
+    ``R_V2G`` (3, 3) is the true attitude (to synthesise the accelerometer). Updates
+    ``q_hat``, ``bg_hat``, ``gyro_f`` (bias-corrected, filtered, rad/s, V), ``a_meas``
+    (IMU acceleration in G, m/s^2), ``p_hat``, ``v_hat`` and ``healthy``.
+    """
     dt = P.dt
     buf = S.buf_true.shape[0]
     sig = P.noise_on
     ag = lpf_alpha(P.gyro_filt_hz, dt)
+    # --- IMU ---
+    fG = np.empty(3)
     for k in range(3):
-        S.a_meas[k] = (S.v[k] - S.v_prev[k]) / dt + sig * P.accel_sigma * nz[COL_ACCEL + k]
+        fG[k] = (S.v[k] - S.v_prev[k]) / dt
         S.v_prev[k] = S.v[k]
-        gyro = S.w[k] + sig * P.gyro_sigma * nz[COL_GYRO + k]
-        S.gyro_f[k] += ag * (gyro - S.gyro_f[k])
+    fG[2] -= GRAVITY_M_S2
+    acc = np.empty(3)
+    gyr = np.empty(3)
+    if not mocap_ok:
+        S.att_corr[0], S.att_corr[1], S.att_corr[2] = 0.0, 0.0, 0.0
+    for k in range(3):
+        acc[k] = (
+            R_V2G[0, k] * fG[0]
+            + R_V2G[1, k] * fG[1]
+            + R_V2G[2, k] * fG[2]
+            + S.b_a[k]
+            + sig * P.accel_sigma * nz[COL_ACCEL + k]
+        )
+        if k == 2:
+            acc[k] -= S.ba_hat_z
+        gyr[k] = S.w[k] + S.b_g[k] + sig * P.gyro_sigma * nz[COL_GYRO + k] - S.bg_hat[k]
+        S.gyro_f[k] += ag * (gyr[k] - S.gyro_f[k])
+    # --- attitude: integrate the corrected gyro ---
+    _integrate_quat(
+        S.q_hat,
+        gyr[0] + S.att_corr[0],
+        gyr[1] + S.att_corr[1],
+        gyr[2] + S.att_corr[2],
+        dt,
+    )
+    Rh = np.empty((3, 3))
+    _matrix_from_quat(S.q_hat, Rh)
+    fh = np.empty(3)
+    for k in range(3):
+        fh[k] = Rh[k, 0] * acc[0] + Rh[k, 1] * acc[1] + Rh[k, 2] * acc[2]
+    # --- position: predict ---
+    for k in range(3):
+        S.a_meas[k] = fh[k] + (GRAVITY_M_S2 if k == 2 else 0.0)
         S.p_hat[k] += S.v_hat[k] * dt + 0.5 * S.a_meas[k] * dt * dt
         S.v_hat[k] += S.a_meas[k] * dt
     idx = S.tick % buf
     for k in range(3):
         S.buf_true[idx, k] = S.p[k]
         S.buf_hat[idx, k] = S.p_hat[k]
+    # --- motion capture: position and heading ---
     if mocap_ok and S.tick % P.mocap_div == 0:
         j = (S.tick - P.mocap_delay) % buf
+        ai = np.empty(3)
         for k in range(3):
             z = S.buf_true[j, k] + sig * P.mocap_sigma * nz[COL_MOCAP + k]
             e = z - S.buf_hat[j, k]
             S.p_hat[k] += P.est_kp * e
             S.v_hat[k] += P.est_kv * e
+            ai[k] = P.est_kv * e / P.mocap_h
+        # tilt error (G): (f x a_innov) / |f|^2 = -delta
+        f2 = fh[0] * fh[0] + fh[1] * fh[1] + fh[2] * fh[2]
+        eG = np.zeros(3)
+        if f2 > TILT_SPECIFIC_FORCE_MIN_M_S2**2:
+            eG[0] = (fh[1] * ai[2] - fh[2] * ai[1]) / f2
+            eG[1] = (fh[2] * ai[0] - fh[0] * ai[2]) / f2
+            eG[2] = (fh[0] * ai[1] - fh[1] * ai[0]) / f2
+        # accelerometer bias along z_V: the innovation along R_hat z_V is -(b - b_hat)
+        S.ba_hat_z -= (
+            P.accel_bias_k * (Rh[0, 2] * ai[0] + Rh[1, 2] * ai[1] + Rh[2, 2] * ai[2]) * P.mocap_h
+        )
+        # heading about z_G (down) from motion capture
+        qt = S.q
+        yaw_true = math.atan2(
+            2.0 * (qt[0] * qt[3] + qt[1] * qt[2]), 1.0 - 2.0 * (qt[2] ** 2 + qt[3] ** 2)
+        )
+        yaw_hat = math.atan2(Rh[1, 0], Rh[0, 0])
+        yaw_m = yaw_true + sig * P.mocap_yaw_sigma * nz[COL_MOCAP_YAW]
+        # the heading correction replaces the (weak, noisy) tilt term's z component
+        eG[2] = wrap_pi(yaw_m - yaw_hat)
+        for k in range(3):
+            eV = Rh[0, k] * eG[0] + Rh[1, k] * eG[1] + Rh[2, k] * eG[2]
+            S.att_corr[k] = P.att_kp * eV
+            S.bg_hat[k] -= P.att_ki * eV * P.mocap_h
         S.mocap_t = S.t
     S.healthy = 1 if S.t - S.mocap_t <= P.mocap_timeout else 0

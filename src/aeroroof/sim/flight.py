@@ -88,27 +88,23 @@ def fly_plan(
         segment=np.empty(n_log, dtype=int),
     )
     ticks = np.arange(sps.shape[0])
-    relay = np.zeros(sps.shape[0], dtype=int)
+    relay = np.zeros(sps.shape[0], dtype=np.int64)
     for win in plan.windows:
         inside = (ticks / world.ctrl_hz >= win.t_open) & (ticks / world.ctrl_hz <= win.t_close)
         relay[inside] = win.nail
-    j = 0
-    for k in range(sps.shape[0]):
-        if use_relay:
-            nail = int(relay[k])
-            if (nail > 0) != world.relay_closed:
-                world.set_relay(nail > 0, nail if nail > 0 else None)
-        if k % every == 0:
-            st = world.true_state()
-            log.t[j] = world.t
-            log.p_ref[j] = sps[k, 0:3]
-            log.p_true[j] = st.p_G
-            log.p_est[j] = world.p_est_G
-            log.euler[j] = st.euler
-            log.compression[j] = world.tip_compression_m
-            log.segment[j] = seg[k]
-            j += 1
-        world.step_array(sps[k])
+    if not use_relay:
+        relay[:] = -1
+    # blocks of `every` ticks in compiled code, logging before each block
+    for j, k in enumerate(range(0, sps.shape[0], every)):
+        st = world.true_state()
+        log.t[j] = world.t
+        log.p_ref[j] = sps[k, 0:3]
+        log.p_true[j] = st.p_G
+        log.p_est[j] = world.p_est_G
+        log.euler[j] = st.euler
+        log.compression[j] = world.tip_compression_m
+        log.segment[j] = seg[k]
+        world.run_block(sps[k : k + every], relay[k : k + every])
     log.nails = list(world.nails)
     log.min_prop_clearance_m = world.min_prop_clearance_m
     log.prop_strike = world.prop_strike

@@ -26,7 +26,13 @@ from aeroroof.sim.control import (
     position_control,
     rate_control,
 )
-from aeroroof.sim.environment import aero_force, battery_step, ground_effect_gain, wind_step
+from aeroroof.sim.environment import (
+    aero_force,
+    battery_step,
+    ground_effect_gain,
+    rotor_surface_distance,
+    wind_step,
+)
 from aeroroof.sim.estimator import estimator_step, mocap_lost
 from aeroroof.sim.frames import force_mj_from_ned_nb, state_ned_from_mj_nb
 from aeroroof.sim.nailgun import nailgun_step
@@ -130,11 +136,12 @@ def tick_record(
     dt = P.dt
     S.t = S.tick * dt
     state_ned_from_mj_nb(qpos, qvel, S.p, S.v, S.q, S.w)
-    rpy = np.empty(3)
-    rpy_from_quat(S.q, rpy)
     R = np.empty((3, 3))
     matrix_from_quat_nb(S.q, R)
-    estimator_step(P, S, nz, not mocap_lost(S.t, losses))
+    estimator_step(P, S, nz, not mocap_lost(S.t, losses), R)
+    # the controllers see the estimate only
+    rpy = np.empty(3)
+    rpy_from_quat(S.q_hat, rpy)
     wind_step(P, S, nz, gusts)
     if S.armed == 1 and S.spool == 1:
         if S.tick % P.pos_div == 0:
@@ -145,9 +152,22 @@ def tick_record(
         _relax(S, rpy)
     mix(P, S)
     total = 0.0
+    c = np.empty(3)
+    d = np.empty(3)
+    for k in range(3):
+        d[k] = (
+            R[k, 0] * P.rotor_down_V[0] + R[k, 1] * P.rotor_down_V[1] + R[k, 2] * P.rotor_down_V[2]
+        )
     for i in range(ctrl.shape[0]):
-        z_rotor = S.p[2] + R[2, 0] * P.rotor_V[i, 0] + R[2, 1] * P.rotor_V[i, 1]
-        gain = ground_effect_gain(P, P.ground_z - z_rotor)
+        for k in range(3):
+            c[k] = (
+                S.p[k]
+                + R[k, 0] * P.rotor_V[i, 0]
+                + R[k, 1] * P.rotor_V[i, 1]
+                + R[k, 2] * P.rotor_V[i, 2]
+            )
+        gain = ground_effect_gain(P, rotor_surface_distance(P, c, d))
+        S.ge_gain[i] = gain
         thrust = (
             P.t_max * gain * actuator_to_thrust(S.actuator[i], P.expo_phys, P.u0_phys, P.u1_phys)
         )

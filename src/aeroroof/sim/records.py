@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aeroroof.config.models import MissionConfig
-from aeroroof.config.sim import GainsConfig
+from aeroroof.config.sim import GainsConfig, TurbulenceModel
 from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.sim.frames import GRAVITY_M_S2
 from aeroroof.sim.gains import si_gains
@@ -32,8 +32,9 @@ __all__ = [
     "make_state",
 ]
 
-#: Gaussian draws per controller tick: gyro (3), accel (3), mocap (3), turbulence (3).
-NOISE_COLUMNS = 12
+#: Gaussian draws per controller tick: gyro (3), accel (3), mocap position (3), turbulence
+#: (5: Dryden u, v (2 states), w (2 states)), mocap heading (1).
+NOISE_COLUMNS = 15
 #: Ring buffer length (ticks) for motion-capture latency; the latency must fit in it.
 MOCAP_BUFFER = 64
 #: Setpoint vector: p_G (3), v_G (3), a_G (3), yaw.
@@ -41,6 +42,11 @@ SETPOINT_SIZE = 10
 ROTORS = 8
 #: ArduPilot's hover-throttle learning time constant (AP_MOTORS_THST_HOVER_TC, s).
 HOVER_LEARN_TC_S = 10.0
+#: ``turb_model`` codes of the numba tick.
+TURB_GAUSS_MARKOV = 0
+TURB_DRYDEN = 1
+#: ``turb_sigma`` when the intensity follows the mean wind (``turbulence_std_m_s: null``).
+TURB_SIGMA_FROM_WIND = -1.0
 
 _GAIN_FIELDS = tuple(si_gains(GainsConfig()).keys())
 
@@ -60,6 +66,7 @@ PARAMS_DTYPE = np.dtype(
         ("roll_f", "f8", (ROTORS,)),
         ("pitch_f", "f8", (ROTORS,)),
         ("yaw_f", "f8", (ROTORS,)),
+        ("rotor_down_V", "f8", (3,)),
         ("prop_radius", "f8"),
         ("ground_z", "f8"),
         ("ge_on", "f8"),
@@ -67,14 +74,21 @@ PARAMS_DTYPE = np.dtype(
         ("drag_quad", "f8"),
         ("drag_lin", "f8"),
         ("wind_mean", "f8", (3,)),
-        ("turb_std", "f8"),
+        ("turb_model", "i8"),
+        ("turb_sigma", "f8"),
         ("turb_tau", "f8"),
+        ("turb_v_min", "f8"),
         ("noise_on", "f8"),
         ("mocap_sigma", "f8"),
         ("gyro_sigma", "f8"),
         ("accel_sigma", "f8"),
         ("est_kp", "f8"),
         ("est_kv", "f8"),
+        ("mocap_h", "f8"),
+        ("mocap_yaw_sigma", "f8"),
+        ("att_kp", "f8"),
+        ("att_ki", "f8"),
+        ("accel_bias_k", "f8"),
         ("mocap_timeout", "f8"),
         ("land_trigger", "f8"),
         ("land_thr_ratio", "f8"),
@@ -111,6 +125,12 @@ STATE_DTYPE = np.dtype(
         ("v_hat", "f8", (3,)),
         ("a_meas", "f8", (3,)),
         ("gyro_f", "f8", (3,)),
+        ("q_hat", "f8", (4,)),  # attitude estimate q_V2G (complementary filter)
+        ("bg_hat", "f8", (3,)),  # gyro bias estimate (rad/s, V)
+        ("ba_hat_z", "f8"),  # accelerometer bias estimate along z_V (m/s^2)
+        ("att_corr", "f8", (3,)),  # correction rate held between mocap updates (rad/s, V)
+        ("b_g", "f8", (3,)),  # true gyro bias (rad/s, V), drawn per seed
+        ("b_a", "f8", (3,)),  # true accelerometer bias (m/s^2, V), drawn per seed
         ("mocap_t", "f8"),
         ("healthy", "i8"),
         ("buf_true", "f8", (MOCAP_BUFFER, 3)),
@@ -139,9 +159,11 @@ STATE_DTYPE = np.dtype(
         # motors
         ("actuator", "f8", (ROTORS,)),
         ("thrust_cmd", "f8", (ROTORS,)),
+        ("ge_gain", "f8", (ROTORS,)),  # ground-effect thrust gain of each rotor (-)
         # environment
         ("battery", "f8"),
-        ("turb", "f8", (3,)),
+        ("turb", "f8", (3,)),  # turbulence velocity (m/s, G)
+        ("turb_x", "f8", (5,)),  # unit-variance shaping-filter states: u, v1, v2, w1, w2
         ("wind", "f8", (3,)),
         ("f_aero", "f8", (3,)),
         # propeller clearance
@@ -206,6 +228,8 @@ def make_params(mission: MissionConfig, sm: SimModel, gains: GainsConfig) -> np.
     p["roll_f"] = sm.mixer.roll
     p["pitch_f"] = sm.mixer.pitch
     p["yaw_f"] = sm.mixer.yaw
+    tilt = math.radians(af.thrust_axis_tilt_deg)
+    p["rotor_down_V"] = [math.sin(tilt), 0.0, math.cos(tilt)]  # downwash, opposite the thrust
     p["prop_radius"] = mission.vehicle.prop_radius_m
     p["ground_z"] = sm.ground_z_G
     p["ge_on"] = float(sim.ground_effect.enabled)
@@ -213,8 +237,15 @@ def make_params(mission: MissionConfig, sm: SimModel, gains: GainsConfig) -> np.
     p["drag_quad"] = 0.5 * sim.wind.air_density_kg_m3 * af.drag_area_m2
     p["drag_lin"] = af.linear_drag_N_s_m
     p["wind_mean"] = sim.wind.mean_G_m_s
-    p["turb_std"] = sim.wind.turbulence_std_m_s
-    p["turb_tau"] = sim.wind.turbulence_time_constant_s
+    wind = sim.wind
+    dryden = wind.turbulence_model is TurbulenceModel.DRYDEN
+    p["turb_model"] = TURB_DRYDEN if dryden else TURB_GAUSS_MARKOV
+    if wind.turbulence_std_m_s is not None:
+        p["turb_sigma"] = wind.turbulence_std_m_s
+    else:
+        p["turb_sigma"] = TURB_SIGMA_FROM_WIND if dryden else 0.0
+    p["turb_tau"] = wind.turbulence_time_constant_s
+    p["turb_v_min"] = wind.dryden_speed_min_m_s
     p["noise_on"] = float(sens.noise_enabled)
     p["mocap_sigma"] = sens.mocap_position_noise_m
     p["gyro_sigma"] = sens.gyro_noise_rad_s
@@ -224,6 +255,11 @@ def make_params(mission: MissionConfig, sm: SimModel, gains: GainsConfig) -> np.
     wn = sens.estimator_bandwidth_rad_s
     p["est_kp"] = min(1.0, 2.0 * wn * h)
     p["est_kv"] = wn * wn * h
+    p["mocap_h"] = h
+    p["mocap_yaw_sigma"] = sens.mocap_yaw_noise_rad
+    p["att_kp"] = sens.attitude_kp_rad_s
+    p["att_ki"] = sens.attitude_ki_rad_s2
+    p["accel_bias_k"] = sens.accel_bias_gain_1_s
     p["mocap_timeout"] = sens.mocap_timeout_s
     p["land_trigger"] = sim.land_detect.trigger_s
     p["land_thr_ratio"] = sim.land_detect.throttle_ratio
@@ -245,13 +281,31 @@ def make_params(mission: MissionConfig, sm: SimModel, gains: GainsConfig) -> np.
     return out
 
 
-def make_state(params: np.ndarray, p0_G: np.ndarray, yaw0: float, battery: float) -> np.ndarray:
-    """Initial state record, landed and disarmed at ``p0_G`` (m, G) with yaw ``yaw0`` (rad)."""
+def make_state(
+    params: np.ndarray,
+    p0_G: np.ndarray,
+    yaw0: float,
+    battery: float,
+    gyro_bias_V: np.ndarray | None = None,
+    accel_bias_V: np.ndarray | None = None,
+) -> np.ndarray:
+    """Initial state record, landed and disarmed at ``p0_G`` (m, G) with yaw ``yaw0`` (rad).
+
+    ``gyro_bias_V`` (rad/s) and ``accel_bias_V`` (m/s^2), shape (3,) in V, are the IMU's
+    constant biases (None: zero). The attitude estimate starts at the true attitude (the
+    vehicle is levelled and aligned with motion capture before arming).
+    """
     s = np.zeros(1, STATE_DTYPE)
     r = s[0]
     r["landed"] = 1
     r["p"] = p0_G
-    r["q"] = [math.cos(yaw0 / 2.0), 0.0, 0.0, math.sin(yaw0 / 2.0)]
+    q0 = [math.cos(yaw0 / 2.0), 0.0, 0.0, math.sin(yaw0 / 2.0)]
+    r["q"] = q0
+    r["q_hat"] = q0
+    if gyro_bias_V is not None:
+        r["b_g"] = gyro_bias_V
+    if accel_bias_V is not None:
+        r["b_a"] = accel_bias_V
     r["p_hat"] = p0_G
     r["buf_true"] = np.tile(p0_G, (MOCAP_BUFFER, 1))
     r["buf_hat"] = np.tile(p0_G, (MOCAP_BUFFER, 1))

@@ -1,5 +1,11 @@
 """Scripted test scenarios: the first nail approach recorded tick by tick, and the static
-force balance of the vehicle pressing on the roof (used by tests and tuning)."""
+force and moment balance of the vehicle pressing on the roof (used by tests and tuning).
+
+The balance, computed apart from the simulation: with the vehicle at rest, thrust, weight and
+the roof's push on the tip cancel (force), which fixes the thrust direction and so the
+attitude; and the rotors' differential thrust (with their drag torques) cancels the moment
+of the tip force about the centre of mass (moment), which fixes the rotor commands.
+"""
 
 from __future__ import annotations
 
@@ -13,7 +19,7 @@ from aeroroof.config.models import MissionConfig
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.sim.flight import plan_setpoints
-from aeroroof.sim.frames import GRAVITY_M_S2
+from aeroroof.sim.frames import GRAVITY_M_S2, ned_from_mj
 from aeroroof.sim.world import SimWorld
 
 #: The first approach is flown from t = 0 until this long after the planned contact (s).
@@ -26,6 +32,9 @@ __all__ = [
     "fly_first_approach",
     "thrust_direction_G",
     "balance_thrust_direction_G",
+    "contact_moment_V",
+    "rotor_moment_V",
+    "balance_rotor_thrusts",
 ]
 
 
@@ -35,7 +44,9 @@ class Approach:
 
     Arrays have one row per tick: ``t`` (s), ``compression`` (m), ``switch``, ``in_contact``,
     ``force_R`` (n, 3) tip force on the roof (N, R), ``p_tip_R`` (n, 3) (m), ``euler``
-    (n, 3) true (yaw, pitch, roll) (rad), ``omega`` (n, 3) (rad/s, V), ``v`` (n, 3) (m/s, G).
+    (n, 3) true (yaw, pitch, roll) (rad), ``omega`` (n, 3) (rad/s, V), ``v`` (n, 3) (m/s, G),
+    ``p`` (n, 3) vehicle origin (m, G), ``com`` (n, 3) centre of mass of vehicle and tip (m, G),
+    ``thrust`` (n, 8) rotor thrusts (N, motor order).
     """
 
     world: SimWorld
@@ -49,6 +60,9 @@ class Approach:
     euler: np.ndarray
     omega: np.ndarray
     v: np.ndarray
+    p: np.ndarray
+    com: np.ndarray
+    thrust: np.ndarray
 
 
 def mission_at(slope_deg: float, **sections: dict[str, Any]) -> MissionConfig:
@@ -80,6 +94,7 @@ def fly_first_approach(
     sps = plan_setpoints(plan, world.ctrl_hz, win.t_contact + AFTER_CONTACT_S)
     assert world.arm()
     rows: list[tuple[Any, ...]] = []
+    body = world.model.body("vehicle").id
     t_rec = win.t_contact - 0.5
     for k in range(sps.shape[0]):
         t = k / world.ctrl_hz
@@ -99,6 +114,9 @@ def fly_first_approach(
                     st.euler,
                     st.omega_V,
                     st.v_G,
+                    st.p_G,
+                    ned_from_mj(world.data.subtree_com[body]),
+                    world.rotor_thrust_N,
                 )
             )
     cols = list(zip(*rows, strict=True))
@@ -119,3 +137,78 @@ def balance_thrust_direction_G(world: SimWorld, force_on_roof_R: np.ndarray) -> 
     weight_G = np.array([0.0, 0.0, world.mission.vehicle.mass_kg * GRAVITY_M_S2])
     thrust = -(weight_G + f_contact_on_vehicle_G)
     return thrust / np.linalg.norm(thrust)
+
+
+def _R_V2G(euler: np.ndarray) -> np.ndarray:
+    return matrix_from_euler_zyx(*euler)
+
+
+def contact_moment_V(
+    world: SimWorld,
+    euler: np.ndarray,
+    com_G: np.ndarray,
+    p_tip_R: np.ndarray,
+    force_on_roof_R: np.ndarray,
+) -> np.ndarray:
+    """Moment (N m, V) about the centre of mass ``com_G`` (m, G) of the roof's push on the
+    tip at ``p_tip_R`` (m, R), for the attitude ``euler`` (yaw, pitch, roll) (rad)."""
+    R_R2G, R_V2G = world.R_R2G, _R_V2G(euler)
+    p_tip_G = world.T_R2G_t + R_R2G @ p_tip_R
+    f_on_vehicle_G = -(R_R2G @ force_on_roof_R)
+    return R_V2G.T @ np.cross(p_tip_G - com_G, f_on_vehicle_G)
+
+
+def _rotor_wrench_basis(
+    world: SimWorld, euler: np.ndarray, p_G: np.ndarray, com_G: np.ndarray
+) -> np.ndarray:
+    """Moment (N m, V) about the CoM per newton of each rotor's thrust, shape (3, 8): the
+    thrust along the rotor axis at the hub plus the drag torque about the axis."""
+    af = world.mission.sim.airframe
+    tilt = np.radians(af.thrust_axis_tilt_deg)
+    t_V = np.array([-np.sin(tilt), 0.0, -np.cos(tilt)])
+    mixer = world.sim_model.mixer
+    com_V = _R_V2G(euler).T @ (com_G - p_G)
+    # MuJoCo's gear: drag torque -spin * k_m * T about the site's z axis (the thrust axis)
+    cols = [
+        np.cross(r - com_V, t_V) - mixer.spin[i] * af.rotor_torque_ratio_m * t_V
+        for i, r in enumerate(mixer.p_rotor_V)
+    ]
+    return np.array(cols).T
+
+
+def rotor_moment_V(
+    world: SimWorld, euler: np.ndarray, p_G: np.ndarray, com_G: np.ndarray, thrust_N: np.ndarray
+) -> np.ndarray:
+    """Moment (N m, V) of rotor thrusts ``thrust_N`` (8,) about the CoM ``com_G`` (m, G) for
+    the vehicle at ``p_G`` (m, G) with attitude ``euler`` (rad)."""
+    return _rotor_wrench_basis(world, euler, p_G, com_G) @ np.asarray(thrust_N, float)
+
+
+def balance_rotor_thrusts(
+    world: SimWorld,
+    euler: np.ndarray,
+    p_G: np.ndarray,
+    com_G: np.ndarray,
+    p_tip_R: np.ndarray,
+    force_on_roof_R: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Static balance while pressing: rotor thrusts (8,) (N) in the mixer's pattern
+    ``T_i = a + b roll_i + c pitch_i + d yaw_i`` whose sum balances weight and tip force along
+    the thrust axis and whose moment cancels the tip force's; returns ``(thrusts, (a, b, c,
+    d))``, ``b, c, d`` the roll, pitch and yaw differentials (N per unit mixer factor)."""
+    af = world.mission.sim.airframe
+    tilt = np.radians(af.thrust_axis_tilt_deg)
+    t_V = np.array([-np.sin(tilt), 0.0, -np.cos(tilt)])
+    R_V2G = _R_V2G(euler)
+    weight_G = np.array([0.0, 0.0, world.mission.vehicle.mass_kg * GRAVITY_M_S2])
+    f_contact_G = -(world.R_R2G @ force_on_roof_R)
+    total = -float((R_V2G @ t_V) @ (weight_G + f_contact_G))
+    mixer = world.sim_model.mixer
+    pattern = np.stack([np.ones(8), mixer.roll, mixer.pitch, mixer.yaw], axis=1)  # (8, 4)
+    B = _rotor_wrench_basis(world, euler, p_G, com_G)
+    A = np.vstack([np.ones(8) @ pattern, B @ pattern])  # (4, 4)
+    rhs = np.concatenate(
+        [[total], -contact_moment_V(world, euler, com_G, p_tip_R, force_on_roof_R)]
+    )
+    coef = np.linalg.solve(A, rhs)
+    return pattern @ coef, coef

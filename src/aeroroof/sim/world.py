@@ -3,6 +3,8 @@ controller tick. Sensors, wind and faults are seeded and deterministic."""
 
 from __future__ import annotations
 
+from enum import Enum
+
 import mujoco
 import numpy as np
 
@@ -10,8 +12,8 @@ from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainsConfig, WindConfig
 from aeroroof.executive.protocols import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.geometry.rotations import euler_zyx_from_quat, matrix_from_quat
+from aeroroof.sim.environment import GUST_ONE_MINUS_COSINE, GUST_RAMP
 from aeroroof.sim.frames import frd_from_mj_body, ned_from_mj, ned_quat_from_mj
-from aeroroof.sim.functional import tick
 from aeroroof.sim.gains import load_gains
 from aeroroof.sim.model import build_model
 from aeroroof.sim.records import (
@@ -21,11 +23,23 @@ from aeroroof.sim.records import (
     make_params,
     make_state,
 )
+from aeroroof.sim.stepper import advance, tick_and_step
 
-__all__ = ["SimWorld", "NOISE_BLOCK_TICKS"]
+__all__ = ["SimWorld", "GustShape", "NOISE_BLOCK_TICKS"]
 
 #: Noise is drawn in blocks of this many ticks (one Generator call per block).
 NOISE_BLOCK_TICKS = 1024
+#: Columns of a gust row: t0 (s), duration (s), peak v_G (3, m/s), shape code.
+GUST_COLUMNS = 6
+
+
+class GustShape(str, Enum):
+    """Time profile of an injected gust."""
+
+    RAMP = "ramp"
+    ONE_MINUS_COSINE = "1-cosine"
+
+
 #: A contact counts as touching when its force along the normal exceeds this (N).
 CONTACT_FORCE_MIN_N = 1e-6
 
@@ -80,23 +94,36 @@ class SimWorld:
         mujoco.mj_forward(self.model, self.data)
         self.seed = seed
         self._rng = np.random.default_rng(seed)
+        sens = mission.sim.sensors
+        bias_on = float(sens.noise_enabled)
+        gyro_bias = bias_on * sens.gyro_bias_rad_s * self._rng.standard_normal(3)
+        accel_bias = bias_on * sens.accel_bias_m_s2 * self._rng.standard_normal(3)
         self._noise = self._rng.standard_normal((NOISE_BLOCK_TICKS, NOISE_COLUMNS))
         self._row = 0
         self._params = make_params(mission, self.sim_model, self.gains)
         p0 = ned_from_mj(self.data.qpos[:3])
         self._yaw0 = mission.roof.psi
-        self._state = make_state(self._params, p0, self._yaw0, mission.sim.battery.initial_fraction)
+        self._state = make_state(
+            self._params,
+            p0,
+            self._yaw0,
+            mission.sim.battery.initial_fraction,
+            gyro_bias,
+            accel_bias,
+        )
         self._S = self._state[0]
         self._sp = np.zeros(SETPOINT_SIZE)
         self._sp[:3] = p0
         self._sp[9] = self._yaw0
         self._sp_obj: Setpoint | None = None
-        self._gusts = np.zeros((0, 5))
+        self._gusts = np.zeros((0, GUST_COLUMNS))
         self._losses = np.zeros((0, 2))
         vehicle = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "vehicle")
         self._qpos, self._qvel = self.data.qpos, self.data.qvel
         self._ctrl = self.data.ctrl
         self._xfrc = self.data.xfrc_applied[vehicle]
+        self._m_addr = int(self.model._address)
+        self._d_addr = int(self.data._address)
         self._tick_count = 0
         self.t = 0.0
         self.mode = FlightMode.GUIDED
@@ -119,10 +146,8 @@ class SimWorld:
                 self._set_setpoint(setpoint)
             if S["armed"]:
                 S["spool"] = 1
-        if self._row == NOISE_BLOCK_TICKS:
-            self._noise = self._rng.standard_normal((NOISE_BLOCK_TICKS, NOISE_COLUMNS))
-            self._row = 0
-        fired = tick(
+        self._refill_noise()
+        fired = tick_and_step(
             self._params,
             self._state,
             self._qpos,
@@ -134,14 +159,79 @@ class SimWorld:
             self._losses,
             self._ctrl,
             self._xfrc,
+            self._m_addr,
+            self._d_addr,
+            self._substeps,
         )
         self._row += 1
         if fired:
-            self.fire(self.relay_nail)
-            self._fire_events.append(FireEvent(self.t, self.relay_nail))
-        mujoco.mj_step(self.model, self.data, self._substeps)
+            self._record_fire()
         self._tick_count += 1
         self.t = self._tick_count / self.ctrl_hz
+
+    def _refill_noise(self) -> None:
+        if self._row == NOISE_BLOCK_TICKS:
+            self._noise = self._rng.standard_normal((NOISE_BLOCK_TICKS, NOISE_COLUMNS))
+            self._row = 0
+
+    def _record_fire(self) -> None:
+        """The tick fired: record the nail on the pre-physics state, then step the physics."""
+        self.fire(self.relay_nail)
+        self._fire_events.append(FireEvent(self.t, self.relay_nail))
+        mujoco.mj_step(self.model, self.data, self._substeps)
+
+    def run_block(self, sps: np.ndarray, relay: np.ndarray | None = None) -> None:
+        """Advance ``len(sps)`` ticks in compiled code (the GIL released): setpoint rows
+        ``sps`` (n, 10) of p_G, v_G, a_G (NED) and yaw, and per tick ``relay`` (n,) int: the
+        nail number with the relay closed, 0 open, -1 unchanged (None: unchanged).
+
+        Gives exactly the result of :meth:`step_array` (and :meth:`set_relay`) tick by tick.
+        """
+        sps = np.ascontiguousarray(sps, dtype=float)
+        n = sps.shape[0]
+        if sps.ndim != 2 or sps.shape[1] != SETPOINT_SIZE:
+            raise ValueError(f"sps must have shape (n, {SETPOINT_SIZE}), got {sps.shape}")
+        if relay is None:
+            relay = np.full(n, -1, dtype=np.int64)
+        relay = np.ascontiguousarray(relay, dtype=np.int64)
+        if relay.shape != (n,):
+            raise ValueError(f"relay must have shape ({n},), got {relay.shape}")
+        k = 0
+        while k < n:
+            self._refill_noise()
+            done, fired = advance(
+                self._params,
+                self._state,
+                self._qpos,
+                self._qvel,
+                sps[k:],
+                relay[k:],
+                self._noise,
+                self._row,
+                self._gusts,
+                self._losses,
+                self._ctrl,
+                self._xfrc,
+                self._m_addr,
+                self._d_addr,
+                self._substeps,
+            )
+            for j in range(k, k + done):  # relay labels as set_relay would have kept them
+                if relay[j] > 0:
+                    self.relay_nail = int(relay[j])
+                elif relay[j] == 0:
+                    self.relay_nail = None
+            self._row += done
+            self._tick_count += done - 1 if fired else done
+            self.t = self._tick_count / self.ctrl_hz
+            if fired:
+                self._record_fire()
+                self._tick_count += 1
+                self.t = self._tick_count / self.ctrl_hz
+            k += done
+        if n:
+            self._sp[:] = sps[-1]
+            self._sp_obj = None
 
     def step_array(self, sp: np.ndarray) -> None:
         """:meth:`step` with the setpoint as an array (10,): p_G, v_G, a_G (NED), yaw.
@@ -230,7 +320,7 @@ class SimWorld:
     def estimated_state(self) -> VehicleState:
         """The controller's estimate (motion capture + IMU) at the last tick."""
         S = self._S
-        yaw, pitch, roll = euler_zyx_from_quat(S["q"])
+        yaw, pitch, roll = euler_zyx_from_quat(S["q_hat"])
         return VehicleState(
             t=self.t,
             p_G=np.array(S["p_hat"]),
@@ -268,6 +358,12 @@ class SimWorld:
     def rotor_thrust_N(self) -> np.ndarray:
         """Current (lagged) thrust of each rotor (N), shape (8,), motor-number order."""
         return np.array(self.data.act)
+
+    @property
+    def rotor_ground_effect_gain(self) -> np.ndarray:
+        """Ground-effect thrust gain of each rotor at the last tick (-), shape (8,), motor
+        order: 1 far from any surface, up to ``ground_effect.max_gain`` near the deck/ground."""
+        return np.array(self._S["ge_gain"])
 
     @property
     def wind_G(self) -> np.ndarray:
@@ -333,6 +429,11 @@ class SimWorld:
         """Tooltip contact point in R (m), shape (3,)."""
         P = self._params[0]
         return P["R_G2R"] @ (self.p_tip_G - P["t_R2G"])
+
+    @property
+    def T_R2G_t(self) -> np.ndarray:
+        """Roof frame origin (the deck's lower-left corner) in G (m), shape (3,)."""
+        return np.array(self._params[0]["t_R2G"])
 
     @property
     def R_R2G(self) -> np.ndarray:
@@ -405,13 +506,36 @@ class SimWorld:
             raise ValueError(f"duration must be >= 0 s, got {duration}")
         self._losses = np.vstack([self._losses, [t_start, t_start + duration]])
 
-    def inject_gust(self, t_start: float, duration: float, v_G: np.ndarray) -> None:
-        """Add a gust ``v_G`` (m/s, NED) over ``[t_start, t_start + duration]`` (s), with
-        0.5 s ramps (a quarter of the duration for short gusts)."""
+    def inject_gust(
+        self,
+        t_start: float,
+        duration: float,
+        v_G: np.ndarray,
+        shape: GustShape = GustShape.RAMP,
+    ) -> None:
+        """Add a gust of peak ``v_G`` (m/s, NED) over ``[t_start, t_start + duration]`` (s).
+
+        ``shape`` RAMP: 0.5 s ramps (a quarter of the duration for short gusts) around a
+        plateau; ONE_MINUS_COSINE: the discrete gust ``v_G (1 - cos(2 pi t' / duration)) / 2``.
+        """
         v = np.asarray(v_G, dtype=float).reshape(3)
         if duration <= 0.0:
             raise ValueError(f"duration must be > 0 s, got {duration}")
-        self._gusts = np.vstack([self._gusts, [t_start, duration, v[0], v[1], v[2]]])
+        code = (
+            GUST_ONE_MINUS_COSINE if GustShape(shape) is GustShape.ONE_MINUS_COSINE else GUST_RAMP
+        )
+        row = [t_start, duration, v[0], v[1], v[2], float(code)]
+        self._gusts = np.vstack([self._gusts, row])
+
+    @property
+    def imu_bias(self) -> tuple[np.ndarray, np.ndarray]:
+        """True IMU biases ``(gyro (rad/s), accel (m/s^2))`` in V, each shape (3,)."""
+        return np.array(self._S["b_g"]), np.array(self._S["b_a"])
+
+    @property
+    def gyro_bias_estimate(self) -> np.ndarray:
+        """The attitude filter's gyro-bias estimate (rad/s, V), shape (3,)."""
+        return np.array(self._S["bg_hat"])
 
     def set_battery_fraction(self, fraction: float) -> None:
         """Set the remaining battery (0..1)."""

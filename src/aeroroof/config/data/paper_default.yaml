@@ -110,12 +110,20 @@ sim:
     gyro_noise_rad_s: 0.003
     accel_noise_m_s2: 0.05
     estimator_bandwidth_rad_s: 6.0
+    gyro_bias_rad_s: 0.003              # 1 sigma turn-on bias per axis, drawn per seed
+    accel_bias_m_s2: 0.05               # 1 sigma residual bias per axis, drawn per seed
+    mocap_yaw_noise_rad: 0.002
+    attitude_kp_rad_s: 1.0              # complementary filter: tilt (accel) and mocap yaw
+    attitude_ki_rad_s2: 0.25            # gyro-bias integrator (critically damped with kp)
+    accel_bias_gain_1_s: 0.2            # z accelerometer-bias estimate (~5 s)
   wind:
     mean_G_m_s: [0.0, 0.0, 0.0]         # calm; e.g. [0, 2, 0] for 2 m/s from the west
-    turbulence_std_m_s: 0.0
-    turbulence_time_constant_s: 2.0
+    turbulence_model: dryden            # dryden (MIL-F-8785C low altitude) | gauss_markov
+    turbulence_std_m_s: null            # null: sigma_w = 0.1 |mean wind| (light); else sigma_u
+    turbulence_time_constant_s: 2.0     # gauss_markov only
+    dryden_speed_min_m_s: 1.0           # advection speed floor for L / V
     air_density_kg_m3: 1.225
-  ground_effect:
+  ground_effect:                        # Cheeseman & Bennett (1955), per rotor: deck or ground
     enabled: true
     max_gain: 1.3
   contact:

@@ -17,6 +17,13 @@
 #    2.3 cm at 30 deg (during the contact bounce) and 6-9 cm at 45 deg (the paper also saw the
 #    tip slip at the steepest slope); PSC_POS*_P 1.5 and PSC_VELZ_P 3.5 press harder on the
 #    beyond-point error so the switch is held the 0.5 s the nailgun needs.
+# 3. Retuned when the IMU got biases and the attitude came from the complementary filter and
+#    the ground effect of the deck was added (nail 1 at 30 deg then slipped 3.3 cm, seed 7):
+#    grid over rate P {0.35, 0.45, 0.55, 0.65} x D {0.012, 0.018} x angle P {6, 8} flying the
+#    first approach at 15/30/45 deg, seeds 3 and 7, cost = nail 1 distance from its point.
+#    Roll/pitch rate P 0.55, D 0.018 and angle P 8 stiffen the vehicle against the pitch kick
+#    of the contact rebound that drags the tip down the slope: nail error at 30 deg 1.0/1.8 cm
+#    (was 2.4/3.3 cm); 0.65 gains little more and eats into the motor-lag phase margin.
 PSC_POSXY_P: 1.5  # set1: 1.0
 PSC_VELXY_P: 2.5  # set1: 2.0
 PSC_VELXY_I: 1.0
@@ -37,17 +44,17 @@ WPNAV_SPEED: 500.0
 WPNAV_SPEED_UP: 250.0
 WPNAV_SPEED_DN: 150.0
 LAND_SPEED: 50.0
-ATC_ANG_RLL_P: 6.0  # set1: 4.5
-ATC_ANG_PIT_P: 6.0  # set1: 4.5
+ATC_ANG_RLL_P: 8.0  # set1: 4.5
+ATC_ANG_PIT_P: 8.0  # set1: 4.5
 ATC_ANG_YAW_P: 4.5
-ATC_RAT_RLL_P: 0.35  # set1: 0.135
+ATC_RAT_RLL_P: 0.55  # set1: 0.135
 ATC_RAT_RLL_I: 1.0  # set1: 0.135
-ATC_RAT_RLL_D: 0.012  # set1: 0.0036
+ATC_RAT_RLL_D: 0.018  # set1: 0.0036
 ATC_RAT_RLL_IMAX: 0.5
 ATC_RAT_RLL_FLTD: 20.0
-ATC_RAT_PIT_P: 0.35  # set1: 0.135
+ATC_RAT_PIT_P: 0.55  # set1: 0.135
 ATC_RAT_PIT_I: 1.0  # set1: 0.135
-ATC_RAT_PIT_D: 0.012  # set1: 0.0036
+ATC_RAT_PIT_D: 0.018  # set1: 0.0036
 ATC_RAT_PIT_IMAX: 0.5
 ATC_RAT_PIT_FLTD: 20.0
 ATC_RAT_YAW_P: 0.6  # set1: 0.18
