@@ -19,6 +19,11 @@ def _cm(x: float | None) -> str:
     return "" if x is None or not math.isfinite(x) else f"{x * CM_PER_M:+.1f}"
 
 
+def _num(x: float | None, scale: float) -> str:
+    """One decimal of ``x * scale``; 'n/a' when unknown (e.g. not measured in real flight)."""
+    return "n/a" if x is None or not math.isfinite(x) else f"{x * scale:.1f}"
+
+
 def run_tables(summary: dict[str, Any], nails: list[NailResult]) -> tuple[Table, Table]:
     """(per-nail table, totals table)."""
     per = Table(title="nails (roof frame; errors e_h = y_d - y_a, e_v = x_d - x_a)")
@@ -44,12 +49,12 @@ def run_tables(summary: dict[str, Any], nails: list[NailResult]) -> tuple[Table,
         ("nails within the band", str(summary["nails_in_band"])),
         ("mean e_h, e_v (cm)", f"{_cm(summary.get('e_h_mean'))}, {_cm(summary.get('e_v_mean'))}"),
         ("largest |error| (cm)", _cm(summary.get("abs_err_max")).lstrip("+")),
-        ("time per nail (s)", f"{summary['time_per_nail_s']:.1f}"),
-        ("flight time (s)", f"{summary['flight_time_s']:.1f}"),
+        ("time per nail (s)", _num(summary.get("time_per_nail_s"), 1.0)),
+        ("flight time (s)", _num(summary.get("flight_time_s"), 1.0)),
         ("final state", f"{summary['final_state']} ({summary['exit_reason']})"),
         ("landed / armed", f"{summary['landed']} / {summary['armed']}"),
-        ("min propeller clearance (cm)", f"{summary['min_prop_clearance_m'] * CM_PER_M:.1f}"
-         + (" [red]STRIKE" if summary["prop_strike"] else "")),
+        ("min propeller clearance (cm)", _num(summary.get("min_prop_clearance_m"), CM_PER_M)
+         + (" [red]STRIKE" if summary.get("prop_strike") else "")),
     ]  # fmt: skip
     for k, v in rows:
         tot.add_row(k, v)

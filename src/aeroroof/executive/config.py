@@ -130,6 +130,15 @@ class ExecutiveConfig(Frozen):
     arming_timeout_s: float = Field(
         5.0, gt=0.0, le=600.0, description="arming may take this long to be accepted (s)"
     )
+    disarm_confirm_s: float = Field(
+        3.0,
+        ge=0.0,
+        le=60.0,
+        description=(
+            "after the final disarm, wait up to this long on the autopilot clock for a report "
+            "that the motors are disarmed (a remote autopilot confirms with latency) (s)"
+        ),
+    )
     land_timeout_s: float = Field(
         2.0,
         gt=0.0,

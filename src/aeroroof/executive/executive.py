@@ -206,8 +206,18 @@ class NailingExecutive:
                 break
             self.autopilot.wait_until(t_next)
         self.nailer.set_relay(False)
-        # The disarm of the last tick shows only in a fresh report.
-        self._last_st = self.autopilot.state()
+        # The disarm of the last tick shows only in a fresh report, which a remote autopilot
+        # sends with some latency: wait for it (bounded) so the result says what happened.
+        st = self.autopilot.state()
+        t_give_up = float(self.autopilot.time_s()) + self.config.disarm_confirm_s
+        while (
+            st.armed
+            and self.state in (MissionState.DONE, MissionState.ABORTED)
+            and float(self.autopilot.time_s()) < t_give_up
+        ):
+            self.autopilot.wait_until(float(self.autopilot.time_s()) + dt)
+            st = self.autopilot.state()
+        self._last_st = st
         return self.result()
 
     def tick(self) -> MissionState:

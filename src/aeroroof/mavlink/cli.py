@@ -8,6 +8,7 @@ code 2 with one message). ``python -m aeroroof.mavlink.cli COMMAND ...`` runs th
 from __future__ import annotations
 
 import argparse
+import json
 import signal
 import sys
 import threading
@@ -226,7 +227,10 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     finally:
         if gpio is not None:
             gpio.close()
-    write_fly_run(run, out, plots=not args.no_plot)
+    paths = write_fly_run(run, out, plots=not args.no_plot)
+    from aeroroof.run_summary import print_run_summary
+
+    print_run_summary(json.loads(paths["summary"].read_text()), run.nails, console)
     fired = sum(n.fired for n in run.nails)
     console.print(
         f"aeroroof fly: {fired}/{len(run.nails)} nails, final state "
