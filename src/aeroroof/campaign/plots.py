@@ -69,7 +69,7 @@ def plot_nails_per_test(
     for ax in list(axes.flat)[len(groups) :]:
         ax.set_visible(False)
     fig.suptitle(title or "nails on the shingle per test (x_R up, y_R along the eave, cm)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.4 / (2.4 * nrow)))  # room for the title
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
