@@ -9,7 +9,8 @@ Three figures, each sim seconds per wall second:
   (take-off, transfer, the four nail approaches with contact, return, landing), controller,
   estimator, wind, nailgun and logging included;
 - ``batch_rtf``: aggregate over ``--jobs`` such flights run by :func:`aeroroof.sim.run_batch`
-  on ``--workers`` processes.
+  on ``--workers`` threads in this process (each flight advances in GIL-free numba blocks that
+  call ``mj_step`` directly), or processes with ``--processes``.
 
 Prints the ratios to the baseline, then the contract line
 ``raw_rtf=<x> closed_loop_rtf=<x> batch_rtf=<x>``. Targets on the 2-core machine: closed loop
@@ -24,10 +25,12 @@ import platform
 import time
 
 import mujoco
+import numpy as np
 
 from aeroroof.config import load_mission
 from aeroroof.guidance import plan_mission
-from aeroroof.sim import BatchJob, SimWorld, fly_plan, run_batch
+from aeroroof.sim import BatchJob, BatchMode, SimWorld, fly_plan, run_batch
+from aeroroof.sim.records import SETPOINT_SIZE
 
 #: Altitude of the floating raw baseline (m above the ground, z up in MuJoCo).
 RAW_HOVER_ALT_M = 3.0
@@ -51,7 +54,8 @@ def closed_loop_rtf(t_end: float | None) -> tuple[float, float]:
     """One world flying the mission plan; returns (rtf, sim seconds)."""
     mission = load_mission()
     world = SimWorld(mission, seed=0)
-    world.step()  # numba dispatch warm-up outside the timing
+    world.step()  # numba dispatch warm-up (cache load) outside the timing
+    world.run_block(np.zeros((1, SETPOINT_SIZE)))
     world = SimWorld(mission, seed=0)
     sim_s = plan_mission(mission).duration if t_end is None else t_end
     t0 = time.perf_counter()
@@ -59,13 +63,13 @@ def closed_loop_rtf(t_end: float | None) -> tuple[float, float]:
     return sim_s / (time.perf_counter() - t0), sim_s
 
 
-def batch_rtf(jobs: int, workers: int, t_end: float | None) -> float:
-    """Aggregate rate of ``jobs`` flights (different seeds) on ``workers`` processes."""
+def batch_rtf(jobs: int, workers: int, t_end: float | None, mode: BatchMode) -> float:
+    """Aggregate rate of ``jobs`` flights (different seeds) on ``workers`` threads/processes."""
     mission = load_mission()
     sim_s = plan_mission(mission).duration if t_end is None else t_end
     batch = [BatchJob(mission, seed=s, t_end=t_end) for s in range(jobs)]
     t0 = time.perf_counter()
-    run_batch(batch, workers=workers)
+    run_batch(batch, workers=workers, mode=mode)
     return jobs * sim_s / (time.perf_counter() - t0)
 
 
@@ -75,15 +79,17 @@ def main() -> None:
     ap.add_argument("--t-end", type=float, default=None, help="fly the plan up to this time")
     ap.add_argument("--jobs", type=int, default=8, help="flights in the batch")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--processes", action="store_true", help="batch on processes, not threads")
     args = ap.parse_args()
+    mode = BatchMode.PROCESSES if args.processes else BatchMode.THREADS
     raw = raw_rtf(args.seconds)
     closed, sim_s = closed_loop_rtf(args.t_end)
-    batch = batch_rtf(args.jobs, args.workers, args.t_end)
+    batch = batch_rtf(args.jobs, args.workers, args.t_end, mode)
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores")
     print(f"raw MuJoCo hover (baseline): {raw:.0f}x real time")
     print(f"closed loop, one world, {sim_s:.1f} s mission: {closed:.0f}x ({closed / raw:.2f} raw)")
     print(
-        f"batch, {args.jobs} flights on {args.workers} processes: {batch:.0f}x aggregate "
+        f"batch, {args.jobs} flights on {args.workers} {mode.value}: {batch:.0f}x aggregate "
         f"({batch / raw:.2f} raw, {batch / closed:.2f} single)"
     )
     print(f"raw_rtf={raw:.1f} closed_loop_rtf={closed:.1f} batch_rtf={batch:.1f}")

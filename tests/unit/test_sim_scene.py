@@ -51,27 +51,32 @@ def test_sawhorses_carry_the_hinge_at_the_corner_height(slope_deg: float) -> Non
     assert m.geom_contype[pad] == 0 and m.geom_conaffinity[pad] == 0
 
 
-def test_props_and_hub_hit_the_sawhorse_the_feet_do_not() -> None:
+def test_rotor_envelope_hits_the_sawhorse_the_feet_do_not() -> None:
     mission = load_mission(slope_deg=30.0)
     sm = build_model(mission)
     m, d = sm.model, mujoco.MjData(sm.model)
     saw = sm.sawhorse_geoms[0]
     mujoco.mj_forward(m, d)
     saw_top_G = ned_from_mj(d.geom_xpos[saw]) - np.array([0.0, 0.0, m.geom_size[saw][2]])
-    # motor 1's disc sunk 2 mm into the sawhorse top
+    # the outer edge of motor 1's disc sunk 2 mm into the sawhorse top
     p1_V = sm.mixer.p_rotor_V[0]
-    d.qpos[0:3] = mj_from_ned(saw_top_G - p1_V + np.array([0.0, 0.0, 0.002]))
+    rim_V = p1_V * (1.0 + mission.vehicle.prop_radius_m / np.linalg.norm(p1_V)) * 0.99
+    d.qpos[0:3] = mj_from_ned(saw_top_G - rim_V + np.array([0.0, 0.0, 0.002]))
     d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
     mujoco.mj_forward(m, d)
     pairs = _contacts(d)
-    assert tuple(sorted((sm.prop_geoms[0], saw))) in pairs
+    assert tuple(sorted((sm.envelope_geom, saw))) in pairs
     # a foot (and only a foot) inside the sawhorse: no contact
     foot = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "foot0")
     d.qpos[0:3] = d.geom_xpos[saw] - (d.geom_xpos[foot] - d.qpos[0:3])
     mujoco.mj_forward(m, d)
     pairs = _contacts(d)
     assert all(foot not in p for p in pairs)
-    # the hub against the sawhorse: contact
+    # the hub on the sawhorse: contact
     d.qpos[0:3] = d.geom_xpos[saw] + np.array([0.0, 0.0, m.geom_size[saw][2]])
     mujoco.mj_forward(m, d)
-    assert tuple(sorted((sm.hub_geom, saw))) in _contacts(d)
+    assert tuple(sorted((sm.envelope_geom, saw))) in _contacts(d)
+    # far from the stand (hovering at the hold point): no obstacle contact
+    d.qpos[0:3] = mj_from_ned(np.asarray(mission.guidance.hold_waypoint_G_m))
+    mujoco.mj_forward(m, d)
+    assert all(saw not in p for p in _contacts(d))

@@ -34,18 +34,14 @@ def prop_clearance(P: np.void, S: np.void, R_V2G: np.ndarray) -> float:
         ux, uy, uz = -nzz * nx / s, -nzz * ny / s, (1.0 - nzz * nzz) / s
     best = np.inf
     for i in range(P.rotor_V.shape[0]):
-        c = np.empty(3)
-        for k in range(3):
-            c[k] = (
-                S.p[k]
-                + R_V2G[k, 0] * P.rotor_V[i, 0]
-                + R_V2G[k, 1] * P.rotor_V[i, 1]
-                + R_V2G[k, 2] * P.rotor_V[i, 2]
-                - P.t_R2G[k]
-            )
-        cx = A[0, 0] * c[0] + A[0, 1] * c[1] + A[0, 2] * c[2] + P.prop_radius * ux
-        cy = A[1, 0] * c[0] + A[1, 1] * c[1] + A[1, 2] * c[2] + P.prop_radius * uy
-        cz = A[2, 0] * c[0] + A[2, 1] * c[1] + A[2, 2] * c[2] + P.prop_radius * uz
+        # hub relative to the roof origin (G); scalars: no allocation in the per-tick loop
+        r = P.rotor_V[i]
+        c0 = S.p[0] + R_V2G[0, 0] * r[0] + R_V2G[0, 1] * r[1] + R_V2G[0, 2] * r[2] - P.t_R2G[0]
+        c1 = S.p[1] + R_V2G[1, 0] * r[0] + R_V2G[1, 1] * r[1] + R_V2G[1, 2] * r[2] - P.t_R2G[1]
+        c2 = S.p[2] + R_V2G[2, 0] * r[0] + R_V2G[2, 1] * r[1] + R_V2G[2, 2] * r[2] - P.t_R2G[2]
+        cx = A[0, 0] * c0 + A[0, 1] * c1 + A[0, 2] * c2 + P.prop_radius * ux
+        cy = A[1, 0] * c0 + A[1, 1] * c1 + A[1, 2] * c2 + P.prop_radius * uy
+        cz = A[2, 0] * c0 + A[2, 1] * c1 + A[2, 2] * c2 + P.prop_radius * uz
         dx = min(max(cx, 0.0), P.deck_len) - cx
         dy = min(max(cy, 0.0), P.deck_wid) - cy
         if dx == 0.0 and dy == 0.0:

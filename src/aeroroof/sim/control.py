@@ -159,20 +159,20 @@ def attitude_control(P: np.void, S: np.void, yaw_cmd: float, rpy: np.ndarray, dt
     # body rates of the Euler-rate feed-forward, at the target attitude
     r, p = S.rpy_tgt[0], S.rpy_tgt[1]
     dr, dp, dy = S.rpy_rate_tgt[0], S.rpy_rate_tgt[1], S.rpy_rate_tgt[2]
-    ff = np.empty(3)
+    ff = S.scratch3[7]
     ff[0] = dr - math.sin(p) * dy
     ff[1] = math.cos(r) * dp + math.sin(r) * math.cos(p) * dy
     ff[2] = -math.sin(r) * dp + math.cos(r) * math.cos(p) * dy
     # attitude error in the body frame: q_err = q^-1 q_tgt
-    q_tgt = np.empty(4)
-    q_inv = np.empty(4)
-    q_err = np.empty(4)
+    q_tgt = S.scratch4[1]
+    q_inv = S.scratch4[2]
+    q_err = S.scratch4[3]
     quat_from_rpy(S.rpy_tgt[0], S.rpy_tgt[1], S.rpy_tgt[2], q_tgt)
     quat_conj(S.q_hat, q_inv)
     quat_mul(q_inv, q_tgt, q_err)
-    e = np.empty(3)
+    e = S.scratch3[8]
     rotvec_from_quat(q_err, e)
-    ff_b = np.empty(3)
+    ff_b = S.scratch3[9]
     quat_rotate(q_err, ff, ff_b)
     S.rate_tgt[0] = sqrt_controller(e[0], P.ang_p_r, P.ang_acc_r, dt) + ff_b[0]
     S.rate_tgt[1] = sqrt_controller(e[1], P.ang_p_p, P.ang_acc_p, dt) + ff_b[1]

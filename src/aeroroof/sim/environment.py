@@ -28,6 +28,7 @@ __all__ = [
     "aero_force",
     "ground_effect_gain",
     "rotor_surface_distance",
+    "rotor_surface_distance_xyz",
     "battery_step",
     "gust_speed_factor",
     "GUST_RAMP",
@@ -124,7 +125,7 @@ def _dryden_second_order(x: np.ndarray, i: int, c: float, n1: float, n2: float) 
 def _dryden_step(P: np.void, S: np.void, nz: np.ndarray) -> None:
     wx, wy, wz = P.wind_mean[0], P.wind_mean[1], P.wind_mean[2]
     speed = math.sqrt(wx * wx + wy * wy + wz * wz)
-    sc = np.empty(4)
+    sc = S.scratch4[0]
     dryden_scales(P.ground_z - S.p[2], P.turb_sigma, speed, sc)
     if sc[2] <= 0.0:
         S.turb[0], S.turb[1], S.turb[2] = 0.0, 0.0, 0.0
@@ -192,24 +193,31 @@ def ground_effect_gain(P: np.void, height_m: float) -> float:
 def rotor_surface_distance(P: np.void, c_G: np.ndarray, d_G: np.ndarray) -> float:
     """Distance (m) from a rotor hub ``c_G`` (m, G) along its downwash ``d_G`` (unit, G) to the
     nearer of the roof deck's top face (where the axis meets it) and the ground; inf if the
-    axis meets neither (pointing up, or the hub beyond the surface).
-    """
+    axis meets neither (pointing up, or the hub beyond the surface). Shapes (3,)."""
+    return rotor_surface_distance_xyz(P, c_G[0], c_G[1], c_G[2], d_G[0], d_G[1], d_G[2])
+
+
+@njit(cache=True, nogil=True)
+def rotor_surface_distance_xyz(
+    P: np.void, c0: float, c1: float, c2: float, d0: float, d1: float, d2: float
+) -> float:
+    """:func:`rotor_surface_distance` on scalars (no array in the per-tick loop)."""
     best = np.inf
-    if d_G[2] > GE_AXIS_COS_MIN:  # ground plane z_G = ground_z, below (NED: larger z)
-        s = (P.ground_z - c_G[2]) / d_G[2]
+    if d2 > GE_AXIS_COS_MIN:  # ground plane z_G = ground_z, below (NED: larger z)
+        s = (P.ground_z - c2) / d2
         if s >= 0.0:
             best = s
     A = P.R_G2R
-    rx, ry, rz = c_G[0] - P.t_R2G[0], c_G[1] - P.t_R2G[1], c_G[2] - P.t_R2G[2]
+    rx, ry, rz = c0 - P.t_R2G[0], c1 - P.t_R2G[1], c2 - P.t_R2G[2]
     cz = A[2, 0] * rx + A[2, 1] * ry + A[2, 2] * rz
-    dz = A[2, 0] * d_G[0] + A[2, 1] * d_G[1] + A[2, 2] * d_G[2]
+    dz = A[2, 0] * d0 + A[2, 1] * d1 + A[2, 2] * d2
     if dz > GE_AXIS_COS_MIN and cz <= 0.0:  # the deck's top face z_R = 0, from its open side
         s = -cz / dz
         if s < best:
             cx = A[0, 0] * rx + A[0, 1] * ry + A[0, 2] * rz
             cy = A[1, 0] * rx + A[1, 1] * ry + A[1, 2] * rz
-            dx = A[0, 0] * d_G[0] + A[0, 1] * d_G[1] + A[0, 2] * d_G[2]
-            dy = A[1, 0] * d_G[0] + A[1, 1] * d_G[1] + A[1, 2] * d_G[2]
+            dx = A[0, 0] * d0 + A[0, 1] * d1 + A[0, 2] * d2
+            dy = A[1, 0] * d0 + A[1, 1] * d1 + A[1, 2] * d2
             hx, hy = cx + s * dx, cy + s * dy
             if 0.0 <= hx <= P.deck_len and 0.0 <= hy <= P.deck_wid:
                 best = s

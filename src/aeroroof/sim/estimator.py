@@ -110,13 +110,13 @@ def estimator_step(
     sig = P.noise_on
     ag = lpf_alpha(P.gyro_filt_hz, dt)
     # --- IMU ---
-    fG = np.empty(3)
+    fG = S.scratch3[1]
     for k in range(3):
         fG[k] = (S.v[k] - S.v_prev[k]) / dt
         S.v_prev[k] = S.v[k]
     fG[2] -= GRAVITY_M_S2
-    acc = np.empty(3)
-    gyr = np.empty(3)
+    acc = S.scratch3[2]
+    gyr = S.scratch3[3]
     if not mocap_ok:
         S.att_corr[0], S.att_corr[1], S.att_corr[2] = 0.0, 0.0, 0.0
     for k in range(3):
@@ -139,9 +139,9 @@ def estimator_step(
         gyr[2] + S.att_corr[2],
         dt,
     )
-    Rh = np.empty((3, 3))
+    Rh = S.scratch33[1]
     _matrix_from_quat(S.q_hat, Rh)
-    fh = np.empty(3)
+    fh = S.scratch3[4]
     for k in range(3):
         fh[k] = Rh[k, 0] * acc[0] + Rh[k, 1] * acc[1] + Rh[k, 2] * acc[2]
     # --- position: predict ---
@@ -156,7 +156,7 @@ def estimator_step(
     # --- motion capture: position and heading ---
     if mocap_ok and S.tick % P.mocap_div == 0:
         j = (S.tick - P.mocap_delay) % buf
-        ai = np.empty(3)
+        ai = S.scratch3[5]
         for k in range(3):
             z = S.buf_true[j, k] + sig * P.mocap_sigma * nz[COL_MOCAP + k]
             e = z - S.buf_hat[j, k]
@@ -165,7 +165,8 @@ def estimator_step(
             ai[k] = P.est_kv * e / P.mocap_h
         # tilt error (G): (f x a_innov) / |f|^2 = -delta
         f2 = fh[0] * fh[0] + fh[1] * fh[1] + fh[2] * fh[2]
-        eG = np.zeros(3)
+        eG = S.scratch3[6]
+        eG[0], eG[1], eG[2] = 0.0, 0.0, 0.0
         if f2 > TILT_SPECIFIC_FORCE_MIN_M_S2**2:
             eG[0] = (fh[1] * ai[2] - fh[2] * ai[1]) / f2
             eG[1] = (fh[2] * ai[0] - fh[0] * ai[2]) / f2

@@ -7,7 +7,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aeroroof.geometry.rotations import euler_zyx_from_quat
 from aeroroof.guidance.plan import MissionPlan, plan_mission
+from aeroroof.sim.frames import ned_from_mj, ned_quat_from_mj
 from aeroroof.sim.records import SETPOINT_SIZE, NailHit
 from aeroroof.sim.world import SimWorld
 
@@ -94,17 +96,24 @@ def fly_plan(
         relay[inside] = win.nail
     if not use_relay:
         relay[:] = -1
-    # blocks of `every` ticks in compiled code, logging before each block
+    # blocks of `every` ticks in compiled code, logging before each block; the samples are
+    # raw MuJoCo state copies, converted once at the end (cheap inside the loop, where other
+    # threads' flights wait for the GIL)
+    qpos = world.data.qpos
+    q_mj = np.empty((n_log, 4))
+    p_mj = np.empty((n_log, 3))
     for j, k in enumerate(range(0, sps.shape[0], every)):
-        st = world.true_state()
         log.t[j] = world.t
-        log.p_ref[j] = sps[k, 0:3]
-        log.p_true[j] = st.p_G
+        p_mj[j] = qpos[0:3]
+        q_mj[j] = qpos[3:7]
         log.p_est[j] = world.p_est_G
-        log.euler[j] = st.euler
         log.compression[j] = world.tip_compression_m
-        log.segment[j] = seg[k]
         world.run_block(sps[k : k + every], relay[k : k + every])
+    log.p_ref[:] = sps[::every, 0:3]
+    log.segment[:] = seg[::every]
+    log.p_true[:] = ned_from_mj(p_mj)
+    for j in range(n_log):
+        log.euler[j] = euler_zyx_from_quat(ned_quat_from_mj(q_mj[j]))
     log.nails = list(world.nails)
     log.min_prop_clearance_m = world.min_prop_clearance_m
     log.prop_strike = world.prop_strike

@@ -30,7 +30,7 @@ from aeroroof.sim.environment import (
     aero_force,
     battery_step,
     ground_effect_gain,
-    rotor_surface_distance,
+    rotor_surface_distance_xyz,
     wind_step,
 )
 from aeroroof.sim.estimator import estimator_step, mocap_lost
@@ -136,11 +136,11 @@ def tick_record(
     dt = P.dt
     S.t = S.tick * dt
     state_ned_from_mj_nb(qpos, qvel, S.p, S.v, S.q, S.w)
-    R = np.empty((3, 3))
+    R = S.scratch33[0]
     matrix_from_quat_nb(S.q, R)
     estimator_step(P, S, nz, not mocap_lost(S.t, losses), R)
     # the controllers see the estimate only
-    rpy = np.empty(3)
+    rpy = S.scratch3[0]
     rpy_from_quat(S.q_hat, rpy)
     wind_step(P, S, nz, gusts)
     if S.armed == 1 and S.spool == 1:
@@ -152,21 +152,17 @@ def tick_record(
         _relax(S, rpy)
     mix(P, S)
     total = 0.0
-    c = np.empty(3)
-    d = np.empty(3)
-    for k in range(3):
-        d[k] = (
-            R[k, 0] * P.rotor_down_V[0] + R[k, 1] * P.rotor_down_V[1] + R[k, 2] * P.rotor_down_V[2]
-        )
+    dn = P.rotor_down_V
+    d0 = R[0, 0] * dn[0] + R[0, 1] * dn[1] + R[0, 2] * dn[2]
+    d1 = R[1, 0] * dn[0] + R[1, 1] * dn[1] + R[1, 2] * dn[2]
+    d2 = R[2, 0] * dn[0] + R[2, 1] * dn[1] + R[2, 2] * dn[2]
     for i in range(ctrl.shape[0]):
-        for k in range(3):
-            c[k] = (
-                S.p[k]
-                + R[k, 0] * P.rotor_V[i, 0]
-                + R[k, 1] * P.rotor_V[i, 1]
-                + R[k, 2] * P.rotor_V[i, 2]
-            )
-        gain = ground_effect_gain(P, rotor_surface_distance(P, c, d))
+        r = P.rotor_V[i]
+        c0 = S.p[0] + R[0, 0] * r[0] + R[0, 1] * r[1] + R[0, 2] * r[2]
+        c1 = S.p[1] + R[1, 0] * r[0] + R[1, 1] * r[1] + R[1, 2] * r[2]
+        c2 = S.p[2] + R[2, 0] * r[0] + R[2, 1] * r[1] + R[2, 2] * r[2]
+        h = rotor_surface_distance_xyz(P, c0, c1, c2, d0, d1, d2)
+        gain = ground_effect_gain(P, h)
         S.ge_gain[i] = gain
         thrust = (
             P.t_max * gain * actuator_to_thrust(S.actuator[i], P.expo_phys, P.u0_phys, P.u1_phys)

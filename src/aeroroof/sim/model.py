@@ -13,10 +13,15 @@ The scene: the ground plane; the deck on its hinge, a thin cylinder along the de
 edge (x_R = 0), which rests on two sawhorses (boxes from the ground up to the hinge, so the
 deck corner sits at the mission's ``roof.corner_G_m``; none when the corner is within
 SAWHORSE_MIN_HEIGHT_M of the ground); a take-off pad marker (visual only) at the take-off
-point. The sawhorses and the hinge are obstacles: they collide with the vehicle's hub and its
-propeller discs (an S1000 hitting the stand while approaching the eave), not with the feet
-(retracted in flight) or the tip. The propeller discs do not collide with the deck: a strike
-on the deck is detected geometrically (:mod:`aeroroof.sim.clearance`) and reported.
+point. The sawhorses are obstacles: they collide with the vehicle's rotor envelope, one flat
+cylinder around all eight propeller discs and the hub (an S1000 hitting the stand while
+approaching the eave; conservative between the discs, where the arms are, and one geom
+instead of nine: each geom costs ~0.1 us of kinematics and broad phase per physics step),
+not with the feet (retracted in flight) or the tip. The hinge is drawn but does not collide:
+it lies under the deck's edge, which the strike check already covers, and a disc-cylinder
+test at every step near the eave would cost more than the rest of the physics. The propeller
+discs do not collide with the deck: a strike on the deck is detected geometrically
+(:mod:`aeroroof.sim.clearance`) and reported.
 """
 
 from __future__ import annotations
@@ -56,11 +61,9 @@ SAWHORSE_MIN_HEIGHT_M = 0.05
 #: Take-off pad marker: radius and half thickness (m), visual only.
 PAD_RADIUS_M = 0.5
 PAD_HALF_THICKNESS_M = 0.001
-#: Vehicle hub (centre plate and electronics) as a cylinder: radius and half height (m).
-HUB_RADIUS_M = 0.15
-HUB_HALF_HEIGHT_M = 0.04
-#: Half thickness of a propeller-disc geom (m).
-PROP_DISC_HALF_THICKNESS_M = 0.005
+#: Half height of the rotor envelope (hub and propeller discs), a cylinder of radius arm +
+#: propeller radius in the rotor plane (m).
+ROTOR_ENVELOPE_HALF_HEIGHT_M = 0.04
 #: Noslip solver passes: remove the creep of MuJoCo's soft friction, so a tooltip that sticks
 #: (|F_t| < mu F_n) does not drift down a slope (the light tip makes the creep large).
 NOSLIP_ITERATIONS = 4
@@ -92,12 +95,10 @@ class SimModel:
         Unit tool axis in V, pointing out of the tip.
     tool_qpos : int
         qpos index of the tooltip compression (m, >= 0).
-    tip_geom, deck_geom, ground_geom, hinge_geom, pad_geom : int
-        Geom ids.
-    sawhorse_geoms, prop_geoms : tuple of int
-        Geom ids of the sawhorses (possibly none) and of the 8 propeller discs (motor order).
-    hub_geom : int
-        Geom id of the vehicle hub.
+    tip_geom, deck_geom, ground_geom, hinge_geom, pad_geom, envelope_geom : int
+        Geom ids (``envelope_geom``: the rotor envelope).
+    sawhorse_geoms : tuple of int
+        Geom ids of the sawhorses (possibly none).
     tip_body : int
         Body id of the tooltip.
     ground_z_G : float
@@ -116,9 +117,8 @@ class SimModel:
     ground_z_G: float
     hinge_geom: int = -1
     pad_geom: int = -1
-    hub_geom: int = -1
+    envelope_geom: int = -1
     sawhorse_geoms: tuple[int, ...] = ()
-    prop_geoms: tuple[int, ...] = ()
 
 
 def _rz(yaw: float) -> np.ndarray:
@@ -186,7 +186,7 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
     scene = [
         f'    <geom name="hinge" type="cylinder" size="{r_h:.12g}" '
         f'fromto="{_fmt(mj_from_ned(hinge_a_G))} {_fmt(mj_from_ned(hinge_b_G))}" '
-        f'contype="{OBSTACLE_BIT}" conaffinity="0"/>',
+        'contype="0" conaffinity="0"/>',
         f'    <geom name="takeoff_pad" type="cylinder" size="{PAD_RADIUS_M:g} '
         f'{PAD_HALF_THICKNESS_M:g}" pos="{_fmt(mj_from_ned(takeoff))}" contype="0" '
         'conaffinity="0" rgba="0.9 0.6 0.1 1"/>',
@@ -223,9 +223,11 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
         f'      <inertial pos="{_fmt(mj_body_from_frd(np.asarray(af.com_V_m)))}" '
         f'mass="{body_mass:.12g}" diaginertia="{_fmt(af.inertia_kg_m2)}"/>',
     ]
+    r_env = veh.arm_radius_m + veh.prop_radius_m
     lines.append(
-        f'      <geom name="hub" type="cylinder" size="{HUB_RADIUS_M:g} {HUB_HALF_HEIGHT_M:g}" '
-        f'contype="0" conaffinity="{OBSTACLE_BIT}" mass="0"/>'
+        f'      <geom name="rotor_envelope" type="cylinder" size="{r_env:.12g} '
+        f'{ROTOR_ENVELOPE_HALF_HEIGHT_M:g}" contype="0" conaffinity="{OBSTACLE_BIT}" mass="0" '
+        'rgba="0.2 0.2 0.2 0.2"/>'
     )
     for i, p in enumerate(feet):
         lines.append(
@@ -237,12 +239,7 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
             f'      <site name="rotor{i + 1}" pos="{_fmt(mj_body_from_frd(p))}" '
             f'zaxis="{_fmt(rotor_z_B)}" size="{veh.prop_radius_m:g} 0.005" type="cylinder"/>'
         )
-        lines.append(
-            f'      <geom name="prop{i + 1}" type="cylinder" pos="{_fmt(mj_body_from_frd(p))}" '
-            f'zaxis="{_fmt(rotor_z_B)}" size="{veh.prop_radius_m:g} '
-            f'{PROP_DISC_HALF_THICKNESS_M:g}" contype="0" conaffinity="{OBSTACLE_BIT}" '
-            'mass="0" rgba="0.2 0.2 0.2 0.3"/>'
-        )
+
     lines += [
         f'      <body name="tip" pos="{_fmt(mj_body_from_frd(tip_centre_V))}">',
         f'        <joint name="tool" type="slide" axis="{_fmt(mj_body_from_frd(-axis_V))}" '
@@ -293,9 +290,8 @@ def build_model(mission: MissionConfig, physics_hz: float | None = None) -> SimM
         ground_z_G=float(mission.guidance.takeoff_G_m[2]),
         hinge_geom=gid("hinge"),
         pad_geom=gid("takeoff_pad"),
-        hub_geom=gid("hub"),
+        envelope_geom=gid("rotor_envelope"),
         sawhorse_geoms=tuple(
             g for g in (gid(f"sawhorse{j}") for j in range(len(SAWHORSE_Y_FRACTIONS))) if g >= 0
         ),
-        prop_geoms=tuple(gid(f"prop{i + 1}") for i in range(8)),
     )

@@ -176,6 +176,10 @@ STATE_DTYPE = np.dtype(
         ("switch", "i8"),
         ("press_t0", "f8"),
         ("fire_ready", "i8"),
+        # scratch vectors of the tick (views into the record: no allocation per tick)
+        ("scratch3", "f8", (10, 3)),
+        ("scratch4", "f8", (4, 4)),
+        ("scratch33", "f8", (2, 3, 3)),
     ]
 )
 
