@@ -40,6 +40,12 @@ from aeroroof.mavlink.url import LinkUrl
 
 __all__ = ["FlyRun", "RelayKind", "fly_mission", "nail_hits_from_estimate", "write_fly_run"]
 
+LINK_FIRE_HOLD_MARGIN_S = 0.3
+"""Relay held this long beyond the tool's hold (s) over a link: the relay command and the
+switch reading cross the link with latency, so the executive's count of the press leads the
+nailgun's own by up to the round trip; without the margin a loaded link can end the press
+before the gun's 0.5 s are complete (seen at 10x speed-up on a busy 2-core machine)."""
+
 TLOG_NAME = "link.tlog"
 """The link's record in the run directory."""
 MAX_TIME_FACTOR = 3.0
@@ -114,7 +120,8 @@ def fly_mission(
     gpio_nailer
         The companion computer's nailer (opened by the caller, who also closes it).
     exec_config
-        Executive limits.
+        Executive limits; by default the relay is held :data:`LINK_FIRE_HOLD_MARGIN_S` beyond
+        the tool's hold time.
     tlog_path
         Where the link's ``.tlog`` goes.
     max_time_s
@@ -130,7 +137,8 @@ def fly_mission(
             ap.on_link_lost(lambda: gpio_nailer.set_relay(False))
         else:
             nailer = MavlinkNailer(ap)
-        execu = NailingExecutive(plan, ap, nailer, exec_config or ExecutiveConfig())
+        cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=LINK_FIRE_HOLD_MARGIN_S)
+        execu = NailingExecutive(plan, ap, nailer, cfg)
         limit = max_time_s if max_time_s is not None else MAX_TIME_FACTOR * plan.duration
         result = execu.run(limit)
     finally:
