@@ -171,7 +171,7 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
             continue
         if kind == "LOCAL_POSITION_NED":
             pos_rows.append([m.time_boot_ms * MS_TO_S, m.x, m.y, m.z, m.vx, m.vy, m.vz])
-            lag.append(t_log - m.time_boot_ms * MS_TO_S)
+            lag.append((t_log, m.time_boot_ms * MS_TO_S))
         elif kind == "ATTITUDE":
             att_rows.append([m.time_boot_ms * MS_TO_S, m.roll, m.pitch, m.yaw])
         elif kind == "POSITION_TARGET_LOCAL_NED":
@@ -180,7 +180,7 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
             kind == "HEARTBEAT" and m.autopilot != MAV_AUTOPILOT_INVALID and m.type != MAV_TYPE_GCS
         ):
             hb.append((t_log, m))
-    boot_offset = float(np.median(lag))
+    to_boot = _LogToBoot(np.asarray(lag, float))
     p = np.asarray(pos_rows, float)
     est = Stream(p[:, 0], {f"est_{k}": p[:, i + 1]
                            for i, k in enumerate(("x", "y", "z", "vx", "vy", "vz"))})  # fmt: skip
@@ -195,7 +195,7 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
         sp, skipped = _targets(tgt_rows)
         source = "POSITION_TARGET_LOCAL_NED"
     else:
-        sp, skipped = _targets([(t - boot_offset, m) for t, m in set_rows])
+        sp, skipped = _targets([(to_boot(t), m) for t, m in set_rows])
         source = "SET_POSITION_TARGET_LOCAL_NED"
     if skipped:
         notes.append(f"{skipped} {source} not in MAV_FRAME_LOCAL_NED ignored")
@@ -208,11 +208,34 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
     for t_log, m in hb:
         name = _mode_name(m)
         if name != last:
-            events.append({"t": t_log - boot_offset, "kind": "mode", "mode": name,
+            events.append({"t": to_boot(t_log), "kind": "mode", "mode": name,
                            "mode_num": int(m.custom_mode)})  # fmt: skip
             last = name
-    meta = {"packets": len(records), "boot_unix_time_s": boot_offset, "setpoints": source}
+    meta = {
+        "packets": len(records),
+        "boot_unix_time_s": -to_boot.offset / to_boot.rate,
+        "vehicle_clock_rate": to_boot.rate,
+        "setpoints": source,
+    }
     return FlightLog(path, LogFormat.TLOG, tel, tuple(events), tuple(notes), meta)
+
+
+class _LogToBoot:
+    """Map the tlog's wall-clock stamps (s) to the vehicle's boot clock (s): a least-squares
+    line through (stamp, time_boot_ms) of the vehicle's position messages, so a vehicle clock
+    running faster than the wall (a simulator at N x real time) or drifting is followed. With
+    one sample (or a constant stamp) the rate is 1 and only the offset is fitted."""
+
+    def __init__(self, pairs: np.ndarray) -> None:
+        t_log, t_boot = pairs[:, 0], pairs[:, 1]
+        if len(pairs) >= 2 and np.ptp(t_log) > 0.0:
+            self.rate, self.offset = (float(c) for c in np.polyfit(t_log, t_boot, 1))
+        else:
+            self.rate, self.offset = 1.0, float(np.median(t_boot - t_log))
+
+    def __call__(self, t_log: float) -> float:
+        return self.rate * t_log + self.offset
+
 
 
 def _targets(rows: list) -> tuple[Stream | None, int]:
