@@ -36,10 +36,8 @@ def test_gcs_setpoints_follow_a_fast_vehicle_clock(tmp_path):
     log_path.write_bytes(bytes(out))
     log = read_flight_log(log_path)
     tel = log.telemetry
-    assert (
-        log.meta["vehicle_clock_rate"] == np.float64(SPEEDUP)
-        or abs(log.meta["vehicle_clock_rate"] - SPEEDUP) < 1e-6
-    )
+    # time_boot_ms is whole milliseconds: the fitted rate is 10 to that resolution
+    assert abs(log.meta["vehicle_clock_rate"] - SPEEDUP) < 1e-4
     ok = np.isfinite(tel["sp_x"])
     assert ok.sum() > 150
     # held setpoint: the command in force at boot time t was sent at most one period earlier
