@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit
 
 from aeroroof.sim.frames import GRAVITY_M_S2
-from aeroroof.sim.nbmath import lpf_alpha, wrap_pi
+from aeroroof.sim.nbmath import lpf_alpha, matrix_from_quat_nb, wrap_pi
 
 __all__ = ["estimator_step", "mocap_lost"]
 
@@ -59,20 +59,6 @@ def mocap_lost(t: float, losses: np.ndarray) -> bool:
         if losses[k, 0] <= t < losses[k, 1]:
             return True
     return False
-
-
-@njit(cache=True, nogil=True)
-def _matrix_from_quat(q: np.ndarray, R: np.ndarray) -> None:
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    R[0, 1] = 2.0 * (x * y - w * z)
-    R[0, 2] = 2.0 * (x * z + w * y)
-    R[1, 0] = 2.0 * (x * y + w * z)
-    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    R[1, 2] = 2.0 * (y * z - w * x)
-    R[2, 0] = 2.0 * (x * z - w * y)
-    R[2, 1] = 2.0 * (y * z + w * x)
-    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
 
 
 @njit(cache=True, nogil=True)
@@ -140,7 +126,7 @@ def estimator_step(
         dt,
     )
     Rh = S.scratch33[1]
-    _matrix_from_quat(S.q_hat, Rh)
+    matrix_from_quat_nb(S.q_hat, Rh)
     fh = S.scratch3[4]
     for k in range(3):
         fh[k] = Rh[k, 0] * acc[0] + Rh[k, 1] * acc[1] + Rh[k, 2] * acc[2]

@@ -36,27 +36,12 @@ from aeroroof.sim.environment import (
 from aeroroof.sim.estimator import estimator_step, mocap_lost
 from aeroroof.sim.frames import force_mj_from_ned_nb, state_ned_from_mj_nb
 from aeroroof.sim.nailgun import nailgun_step
-from aeroroof.sim.nbmath import rpy_from_quat
+from aeroroof.sim.nbmath import matrix_from_quat_nb, rpy_from_quat
 
-__all__ = ["tick", "tick_record", "matrix_from_quat_nb"]
+__all__ = ["tick", "tick_record"]
 
 #: The land detector clears once the throttle exceeds this fraction of the hover throttle.
 LIFTOFF_THROTTLE_RATIO = 0.8
-
-
-@njit(cache=True, nogil=True)
-def matrix_from_quat_nb(q: np.ndarray, R: np.ndarray) -> None:
-    """Rotation matrix (3, 3) of a unit quaternion (w, x, y, z), in place."""
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    R[0, 1] = 2.0 * (x * y - w * z)
-    R[0, 2] = 2.0 * (x * z + w * y)
-    R[1, 0] = 2.0 * (x * y + w * z)
-    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    R[1, 2] = 2.0 * (y * z - w * x)
-    R[2, 0] = 2.0 * (x * z - w * y)
-    R[2, 1] = 2.0 * (y * z + w * x)
-    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
 
 
 @njit(cache=True, nogil=True)

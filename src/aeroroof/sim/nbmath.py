@@ -12,6 +12,7 @@ from numba import njit
 
 __all__ = [
     "lpf_alpha",
+    "matrix_from_quat_nb",
     "sqrt_controller",
     "input_shaping_angle",
     "quat_mul",
@@ -142,3 +143,18 @@ def rotvec_from_quat(q: np.ndarray, out: np.ndarray) -> None:
     else:
         k = 2.0 * math.atan2(n, w) / n
     out[0], out[1], out[2] = k * x, k * y, k * z
+
+
+@njit(cache=True, nogil=True)
+def matrix_from_quat_nb(q: np.ndarray, R: np.ndarray) -> None:
+    """Rotation matrix (3, 3) of a unit quaternion (w, x, y, z), in place."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    R[0, 1] = 2.0 * (x * y - w * z)
+    R[0, 2] = 2.0 * (x * z + w * y)
+    R[1, 0] = 2.0 * (x * y + w * z)
+    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    R[1, 2] = 2.0 * (y * z - w * x)
+    R[2, 0] = 2.0 * (x * z - w * y)
+    R[2, 1] = 2.0 * (y * z + w * x)
+    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
