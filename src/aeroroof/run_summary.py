@@ -15,8 +15,8 @@ __all__ = ["run_tables", "print_run_summary"]
 CM_PER_M = 100.0
 
 
-def _cm(x: float | None) -> str:
-    return "" if x is None or not math.isfinite(x) else f"{x * CM_PER_M:+.1f}"
+def _cm(x: float | None, missing: str = "") -> str:
+    return missing if x is None or not math.isfinite(x) else f"{x * CM_PER_M:+.1f}"
 
 
 def _num(x: float | None, scale: float) -> str:
@@ -47,11 +47,13 @@ def run_tables(summary: dict[str, Any], nails: list[NailResult]) -> tuple[Table,
     rows = [
         ("nails deployed / attempted / planned", " / ".join(str(c) for c in counts)),
         ("nails within the band", str(summary["nails_in_band"])),
-        ("mean e_h, e_v (cm)", f"{_cm(summary.get('e_h_mean'))}, {_cm(summary.get('e_v_mean'))}"),
-        ("largest |error| (cm)", _cm(summary.get("abs_err_max")).lstrip("+")),
+        ("mean e_h, e_v (cm)",
+         f"{_cm(summary.get('e_h_mean'), 'n/a')}, {_cm(summary.get('e_v_mean'), 'n/a')}"),
+        ("largest |error| (cm)", _cm(summary.get("abs_err_max"), "n/a").lstrip("+")),
         ("time per nail (s)", _num(summary.get("time_per_nail_s"), 1.0)),
         ("flight time (s)", _num(summary.get("flight_time_s"), 1.0)),
         ("final state", f"{summary['final_state']} ({summary['exit_reason']})"),
+        ("fault that started the abort", summary.get("abort_reason") or "none"),
         ("landed / armed", f"{summary['landed']} / {summary['armed']}"),
         ("min propeller clearance (cm)", _num(summary.get("min_prop_clearance_m"), CM_PER_M)
          + (" [red]STRIKE" if summary.get("prop_strike") else "")),
