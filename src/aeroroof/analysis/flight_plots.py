@@ -164,6 +164,11 @@ def plot_path_3d(
     flown = to_display(np.column_stack([tel[f"{pre}x"], tel[f"{pre}y"], tel[f"{pre}z"]]))
     ax.plot(*flown.T, color="tab:blue", lw=1.0, label="flown")
     pts.append(flown)
+    if "tip_xr" in tel:  # the tooltip as flown (simulation), from R to G
+        tip_R = np.column_stack([tel["tip_xr"], tel["tip_yr"], tel["tip_zr"]])
+        tip = to_display(T @ tip_R)
+        ax.plot(*tip.T, color="tab:green", lw=0.8, label="tooltip")
+        pts.append(tip)
     fired = [n for n in nails if n.fired]
     if fired:
         hits = to_display(T @ np.array([[n.x_a, n.y_a, 0.0] for n in fired]))
