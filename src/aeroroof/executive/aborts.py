@@ -1,0 +1,264 @@
+"""Fault reactions of the executive: abort paths, abort holds and the way to the ground.
+
+:func:`aeroroof.executive.faults.detect_fault` says which fault a tick shows; this module
+carries out its :class:`FaultOutcome` (the table in :mod:`aeroroof.executive.executive`):
+an abort retract (away from the roof, or a stop), an ABORT_HOLD whose end depends on its
+:class:`HoldPurpose`, a return to the hold waypoint, and a landing, either the plan's
+descent or, when the estimate is lost or touchdown does not come, the autopilot's LAND mode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aeroroof.executive.config import ExecutiveConfig
+from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor
+from aeroroof.executive.faults import FaultOutcome, detect_fault
+from aeroroof.executive.ledger import NailLedger
+from aeroroof.executive.machine import MissionMachine
+from aeroroof.executive.monitors import tracking_error
+from aeroroof.executive.paths import PlanIndex, stop_point
+from aeroroof.executive.protocols import Autopilot, FlightMode, Setpoint, VehicleState
+from aeroroof.executive.states import MissionState, Reason
+from aeroroof.guidance.segments import Segment, SegmentKind
+
+__all__ = ["NEAR_ROOF", "AbortHandler"]
+
+S = MissionState
+
+NEAR_ROOF = frozenset({S.APPROACH, S.CONTACT, S.FIRED, S.RETRACT})
+"""States in which an abort retracts to the safety point rather than stopping."""
+
+
+class AbortHandler:
+    """Reacts to faults and flies the abort states, ABORT_LAND and the end of LAND.
+
+    Parameters
+    ----------
+    index
+        Plan look-ups (safety points, hold waypoint, landing segment).
+    config
+        Limits and timings.
+    roof_n_G : ndarray, shape (3,)
+        Unit roof normal z_R in G, for the tracking check in APPROACH.
+    autopilot
+        Backend that takes LAND mode and the disarm.
+    machine, cursor, ledger
+        The executive's mission state, setpoint source and nail bookkeeping.
+
+    Attributes
+    ----------
+    hold_p : ndarray | None
+        Position held in ABORT_HOLD (G, m), shape (3,).
+    hold_purpose : HoldPurpose | None
+        Why the vehicle holds.
+    land_by_mode : bool
+        True once the autopilot's LAND mode has taken over the descent.
+    last_good_p : ndarray | None
+        Last position (G, m) with a healthy estimate, shape (3,).
+    """
+
+    def __init__(
+        self,
+        index: PlanIndex,
+        config: ExecutiveConfig,
+        roof_n_G: np.ndarray,
+        autopilot: Autopilot,
+        machine: MissionMachine,
+        cursor: PlanCursor,
+        ledger: NailLedger,
+    ) -> None:
+        self.index = index
+        self.config = config
+        self.roof_n_G = roof_n_G
+        self.autopilot = autopilot
+        self.machine = machine
+        self.cursor = cursor
+        self.ledger = ledger
+        self.hold_p: np.ndarray | None = None
+        self.hold_purpose: HoldPurpose | None = None
+        self._calm_since: float | None = None
+        self._gust_since: float | None = None
+        self._gust_resumes = 0
+        self.land_by_mode = False
+        self._land_mode_sent = False
+        self.last_good_p: np.ndarray | None = None
+
+    # ----------------------------------------------------------------------------- faults
+    def check(self, t: float, st: VehicleState, switch: bool) -> None:
+        """Detect a fault on this tick's readings and begin its outcome."""
+        s = self.machine.state
+        if self.land_by_mode or (s is S.ABORT_HOLD and self.hold_purpose is HoldPurpose.ESTIMATE):
+            return
+        fault, self._gust_since = detect_fault(
+            s, t, st, switch, self.cursor.last_sp, self.config, self.roof_n_G, self._gust_since
+        )
+        if fault is None:
+            return
+        outcome = fault.outcome
+        if outcome is FaultOutcome.HOLD_THEN_LAND_MODE:
+            self._lost(fault.reason, fault.detail, st)
+        elif outcome is FaultOutcome.RETRACT_HOLD_RETURN:
+            self.abort(fault.reason, fault.detail, st, Next(S.ABORT_HOLD, None, HoldPurpose.TILT))
+        elif outcome is FaultOutcome.RETRACT_RETURN:
+            self.abort(fault.reason, fault.detail, st, Next(S.ABORT_RETURN))
+        else:
+            self.abort(fault.reason, fault.detail, st, Next(S.ABORT_HOLD, None, HoldPurpose.GUST))
+
+    def note_estimate(self, st: VehicleState) -> None:
+        """Remember the position of a healthy estimate: where a lost estimate holds."""
+        if st.position_healthy:
+            self.last_good_p = np.array(st.p_G, float)
+
+    def abort(self, reason: Reason, detail: str, st: VehicleState, nxt: Next) -> None:
+        """Leave nominal flight: retract or stop from the actual state, then ``nxt``."""
+        m, cur = self.machine, self.cursor
+        if nxt.hold is not HoldPurpose.GUST:
+            m.nailing_enabled = False
+        m.note_abort(reason)
+        s = m.state
+        if nxt.state is S.ABORT_RETURN and s not in NEAR_ROOF:
+            self.start_return(st, reason, detail)
+            return
+        if s in NEAR_ROOF:
+            if s is S.RETRACT and cur.local is not None:
+                target = cur.local_end()
+            elif m.nail is not None:
+                target = self.index.safety_p[m.nail]
+            else:
+                target = stop_point(st.p_G, st.v_G, cur.a_max)
+            detail += "; retract to the safety point"
+        else:
+            target = stop_point(st.p_G, st.v_G, cur.a_max)
+            detail += "; stop"
+        cur.start_local(SegmentKind.RETRACT, st, target, S.ABORT_RETRACT, reason, detail, nxt)
+
+    def start_return(self, st: VehicleState, reason: Reason, detail: str) -> Setpoint:
+        """ABORT_RETURN from the estimated state to the hold waypoint, then ABORT_LAND."""
+        return self.cursor.start_local(
+            SegmentKind.RETURN,
+            st,
+            self.index.waypoint_p,
+            S.ABORT_RETURN,
+            reason,
+            detail,
+            Next(S.ABORT_LAND, self.index.land),
+        )
+
+    def _lost(self, reason: Reason, detail: str, st: VehicleState) -> None:
+        m = self.machine
+        m.nailing_enabled = False
+        m.note_abort(reason)
+        self.cursor.drop_local()
+        if self.last_good_p is not None:
+            self.hold_p = self.last_good_p.copy()
+        elif self.cursor.last_sp is not None:
+            self.hold_p = np.array(self.cursor.last_sp.p_G, float)
+        else:
+            self.hold_p = np.array(st.p_G, float)
+        self.hold_purpose = HoldPurpose.ESTIMATE
+        m.transition(S.ABORT_HOLD, reason, detail + "; hold the last good position")
+
+    # ----------------------------------------------------------------------------- holding
+    def enter_hold(self, p_G: np.ndarray, purpose: HoldPurpose | None) -> None:
+        """ABORT_HOLD at ``p_G`` (G, m), shape (3,), where the abort retract ended."""
+        self.hold_p = p_G
+        self.hold_purpose = purpose
+        self._calm_since = None
+        self.machine.transition(S.ABORT_HOLD, Reason.PLAN_SEGMENT_DONE)
+
+    def hold(self, t: float, st: VehicleState) -> Setpoint | None:
+        """One tick of ABORT_HOLD: hover, and end the hold as its purpose says."""
+        m = self.machine
+        assert self.hold_p is not None and m.t_enter is not None
+        c = self.config
+        sp = Setpoint(self.hold_p.copy(), np.zeros(3), np.zeros(3), self.cursor.plan.yaw)
+        held = t - m.t_enter
+        if self.hold_purpose is HoldPurpose.ESTIMATE:
+            if held >= c.estimate_loss_hold_s:
+                self.land_by_mode = True
+                m.transition(S.ABORT_LAND, Reason.HOLD_DONE, "LAND mode")
+                self.mode_land(st)
+                return None
+            return sp
+        if self.hold_purpose is HoldPurpose.TILT:
+            if held >= c.abort_hold_s:
+                return self.start_return(st, Reason.HOLD_DONE, f"held {held:.2f} s")
+            return sp
+        ep, ev = tracking_error(sp, st)
+        calm = (
+            ep <= c.settle_position_tol_m
+            and ev <= c.settle_velocity_tol_m_s
+            and st.tilt <= c.max_tilt
+        )
+        self._calm_since = (
+            (self._calm_since if self._calm_since is not None else t) if calm else None
+        )
+        if self._calm_since is not None and t - self._calm_since >= c.calm_s:
+            if self._gust_resumes < c.max_gust_resumes:
+                self._gust_resumes += 1
+                return self._resume_after_gust(st)
+            return self.start_return(
+                st, Reason.CALM, f"calm, but {c.max_gust_resumes} gust resumes used"
+            )
+        if held >= c.gust_hold_timeout_s:
+            return self.start_return(st, Reason.HOLD_TIMEOUT, f"not calm after {held:.2f} s")
+        return sp
+
+    def _resume_after_gust(self, st: VehicleState) -> Setpoint:
+        m, cur = self.machine, self.cursor
+        done = self.ledger.fired_or_given_up()
+        remaining = [i for i in self.index.nails if i not in done]
+        detail = f"calm for {self.config.calm_s} s"
+        if remaining and m.nailing_enabled:
+            j = remaining[0]
+            k = self.index.retry_resume[j]
+            m.nail = None
+            return cur.start_local(
+                SegmentKind.TRANSFER,
+                st,
+                self.index.safety_p[j],
+                S.TRANSFER,
+                Reason.CALM,
+                detail + f"; continue with nail {j}",
+                cur.next_in_plan(k),
+            )
+        m.nail = None
+        return cur.start_local(
+            SegmentKind.RETURN,
+            st,
+            self.index.waypoint_p,
+            S.RETURN,
+            Reason.CALM,
+            detail + "; no nails left",
+            Next(S.LAND, self.index.land),
+        )
+
+    # ----------------------------------------------------------------------------- landing
+    def landing(self, t: float, st: VehicleState, seg: Segment) -> Setpoint | None:
+        """At the end of the landing segment ``seg``: wait for touchdown, or LAND mode."""
+        cur = self.cursor
+        if cur.land_end_t is None:
+            cur.land_end_t = t
+        if st.landed:
+            self._finish_landed()
+            return None
+        if t - cur.land_end_t >= self.config.land_timeout_s:
+            self.land_by_mode = True
+            detail = f"no touchdown {self.config.land_timeout_s} s after the descent; LAND mode"
+            self.machine.transition(self.machine.state, Reason.LAND_TIMEOUT, detail)
+            self.mode_land(st)
+            return None
+        return cur.plan_setpoint(seg, seg.t_end)
+
+    def mode_land(self, st: VehicleState) -> None:
+        """Descend in the autopilot's LAND mode (asked until it accepts); finish on touchdown."""
+        if not self._land_mode_sent:
+            self._land_mode_sent = bool(self.autopilot.set_mode(FlightMode.LAND))
+        if st.landed:
+            self._finish_landed()
+
+    def _finish_landed(self) -> None:
+        self.autopilot.disarm()
+        to = S.DONE if self.machine.state is S.LAND else S.ABORTED
+        self.machine.transition(to, Reason.LANDED_DISARMED)

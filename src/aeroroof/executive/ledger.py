@@ -1,0 +1,94 @@
+"""Per-nail bookkeeping of a run: attempts, failures, fires (counted and reported), skips.
+
+The interlock counts a press to a fire; the nailer may also report fires of its own (a
+remote nailer, a press that completed its count on the tool). Both end up in the ledger, and a
+nail the nailer reported is never armed again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aeroroof.executive.protocols import FireEvent, Nailer
+from aeroroof.executive.record import NailFire
+from aeroroof.executive.states import FireSource
+
+__all__ = ["Attempt", "NailLedger"]
+
+
+@dataclass
+class Attempt:
+    """Contact bookkeeping of one approach."""
+
+    tip0_G: np.ndarray | None = None
+    pressed: bool = False
+    grace_start: float | None = None
+
+
+class NailLedger:
+    """What has happened to each nail so far.
+
+    Parameters
+    ----------
+    nails
+        The plan's nails in flying order.
+
+    Attributes
+    ----------
+    attempts : dict[int, int]
+        Nail -> approaches begun.
+    failures : dict[int, int]
+        Nail -> attempts that ended without a counted fire.
+    fires : list[NailFire]
+        Fires counted by the interlock or reported by the nailer, in order.
+    nailer_fires : list[FireEvent]
+        Fires the nailer reported, with the nail filled in from the armed nail if missing.
+    skipped : list[int]
+        Nails given up.
+    blocked : set[int]
+        Nails the nailer reported fired without a completed count: never armed again.
+    reported : set[int]
+        Nails the nailer reported fired.
+    armed_nail : int | None
+        Nail for which the relay was last closed.
+    attempt : Attempt
+        Contact bookkeeping of the approach under way.
+    """
+
+    def __init__(self, nails: tuple[int, ...]) -> None:
+        self.attempts: dict[int, int] = dict.fromkeys(nails, 0)
+        self.failures: dict[int, int] = dict.fromkeys(nails, 0)
+        self.fires: list[NailFire] = []
+        self.nailer_fires: list[FireEvent] = []
+        self.skipped: list[int] = []
+        self.blocked: set[int] = set()
+        self.reported: set[int] = set()
+        self.armed_nail: int | None = None
+        self.attempt = Attempt()
+
+    def begin_attempt(self, nail: int | None) -> None:
+        """Count an approach of ``nail`` and start fresh contact bookkeeping."""
+        if nail is not None:
+            self.attempts[nail] += 1
+        self.attempt = Attempt()
+
+    def record_fire(
+        self, nail: int, t: float, press_s: float, source: FireSource, p_G: np.ndarray
+    ) -> None:
+        """Record a fire of ``nail`` at clock ``t`` (s) with the vehicle at ``p_G`` (G, m)."""
+        p = np.array(p_G, float)
+        self.fires.append(NailFire(nail, t, press_s, self.attempts.get(nail, 0), source, p))
+
+    def fired_or_given_up(self) -> set[int]:
+        """Nails that are done: fired or skipped."""
+        return {f.nail for f in self.fires} | set(self.skipped)
+
+    def collect_reports(self, nailer: Nailer) -> None:
+        """Take the fires ``nailer`` reported since the last call."""
+        for ev in nailer.poll_fired():
+            nail = ev.nail if ev.nail is not None else self.armed_nail
+            self.nailer_fires.append(FireEvent(ev.t, nail))
+            if nail is not None:
+                self.reported.add(nail)

@@ -1,0 +1,223 @@
+"""The steps of one nail: APPROACH, CONTACT, FIRED, and the relay through the interlock.
+
+An approach follows the plan into the roof; the tooltip switch moves it to CONTACT, where
+the interlock counts the press to a fire. An attempt that ends without a counted fire (no
+contact by the window close, early contact, a press too short, tip slip) retracts from the
+vehicle's estimated state and retries the nail or skips it, as :class:`ExecutiveConfig`
+says. After a fire the executive retracts from the estimated state to the next safety point.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aeroroof.executive.config import ExecutiveConfig, FaultPolicy
+from aeroroof.executive.cursor import PlanCursor
+from aeroroof.executive.interlock import Interlock, InterlockInputs
+from aeroroof.executive.ledger import NailLedger
+from aeroroof.executive.machine import MissionMachine
+from aeroroof.executive.monitors import in_plane, tip_estimate_G
+from aeroroof.executive.paths import PlanIndex
+from aeroroof.executive.protocols import Setpoint, VehicleState
+from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
+from aeroroof.guidance.segments import Segment, SegmentKind
+
+__all__ = ["NailSteps"]
+
+S = MissionState
+
+
+class NailSteps:
+    """Steps the nailing states of the executive and drives the interlock.
+
+    Parameters
+    ----------
+    index
+        Plan look-ups (windows, safety points, where to resume).
+    config
+        Limits and policies.
+    hold_s
+        Press time the interlock counts to a fire (s).
+    interlock
+        The executive's interlock.
+    p_tip_V : ndarray, shape (3,)
+        Tooltip in the vehicle frame V (m).
+    roof_n_G : ndarray, shape (3,)
+        Unit roof normal z_R in G; tip slip is measured in the roof plane.
+    machine, cursor, ledger
+        The executive's mission state, setpoint source and nail bookkeeping.
+    """
+
+    def __init__(
+        self,
+        index: PlanIndex,
+        config: ExecutiveConfig,
+        hold_s: float,
+        interlock: Interlock,
+        p_tip_V: np.ndarray,
+        roof_n_G: np.ndarray,
+        machine: MissionMachine,
+        cursor: PlanCursor,
+        ledger: NailLedger,
+    ) -> None:
+        self.index = index
+        self.config = config
+        self.hold_s = hold_s
+        self.interlock = interlock
+        self.p_tip_V = p_tip_V
+        self.roof_n_G = roof_n_G
+        self.machine = machine
+        self.cursor = cursor
+        self.ledger = ledger
+
+    def step(
+        self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
+    ) -> Setpoint | None:
+        """One tick in APPROACH or CONTACT at plan time ``tau`` (s) of plan segment ``seg``."""
+        nail = self.machine.nail
+        if nail in self.ledger.reported and not self.pressing(nail):
+            return self.nailer_fired(st, "the nailer reported a fire and the press ended")
+        if self.machine.state is S.APPROACH:
+            return self._approach(t, st, switch, seg, tau)
+        return self._contact(t, st, switch, seg, tau)
+
+    def _approach(
+        self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
+    ) -> Setpoint | None:
+        nail = self.machine.nail
+        assert nail is not None
+        attempt = self.ledger.attempt
+        w = self.index.windows[nail]
+        if switch:
+            if tau < w.t_open:
+                detail = (
+                    f"switch pressed at plan time {tau:.3f} s before the window {w.t_open:.3f} s"
+                )
+                return self._failed_attempt(
+                    st, Reason.EARLY_CONTACT, detail, self.config.on_no_contact
+                )
+            attempt.pressed = True
+            # Slip is drift while pressed: measured from the start of each press.
+            attempt.tip0_G = tip_estimate_G(st, self.p_tip_V)
+            self.machine.transition(S.CONTACT, Reason.SWITCH_PRESSED, f"plan time {tau:.3f} s")
+            return self._contact(t, st, switch, seg, tau)
+        if tau >= seg.t_end:
+            if attempt.pressed:
+                reason, detail = Reason.PRESS_TOO_SHORT, f"press under {self.hold_s:.3f} s"
+            else:
+                reason, detail = (
+                    Reason.NO_CONTACT,
+                    f"no press by the window close {w.t_close:.3f} s",
+                )
+            return self._failed_attempt(st, reason, detail, self.config.on_no_contact)
+        return self.cursor.plan_setpoint(seg, tau)
+
+    def _contact(
+        self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
+    ) -> Setpoint | None:
+        c = self.config
+        if not switch:
+            self.machine.transition(S.APPROACH, Reason.SWITCH_RELEASED)
+            return self._approach(t, st, switch, seg, tau)
+        attempt = self.ledger.attempt
+        assert attempt.tip0_G is not None
+        drift = tip_estimate_G(st, self.p_tip_V) - attempt.tip0_G
+        slip = float(np.linalg.norm(in_plane(drift, self.roof_n_G)))
+        if slip > c.slip_limit_m:
+            detail = f"tip drift {slip:.4f} m in the roof plane > {c.slip_limit_m} m"
+            return self._failed_attempt(st, Reason.TIP_SLIP, detail, c.on_slip)
+        if tau > seg.t_end:
+            # The press may complete after the approach's end: the setpoint waits there.
+            if attempt.grace_start is None:
+                attempt.grace_start = t
+            tau = self.cursor.hold_at_end(t, seg)
+            if t - attempt.grace_start >= c.press_grace_s:
+                detail = f"press not complete {c.press_grace_s} s after the window close"
+                return self._failed_attempt(st, Reason.PRESS_TOO_SHORT, detail, c.on_no_contact)
+        return self.cursor.plan_setpoint(seg, tau)
+
+    def _failed_attempt(
+        self, st: VehicleState, reason: Reason, detail: str, policy: FaultPolicy
+    ) -> Setpoint | None:
+        """Retract from the actual state after a nail attempt without a counted fire."""
+        i = self.machine.nail
+        assert i is not None
+        book = self.ledger
+        if i in book.reported:
+            return self.nailer_fired(st, f"{reason.value}: {detail}")
+        book.failures[i] += 1
+        if policy is FaultPolicy.RETRY and book.failures[i] < self.config.max_attempts_per_nail:
+            target, k = self.index.safety_p[i], self.index.retry_resume[i]
+            detail += f"; retry (attempt {book.failures[i] + 1})"
+        else:
+            book.skipped.append(i)
+            target, k = self.index.next_p[i], self.index.next_resume[i]
+            detail += "; skip"
+        nxt = self.cursor.next_in_plan(k)
+        return self.cursor.start_local(
+            SegmentKind.RETRACT, st, target, S.RETRACT, reason, detail, nxt
+        )
+
+    def pressing(self, nail: int | None) -> bool:
+        """Whether the relay is closed for a press of ``nail``."""
+        m = self.interlock.memory
+        return m.relay_closed and m.press_nail == nail
+
+    def nailer_fired(self, st: VehicleState, detail: str) -> Setpoint | None:
+        """The nailer reported a fire the count did not complete: never arm the nail again."""
+        i = self.machine.nail
+        assert i is not None
+        self.ledger.blocked.add(i)
+        self.ledger.record_fire(
+            i, self.machine.t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT, st.p_G
+        )
+        self.machine.transition(S.FIRED, Reason.NAILER_REPORTED_FIRE, detail)
+        return self.cursor.last_sp
+
+    def retract_after_fire(self, st: VehicleState) -> Setpoint:
+        """Leave FIRED: retract from the estimated state to the next safety point."""
+        i = self.machine.nail
+        assert i is not None
+        k = self.index.next_resume[i]
+        return self.cursor.start_local(
+            SegmentKind.RETRACT,
+            st,
+            self.index.next_p[i],
+            S.RETRACT,
+            Reason.RETRACT_AFTER_FIRE,
+            "from the estimated state",
+            self.cursor.next_in_plan(k),
+        )
+
+    def update_interlock(self, t: float, st: VehicleState, switch: bool) -> bool:
+        """Step the interlock on this tick's readings; returns the relay command."""
+        m, book = self.machine, self.ledger
+        nail = m.nail
+        w = self.index.windows.get(nail) if nail is not None else None
+        tau = self.cursor.tau
+        in_window = w is not None and m.state in NAILING_STATES and w.t_open <= tau <= w.t_close
+        relay = self.interlock.update(
+            InterlockInputs(
+                t=t,
+                state=m.state,
+                nail=nail,
+                switch_pressed=switch,
+                tilt=st.tilt,
+                estimate_healthy=bool(st.position_healthy),
+                in_window=in_window,
+                # A reported fire blocks every later press of the nail; a press under way may
+                # still complete its count.
+                nail_fired=nail in book.blocked
+                or (nail in book.reported and not self.pressing(nail)),
+                nailing_enabled=m.nailing_enabled,
+            )
+        )
+        if relay:
+            book.armed_nail = nail
+        d = self.interlock.last
+        if d.fired_nail is not None:
+            book.record_fire(d.fired_nail, t, d.press_held_s, FireSource.INTERLOCK_COUNT, st.p_G)
+            if m.state in NAILING_STATES:
+                detail = f"press {d.press_held_s:.3f} s >= {self.hold_s:.3f} s"
+                m.transition(S.FIRED, Reason.NAIL_FIRED, detail)
+        return relay
