@@ -1,0 +1,221 @@
+"""What the served vehicle does on its own, as ArduPilot Copter: modes, arming, relay, failsafe.
+
+:class:`SitlCopter` holds the vehicle-side state the MAVLink endpoint keeps between ticks (the
+latest :class:`VehicleState`, the GUIDED target, the GCS failsafe latch, the fire count, the
+event record) and applies Copter's rules to commands: arming checks, mode changes (GUIDED only
+with a healthy position), takeoff only armed in GUIDED, and the nailer relay closed only armed
+in GUIDED outside the failsafe. The vehicle opens the relay itself when it is disarmed, leaves
+GUIDED or enters the GCS failsafe (heartbeats from SYSID_MYGCS missing for FS_GCS_TIMEOUT).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from aeroroof.executive.protocols import Autopilot, FlightMode, Nailer, VehicleState
+from aeroroof.mavlink.ardupilot import ARMABLE_MODES, flight_mode_from_number, mavlink2
+from aeroroof.mavlink.params import FsGcsAction, ParamStore
+from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent
+from aeroroof.mavlink.sitl_guided import GuidedTarget, advance_guided, guided_target_from_message
+from aeroroof.mavlink.vehicle_messages import NailerReport
+
+__all__ = ["FORCE_MAGIC", "SitlCopter"]
+
+M = mavlink2
+FORCE_MAGIC = 21196
+"""param2 of MAV_CMD_COMPONENT_ARM_DISARM that skips checks (ArduPilot's magic number)."""
+_STATUSTEXT_LEN = 50
+"""Length of STATUSTEXT.text (chars)."""
+
+
+class SitlCopter:
+    """Copter's vehicle-side rules around ``autopilot`` and ``nailer``.
+
+    Parameters
+    ----------
+    autopilot, nailer
+        The vehicle.
+    params
+        Parameter store (ARMING_CHECK, GUID_TIMEOUT, FS_GCS_*, RELAY_PIN_NAIL, SYSID_MYGCS).
+    config
+        Serving parameters (the arming battery threshold).
+    broadcast
+        Sends a message to every peer (for STATUSTEXT).
+
+    Attributes
+    ----------
+    st : VehicleState
+        The vehicle state at the last tick or command.
+    guided : GuidedTarget or None
+        The GUIDED target being followed.
+    failsafe : bool
+        The GCS failsafe has triggered (cleared by arming).
+    fires : int
+        Nailer fires seen so far.
+    events : list of SitlEvent
+        What the vehicle did.
+    """
+
+    def __init__(
+        self,
+        autopilot: Autopilot,
+        nailer: Nailer,
+        params: ParamStore,
+        config: SitlConfig,
+        broadcast: Callable[[mavlink2.MAVLink_message], None],
+    ) -> None:
+        self.ap = autopilot
+        self.nailer = nailer
+        self.params = params
+        self.config = config
+        self._broadcast = broadcast
+        self.guided: GuidedTarget | None = None
+        self._last_gcs_hb_t: float | None = None
+        self.failsafe = False
+        self.fires = 0
+        self.events: list[SitlEvent] = []
+        self.st: VehicleState = autopilot.state()
+        self._last_mode = self.st.mode
+
+    # ------------------------------------------------------------------ records
+    def event(self, kind: str, detail: str = "") -> None:
+        """Record an event at the current vehicle time."""
+        self.events.append(SitlEvent(self.ap.time_s(), time.monotonic(), kind, detail))
+
+    def statustext(self, severity: int, text: str) -> None:
+        """Record ``text`` and send it to every peer as STATUSTEXT."""
+        self.event("statustext", text)
+        self._broadcast(M.MAVLink_statustext_message(severity, text.encode()[:_STATUSTEXT_LEN]))
+
+    def report(self) -> NailerReport:
+        """The nailer's state for NAMED_VALUE_INT and RELAY_STATUS."""
+        return NailerReport(self.nailer.switch_pressed(), self.nailer.relay_closed(), self.fires)
+
+    def relay_pin(self) -> int:
+        """RELAY_PIN_NAIL: the relay instance that drives the nailer."""
+        return int(self.params.get("RELAY_PIN_NAIL") or 0)
+
+    def _guid_timeout_s(self) -> float:
+        return float(self.params.get("GUID_TIMEOUT") or 0.0)
+
+    # ------------------------------------------------------------------ the tick
+    def hold_guided(self, t: float) -> None:
+        """Before a tick at vehicle time ``t`` (s): send the advanced GUIDED target."""
+        if self.st.mode is FlightMode.GUIDED and self.guided is not None:
+            self.ap.send_setpoint(advance_guided(self.guided, t, self._guid_timeout_s()))
+
+    def after_tick(self, t: float) -> VehicleState:
+        """After a tick ending at vehicle time ``t`` (s): new state, failsafe, relay interlock."""
+        self.fires += len(self.nailer.poll_fired())
+        self.st = st = self.ap.state()
+        if st.mode is not self._last_mode:
+            self.event("mode", f"{self._last_mode.value} -> {st.mode.value}")
+            if st.mode is not FlightMode.GUIDED:
+                self.guided = None
+            self._last_mode = st.mode
+        self._gcs_failsafe(t, st)
+        if self.nailer.relay_closed() and (not st.armed or st.mode is not FlightMode.GUIDED):
+            self.nailer.set_relay(False)
+            self.event("relay", "open: not armed in GUIDED")
+        return st
+
+    def gcs_heartbeat(self, src_system: int) -> None:
+        """A HEARTBEAT from ``src_system``: it feeds the failsafe when it is SYSID_MYGCS."""
+        if src_system == int(self.params.get("SYSID_MYGCS") or 0):
+            self._last_gcs_hb_t = self.ap.time_s()
+
+    def _gcs_failsafe(self, t: float, st: VehicleState) -> None:
+        action = int(self.params.get("FS_GCS_ENABLE") or 0)
+        timeout = float(self.params.get("FS_GCS_TIMEOUT") or 0.0)
+        last = self._last_gcs_hb_t
+        if self.failsafe or action == FsGcsAction.DISABLED or last is None or not st.armed:
+            return
+        if t - last <= timeout:
+            return
+        self.failsafe = True
+        self.nailer.set_relay(False)
+        self.event("gcs_failsafe", f"no GCS heartbeat for {t - last:.3f} s; relay open")
+        mode = FlightMode.LAND if action == FsGcsAction.LAND or st.landed else FlightMode.RTL
+        if self.ap.set_mode(mode):
+            self.event("mode_command", f"failsafe {mode.value}")
+        self.statustext(M.MAV_SEVERITY_CRITICAL, f"GCS Failsafe: {mode.value}")
+
+    # ------------------------------------------------------------------ commands
+    def position_target(self, msg: mavlink2.MAVLink_message) -> None:
+        """SET_POSITION_TARGET_LOCAL_NED: follow it when in GUIDED (else ignore it)."""
+        target = guided_target_from_message(msg, self.st, self.ap.time_s(), self._guid_timeout_s())
+        if target is not None:
+            self.guided = target
+
+    def set_mode(self, number: int) -> int:
+        """Change to the Copter custom mode ``number``; the MAV_RESULT."""
+        mode = flight_mode_from_number(number)
+        if mode is None:
+            return M.MAV_RESULT_UNSUPPORTED
+        if mode is FlightMode.GUIDED and not self.st.position_healthy:
+            return M.MAV_RESULT_FAILED
+        ok = self.ap.set_mode(mode)
+        if ok:
+            self.event("mode_command", mode.value)
+            if mode is FlightMode.GUIDED:
+                self.guided = None
+            self.st = self.ap.state()
+        return M.MAV_RESULT_ACCEPTED if ok else M.MAV_RESULT_FAILED
+
+    def arm_checks(self) -> str | None:
+        """Why arming is refused (None: the checks pass or ARMING_CHECK is 0)."""
+        st = self.st
+        if int(self.params.get("ARMING_CHECK") or 0) == 0:
+            return None
+        if st.mode not in ARMABLE_MODES:
+            return f"Arm: mode {st.mode.value} not armable"
+        if not st.position_healthy and st.mode is not FlightMode.STABILIZE:
+            return "Arm: position estimate unhealthy"
+        if st.battery_fraction < self.config.min_battery_fraction:
+            return (
+                f"Arm: battery {st.battery_fraction:.2f} below {self.config.min_battery_fraction}"
+            )
+        return None
+
+    def arm_disarm(self, p: list[float]) -> int:
+        """MAV_CMD_COMPONENT_ARM_DISARM with params ``p`` (param1..7); the MAV_RESULT."""
+        forced = int(p[1]) == FORCE_MAGIC
+        if p[0] >= 1.0:
+            if self.st.armed:
+                return M.MAV_RESULT_ACCEPTED
+            why = None if forced else self.arm_checks()
+            if why is None and self.ap.arm():
+                self.failsafe = False
+                self.event("armed")
+                self.st = self.ap.state()
+                return M.MAV_RESULT_ACCEPTED
+            self.statustext(M.MAV_SEVERITY_CRITICAL, why or "Arm: refused by the vehicle")
+            return M.MAV_RESULT_FAILED
+        if not self.st.landed and not forced:
+            self.statustext(M.MAV_SEVERITY_WARNING, "Disarm: vehicle in the air")
+            return M.MAV_RESULT_FAILED
+        self.nailer.set_relay(False)
+        self.ap.disarm()
+        self.event("disarmed")
+        self.st = self.ap.state()
+        return M.MAV_RESULT_ACCEPTED
+
+    def takeoff(self, altitude_m: float) -> int:
+        """MAV_CMD_NAV_TAKEOFF to ``altitude_m`` (m), only armed in GUIDED; the MAV_RESULT."""
+        ok = self.st.armed and self.st.mode is FlightMode.GUIDED and self.ap.takeoff(altitude_m)
+        if ok:
+            self.event("takeoff", f"{altitude_m:.3f} m")
+        return M.MAV_RESULT_ACCEPTED if ok else M.MAV_RESULT_FAILED
+
+    def relay(self, instance: int, closed: bool) -> int:
+        """MAV_CMD_DO_SET_RELAY: only RELAY_PIN_NAIL, closed only armed in GUIDED, no failsafe."""
+        if instance != self.relay_pin():
+            return M.MAV_RESULT_DENIED
+        st = self.st
+        if closed and (not st.armed or st.mode is not FlightMode.GUIDED or self.failsafe):
+            return M.MAV_RESULT_TEMPORARILY_REJECTED
+        if closed != self.nailer.relay_closed():
+            self.event("relay", "closed" if closed else "open")
+        self.nailer.set_relay(closed)
+        return M.MAV_RESULT_ACCEPTED
