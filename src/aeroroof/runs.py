@@ -178,20 +178,25 @@ class _RecordingAutopilot:
 
 @dataclass
 class SimRun:
-    """Everything a simulated flight produced."""
+    """Everything a flight produced, simulated or (with the simulator-only fields None) real.
+
+    ``extra`` adds or overrides summary.json fields (a real flight's ``backend``, link URL,
+    ...); ``extra_events`` are JSON-ready events (with ``t``) merged into events.jsonl.
+    """
 
     mission: MissionConfig
     plan: MissionPlan
     result: ExecutiveResult
     telemetry: dict[str, np.ndarray]
     nails: list[NailResult]
-    seed: int
-    gains: str
-    wind: WindConfig
-    min_prop_clearance_m: float
-    prop_strike: bool
+    seed: int | None
+    gains: str | None
+    wind: WindConfig | None
+    min_prop_clearance_m: float | None
+    prop_strike: bool | None
     faults: tuple[Fault, ...] = ()
     extra: dict[str, Any] = field(default_factory=dict)
+    extra_events: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def summary(self) -> dict[str, Any]:
@@ -322,7 +327,7 @@ def summary_of(run: SimRun) -> dict[str, Any]:
         "slope_deg": run.mission.roof.slope_deg,
         "seed": run.seed,
         "gains": run.gains,
-        "wind": run.wind.model_dump(mode="json"),
+        "wind": None if run.wind is None else run.wind.model_dump(mode="json"),
         "faults": [f.__dict__ for f in run.faults],
         "nails_planned": run.plan.nail_count,
         "nails_attempted": attempted,
@@ -338,7 +343,9 @@ def summary_of(run: SimRun) -> dict[str, Any]:
         "planned_duration_s": run.plan.duration,
         "min_prop_clearance_m": run.min_prop_clearance_m,
         "prop_strike": run.prop_strike,
+        "backend": "sim",
         **errs,
+        **run.extra,
     }
 
 
@@ -373,6 +380,7 @@ def write_run(run: SimRun, out: Path, plots: bool = True) -> dict[str, Path]:
     }
     write_telemetry_parquet(run.telemetry, paths["telemetry"])
     events = [{**e, "kind": e.get("type", "event")} for e in run.result.events()]
+    events = sorted(events + list(run.extra_events), key=lambda e: e["t"])  # stable
     write_events_jsonl(events, paths["events"])
     write_nails_csv(run.nails, paths["nails"])
     paths["summary"].write_text(json.dumps(_jsonable(summary_of(run)), indent=2) + "\n")
@@ -387,10 +395,8 @@ def write_run(run: SimRun, out: Path, plots: bool = True) -> dict[str, Path]:
             plot_tracking,
         )
 
-        title = (
-            f"{run.mission.name}: slope {run.mission.roof.slope_deg:g} deg, gains {run.gains}, "
-            f"seed {run.seed}"
-        )
+        how = "flown" if run.seed is None else f"gains {run.gains}, seed {run.seed}"
+        title = f"{run.mission.name}: slope {run.mission.roof.slope_deg:g} deg, {how}"
         paths["tracking"] = out / "tracking.png"
         plot_tracking(run.telemetry, paths["tracking"], title=title)
         paths["nails_plot"] = out / "nails.png"

@@ -14,8 +14,6 @@ into the roof frame.
 
 from __future__ import annotations
 
-import json
-import math
 from dataclasses import asdict, dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -25,7 +23,6 @@ import numpy as np
 
 from aeroroof.analysis.errors import NailHitR, NailResult, nail_results
 from aeroroof.config.models import MissionConfig
-from aeroroof.config.sim import WindConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
 from aeroroof.executive.protocols import Nailer
@@ -167,37 +164,31 @@ def write_fly_run(run: FlyRun, out: Path, plots: bool = True) -> dict[str, Path]
     """
     from aeroroof.runs import SimRun, write_run
 
-    sim_like = SimRun(
+    link_events = [
+        {"t": e.vehicle_s, "type": "link", "kind": e.kind, "nail": None, **asdict(e)}
+        for e in run.link_events
+    ]
+    as_run = SimRun(
         mission=run.mission,
         plan=run.plan,
         result=run.result,
         telemetry=run.result.telemetry_columns(),
         nails=run.nails,
-        seed=-1,
-        gains="vehicle",
-        wind=WindConfig(),
-        min_prop_clearance_m=math.nan,
-        prop_strike=False,
-    )
-    paths = write_run(sim_like, out, plots=plots)
-    summary = json.loads(paths["summary"].read_text())
-    summary.update(
         seed=None,
         gains=None,
         wind=None,
         min_prop_clearance_m=None,
         prop_strike=None,
-        backend="mavlink",
-        connect=run.url,
-        relay=run.relay.value,
-        signed=run.signed,
-        tlog=TLOG_NAME if run.tlog_path is not None else None,
+        extra={
+            "backend": "mavlink",
+            "connect": run.url,
+            "relay": run.relay.value,
+            "signed": run.signed,
+            "tlog": TLOG_NAME if run.tlog_path is not None else None,
+        },
+        extra_events=link_events,
     )
-    paths["summary"].write_text(json.dumps(summary, indent=2) + "\n")
-    with paths["events"].open("a") as f:
-        for e in run.link_events:
-            row = {"t": e.vehicle_s, "type": "link", "kind": e.kind, "nail": None, **asdict(e)}
-            f.write(json.dumps(row) + "\n")
+    paths = write_run(as_run, out, plots=plots)
     if run.tlog_path is not None:
         paths["tlog"] = run.tlog_path
     return paths
