@@ -19,6 +19,8 @@ EXIT_USAGE = 2
 PROGRESS_STEP_S = 0.5
 """Sim time between progress-bar updates (s)."""
 GAIN_SETS = ("set1", "set2")
+PIPE_WIDTH = 160
+"""Console width when stdout is not a terminal (characters)."""
 
 DESCRIPTION = """\
 aeroroof: plan, simulate and fly autonomous roof-nailing missions for a nailgun-equipped
@@ -245,7 +247,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code (2 for bad input, with one message, no traceback)."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    console = Console()
+    # Tables are wide; when the output is a file or a pipe (logs, CI) do not squeeze them to
+    # 80 columns.
+    console = Console() if sys.stdout.isatty() else Console(width=PIPE_WIDTH)
     if args.command is None:
         parser.print_help()
         return EXIT_USAGE

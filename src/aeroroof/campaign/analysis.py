@@ -12,7 +12,9 @@ import pandas as pd
 
 __all__ = ["GROUP_COLUMNS", "group_stats", "stats_by_slope"]
 
-GROUP_COLUMNS = ("slope_deg", "gains", "wind", "mount_angle_deg", "guidance", "stage")
+GROUP_COLUMNS = (
+    "slope_deg", "gains", "wind", "mount_angle_deg", "guidance", "condition_key", "stage",
+)  # fmt: skip
 
 
 def _err_stats(x: pd.Series, name: str) -> dict[str, float]:

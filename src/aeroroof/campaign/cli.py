@@ -79,9 +79,7 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
     return 0
 
 
-def finish_campaign(
-    records: dict, out: Path, console: Console | None = None
-) -> None:
+def finish_campaign(records: dict, out: Path, console: Console | None = None) -> None:
     """Tables, statistics, plots, the report and the summary table of a finished campaign."""
     from aeroroof.campaign.analysis import group_stats
     from aeroroof.campaign.store import tables_from_records, write_tables
@@ -97,16 +95,18 @@ def finish_campaign(
     if console is None:
         return
     t = Table(title="per condition and test (errors in cm, fired nails)")
-    for col in ("slope", "gains", "wind", "test", "n", "deploy", "band",
-                "e_h med", "e_v med", "e_v bias", "e_v IQR"):  # fmt: skip
+    t.add_column("condition", no_wrap=True)
+    for col in ("test", "flights", "deployed", "in band", "e_h med", "e_v med", "e_v bias",
+                "e_v IQR"):  # fmt: skip
         t.add_column(col, justify="right", no_wrap=True)
+    labels = tables["flights"].groupby("condition_key")["condition"].first()
 
     def cm(x: float) -> str:
         return "" if not math.isfinite(x) else f"{x * CM:+.1f}"
 
     for _, r in stats.iterrows():
         t.add_row(
-            f"{r['slope_deg']:g}", str(r["gains"]), str(r["wind"]), str(r["stage"]),
+            labels[r["condition_key"]], str(r["stage"]),
             str(r["flights"]), f"{r['deployment_rate']:.0%}", f"{r['within_band_rate']:.0%}",
             cm(r["e_h_median"]), cm(r["e_v_median"]), cm(r["e_v_bias"]), cm(r["e_v_iqr"]),
         )  # fmt: skip
