@@ -24,6 +24,29 @@
 #    Roll/pitch rate P 0.55, D 0.018 and angle P 8 stiffen the vehicle against the pitch kick
 #    of the contact rebound that drags the tip down the slope: nail error at 30 deg 1.0/1.8 cm
 #    (was 2.4/3.3 cm); 0.65 gains little more and eats into the motor-lag phase margin.
+# 45 deg limitation (set2 deploys 0/4 nails at 45 deg, 4/4 at 0/15/30, with every guidance
+# variant tried): not the geometry and not a bouncing tip, but the direction of the press.
+# Pressed, the tip sits at the friction cone's edge (|F_t| / F_n = mu = 0.7, F_n 15-23 N) and
+# slides down the slope (3-7 cm per approach), so the switch chatters and never stays closed
+# 0.55 s. A vertical push gives |F_t| / F_n = tan(alpha): 0.58 < mu at 30 deg (sticks), 1.0 > mu
+# at 45 deg, where the push on the roof must lean >= alpha - atan(mu) = 10 deg from vertical
+# towards the deck. The vehicle could do it: the static balance (aeroroof.sim.scenarios) for F_n
+# = 22 N (0.9 k c) needs pitch -6.2 deg at the cone's edge or -13.8 deg pushing along the normal
+# (thrust 64-76 N of 220 N, rotors 5-11 N); a pure-normal press reaches ~44 N at ANGLE_MAX. But
+# the controller leans only to pitch -5..-6 deg (commanded -8): the vehicle cannot accelerate
+# against the deck, so PSC_ACCZ_I winds the thrust down ~20 N/s while PSC_VELXY_I adds ~2.6 N/s
+# of forward push through a lagging lean, and the push stays ~10 deg from vertical. (Deck ground
+# effect is small: gain <= 1.04, one rotor, late in the press.) A retune that fixes 45 deg was
+# found but is not adopted: PSC_ACCZ_I 0.2, PSC_VELXY_I 2.0, PSC_VELXY_D 1.5 (the D term leans
+# into the deck when the contact stops the vehicle) press at 17-20 deg from vertical (|F_t| /
+# F_n ~0.5) and give 4/4 nails in the band at 0/15/30/45 deg (calm, seeds 0/5; nail error <= 0.8
+# cm at 45 deg), but the slower vertical wind-up re-presses ~0.7 s later after the contact
+# bounce at 0-30 deg (first-approach relay window missed in
+# tests/integration/test_sim_contact.py) and two fault scenarios of
+# tests/integration/test_faults_sim.py change outcome (no tip_slip at mu 0.15; no gust hold for
+# the 12 m/s gust). Every variant that re-pressed in time (ACCZ_I 0.7-1.0, or 0.3 with ACCZ_P
+# 1.0) gave 0/4 at 45 deg again, and VELXY_I 3.0 makes the BRAKE stop ring (0.07 m/s after 6 s):
+# no point of a small grid over ACCZ_P/I, VELXY_I/D, POSZ_P, VELZ_P did both.
 PSC_POSXY_P: 1.5  # set1: 1.0
 PSC_VELXY_P: 2.5  # set1: 2.0
 PSC_VELXY_I: 1.0
