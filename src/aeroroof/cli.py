@@ -11,6 +11,7 @@ from rich.console import Console
 
 from aeroroof import __version__
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
+from aeroroof.config.sim import BUNDLED_GAIN_SETS
 
 __all__ = ["build_parser", "main"]
 
@@ -18,7 +19,6 @@ EXIT_USAGE = 2
 """Exit code for bad input (argparse's convention)."""
 PROGRESS_STEP_S = 0.5
 """Sim time between progress-bar updates (s)."""
-GAIN_SETS = ("set1", "set2")
 PIPE_WIDTH = 160
 """Console width when stdout is not a terminal (characters)."""
 
@@ -199,8 +199,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_mission_args(p)
     p.add_argument("--seed", type=int, default=0, help="seed of sensor noise and turbulence")
     p.add_argument(
-        "--gains", choices=GAIN_SETS, default="set2",
-        help="controller gains: set1 = ArduPilot defaults, set2 = tuned for this vehicle",
+        "--gains", choices=BUNDLED_GAIN_SETS, default="set2",
+        help="controller gains: set1 = ArduPilot defaults, set2 = tuned for this vehicle "
+        "(default), steep = set2 rebalanced to press into 45 deg roofs",
     )  # fmt: skip
     p.add_argument(
         "--wind",

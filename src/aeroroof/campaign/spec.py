@@ -23,6 +23,7 @@ from pydantic import Field, ValidationError, model_validator
 
 from aeroroof.config.loader import ConfigError, format_validation_error
 from aeroroof.config.models import Frozen
+from aeroroof.config.sim import BUNDLED_GAIN_SETS
 
 __all__ = [
     "BUILTIN_CAMPAIGNS",
@@ -48,7 +49,9 @@ class Matrix(Frozen):
     """The factors; the campaign flies their full cross product."""
 
     slope_deg: list[float] = Field([30.0], min_length=1, description="roof slopes (deg)")
-    gains: list[str] = Field(["set2"], min_length=1, description="gain sets (set1, set2)")
+    gains: list[str] = Field(
+        ["set2"], min_length=1, description=f"gain sets ({', '.join(BUNDLED_GAIN_SETS)})"
+    )
     wind: list[str] = Field(["calm"], min_length=1, description="wind specs (see --wind)")
     mount_angle_deg: list[float | None] = Field(
         [None], min_length=1, description="mount angles (deg); null: delta = alpha"
@@ -60,8 +63,10 @@ class Matrix(Frozen):
     @model_validator(mode="after")
     def _check(self) -> Matrix:
         for g in self.gains:
-            if g not in ("set1", "set2"):
-                raise ValueError(f"matrix.gains: got {g!r}: expected set1 or set2")
+            if g not in BUNDLED_GAIN_SETS:
+                raise ValueError(
+                    f"matrix.gains: got {g!r}: expected one of {', '.join(BUNDLED_GAIN_SETS)}"
+                )
         for s in self.slope_deg:
             if not 0.0 <= s < 90.0:
                 raise ValueError(f"matrix.slope_deg: got {s}: must be in [0, 90) deg")

@@ -18,6 +18,7 @@ from pydantic import Field, model_validator
 from aeroroof.config.models import Frozen
 
 __all__ = [
+    "BUNDLED_GAIN_SETS",
     "TurbulenceModel",
     "AirframeConfig",
     "RatesConfig",
@@ -30,6 +31,11 @@ __all__ = [
     "GainsConfig",
     "SimConfig",
 ]
+
+BUNDLED_GAIN_SETS = ("set1", "set2", "steep")
+"""Gain sets shipped in ``aeroroof/sim/data``: set1 = ArduPilot Copter's defaults, set2 = tuned
+for this airframe with its tool (the default), steep = set2 with the position-loop integrators
+rebalanced so the press leans into steep (45 deg) roofs (see each file's header)."""
 
 Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 
@@ -363,7 +369,10 @@ class SimConfig(Frozen):
     gains: str = Field(
         "set2",
         min_length=1,
-        description="bundled gain set (set1 = ArduPilot defaults, set2 = tuned) or a YAML path",
+        description=(
+            "bundled gain set (set1 = ArduPilot defaults, set2 = tuned, steep = for 45 deg "
+            "roofs) or a YAML path"
+        ),
     )
     airframe: AirframeConfig = AirframeConfig()
     rates: RatesConfig = RatesConfig()

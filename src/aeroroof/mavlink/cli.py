@@ -149,7 +149,7 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="vehicle clock / wall clock (default 1)",
     )
     p.add_argument("--seed", type=int, default=0, help="sensor noise and turbulence seed")
-    p.add_argument("--gains", default="set2", help="gain set (set1, set2) or a YAML path")
+    p.add_argument("--gains", default="set2", help="gain set (set1, set2, steep) or a YAML path")
     p.add_argument(
         "--vehicle",
         choices=("sim", "kinematic"),

@@ -15,11 +15,10 @@ import yaml
 from pydantic import ValidationError
 
 from aeroroof.config.loader import ConfigError, format_validation_error
-from aeroroof.config.sim import GainsConfig
+from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainsConfig
 
 __all__ = ["BUNDLED_GAIN_SETS", "load_gains", "si_gains"]
 
-BUNDLED_GAIN_SETS = ("set1", "set2")
 #: ArduPilot's legacy units: centimetres and centidegrees.
 CM_PER_M = 100.0
 CDEG_PER_DEG = 100.0
@@ -33,7 +32,7 @@ ACCEL_Y_CONTROLLER_MAX_DEG_S2 = 120.0
 
 
 def load_gains(name_or_path: str) -> GainsConfig:
-    """A bundled gain set (``"set1"``, ``"set2"``) or a YAML file of ArduPilot parameters."""
+    """A bundled gain set (:data:`BUNDLED_GAIN_SETS`) or a YAML file of ArduPilot parameters."""
     if name_or_path in BUNDLED_GAIN_SETS:
         source = f"<bundled {name_or_path}.yaml>"
         text = resources.files("aeroroof.sim.data").joinpath(f"{name_or_path}.yaml").read_text()

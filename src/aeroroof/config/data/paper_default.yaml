@@ -77,9 +77,10 @@ guidance:
 
 # Simulator (aeroroof.sim, MuJoCo + ArduPilot-style controller). SI units; the gain sets are
 # ArduPilot parameter files in ArduPilot's units (src/aeroroof/sim/data/set1.yaml = defaults,
-# set2.yaml = tuned). ESTIMATES for the S1000 with nailgun (reference/vehicle.md).
+# set2.yaml = tuned, steep.yaml = set2 for 45 deg roofs). ESTIMATES for the S1000 with
+# nailgun (reference/vehicle.md).
 sim:
-  gains: set2               # set1 | set2 | path to a YAML of ArduPilot parameters
+  gains: set2               # set1 | set2 | steep | path to a YAML of ArduPilot parameters
   airframe:
     inertia_kg_m2: [0.60, 0.65, 0.50]   # ESTIMATE: rotor ring + hanging nailgun
     com_V_m: [0.02, 0.0, 0.10]          # ESTIMATE: CoM ahead of and below the rotor plane (FRD)

@@ -46,7 +46,8 @@
 # tests/integration/test_faults_sim.py change outcome (no tip_slip at mu 0.15; no gust hold for
 # the 12 m/s gust). Every variant that re-pressed in time (ACCZ_I 0.7-1.0, or 0.3 with ACCZ_P
 # 1.0) gave 0/4 at 45 deg again, and VELXY_I 3.0 makes the BRAKE stop ring (0.07 m/s after 6 s):
-# no point of a small grid over ACCZ_P/I, VELXY_I/D, POSZ_P, VELZ_P did both.
+# no point of a small grid over ACCZ_P/I, VELXY_I/D, POSZ_P, VELZ_P did both. That retune is
+# bundled as its own gain set, steep.yaml (--gains steep), for roofs near 45 deg.
 PSC_POSXY_P: 1.5  # set1: 1.0
 PSC_VELXY_P: 2.5  # set1: 2.0
 PSC_VELXY_I: 1.0
