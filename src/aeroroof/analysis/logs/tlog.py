@@ -237,7 +237,6 @@ class _LogToBoot:
         return self.rate * t_log + self.offset
 
 
-
 def _targets(rows: list) -> tuple[Stream | None, int]:
     """Setpoint stream from position-target messages ``(t_boot_s, msg)``; count of skipped."""
     ts, cols = [], {f"sp_{k}": [] for k in _TARGET_FIELDS}
