@@ -14,6 +14,7 @@ into the roof frame.
 
 from __future__ import annotations
 
+import time
 from dataclasses import asdict, dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -38,10 +39,29 @@ from aeroroof.mavlink.url import LinkUrl
 __all__ = ["FlyRun", "RelayKind", "fly_mission", "nail_hits_from_estimate", "write_fly_run"]
 
 LINK_FIRE_HOLD_MARGIN_S = 0.3
-"""Relay held this long beyond the tool's hold (s) over a link: the relay command and the
-switch reading cross the link with latency, so the executive's count of the press leads the
-nailgun's own by up to the round trip; without the margin a loaded link can end the press
-before the gun's 0.5 s are complete (seen at 10x speed-up on a busy 2-core machine)."""
+"""Least time the relay is held beyond the tool's hold over a link (s, vehicle clock): the relay
+command and the switch reading cross the link with latency, so the executive's count of the
+press leads the nailgun's own by up to the round trip; without a margin a loaded link can end
+the press before the gun's 0.5 s are complete (seen at 10x speed-up on a busy 2-core machine)."""
+LINK_LATENCY_BUDGET_WALL_S = 0.05
+"""Link round trip (wall s) the margin covers; on a vehicle clock running N x real time (a
+simulator) that is N times as long in vehicle time, so the margin grows with the clock rate."""
+RATE_WAIT_S = 2.0
+"""Wall time to wait after connecting for the vehicle clock rate to be measured (s)."""
+RATE_POLL_S = 0.05
+"""Poll period while waiting for the clock rate (s, wall)."""
+
+
+def link_fire_margin(ap: MavlinkAutopilot) -> float:
+    """Relay hold margin (s, vehicle clock) for this link: the larger of
+    :data:`LINK_FIRE_HOLD_MARGIN_S` and the clock rate times :data:`LINK_LATENCY_BUDGET_WALL_S`."""
+    deadline = time.monotonic() + RATE_WAIT_S
+    rate, known = ap.clock_rate()
+    while not known and time.monotonic() < deadline:
+        time.sleep(RATE_POLL_S)
+        rate, known = ap.clock_rate()
+    return max(LINK_FIRE_HOLD_MARGIN_S, rate * LINK_LATENCY_BUDGET_WALL_S)
+
 
 TLOG_NAME = "link.tlog"
 """The link's record in the run directory."""
@@ -117,8 +137,8 @@ def fly_mission(
     gpio_nailer
         The companion computer's nailer (opened by the caller, who also closes it).
     exec_config
-        Executive limits; by default the relay is held :data:`LINK_FIRE_HOLD_MARGIN_S` beyond
-        the tool's hold time.
+        Executive limits; by default the relay is held :func:`link_fire_margin` beyond the
+        tool's hold time.
     tlog_path
         Where the link's ``.tlog`` goes.
     max_time_s
@@ -134,7 +154,7 @@ def fly_mission(
             ap.on_link_lost(lambda: gpio_nailer.set_relay(False))
         else:
             nailer = MavlinkNailer(ap)
-        cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=LINK_FIRE_HOLD_MARGIN_S)
+        cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=link_fire_margin(ap))
         execu = NailingExecutive(plan, ap, nailer, cfg)
         limit = max_time_s if max_time_s is not None else MAX_TIME_FACTOR * plan.duration
         result = execu.run(limit)

@@ -309,6 +309,12 @@ class MavlinkAutopilot:
             return self._clock.extrapolated(now, max(t.last_msg_wall, loss.since_wall))
         return self._clock.latest()
 
+    def clock_rate(self) -> tuple[float, bool]:
+        """(vehicle seconds per wall second, whether it is measured yet): > 1 for a simulator
+        running faster than real time."""
+        with self._lock:
+            return self._clock.rate(), self._clock.rate_known()
+
     def time_s(self) -> float:
         """Vehicle clock (s): the newest time_boot_ms, extrapolated while the link is down."""
         with self._lock:

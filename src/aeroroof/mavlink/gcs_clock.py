@@ -43,10 +43,15 @@ class VehicleClock:
         while self.samples and now - self.samples[0][0] > window_s:
             self.samples.pop(0)
 
+    def rate_known(self) -> bool:
+        """Enough arrivals span the window for :meth:`rate` to be measured, not assumed."""
+        s = self.samples
+        return len(s) >= 2 and s[-1][0] - s[0][0] >= _MIN_RATE_SPAN_S
+
     def rate(self) -> float:
         """Vehicle seconds per wall second over the window (1.0 until enough is known)."""
         s = self.samples
-        if len(s) < 2 or s[-1][0] - s[0][0] < _MIN_RATE_SPAN_S:
+        if not self.rate_known():
             return 1.0
         return max((s[-1][1] - s[0][1]) / (s[-1][0] - s[0][0]), _MIN_CLOCK_RATE)
 
