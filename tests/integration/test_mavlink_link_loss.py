@@ -38,6 +38,9 @@ RELAY_OPEN_WITHIN_S = 0.1
 CUT_BEFORE_CONTACT_S = 1.0
 """Cut when the setpoint is this far (plan time) before the first nail's contact (s)."""
 CUT_TOL_M = 0.02
+"""Setpoint distance from the approach line that still counts as on it (m)."""
+CUT_AHEAD_M = 0.3
+"""A setpoint at most this far past the cut point along the approach triggers the cut (m)."""
 LINK_TIMEOUT_S = 0.5
 FS_GCS_TIMEOUT_S = 2.0
 MONITOR_SYSID = 250
@@ -54,9 +57,10 @@ def _free_udp_port() -> int:
 class CuttingProxy:
     """Forwards UDP both ways; after :meth:`cut` (or the trigger) drops everything."""
 
-    def __init__(self, vehicle: tuple[str, int], p_cut_G: np.ndarray) -> None:
+    def __init__(self, vehicle: tuple[str, int], p_cut_G: np.ndarray, u_G: np.ndarray) -> None:
         self.vehicle = vehicle
         self.p_cut_G = p_cut_G
+        self.u_G = u_G / np.linalg.norm(u_G)
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(("127.0.0.1", 0))
         self.up = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -90,8 +94,13 @@ class CuttingProxy:
                     self.client = addr
                     for m in self.parser.parse_buffer(data) or []:
                         if m.get_type() == "SET_POSITION_TARGET_LOCAL_NED":
-                            p = np.array([m.x, m.y, m.z])
-                            if np.linalg.norm(p - self.p_cut_G) < CUT_TOL_M:
+                            # Cut at the first setpoint past the cut point along the approach
+                            # (setpoints are paced on the wall clock, so at N x speed-up they
+                            # are N times as far apart: a proximity test could step over it).
+                            d = np.array([m.x, m.y, m.z]) - self.p_cut_G
+                            along = float(d @ self.u_G)
+                            lateral = float(np.linalg.norm(d - along * self.u_G))
+                            if 0.0 <= along < CUT_AHEAD_M and lateral < CUT_TOL_M:
                                 self.cut_wall = time.monotonic()
                     if self.cut_wall is None:
                         self.up.sendto(data, self.vehicle)
@@ -121,7 +130,8 @@ def test_link_cut_during_approach(tmp_path: Path) -> None:
     mission = load_mission(None, 30.0)
     plan = plan_mission(mission)
     w1 = plan.windows[0]
-    p_cut = plan.sample(np.array([w1.t_contact - CUT_BEFORE_CONTACT_S])).p[0]
+    cut = plan.sample(np.array([w1.t_contact - CUT_BEFORE_CONTACT_S]))
+    p_cut, u_cut = cut.p[0], cut.v[0]  # the approach moves along its velocity
     port = _free_udp_port()
     rec = tmp_path / "vehicle"
     sitl = subprocess.Popen(
@@ -130,7 +140,7 @@ def test_link_cut_during_approach(tmp_path: Path) -> None:
          "--param", f"FS_GCS_TIMEOUT={FS_GCS_TIMEOUT_S}", "--record", str(rec)],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
     )  # fmt: skip
-    proxy = CuttingProxy(("127.0.0.1", port), p_cut).start()
+    proxy = CuttingProxy(("127.0.0.1", port), p_cut, u_cut).start()
     monitor = None
     try:
         cfg = GcsConfig(link_timeout_s=LINK_TIMEOUT_S, setpoint_hz=50.0, connect_timeout_s=20.0)
