@@ -349,21 +349,10 @@ def summary_of(run: SimRun) -> dict[str, Any]:
     }
 
 
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
-
-
 def write_run(run: SimRun, out: Path, plots: bool = True) -> dict[str, Path]:
     """Write the run directory; returns the paths written by name."""
     from aeroroof.analysis.rundir import (
+        json_ready,
         write_events_jsonl,
         write_nails_csv,
         write_telemetry_parquet,
@@ -383,11 +372,11 @@ def write_run(run: SimRun, out: Path, plots: bool = True) -> dict[str, Path]:
     events = sorted(events + list(run.extra_events), key=lambda e: e["t"])  # stable
     write_events_jsonl(events, paths["events"])
     write_nails_csv(run.nails, paths["nails"])
-    paths["summary"].write_text(json.dumps(_jsonable(summary_of(run)), indent=2) + "\n")
+    paths["summary"].write_text(json.dumps(json_ready(summary_of(run)), indent=2) + "\n")
     paths["mission"].write_text(
         yaml.safe_dump(run.mission.model_dump(mode="json"), sort_keys=False)
     )
-    paths["plan"].write_text(json.dumps(_jsonable(plan_to_dict(run.plan)), indent=1) + "\n")
+    paths["plan"].write_text(json.dumps(json_ready(plan_to_dict(run.plan)), indent=1) + "\n")
     if plots:
         from aeroroof.analysis.flight_plots import (
             plot_nails_on_shingle,

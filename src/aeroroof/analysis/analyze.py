@@ -37,7 +37,12 @@ from rich.table import Table
 
 from aeroroof.analysis.errors import NailHitR, NailResult, nail_results, summarize_errors
 from aeroroof.analysis.logs import SUFFIXES, FlightLog, read_flight_log
-from aeroroof.analysis.rundir import write_events_jsonl, write_nails_csv, write_telemetry_parquet
+from aeroroof.analysis.rundir import (
+    json_ready,
+    write_events_jsonl,
+    write_nails_csv,
+    write_telemetry_parquet,
+)
 from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.config.models import MissionConfig
 
@@ -163,18 +168,6 @@ def _finite_path_rows(tel: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return {k: np.asarray(v)[keep] for k, v in tel.items() if k not in drop}
 
 
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    return x
-
-
 def _summary(log: FlightLog, nails: list[NailResult] | None) -> dict[str, Any]:
     modes = [e for e in log.events if e.get("kind") == "mode"]
     flight = log.duration_s
@@ -195,7 +188,7 @@ def _summary(log: FlightLog, nails: list[NailResult] | None) -> dict[str, Any]:
     if nails is not None:
         out.update(summarize_errors(nails))
     out["notes"] = list(log.notes)
-    return _jsonable(out)
+    return json_ready(out)
 
 
 def analyze_flight(

@@ -38,6 +38,7 @@ __all__ = [
     "read_telemetry_parquet",
     "write_events_jsonl",
     "write_nails_csv",
+    "json_ready",
     "write_telemetry_parquet",
 ]
 
@@ -153,15 +154,17 @@ def read_telemetry_parquet(path: Path) -> dict[str, np.ndarray]:
 # --------------------------------------------------------------------------- events
 
 
-def _json_value(x: Any) -> Any:
+def json_ready(x: Any) -> Any:
+    """``x`` with NaN/inf as None, numpy scalars and arrays as Python values, Enum members as
+    their values and mapping keys as strings, for ``json.dumps(..., allow_nan=False)``."""
     if isinstance(x, np.generic):
         x = x.item()
     if isinstance(x, float) and not math.isfinite(x):
         return None
     if isinstance(x, Mapping):
-        return {str(k): _json_value(v) for k, v in x.items()}
+        return {str(k): json_ready(v) for k, v in x.items()}
     if isinstance(x, list | tuple | np.ndarray):
-        return [_json_value(v) for v in x]
+        return [json_ready(v) for v in x]
     if hasattr(x, "value") and isinstance(x.value, str | int):  # Enum members
         return x.value
     return x
@@ -173,7 +176,7 @@ def write_events_jsonl(events: Iterable[Mapping[str, Any]], path: Path) -> Path:
     for i, e in enumerate(events):
         if "t" not in e or "kind" not in e:
             raise ValueError(f"{path}: event {i} lacks 't' or 'kind': {dict(e)}")
-        lines.append(json.dumps(_json_value(dict(e)), allow_nan=False))
+        lines.append(json.dumps(json_ready(dict(e)), allow_nan=False))
     Path(path).write_text("".join(line + "\n" for line in lines))
     return Path(path)
 

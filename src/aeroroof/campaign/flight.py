@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import os
 from pathlib import Path
 from typing import Any
@@ -51,18 +50,13 @@ def result_path(out: Path, flight_id: str) -> Path:
     return out / "flights" / f"{flight_id}.json"
 
 
-def _nan_to_none(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
 def fly_task(task: FlightTask) -> dict[str, Any]:
     """Fly one flight and write its record atomically to ``task['out']``; returns the record.
 
     The record has ``flight`` (spec and provenance), ``summary`` (summary.json fields) and
     ``nails`` (nails.csv rows plus the commanded points).
     """
+    from aeroroof.analysis.rundir import json_ready
     from aeroroof.runs import parse_wind, simulate_mission, summary_of
 
     mission, targets = mission_for(task["base_mission"], task)
@@ -102,7 +96,7 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
         nails.append({**n.as_row(), "x_cmd": float(c[0]), "y_cmd": float(c[1])})
     record = {
         "flight": flight,
-        "summary": {k: _nan_to_none(v) for k, v in summary.items()},
+        "summary": json_ready(summary),
         "nails": nails,
     }
     path = result_path(Path(task["out"]), task["flight_id"])
