@@ -61,7 +61,7 @@ def by_executive(name: str, believed, true, cfg=None, gust_at=None) -> None:
     nailer.set_relay(False)
     r = ex.result()
     hits = [(h.t, *map(float, h.p_R)) for h in world.nails]
-    print(name, digest(r.telemetry_columns(), r.events() + [{"hits": hits}]), flush=True)
+    print(name, digest(r.telemetry_columns(), [*r.events(), {"hits": hits}]), flush=True)
 
 
 def main() -> int:

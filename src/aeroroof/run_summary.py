@@ -9,10 +9,9 @@ from rich.console import Console
 from rich.table import Table
 
 from aeroroof.analysis.errors import NailResult
+from aeroroof.units import CM_PER_M
 
 __all__ = ["run_tables", "print_run_summary"]
-
-CM_PER_M = 100.0
 
 
 def _cm(x: float | None, missing: str = "") -> str:

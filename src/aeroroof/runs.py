@@ -26,11 +26,11 @@ from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import WindConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
-from aeroroof.executive.protocols import FlightMode, Setpoint, VehicleState
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.executive.states import MissionState
 from aeroroof.guidance.export import plan_to_dict
 from aeroroof.guidance.plan import MissionPlan, plan_mission
+from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.world import SimWorld
 

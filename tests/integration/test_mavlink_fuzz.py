@@ -20,8 +20,8 @@ import pytest
 
 from aeroroof.config import load_mission
 from aeroroof.config.sim import GainsConfig
-from aeroroof.executive.protocols import FlightMode, Setpoint
 from aeroroof.guidance.plan import plan_mission
+from aeroroof.interfaces import FlightMode, Setpoint
 from aeroroof.mavlink.ardupilot import mavlink2
 from aeroroof.mavlink.gcs import MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig

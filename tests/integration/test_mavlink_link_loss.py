@@ -23,8 +23,8 @@ import pytest
 
 from aeroroof.config import load_mission
 from aeroroof.executive.executive import NailingExecutive
-from aeroroof.executive.protocols import FlightMode
 from aeroroof.guidance.plan import plan_mission
+from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.ardupilot import mavlink2
 from aeroroof.mavlink.gcs import MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig

@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 
 from aeroroof.config import load_mission
-from aeroroof.executive.protocols import FlightMode
 from aeroroof.guidance.plan import plan_mission
+from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.gcs import MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig
 from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle

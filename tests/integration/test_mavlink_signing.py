@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from aeroroof.config import ConfigError, load_mission
-from aeroroof.executive.protocols import FlightMode, Setpoint
 from aeroroof.guidance.plan import plan_mission
+from aeroroof.interfaces import FlightMode, Setpoint
 from aeroroof.mavlink.ardupilot import POS_VEL_ACC_YAW_MASK, mavlink2
 from aeroroof.mavlink.channel import Channel
 from aeroroof.mavlink.gcs import MavlinkAutopilot

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aeroroof.config import load_mission
-from aeroroof.executive.protocols import Autopilot, FlightMode, Nailer, Setpoint
+from aeroroof.interfaces import Autopilot, FlightMode, Nailer, Setpoint
 from aeroroof.sim import SimAutopilot, SimNailer, SimWorld
 
 ALT_M = 2.0

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aeroroof.config import load_mission
-from aeroroof.executive.protocols import Setpoint
+from aeroroof.interfaces import Setpoint
 from aeroroof.sim import BatchJob, BatchWorld, SimWorld, run_batch, run_job
 from aeroroof.sim.batch import BatchMode
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from aeroroof.config import load_mission
-from aeroroof.executive.protocols import Setpoint
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.guidance.segments import SegmentKind
+from aeroroof.interfaces import Setpoint
 from aeroroof.sim import SimWorld
 from aeroroof.sim.flight import plan_setpoints
 from aeroroof.sim.frames import GRAVITY_M_S2

@@ -7,9 +7,9 @@ import pytest
 
 from aeroroof.config import load_mission
 from aeroroof.config.models import MissionConfig
-from aeroroof.executive.protocols import Setpoint
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.guidance.segments import SegmentKind
+from aeroroof.interfaces import Setpoint
 from aeroroof.sim import SimWorld, fly_plan
 from aeroroof.sim.frames import GRAVITY_M_S2
 

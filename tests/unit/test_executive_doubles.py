@@ -17,9 +17,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from aeroroof.executive.protocols import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.geometry.rotations import euler_zyx_from_matrix
 from aeroroof.guidance.plan import MissionPlan
+from aeroroof.interfaces import FireEvent, FlightMode, Setpoint, VehicleState
 
 PHYSICS_HZ = 200.0
 """Double's integration rate (Hz)."""

@@ -23,10 +23,10 @@ from test_executive_doubles import (
 from aeroroof.config.loader import load_mission
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
-from aeroroof.executive.protocols import FlightMode
 from aeroroof.executive.record import NO_NAIL, TELEMETRY_COLUMNS, ExecutiveResult
 from aeroroof.executive.states import ExitReason, FireSource, MissionState, Reason
 from aeroroof.guidance.plan import MissionPlan, plan_mission
+from aeroroof.interfaces import FlightMode
 
 S = MissionState
 MAX_TIME_S = 300.0

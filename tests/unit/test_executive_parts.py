@@ -22,7 +22,6 @@ from aeroroof.executive.faults import (
 )
 from aeroroof.executive.monitors import in_plane, tip_estimate_G, tracking_error
 from aeroroof.executive.paths import index_plan, path_from_state, stop_point
-from aeroroof.executive.protocols import FlightMode, Setpoint, VehicleState
 from aeroroof.executive.record import TELEMETRY_COLUMNS, TelemetryRecorder
 from aeroroof.executive.states import (
     FLYING_STATES,
@@ -32,6 +31,7 @@ from aeroroof.executive.states import (
 )
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.guidance.segments import SegmentKind
+from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 
 S = MissionState
 CFG = ExecutiveConfig()

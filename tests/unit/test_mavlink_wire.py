@@ -10,7 +10,7 @@ from pymavlink import mavutil
 
 from aeroroof.config import ConfigError
 from aeroroof.config.sim import GainsConfig
-from aeroroof.executive.protocols import FlightMode
+from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.ardupilot import flight_mode_from_number, mavlink2
 from aeroroof.mavlink.channel import Channel
 from aeroroof.mavlink.params import VEHICLE_PARAMS, ParamStore

@@ -20,6 +20,7 @@ from typing import Any
 from rich.console import Console
 
 from aeroroof.analysis.rundir import RunData, read_run_dir
+from aeroroof.units import MM_PER_M
 
 __all__ = [
     "add_report_parser",
@@ -34,7 +35,6 @@ __all__ = [
 ]
 
 REPORT_FILE = "report.html"
-M_TO_MM = 1000.0
 PLOT_ORDER = (("tracking", "Position, velocity and attitude against the reference"),
               ("nails", "Nails on the shingle (roof frame R)"),
               ("path3d", "Flight path in 3D"))  # fmt: skip
@@ -134,8 +134,8 @@ def nails_rows(run: RunData) -> list[dict[str, Any]]:
         rows.append({
             "nail": n.nail, "fired": n.fired, "t_fire": n.t_fire,
             "x_d": n.x_d, "y_d": n.y_d, "x_a": n.x_a, "y_a": n.y_a,
-            "e_h_mm": None if n.e_h is None else n.e_h * M_TO_MM,
-            "e_v_mm": None if n.e_v is None else n.e_v * M_TO_MM,
+            "e_h_mm": None if n.e_h is None else n.e_h * MM_PER_M,
+            "e_v_mm": None if n.e_v is None else n.e_v * MM_PER_M,
             "above_shingle_line": n.above_shingle_line, "below_tar_line": n.below_tar_line,
             "in_band": n.in_band,
         })  # fmt: skip

@@ -21,8 +21,8 @@ from typing import Any
 import yaml
 from pydantic import Field, ValidationError, model_validator
 
+from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError, format_validation_error
-from aeroroof.config.models import Frozen
 from aeroroof.config.sim import BUNDLED_GAIN_SETS
 
 __all__ = [

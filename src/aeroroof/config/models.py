@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import math
 from enum import Enum
-from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
+
+from aeroroof.config.base import Frozen, Vec2, Vec3
+from aeroroof.config.sim import SimConfig
 
 __all__ = [
     "Frozen",
@@ -24,20 +26,6 @@ __all__ = [
     "ToolConfig",
     "VehicleConfig",
 ]
-
-Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
-Vec2 = Annotated[list[float], Field(min_length=2, max_length=2)]
-
-
-class Frozen(BaseModel):
-    """Base of all parameter models: immutable, no unknown fields, validated on assignment."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True)
-
-
-# Imported after Frozen on purpose: aeroroof.config.sim builds on Frozen, and MissionConfig
-# below holds a SimConfig (the package __init__ always imports this module first).
-from aeroroof.config.sim import SimConfig  # noqa: E402
 
 
 class VehicleConfig(Frozen):

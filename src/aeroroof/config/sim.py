@@ -11,11 +11,10 @@ Values marked ESTIMATE follow ``reference/vehicle.md`` (DJI S1000 with the paper
 from __future__ import annotations
 
 from enum import Enum
-from typing import Annotated
 
 from pydantic import Field, model_validator
 
-from aeroroof.config.models import Frozen
+from aeroroof.config.base import Frozen, Vec3
 
 __all__ = [
     "BUNDLED_GAIN_SETS",
@@ -36,8 +35,6 @@ BUNDLED_GAIN_SETS = ("set1", "set2", "steep")
 """Gain sets shipped in ``aeroroof/sim/data``: set1 = ArduPilot Copter's defaults, set2 = tuned
 for this airframe with its tool (the default), steep = set2 with the position-loop integrators
 rebalanced so the press leans into steep (45 deg) roofs (see each file's header)."""
-
-Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 
 
 class AirframeConfig(Frozen):

@@ -3,14 +3,6 @@
 from aeroroof.executive.config import ExecutiveConfig, FaultPolicy
 from aeroroof.executive.executive import NailingExecutive
 from aeroroof.executive.interlock import Interlock, InterlockInputs, RelayInhibit, interlock_step
-from aeroroof.executive.protocols import (
-    Autopilot,
-    FireEvent,
-    FlightMode,
-    Nailer,
-    Setpoint,
-    VehicleState,
-)
 from aeroroof.executive.record import TELEMETRY_COLUMNS, ExecutiveResult, NailFire
 from aeroroof.executive.states import (
     ExitReason,
@@ -18,6 +10,14 @@ from aeroroof.executive.states import (
     MissionState,
     Reason,
     Transition,
+)
+from aeroroof.interfaces import (
+    Autopilot,
+    FireEvent,
+    FlightMode,
+    Nailer,
+    Setpoint,
+    VehicleState,
 )
 
 __all__ = [

@@ -18,9 +18,9 @@ from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.paths import PlanIndex, stop_point
-from aeroroof.executive.protocols import Autopilot, FlightMode, Setpoint, VehicleState
 from aeroroof.executive.states import MissionState, Reason
 from aeroroof.guidance.segments import Segment, SegmentKind
+from aeroroof.interfaces import Autopilot, FlightMode, Setpoint, VehicleState
 
 __all__ = ["NEAR_ROOF", "AbortHandler"]
 

@@ -11,7 +11,7 @@ from enum import Enum
 
 from pydantic import Field, model_validator
 
-from aeroroof.config.models import Frozen
+from aeroroof.config.base import Frozen
 
 __all__ = ["ExecutiveConfig", "FaultPolicy"]
 

@@ -16,10 +16,10 @@ import numpy as np
 
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.paths import path_from_state
-from aeroroof.executive.protocols import Setpoint, VehicleState
 from aeroroof.executive.states import MissionState, Reason
 from aeroroof.guidance.plan import MissionPlan
 from aeroroof.guidance.segments import Segment, SegmentKind
+from aeroroof.interfaces import Setpoint, VehicleState
 
 __all__ = ["HoldPurpose", "Next", "PlanCursor", "state_of"]
 

@@ -49,13 +49,6 @@ from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
 from aeroroof.executive.paths import index_plan
-from aeroroof.executive.protocols import (
-    Autopilot,
-    FireEvent,
-    Nailer,
-    Setpoint,
-    VehicleState,
-)
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
 from aeroroof.executive.states import (
     FLYING_STATES,
@@ -68,6 +61,13 @@ from aeroroof.executive.states import (
 )
 from aeroroof.guidance.plan import MissionPlan
 from aeroroof.guidance.segments import Segment, SegmentKind
+from aeroroof.interfaces import (
+    Autopilot,
+    FireEvent,
+    Nailer,
+    Setpoint,
+    VehicleState,
+)
 
 __all__ = ["NailingExecutive"]
 
@@ -91,7 +91,7 @@ class NailingExecutive:
     plan
         The mission plan (:func:`aeroroof.guidance.plan.plan_mission`).
     autopilot, nailer
-        Backends implementing the Protocols of :mod:`aeroroof.executive.protocols`.
+        Backends implementing the Protocols of :mod:`aeroroof.interfaces`.
     config
         Limits and timings; defaults when None.
     """

@@ -17,8 +17,8 @@ import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.monitors import tracking_error
-from aeroroof.executive.protocols import Setpoint, VehicleState
 from aeroroof.executive.states import MissionState, Reason
+from aeroroof.interfaces import Setpoint, VehicleState
 
 __all__ = [
     "BATTERY_SCOPE",

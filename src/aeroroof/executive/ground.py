@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.machine import MissionMachine
-from aeroroof.executive.protocols import Autopilot, FlightMode, VehicleState
 from aeroroof.executive.states import ExitReason, MissionState, Reason
 from aeroroof.guidance.plan import MissionPlan
+from aeroroof.interfaces import Autopilot, FlightMode, VehicleState
 
 __all__ = ["GroundSteps"]
 

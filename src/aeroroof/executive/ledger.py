@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aeroroof.executive.protocols import FireEvent, Nailer
 from aeroroof.executive.record import NailFire
 from aeroroof.executive.states import FireSource
+from aeroroof.interfaces import FireEvent, Nailer
 
 __all__ = ["Attempt", "NailLedger"]
 

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from aeroroof.executive.protocols import Setpoint, VehicleState
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
+from aeroroof.interfaces import Setpoint, VehicleState
 
 __all__ = ["in_plane", "tip_estimate_G", "tracking_error"]
 

@@ -18,9 +18,9 @@ from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import in_plane, tip_estimate_G
 from aeroroof.executive.paths import PlanIndex
-from aeroroof.executive.protocols import Setpoint, VehicleState
 from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
 from aeroroof.guidance.segments import Segment, SegmentKind
+from aeroroof.interfaces import Setpoint, VehicleState
 
 __all__ = ["NailSteps"]
 

@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from aeroroof.executive.protocols import FireEvent, Setpoint, VehicleState
 from aeroroof.executive.states import ExitReason, FireSource, MissionState, Reason, Transition
+from aeroroof.interfaces import FireEvent, Setpoint, VehicleState
 
 __all__ = [
     "NO_NAIL",

@@ -24,9 +24,9 @@ from typing import Any, Protocol
 
 from pydantic import Field
 
+from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError
-from aeroroof.config.models import Frozen
-from aeroroof.executive.protocols import FireEvent
+from aeroroof.interfaces import FireEvent
 
 __all__ = ["GpioLines", "GpioNailer", "GpioNailerConfig", "LineIO", "open_gpiod_lines"]
 

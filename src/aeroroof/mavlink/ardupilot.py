@@ -13,16 +13,14 @@ from enum import Enum
 
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2
 
-from aeroroof.executive.protocols import FlightMode
+from aeroroof.interfaces import FlightMode
 
 __all__ = [
     "ARMABLE_MODES",
     "GCS_COMPONENT_ID",
     "GCS_SYSTEM_ID",
-    "MS_PER_S",
     "NailerValue",
     "POS_VEL_ACC_YAW_MASK",
-    "US_PER_S",
     "VEHICLE_COMPONENT_ID",
     "VEHICLE_SYSTEM_ID",
     "flight_mode_from_number",
@@ -37,8 +35,6 @@ VEHICLE_SYSTEM_ID = 1
 """System id of the vehicle (SYSID_THISMAV default)."""
 VEHICLE_COMPONENT_ID = mavlink2.MAV_COMP_ID_AUTOPILOT1
 """Component id of the autopilot (1)."""
-MS_PER_S = 1000.0
-US_PER_S = 1_000_000.0
 
 POS_VEL_ACC_YAW_MASK = mavlink2.POSITION_TARGET_TYPEMASK_YAW_RATE_IGNORE
 """SET_POSITION_TARGET_LOCAL_NED type_mask using position, velocity, acceleration and yaw:

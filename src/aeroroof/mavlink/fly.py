@@ -26,10 +26,10 @@ from aeroroof.analysis.errors import NailHitR, NailResult, nail_results
 from aeroroof.config.models import MissionConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
-from aeroroof.executive.protocols import Nailer
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import MissionPlan, plan_mission
+from aeroroof.interfaces import Nailer
 from aeroroof.mavlink.gcs import LinkEvent, MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig
 from aeroroof.mavlink.nailer import MavlinkNailer

@@ -1,4 +1,4 @@
-"""The executive's :class:`~aeroroof.executive.protocols.Autopilot` over MAVLink (ArduPilot GUIDED).
+"""The executive's :class:`~aeroroof.interfaces.Autopilot` over MAVLink (ArduPilot GUIDED).
 
 :class:`MavlinkAutopilot` connects by URL, waits for the vehicle's HEARTBEAT, sends its own as
 a GCS (system id 255 by default, which ArduPilot's GCS failsafe counts), requests streams with
@@ -33,8 +33,8 @@ from types import TracebackType
 import numpy as np
 
 from aeroroof.config.loader import ConfigError
-from aeroroof.executive.protocols import FlightMode, Setpoint, VehicleState
-from aeroroof.mavlink.ardupilot import MS_PER_S, US_PER_S, mavlink2
+from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
+from aeroroof.mavlink.ardupilot import mavlink2
 from aeroroof.mavlink.gcs_clock import VehicleClock
 from aeroroof.mavlink.gcs_commands import (
     CommandAcks,
@@ -55,6 +55,7 @@ from aeroroof.mavlink.gcs_telemetry import (
 from aeroroof.mavlink.signing import SigningKey
 from aeroroof.mavlink.tlog import TlogWriter
 from aeroroof.mavlink.url import LinkUrl, parse_url
+from aeroroof.units import MS_PER_S, US_PER_S
 
 # LinkEvent lives in gcs_link; it is re-exported here, where fly.py and callers import it.
 __all__ = ["LinkEvent", "MavlinkAutopilot"]

@@ -12,10 +12,11 @@ import time
 
 import numpy as np
 
-from aeroroof.executive.protocols import Setpoint
 from aeroroof.geometry.rotations import quat_from_euler_zyx
-from aeroroof.mavlink.ardupilot import MS_PER_S, POS_VEL_ACC_YAW_MASK, US_PER_S, mavlink2
+from aeroroof.interfaces import Setpoint
+from aeroroof.mavlink.ardupilot import POS_VEL_ACC_YAW_MASK, mavlink2
 from aeroroof.mavlink.gcs_config import MocapMessage
+from aeroroof.units import MS_PER_S, US_PER_S
 
 __all__ = [
     "CommandAcks",

@@ -11,7 +11,7 @@ from enum import Enum
 
 from pydantic import Field
 
-from aeroroof.config.models import Frozen
+from aeroroof.config.base import Frozen
 from aeroroof.mavlink.ardupilot import GCS_COMPONENT_ID, GCS_SYSTEM_ID
 
 __all__ = ["GcsConfig", "LinkLossAction", "MocapMessage"]

@@ -20,7 +20,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from aeroroof.executive.protocols import FlightMode
+from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.ardupilot import mavlink2
 from aeroroof.mavlink.channel import Channel
 from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction

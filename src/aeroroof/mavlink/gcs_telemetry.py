@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from aeroroof.executive.protocols import FlightMode, VehicleState
-from aeroroof.mavlink.ardupilot import MS_PER_S, flight_mode_from_number, mavlink2
+from aeroroof.interfaces import FlightMode, VehicleState
+from aeroroof.mavlink.ardupilot import flight_mode_from_number, mavlink2
 from aeroroof.mavlink.gcs_config import GcsConfig
+from aeroroof.units import MS_PER_S, PERCENT
 
 __all__ = [
     "EKF_POSITION_OK",
@@ -29,7 +30,6 @@ __all__ = [
     "vehicle_state_from_telemetry",
 ]
 
-_PERCENT = 100.0
 _UNKNOWN_BATTERY = -1
 EKF_POSITION_OK = mavlink2.EKF_ATTITUDE | mavlink2.EKF_VELOCITY_HORIZ | mavlink2.EKF_POS_HORIZ_REL
 """EKF_STATUS_REPORT flags that must all be set for a usable position estimate."""
@@ -115,7 +115,7 @@ def decode_telemetry(t: Telemetry, kind: str, msg: mavlink2.MAVLink_message, now
     elif kind == "EKF_STATUS_REPORT":
         t.ekf_flags = int(msg.flags)
     elif kind in ("SYS_STATUS", "BATTERY_STATUS") and msg.battery_remaining != _UNKNOWN_BATTERY:
-        t.battery_fraction = msg.battery_remaining / _PERCENT
+        t.battery_fraction = msg.battery_remaining / PERCENT
 
 
 def vehicle_state_from_telemetry(

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from aeroroof.executive.protocols import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.geometry.rotations import euler_zyx_from_matrix
 from aeroroof.guidance.plan import MissionPlan
+from aeroroof.interfaces import FireEvent, FlightMode, Setpoint, VehicleState
 
 __all__ = ["KinematicNailer", "KinematicVehicle"]
 

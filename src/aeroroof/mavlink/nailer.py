@@ -16,7 +16,7 @@ from __future__ import annotations
 import threading
 import time
 
-from aeroroof.executive.protocols import FireEvent
+from aeroroof.interfaces import FireEvent
 from aeroroof.mavlink.ardupilot import NailerValue
 from aeroroof.mavlink.gcs import MavlinkAutopilot
 

@@ -34,7 +34,7 @@ from dataclasses import asdict
 from pathlib import Path
 from types import TracebackType
 
-from aeroroof.executive.protocols import Autopilot, FlightMode, Nailer, VehicleState
+from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
 from aeroroof.mavlink.ardupilot import (
     MS_PER_S,
     US_PER_S,

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from pydantic import Field
 
-from aeroroof.config.models import Frozen
+from aeroroof.config.base import Frozen
 
 __all__ = ["SitlConfig", "SitlEvent"]
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
-from aeroroof.executive.protocols import Autopilot, FlightMode, Nailer, VehicleState
+from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
 from aeroroof.mavlink.ardupilot import ARMABLE_MODES, flight_mode_from_number, mavlink2
 from aeroroof.mavlink.params import FsGcsAction, ParamStore
 from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent

@@ -14,9 +14,10 @@ import time
 from pathlib import Path
 from types import TracebackType
 
+from aeroroof.units import US_PER_S
+
 __all__ = ["TlogWriter"]
 
-_US_PER_S = 1_000_000
 _STAMP = struct.Struct(">Q")
 
 
@@ -40,7 +41,7 @@ class TlogWriter:
         """Record one packet; ``t_unix_s`` defaults to now (s since the Unix epoch)."""
         t = time.time() if t_unix_s is None else t_unix_s
         # pymavlink clears the two low bits of the stamp; do the same for identical files.
-        usec = int(t * _US_PER_S) & ~3
+        usec = int(t * US_PER_S) & ~3
         with self._lock:
             if self._file.closed:
                 return

@@ -11,24 +11,21 @@ import math
 import time
 from dataclasses import dataclass
 
-from aeroroof.executive.protocols import FlightMode, VehicleState
-from aeroroof.mavlink.ardupilot import MS_PER_S, US_PER_S, NailerValue, mavlink2
+from aeroroof.interfaces import FlightMode, VehicleState
+from aeroroof.mavlink.ardupilot import NailerValue, mavlink2
+from aeroroof.units import CM_PER_M, MM_PER_M, MS_PER_S, PERCENT, US_PER_S
 
 __all__ = ["DATA_STREAM_GROUPS", "DEFAULT_INTERVALS_S", "Home", "TelemetryBuilder"]
 
 EARTH_RADIUS_M = 6_378_137.0
 """WGS-84 equatorial radius (m), for the flat-Earth home offsets."""
 E7 = 1e7
-MM_PER_M = 1000.0
-CM_PER_M = 100.0
-CDEG_PER_RAD = 18000.0 / math.pi
 CELLS = 6
 """6S LiPo (the S1000's pack)."""
 CELL_EMPTY_V = 3.5
 CELL_FULL_V = 4.2
 UINT16_UNKNOWN = 0xFFFF
 INT16_UNKNOWN = 0x7FFF
-PERCENT = 100.0
 MAVLINK_VERSION = 3
 ARDUPILOT_VERSION = (4 << 24) | (5 << 16) | (0 << 8) | mavlink2.FIRMWARE_VERSION_TYPE_OFFICIAL
 """flight_sw_version we claim: Copter 4.5.0 official (only the behaviour we model)."""

@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from aeroroof.executive.protocols import FireEvent, FlightMode, Setpoint, VehicleState
+from aeroroof.interfaces import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.sim.gains import CM_PER_M
 from aeroroof.sim.ramp import LineRamp
 from aeroroof.sim.world import SimWorld

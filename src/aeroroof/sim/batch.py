@@ -19,7 +19,7 @@ import numpy as np
 
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainsConfig, WindConfig
-from aeroroof.executive.protocols import Setpoint
+from aeroroof.interfaces import Setpoint
 from aeroroof.sim.flight import FlightLog, fly_plan
 from aeroroof.sim.records import SETPOINT_SIZE
 from aeroroof.sim.world import SimWorld

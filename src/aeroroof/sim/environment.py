@@ -22,6 +22,8 @@ import math
 import numpy as np
 from numba import njit
 
+from aeroroof.units import FT_PER_M
+
 __all__ = [
     "wind_step",
     "dryden_scales",
@@ -49,7 +51,6 @@ POWER_EXPONENT = 1.5
 #: Ground effect is evaluated no closer than this fraction of the rotor radius (m/m).
 GE_MIN_HEIGHT_RATIO = 0.3
 #: Feet per metre (the MIL-F-8785C formulas are in ft).
-FT_PER_M = 1.0 / 0.3048
 #: Low-altitude Dryden model: scale-length polynomial 0.177 + 0.000823 h (h in ft) and its
 #: exponents, the 10 ft floor of its validity and sigma_w = 0.1 W_20 (light turbulence).
 DRYDEN_A0 = 0.177

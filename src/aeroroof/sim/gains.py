@@ -16,12 +16,11 @@ from pydantic import ValidationError
 
 from aeroroof.config.loader import ConfigError, format_validation_error
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainsConfig
+from aeroroof.units import CDEG_PER_DEG, CM_PER_M
 
 __all__ = ["BUNDLED_GAIN_SETS", "load_gains", "si_gains"]
 
 #: ArduPilot's legacy units: centimetres and centidegrees.
-CM_PER_M = 100.0
-CDEG_PER_DEG = 100.0
 #: AC_PosControl scales the z-accel PID output (cm/s^2 in, throttle * 1000 out).
 ACCZ_OUTPUT_SCALE = 1000.0
 #: AC_AttitudeControl limits of the angle-error sqrt controller (deg/s^2).

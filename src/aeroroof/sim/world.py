@@ -10,8 +10,8 @@ import numpy as np
 
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainsConfig, WindConfig
-from aeroroof.executive.protocols import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.geometry.rotations import euler_zyx_from_quat, matrix_from_quat
+from aeroroof.interfaces import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.sim.environment import GUST_ONE_MINUS_COSINE, GUST_RAMP
 from aeroroof.sim.frames import frd_from_mj_body, ned_from_mj, ned_quat_from_mj
 from aeroroof.sim.gains import load_gains

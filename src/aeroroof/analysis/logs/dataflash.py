@@ -32,10 +32,10 @@ from aeroroof.analysis.logs.model import (
     check_file,
     quiet,
 )
+from aeroroof.units import S_PER_US
 
 __all__ = ["read_dataflash"]
 
-US_TO_S = 1e-6
 DF_HEAD1, DF_HEAD2 = 0xA3, 0x95
 DF_HEADER_LEN = 3
 EKF_TYPES = ("XKF1", "NKF1")
@@ -95,7 +95,7 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
                 name = m.get_type()
                 if name == "MODE":
                     num = int(m.ModeNum)
-                    t_mode = m.TimeUS * US_TO_S
+                    t_mode = m.TimeUS * S_PER_US
                     modes.append(
                         {"t": t_mode, "kind": "mode", "mode": _mode_name(num), "mode_num": num}
                     )
@@ -133,7 +133,7 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
         raise LogError(f"{path}: no EKF estimate (XKF1 or NKF1 messages) among {n_msgs} messages")
     est = _table(rows[est_type], cols[est_type])
     deg = math.radians(1.0)
-    est_stream = Stream(est["TimeUS"] * US_TO_S, {
+    est_stream = Stream(est["TimeUS"] * S_PER_US, {
         "est_x": est["PN"], "est_y": est["PE"], "est_z": est["PD"],
         "est_vx": est["VN"], "est_vy": est["VE"], "est_vz": est["VD"],
         "est_roll": est["Roll"] * deg, "est_pitch": est["Pitch"] * deg,
@@ -174,14 +174,14 @@ def _setpoint_streams(rows: dict, cols: dict) -> list[Stream]:
         for name, (axis, tp, tv, ta) in _SP_NEW.items():
             d = _table(rows[name], cols[name])
             sp = {f"sp_{axis}": d[tp], f"sp_v{axis}": d[tv], f"sp_a{axis}": d[ta]}
-            out.append(Stream(d["TimeUS"] * US_TO_S, sp))
+            out.append(Stream(d["TimeUS"] * S_PER_US, sp))
     elif rows.get("PSC") and rows.get("PSCZ"):
         d = _table(rows["PSC"], cols["PSC"])
-        out.append(Stream(d["TimeUS"] * US_TO_S, {
+        out.append(Stream(d["TimeUS"] * S_PER_US, {
             "sp_x": d["TPX"], "sp_y": d["TPY"], "sp_vx": d["TVX"], "sp_vy": d["TVY"],
             "sp_ax": d["TAX"], "sp_ay": d["TAY"]}))  # fmt: skip
         z = _table(rows["PSCZ"], cols["PSCZ"])
         # PSCZ is positive up (NEU) in the releases that log PSC.
-        out.append(Stream(z["TimeUS"] * US_TO_S,
+        out.append(Stream(z["TimeUS"] * S_PER_US,
                           {"sp_z": -z["TPZ"], "sp_vz": -z["TVZ"], "sp_az": -z["TAZ"]}))  # fmt: skip
     return out

@@ -37,12 +37,11 @@ from aeroroof.analysis.logs.model import (
     assemble,
     check_file,
 )
+from aeroroof.units import S_PER_MS, S_PER_US
 
 __all__ = ["read_tlog"]
 
 TIMESTAMP_LEN = 8
-US_TO_S = 1e-6
-MS_TO_S = 1e-3
 MAGIC_V1, MAGIC_V2 = 0xFE, 0xFD
 V1_OVERHEAD = 8  # magic, len, seq, sys, comp, msgid + 2 CRC
 V2_OVERHEAD = 12  # magic, len, incompat, compat, seq, sys, comp, msgid[3] + 2 CRC
@@ -118,7 +117,7 @@ def _records(path: Path, data: bytes, strict: bool) -> tuple[list, list[str]]:
         if isinstance(msg, mavlink.MAVLink_unknown):
             unknown.add(msg.get_msgId())
         else:
-            out.append((t_us * US_TO_S, msg))
+            out.append((t_us * S_PER_US, msg))
         pos = end
     if bad:
         notes.append(f"skipped {len(bad)} damaged bytes/packets, first at {bad[0][1]}")
@@ -170,12 +169,12 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
         if src != vehicle:
             continue
         if kind == "LOCAL_POSITION_NED":
-            pos_rows.append([m.time_boot_ms * MS_TO_S, m.x, m.y, m.z, m.vx, m.vy, m.vz])
-            lag.append((t_log, m.time_boot_ms * MS_TO_S))
+            pos_rows.append([m.time_boot_ms * S_PER_MS, m.x, m.y, m.z, m.vx, m.vy, m.vz])
+            lag.append((t_log, m.time_boot_ms * S_PER_MS))
         elif kind == "ATTITUDE":
-            att_rows.append([m.time_boot_ms * MS_TO_S, m.roll, m.pitch, m.yaw])
+            att_rows.append([m.time_boot_ms * S_PER_MS, m.roll, m.pitch, m.yaw])
         elif kind == "POSITION_TARGET_LOCAL_NED":
-            tgt_rows.append((m.time_boot_ms * MS_TO_S, m))
+            tgt_rows.append((m.time_boot_ms * S_PER_MS, m))
         elif (
             kind == "HEARTBEAT" and m.autopilot != MAV_AUTOPILOT_INVALID and m.type != MAV_TYPE_GCS
         ):

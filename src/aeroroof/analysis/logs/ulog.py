@@ -31,13 +31,13 @@ from aeroroof.analysis.logs.model import (
     euler_zyx_from_quats,
     quiet,
 )
+from aeroroof.units import S_PER_US
 
 __all__ = ["NAV_STATE_NAMES", "read_ulog"]
 
 ULOG_MAGIC = b"ULog\x01\x12\x35"
 ULOG_HEADER_LEN = 16
 MSG_HEADER_LEN = 3
-US_TO_S = 1e-6
 NAV_STATE_NAMES = {
     0: "MANUAL", 1: "ALTCTL", 2: "POSCTL", 3: "AUTO_MISSION", 4: "AUTO_LOITER", 5: "AUTO_RTL",
     10: "ACRO", 12: "DESCEND", 13: "TERMINATION", 14: "OFFBOARD", 15: "STAB",
@@ -124,7 +124,7 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
         raise LogError(
             f"{path}: no vehicle_local_position data (topics: {', '.join(topics) or 'none'})"
         )
-    est = Stream(pos["timestamp"] * US_TO_S, {
+    est = Stream(pos["timestamp"] * S_PER_US, {
         "est_x": pos["x"], "est_y": pos["y"], "est_z": pos["z"],
         "est_vx": pos["vx"], "est_vy": pos["vy"], "est_vz": pos["vz"],
     })  # fmt: skip
@@ -133,7 +133,7 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
     if att is not None:
         q = np.column_stack([att[f"q[{i}]"] for i in range(4)]).astype(float)
         yaw, pitch, roll = euler_zyx_from_quats(q)
-        others.append((Stream(att["timestamp"] * US_TO_S,
+        others.append((Stream(att["timestamp"] * S_PER_US,
                               {"est_roll": roll, "est_pitch": pitch, "est_yaw": yaw}),
                        Interp.LINEAR))  # fmt: skip
     else:
@@ -150,7 +150,7 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
         last = None
         for ts, nav in zip(status["timestamp"], status["nav_state"], strict=True):
             if nav != last:
-                events.append({"t": float(ts) * US_TO_S, "kind": "mode",
+                events.append({"t": float(ts) * S_PER_US, "kind": "mode",
                                "mode": NAV_STATE_NAMES.get(int(nav), f"NAV_STATE_{int(nav)}"),
                                "mode_num": int(nav)})  # fmt: skip
                 last = nav
@@ -165,10 +165,10 @@ def _setpoints(ulog) -> Stream | None:
                 (("position", "xyz"), ("velocity", ("vx", "vy", "vz")),
                  ("acceleration", ("ax", "ay", "az"))) for i, k in enumerate(ks)}  # fmt: skip
         cols["sp_yaw"] = ts["yaw"]
-        return Stream(ts["timestamp"] * US_TO_S, cols)
+        return Stream(ts["timestamp"] * S_PER_US, cols)
     old = _dataset(ulog, "vehicle_local_position_setpoint")
     if old is not None:
         cols = {f"sp_{k}": old[k] for k in ("x", "y", "z", "vx", "vy", "vz", "yaw")}
         cols.update({f"sp_a{a}": old[f"acceleration[{i}]"] for i, a in enumerate("xyz")})
-        return Stream(old["timestamp"] * US_TO_S, cols)
+        return Stream(old["timestamp"] * S_PER_US, cols)
     return None

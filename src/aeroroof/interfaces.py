@@ -1,4 +1,4 @@
-"""The executive's view of the world: setpoints, vehicle state and two small Protocols.
+"""The vehicle interfaces every layer shares: setpoints, vehicle state, modes and two Protocols.
 
 Every backend (the in-process MuJoCo simulator, MAVLink to ArduPilot or to our simulated
 vehicle, the GPIO nailer) implements :class:`Autopilot` and/or :class:`Nailer`. The executive
