@@ -77,10 +77,12 @@ def test_quintic_meets_six_boundary_conditions(t0, dur, p0, v0, a0, pf, vf, af):
     tf = t0 + dur
     c = solve_quintic(t0, tf, p0, v0, a0, pf, vf, af)
     for t, p, v, a in ((t0, p0, v0, a0), (tf, pf, vf, af)):
-        scale = max(1.0, abs(t)) ** 5
-        np.testing.assert_allclose(poly_eval(c, t, 0), p, atol=1e-9 * scale)
-        np.testing.assert_allclose(poly_eval(c, t, 1), v, atol=1e-9 * scale)
-        np.testing.assert_allclose(poly_eval(c, t, 2), a, atol=1e-9 * scale)
+        for k, want in enumerate((p, v, a)):
+            # Round-off of the solve and of Horner's rule is a few eps times the sum of the
+            # terms' magnitudes, which grows as (|t| / dur)^5 for short segments far from
+            # t = 0; a fixed tolerance fails there for no fault of the solver.
+            err = np.abs(poly_eval(c, t, k) - want)
+            assert np.all(err <= 1e-12 * (1.0 + poly_eval(np.abs(c), abs(t), k))), (k, err)
 
 
 def test_quintic_matrix_is_the_papers():
