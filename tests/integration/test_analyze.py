@@ -17,7 +17,6 @@ from aeroroof.analysis.logs.writers import write_motive_csv, write_ulog
 from aeroroof.analysis.report import add_report_parser
 from aeroroof.analysis.rundir import read_run_dir
 from aeroroof.config.loader import ConfigError, load_mission
-from aeroroof.geometry.roof import nail_points_R
 from aeroroof.guidance.plan import plan_mission
 
 OFFSET_S = 40.0  # the autopilot booted 40 s before the Motive take started
@@ -43,7 +42,7 @@ def flight(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
         tel[f"est_{ax}"], tel[f"est_v{ax}"] = est.p[:, k], est.v[:, k]
         tel[f"sp_{ax}"], tel[f"sp_v{ax}"], tel[f"sp_a{ax}"] = ref.p[:, k], ref.v[:, k], ref.a[:, k]
     log = write_ulog(d / "flight.ulg", tel, [(OFFSET_S, 14), (OFFSET_S + plan.duration - 5, 18)])
-    p = nail_points_R(mission.shingle)
+    p = mission.shingle.nail_points_R()
     measured = d / "measured.csv"
     measured.write_text(
         "nail,x_a,y_a\n"

@@ -11,7 +11,6 @@ import mujoco
 import numpy as np
 import pytest
 
-from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.geometry.rotations import matrix_from_euler_zyx, quat_from_euler_zyx
 from aeroroof.sim import SimWorld
 from aeroroof.sim.frames import mj_from_ned, mj_quat_from_ned, ned_from_mj
@@ -40,7 +39,7 @@ def _pressed_world(slope_deg: float) -> tuple[SimWorld, np.ndarray, np.ndarray]:
     m = mission_at(slope_deg)
     w = SimWorld(m, seed=0)
     w.model.opt.gravity[:] = 0.0
-    T = T_R2G_from_roof(m.roof)
+    T = m.roof.T_R2G()
     n_G = T.R @ np.array([0.0, 0.0, 1.0])  # into the roof
     t_G = T.R @ np.array([1.0, 0.0, 0.0])  # up the slope
     axis_V = w.sim_model.tool_axis_V

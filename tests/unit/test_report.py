@@ -22,7 +22,6 @@ from aeroroof.analysis.rundir import (
     write_telemetry_parquet,
 )
 from aeroroof.config.loader import ConfigError, load_mission
-from aeroroof.geometry.roof import nail_points_R
 from aeroroof.guidance.export import write_plan_json
 from aeroroof.guidance.plan import plan_mission
 
@@ -48,7 +47,7 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     tel["sp_yaw"] = ref.yaw
     tel["roll"], tel["pitch"], tel["yaw"] = 0.01 * np.sin(t), np.full_like(t, -0.035), ref.yaw
     write_telemetry_parquet(tel, d / "telemetry.parquet")
-    planned = nail_points_R(mission.shingle)
+    planned = mission.shingle.nail_points_R()
     hits = [NailHitR(i + 1, 30.0 + 20 * i, p[0] + dx, p[1] + dy)
             for i, (p, dx, dy) in enumerate(zip(planned, (0.004, -0.012, 0, 0.041),
                                                 (0.006, 0.0, 0, -0.0131), strict=True))

@@ -95,9 +95,7 @@ def _minimal_run(d: Path) -> Path:
     mission = load_mission()
     write_telemetry_parquet({"t": np.arange(3.0), "x": np.zeros(3)}, d / "telemetry.parquet")
     write_events_jsonl([{"t": 0.0, "kind": "mode", "mode": "GUIDED"}], d / "events.jsonl")
-    from aeroroof.geometry.roof import nail_points_R
-
-    write_nails_csv(nail_results(nail_points_R(mission.shingle), [], mission.shingle),
+    write_nails_csv(nail_results(mission.shingle.nail_points_R(), [], mission.shingle),
                     d / "nails.csv")  # fmt: skip
     (d / "summary.json").write_text(json.dumps({
         "nails_attempted": 4, "nails_deployed": 0, "final_state": "DONE",

@@ -11,7 +11,6 @@ from numba import njit
 from aeroroof.config import load_mission
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainsConfig, WindConfig
-from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.sim import SimWorld
 from aeroroof.sim.environment import (
     GUST_ONE_MINUS_COSINE,
@@ -55,7 +54,7 @@ def test_ground_effect_gain_is_cheeseman_bennett(z_over_r: float) -> None:
 def test_rotor_over_a_30deg_deck_sees_the_roof_along_its_axis() -> None:
     m = load_mission(slope_deg=SLOPE_DEG)
     P, _ = _records(m)
-    T = T_R2G_from_roof(m.roof)
+    T = m.roof.T_R2G()
     alpha = math.radians(SLOPE_DEG)
     down = np.array([0.0, 0.0, 1.0])
     for d_perp in (0.1, 0.2, 0.4):
@@ -72,7 +71,7 @@ def test_world_applies_the_roof_gain_to_the_rotor_over_the_deck() -> None:
     m = load_mission(slope_deg=SLOPE_DEG)
     w = SimWorld(m, seed=0)
     P = make_params(m, w.sim_model, w.gains)[0]
-    T = T_R2G_from_roof(m.roof)
+    T = m.roof.T_R2G()
     rotor_V = w.sim_model.mixer.p_rotor_V
     d_perp = 0.12
     # level vehicle, yaw 0, motor 1's hub d_perp above the deck point (0.3, 0.6)

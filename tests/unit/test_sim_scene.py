@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from aeroroof.config import load_mission
-from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.sim.frames import mj_from_ned, ned_from_mj
 from aeroroof.sim.model import build_model
 
@@ -25,7 +24,7 @@ def test_sawhorses_carry_the_hinge_at_the_corner_height(slope_deg: float) -> Non
     m, d = sm.model, mujoco.MjData(sm.model)
     mujoco.mj_forward(m, d)
     roof = mission.roof
-    T = T_R2G_from_roof(roof)
+    T = roof.T_R2G()
     r_h = roof.deck_thickness_m / 2.0
     # hinge: along the deck's lower edge (x_R = 0), its axis along y_R
     hinge_G = ned_from_mj(d.geom_xpos[sm.hinge_geom])

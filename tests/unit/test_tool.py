@@ -9,11 +9,14 @@ from hypothesis import strategies as st
 
 from aeroroof.config import load_mission, mission_from_dict
 from aeroroof.geometry import (
+    FOUR_NAIL_OFFSETS_M,
     T_R2G_from_roof,
+    cutout_y_R,
     matrix_from_euler_zyx,
-    nail_points_G,
     nail_points_R,
     nailing_velocity,
+    six_nail_offsets_m,
+    surface_points_R,
     tool_axis_in_vehicle,
     tooltip_in_vehicle,
     vehicle_position_for_nailing,
@@ -70,7 +73,7 @@ def test_vehicle_position_puts_tip_on_nail(yaw, pitch, roll):
 def test_four_nail_points_follow_the_trade_rules():
     m = load_mission()
     s = m.shingle
-    pts = nail_points_R(s)
+    pts = s.nail_points_R()
     assert pts.shape == (4, 3)
     # nail line 5/8 in above the 5 in cutouts, from the butt at x_R = 0.10 m
     np.testing.assert_allclose(pts[:, 0], 0.10 + 5 * IN + 0.0159)
@@ -83,7 +86,7 @@ def test_four_nail_points_follow_the_trade_rules():
 
 def test_six_nail_and_explicit_patterns():
     m = mission_from_dict({"shingle": {"nail_pattern": "six_nail"}})
-    pts = nail_points_R(m.shingle)
+    pts = m.shingle.nail_points_R()
     y0 = 0.1524
     np.testing.assert_allclose(
         pts[:, 1],
@@ -92,16 +95,35 @@ def test_six_nail_and_explicit_patterns():
     e = mission_from_dict(
         {"shingle": {"nail_pattern": "explicit", "nail_points_R_m": [[0.25, 0.3], [0.25, 0.6]]}}
     )
-    np.testing.assert_allclose(nail_points_R(e.shingle), [[0.25, 0.3, 0], [0.25, 0.6, 0]])
+    np.testing.assert_allclose(e.shingle.nail_points_R(), [[0.25, 0.3, 0], [0.25, 0.6, 0]])
+
+
+def test_geometry_takes_plain_numbers():
+    # A 3 ft three-tab shingle (inches to metres), butt-left corner at (0, 0): the geometry
+    # needs no mission file.
+    pts = nail_points_R((0.0, 0.0), 36 * IN, 5 * IN, 3, IN, 0.5 * IN)
+    np.testing.assert_allclose(pts, [[5.5 * IN, y, 0.0] for y in (IN, 12 * IN, 24 * IN, 35 * IN)])
+    assert FOUR_NAIL_OFFSETS_M == (0.0,)
+    six = nail_points_R((0.0, 0.0), 36 * IN, 5 * IN, 3, IN, 0.5 * IN, six_nail_offsets_m(IN))
+    np.testing.assert_allclose(six[:, 1], np.array([1, 11, 13, 23, 25, 35]) * IN)
+    assert cutout_y_R(0.5, 0.9, 3) == pytest.approx([0.8, 1.1])
+    np.testing.assert_array_equal(surface_points_R([[1.0, 2.0]]), [[1.0, 2.0, 0.0]])
+    # the config models hand their fields over unchanged: same bits
+    s = load_mission().shingle
+    direct = nail_points_R(s.origin_R_m, s.length_m, s.exposure_m, s.tabs, s.end_offset_m,
+                           s.nail_above_cutouts_m)  # fmt: skip
+    np.testing.assert_array_equal(s.nail_points_R(), direct)
 
 
 def test_roof_frame_axes():
     m = mission_from_dict({"roof": {"slope_deg": 30.0, "yaw_deg": 0.0}})
-    T = T_R2G_from_roof(m.roof)
+    T = m.roof.T_R2G()
     a = math.radians(30)
     # x_R goes up the slope (north and up = negative down), z_R into the roof
     np.testing.assert_allclose(T.R[:, 0], [math.cos(a), 0, -math.sin(a)], atol=1e-15)
     np.testing.assert_allclose(T.R[:, 1], [0, 1, 0], atol=1e-15)
     np.testing.assert_allclose(T.R[:, 2], [math.sin(a), 0, math.cos(a)], atol=1e-15)
     np.testing.assert_allclose(T @ [0, 0, 0], m.roof.corner_G_m)
-    np.testing.assert_allclose(nail_points_G(m.shingle, m.roof), T @ nail_points_R(m.shingle))
+    T_plain = T_R2G_from_roof(m.roof.corner_G_m, 0.0, a, 0.0)
+    np.testing.assert_array_equal(T_plain.R, T.R)
+    np.testing.assert_array_equal(T_plain.t, T.t)

@@ -83,8 +83,6 @@ def _float(path: Path, lineno: int, col: str, s: str) -> float | None:
 
 def read_measured_nails(path: Path, mission: MissionConfig) -> list[NailResult]:
     """Nail results from a measured-nails CSV (format in the module docstring)."""
-    from aeroroof.geometry.roof import nail_points_R
-
     path = Path(path)
     if not path.is_file():
         raise MeasuredNailsError(f"{path}: measured-nails file not found")
@@ -103,7 +101,7 @@ def read_measured_nails(path: Path, mission: MissionConfig) -> list[NailResult]:
             f"{','.join(MEASURED_REQUIRED)}[,x_d,y_d][,t_fire] (R frame, metres)"
         )
     col = {c: header.index(c) for c in (*MEASURED_REQUIRED, *MEASURED_OPTIONAL) if c in header}
-    planned = [list(p[:2]) for p in nail_points_R(mission.shingle)]
+    planned = [list(p[:2]) for p in mission.shingle.nail_points_R()]
     hits: list[NailHitR] = []
     t_fire: dict[int, float | None] = {}
     seen: set[int] = set()

@@ -138,9 +138,7 @@ def plot_path_3d(
     mission: MissionConfig, tel: Columns, path: Path, nails: Sequence[NailResult] = ()
 ) -> None:
     """3D view: deck, shingle, reference and flown vehicle paths, nails."""
-    from aeroroof.geometry.roof import T_R2G_from_roof
-
-    T = T_R2G_from_roof(mission.roof)
+    T = mission.roof.T_R2G()
     r, s = mission.roof, mission.shingle
     deck_R = np.array([[0, 0, 0], [r.deck_length_m, 0, 0], [r.deck_length_m, r.deck_width_m, 0],
                        [0, r.deck_width_m, 0]], float)  # fmt: skip

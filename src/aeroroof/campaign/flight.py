@@ -13,7 +13,6 @@ import numpy as np
 from aeroroof import __version__
 from aeroroof.config.loader import mission_from_dict
 from aeroroof.config.models import MissionConfig
-from aeroroof.geometry.roof import nail_points_R
 
 __all__ = ["FlightTask", "mission_for", "fly_task", "result_path"]
 
@@ -34,7 +33,7 @@ def mission_for(base: dict[str, Any], task: FlightTask) -> tuple[MissionConfig, 
     data.setdefault("tool", {})["mount_angle_deg"] = cond["mount_angle_deg"]
     data.setdefault("guidance", {}).update(cond["guidance"])
     unshifted = mission_from_dict(data, source=f"campaign flight {task['flight_id']}")
-    targets = nail_points_R(unshifted.shingle)[:, :2]
+    targets = unshifted.shingle.nail_points_R()[:, :2]
     dx, dy = task["shift_R"]
     if dx == 0.0 and dy == 0.0:
         return unshifted, targets
@@ -90,7 +89,7 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
         "shift_y": float(task["shift_R"][1]),
     }
     summary = {k: v for k, v in summary_of(run).items() if not isinstance(v, dict | list)}
-    cmd = nail_points_R(mission.shingle)
+    cmd = mission.shingle.nail_points_R()
     nails = []
     for n, c in zip(run.nails, cmd, strict=True):
         nails.append({**n.as_row(), "x_cmd": float(c[0]), "y_cmd": float(c[1])})

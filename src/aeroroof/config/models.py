@@ -11,10 +11,13 @@ from __future__ import annotations
 import math
 from enum import Enum
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from aeroroof.config.base import Frozen, Vec2, Vec3
 from aeroroof.config.sim import SimConfig
+from aeroroof.geometry import roof as roof_geometry
+from aeroroof.geometry.transforms import Transform
 
 __all__ = [
     "Frozen",
@@ -131,6 +134,16 @@ class RoofConfig(Frozen):
         """Roof roll phi_R (rad)."""
         return math.radians(self.roll_deg)
 
+    def T_R2G(self) -> Transform:
+        """Transform from the roof frame R to G (:func:`aeroroof.geometry.roof.T_R2G_from_roof`).
+
+        Returns
+        -------
+        Transform
+            ``T_R2G`` with ``R = Rz(psi) Ry(alpha) Rx(phi)`` and ``t = corner_G_m`` (m).
+        """
+        return roof_geometry.T_R2G_from_roof(self.corner_G_m, self.psi, self.alpha, self.phi)
+
 
 class NailPattern(str, Enum):
     """How nail points are chosen on the shingle."""
@@ -205,8 +218,37 @@ class ShingleConfig(Frozen):
 
     def cutout_y_m(self) -> list[float]:
         """y_R of the cutout centres (m)."""
-        tab = self.length_m / self.tabs
-        return [self.origin_R_m[1] + tab * k for k in range(1, self.tabs)]
+        return roof_geometry.cutout_y_R(self.origin_R_m[1], self.length_m, self.tabs)
+
+    def nail_points_R(self) -> np.ndarray:
+        """Nail points ``r_n,i^R`` on the roof surface (z_R = 0) by ``nail_pattern``.
+
+        Four-nail: one nail ``end_offset_m`` from each end and one in line with each cutout,
+        all on the nail line ``nail_above_cutouts_m`` above the top of the cutouts. Six-nail:
+        the end nails plus one nail ``six_nail_cutout_offset_m`` either side of each cutout.
+        Explicit: ``nail_points_R_m``. See :func:`aeroroof.geometry.roof.nail_points_R`.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            Nail points in R (m), ordered along +y_R from the left end (explicit: as given).
+        """
+        if self.nail_pattern is NailPattern.EXPLICIT:
+            return roof_geometry.surface_points_R(self.nail_points_R_m or [])
+        offsets = (
+            roof_geometry.FOUR_NAIL_OFFSETS_M
+            if self.nail_pattern is NailPattern.FOUR_NAIL
+            else roof_geometry.six_nail_offsets_m(self.six_nail_cutout_offset_m)
+        )
+        return roof_geometry.nail_points_R(
+            self.origin_R_m,
+            self.length_m,
+            self.exposure_m,
+            self.tabs,
+            self.end_offset_m,
+            self.nail_above_cutouts_m,
+            offsets,
+        )
 
 
 class GuidanceConfig(Frozen):
@@ -267,9 +309,6 @@ class MissionConfig(Frozen):
 
     @model_validator(mode="after")
     def _check_layout(self) -> MissionConfig:
-        # Local import: geometry depends on config, not the other way round at import time.
-        from aeroroof.geometry.roof import nail_points_R
-
         s, r = self.shingle, self.roof
         x0, y0 = s.origin_R_m
         if (
@@ -283,7 +322,7 @@ class MissionConfig(Frozen):
                 f"{s.length_m} m the shingle must lie on the deck "
                 f"[0, {r.deck_length_m}] x [0, {r.deck_width_m}] m"
             )
-        for i, p in enumerate(nail_points_R(s), start=1):
+        for i, p in enumerate(s.nail_points_R(), start=1):
             if not (x0 <= p[0] <= x0 + s.height_m and y0 <= p[1] <= y0 + s.length_m):
                 raise ValueError(
                     f"shingle nail points: nail {i} at (x_R, y_R) = ({p[0]:.4g}, {p[1]:.4g}) m "

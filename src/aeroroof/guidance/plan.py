@@ -24,7 +24,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from aeroroof.config.models import MissionConfig
-from aeroroof.geometry.roof import T_R2G_from_roof, nail_points_R
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.geometry.tool import tooltip_in_vehicle
 from aeroroof.geometry.transforms import Transform
@@ -185,12 +184,12 @@ class MissionPlan:
 def plan_mission(mission: MissionConfig) -> MissionPlan:
     """Plan the paper's nailing mission for ``mission`` (see the module docstring)."""
     g, veh, tool, roof = mission.guidance, mission.vehicle, mission.tool, mission.roof
-    T_R2G = T_R2G_from_roof(roof)
+    T_R2G = roof.T_R2G()
     R_V2G = matrix_from_euler_zyx(roof.psi, veh.hover_pitch, veh.hover_roll)
     p_tip_V = tooltip_in_vehicle(tool.w_m, tool.l_m, tool.h_m, mission.delta)
     tip_offset_G = R_V2G @ p_tip_V
 
-    p_nails_R = nail_points_R(mission.shingle)
+    p_nails_R = mission.shingle.nail_points_R()
     z_R = np.array([0.0, 0.0, 1.0])
     safety_R = p_nails_R - g.d_s_m * z_R
     beyond_R = p_nails_R + g.d_b_m * z_R

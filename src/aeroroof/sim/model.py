@@ -33,7 +33,6 @@ import mujoco
 import numpy as np
 
 from aeroroof.config.models import MissionConfig
-from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.geometry.rotations import quat_from_euler_zyx, quat_from_matrix
 from aeroroof.geometry.tool import tool_axis_in_vehicle, tooltip_in_vehicle
 from aeroroof.sim.frames import (
@@ -154,7 +153,7 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
     p0_G = takeoff - np.array([0.0, 0.0, veh.landed_height_m])
     q0 = mj_quat_from_ned(quat_from_euler_zyx(roof.psi, 0.0, 0.0))
 
-    T_R2G = T_R2G_from_roof(roof)
+    T_R2G = roof.T_R2G()
     half = np.array([roof.deck_length_m, roof.deck_width_m, roof.deck_thickness_m]) / 2.0
     deck_centre_G = T_R2G @ half
     deck_quat = quat_from_matrix(mj_frame_rot_from_ned(T_R2G.R))

@@ -16,7 +16,6 @@ import numpy as np
 
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainsConfig, TurbulenceModel
-from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.sim.frames import GRAVITY_M_S2
 from aeroroof.sim.gains import si_gains
 from aeroroof.sim.model import SimModel
@@ -270,7 +269,7 @@ def make_params(mission: MissionConfig, sm: SimModel, gains: GainsConfig) -> np.
     p["land_speed_max"] = sim.land_detect.speed_max_m_s
     p["endurance"] = sim.battery.hover_endurance_s
     p["hover_learn_tc"] = HOVER_LEARN_TC_S
-    T = T_R2G_from_roof(mission.roof)
+    T = mission.roof.T_R2G()
     p["R_G2R"] = T.R.T
     p["t_R2G"] = T.t
     p["deck_len"] = mission.roof.deck_length_m
