@@ -231,9 +231,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_demo)
 
     from aeroroof.analysis.analyze import add_analyze_parser
-    from aeroroof.analysis.report import add_report_parser
     from aeroroof.campaign.cli import add_campaign_parser
     from aeroroof.mavlink.cli import add_fly_parser, add_physics_server_parser, add_sitl_parser
+    from aeroroof.report import add_report_parser
 
     add_campaign_parser(sub)
     add_analyze_parser(sub)

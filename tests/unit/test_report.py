@@ -13,7 +13,7 @@ import yaml
 
 from aeroroof.analysis.errors import NailHitR, nail_results, summarize_errors
 from aeroroof.analysis.flight_plots import plot_nails_on_shingle, plot_path_3d, plot_tracking
-from aeroroof.analysis.report import html_image, html_table, write_report
+from aeroroof.analysis.html import html_image, html_table
 from aeroroof.analysis.rundir import (
     RunDirError,
     read_nails_csv,
@@ -24,6 +24,7 @@ from aeroroof.analysis.rundir import (
 from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.guidance.export import write_plan_json
 from aeroroof.guidance.plan import plan_mission
+from aeroroof.report import write_report
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 RATE_HZ = 50.0

@@ -240,9 +240,9 @@ def analyze_flight(
         plot_nails_on_shingle(mission, nails, out / "nails.png", title=title)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if nails is not None:
-        from aeroroof.analysis.report import write_report
+        from aeroroof.analysis.report import write_run_report
 
-        write_report(out)
+        write_run_report(out)
     return summary
 
 

@@ -9,17 +9,16 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from aeroroof.analysis.report import html_image, html_page, html_section, html_table
+from aeroroof.analysis.html import REPORT_FILE, html_image, html_page, html_section, html_table
 from aeroroof.campaign.analysis import group_stats, stats_by_slope
 from aeroroof.campaign.plots import campaign_plots
 from aeroroof.campaign.runner import MISSION_FILE
 from aeroroof.campaign.store import read_tables
 from aeroroof.config.loader import ConfigError, load_mission
+from aeroroof.units import CM_PER_M
 
-__all__ = ["write_campaign_report", "is_campaign_dir", "REPORT_FILE"]
+__all__ = ["write_campaign_report", "is_campaign_dir"]
 
-REPORT_FILE = "report.html"
-CM = 100.0
 _STAT_COLS = ("flights", "nails_planned", "nails_deployed", "deployment_rate",
               "within_band_rate", "e_h_median", "e_h_iqr", "e_h_bias", "e_v_median",
               "e_v_min", "e_v_max", "e_v_iqr", "e_v_bias")  # fmt: skip
@@ -36,7 +35,7 @@ def _fmt(key: str, v: Any) -> str:
     if key.endswith("_rate"):
         return f"{v:.0%}"
     if key.startswith(("e_h", "e_v", "shift")):
-        return f"{v * CM:+.2f}"
+        return f"{v * CM_PER_M:+.2f}"
     if isinstance(v, float):
         return f"{v:g}"
     return str(v)
