@@ -36,7 +36,6 @@ __all__ = [
     "LogError",
     "LogFormat",
     "Stream",
-    "euler_zyx_from_quats",
     "quiet",
     "resample",
 ]
@@ -174,21 +173,6 @@ def resample(base_t: np.ndarray, stream: Stream, how: Interp) -> dict[str, np.nd
         r[outside] = np.nan
         out[name] = r
     return out
-
-
-def euler_zyx_from_quats(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """ZYX Euler angles (yaw, pitch, roll) (rad) of quaternions ``(w, x, y, z)``, shape (N, 4).
-
-    Vectorised counterpart of :func:`aeroroof.geometry.rotations.euler_zyx_from_quat`; the
-    quaternions are normalised first.
-    """
-    q = np.asarray(q, float)
-    q = q / np.linalg.norm(q, axis=1, keepdims=True)
-    w, x, y, z = q.T
-    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
-    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    return yaw, pitch, roll
 
 
 @contextlib.contextmanager

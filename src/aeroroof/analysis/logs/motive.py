@@ -51,6 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from aeroroof.analysis.logs.model import LogError, check_file
+from aeroroof.geometry.rotations import euler_zyx_from_matrix, matrix_from_quat, quat_wxyz_from_xyzw
 
 __all__ = [
     "MocapTrack",
@@ -233,33 +234,12 @@ def read_motive_csv(path: Path, body: str | None = None, up_axis: str = "Y") -> 
     norms = np.linalg.norm(q_xyzw, axis=1)
     if np.any(norms < 0.5):
         raise LogError(f"{path}: rigid body {body!r} has zero-length quaternions")
-    R_motive = _matrices_from_quat_xyzw(q_xyzw / norms[:, None])
+    R_motive = matrix_from_quat(quat_wxyz_from_xyzw(q_xyzw))
     R_ned = M @ R_motive @ M.T
     p_G = p_m @ M.T
     v_G = np.gradient(p_G, t, axis=0)
-    ypr = np.column_stack(_euler_from_matrices(R_ned))
+    ypr = np.column_stack(euler_zyx_from_matrix(R_ned))
     return MocapTrack(t=t, p_G=p_G, v_G=v_G, ypr=ypr, body=body, source=path)
-
-
-def _matrices_from_quat_xyzw(q: np.ndarray) -> np.ndarray:
-    """Rotation matrices (N, 3, 3) of unit quaternions given scalar last (Motive's order)."""
-    x, y, z, w = q.T
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
-
-
-def _euler_from_matrices(R: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """ZYX (yaw, pitch, roll) (rad) of rotation matrices (N, 3, 3)."""
-    yaw = np.arctan2(R[:, 1, 0], R[:, 0, 0])
-    pitch = np.arcsin(np.clip(-R[:, 2, 0], -1.0, 1.0))
-    roll = np.arctan2(R[:, 2, 1], R[:, 2, 2])
-    return yaw, pitch, roll
 
 
 def _misfit(t_est: np.ndarray, p_est: np.ndarray, track: MocapTrack, offset: float) -> float:

@@ -28,9 +28,9 @@ from aeroroof.analysis.logs.model import (
     Stream,
     assemble,
     check_file,
-    euler_zyx_from_quats,
     quiet,
 )
+from aeroroof.geometry.rotations import euler_zyx_from_quat
 from aeroroof.units import S_PER_US
 
 __all__ = ["NAV_STATE_NAMES", "read_ulog"]
@@ -132,7 +132,7 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
     att = _dataset(ulog, "vehicle_attitude")
     if att is not None:
         q = np.column_stack([att[f"q[{i}]"] for i in range(4)]).astype(float)
-        yaw, pitch, roll = euler_zyx_from_quats(q)
+        yaw, pitch, roll = euler_zyx_from_quat(q)
         others.append((Stream(att["timestamp"] * S_PER_US,
                               {"est_roll": roll, "est_pitch": pitch, "est_yaw": yaw}),
                        Interp.LINEAR))  # fmt: skip

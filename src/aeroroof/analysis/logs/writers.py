@@ -27,7 +27,12 @@ from pathlib import Path
 import numpy as np
 
 from aeroroof.analysis.logs.motive import ned_from_motive_matrix
-from aeroroof.geometry.rotations import matrix_from_euler_zyx, quat_from_euler_zyx
+from aeroroof.geometry.rotations import (
+    matrix_from_euler_zyx,
+    quat_from_euler_zyx,
+    quat_from_matrix,
+    quat_xyzw_from_wxyz,
+)
 
 __all__ = [
     "write_dataflash_bin",
@@ -342,7 +347,7 @@ def write_motive_csv(
             if b == body:
                 R_FRD2NED = matrix_from_euler_zyx(*euler_zyx[i])
                 R_motive = M.T @ R_FRD2NED @ M
-                q = _quat_xyzw(R_motive)
+                q = quat_xyzw_from_wxyz(quat_from_matrix(R_motive))
                 p = M.T @ np.asarray(p_G[i], float)
             else:
                 q, p = np.array([0.0, 0.0, 0.0, 1.0]), np.array([1.0, 0.0, 2.0])
@@ -350,10 +355,3 @@ def write_motive_csv(
         lines.append(",".join(row))
     Path(path).write_text("\n".join(lines) + "\n")
     return Path(path)
-
-
-def _quat_xyzw(R: np.ndarray) -> np.ndarray:
-    from aeroroof.geometry.rotations import quat_from_matrix
-
-    w, x, y, z = quat_from_matrix(R)
-    return np.array([x, y, z, w])
