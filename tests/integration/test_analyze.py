@@ -13,11 +13,11 @@ import pytest
 from rich.console import Console
 
 from aeroroof.analysis.analyze import add_analyze_parser, analyze_flight
-from aeroroof.analysis.logs.writers import write_motive_csv, write_ulog
 from aeroroof.analysis.rundir import read_run_dir
 from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.report import add_report_parser
+from support.writers import write_motive_csv, write_ulog
 
 OFFSET_S = 40.0  # the autopilot booted 40 s before the Motive take started
 RATE_HZ = 20.0

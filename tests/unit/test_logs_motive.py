@@ -10,7 +10,7 @@ import pytest
 
 from aeroroof.analysis.logs import LogError, read_flight_log, read_motive_csv
 from aeroroof.analysis.logs.motive import ned_from_motive_matrix
-from aeroroof.analysis.logs.writers import write_motive_csv, write_tlog
+from support.writers import write_motive_csv, write_tlog
 
 HEADER = (
     "Format Version,1.23,Take Name,T1,Capture Frame Rate,120.000000,Export Frame Rate,"

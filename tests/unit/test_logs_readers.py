@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from aeroroof.analysis.logs import LogError, LogFormat, read_flight_log
-from aeroroof.analysis.logs.writers import write_dataflash_bin, write_tlog, write_ulog
+from support.writers import write_dataflash_bin, write_tlog, write_ulog
 
 FLOAT32_TOL = 1e-6  # m, m/s: values below 8 in magnitude stored as float32
 CENTIDEG_RAD = math.radians(0.005)  # DataFlash angles are int16 centidegrees: half a step
@@ -173,7 +173,7 @@ def test_dataflash_older_psc_messages(tmp_path: Path) -> None:
     """ArduCopter 4.0/4.1 logs: PSC (N, E) and PSCZ (positive up) instead of PSCN/E/D."""
     import struct
 
-    from aeroroof.analysis.logs import writers
+    from support import writers
 
     fmt = writers._df_fmt_record
     head = writers.DF_HEAD

@@ -1,10 +1,11 @@
 """Write small flight logs in each format the readers understand, from flat columns.
 
-pymavlink and pyulog read these formats but give no simple way to write a whole log from
-arrays, so these writers exist to make test logs and examples (and to check a reader against a
-known answer): what goes in is the flat telemetry naming of :mod:`aeroroof.analysis.logs.model`
-(``t`` in s on the autopilot's clock, ``est_*`` and ``sp_*`` NED, SI units, radians), and the
-files follow the formats as the autopilots write them:
+Test support, not part of the installed package. pymavlink and pyulog read these formats but
+give no simple way to write a whole log from arrays, so these writers exist to make test logs
+(and to check a reader against a known answer): what goes in is the flat telemetry naming of
+:mod:`aeroroof.analysis.logs.model` (``t`` in s on the autopilot's clock, ``est_*`` and
+``sp_*`` NED, SI units, radians), and the files follow the formats as the autopilots write
+them:
 
 - DataFlash ``.bin`` (ArduPilot): ``FMT`` records (type 0x80) describing ``XKF1``, ``PSCN``,
   ``PSCE``, ``PSCD`` and ``MODE`` with ArduPilot 4.2+ field layouts, packed with
@@ -33,6 +34,7 @@ from aeroroof.geometry.rotations import (
     quat_from_matrix,
     quat_xyzw_from_wxyz,
 )
+from aeroroof.units import CDEG_PER_DEG, MS_PER_S, US_PER_S
 
 __all__ = [
     "write_dataflash_bin",
@@ -42,13 +44,12 @@ __all__ = [
 ]
 
 Columns = Mapping[str, np.ndarray]
-US_PER_S = 1_000_000
-MS_PER_S = 1000
-CENTI = 100.0
 DF_HEAD = b"\xa3\x95"
 DF_FMT_TYPE = 0x80
-TLOG_EPOCH_US = 1_700_000_000 * US_PER_S
-"""UNIX time (us) of the autopilot's boot in written tlogs."""
+TLOG_BOOT_UNIX_S = 1_700_000_000
+"""UNIX time (s) of the autopilot's boot in written tlogs."""
+TLOG_EPOCH_US = round(TLOG_BOOT_UNIX_S * US_PER_S)
+"""The same in microseconds (an int: packed as the 8-byte tlog timestamp)."""
 MAV_FRAME_LOCAL_NED = 1
 IGNORE_YAW_RATE_MASK = 0x0800
 """POSITION_TARGET type_mask: position, velocity, acceleration and yaw used, yaw rate ignored."""
@@ -132,7 +133,8 @@ def write_dataflash_bin(path: Path, tel: Columns, modes: Sequence[tuple[float, i
             mi += 1
         out += rec(
             "XKF1", us, 0,
-            round(roll[i] * CENTI), round(pitch[i] * CENTI), round((yaw[i] % 360.0) * CENTI),
+            round(roll[i] * CDEG_PER_DEG), round(pitch[i] * CDEG_PER_DEG),
+            round((yaw[i] % 360.0) * CDEG_PER_DEG),
             est["vx"][i], est["vy"][i], est["vz"][i], 0.0,
             est["x"][i], est["y"][i], est["z"][i], 0, 0, 0, 0,
         )  # fmt: skip
