@@ -11,10 +11,9 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from aeroroof.config.loader import ConfigError
+from aeroroof.units import CM_PER_M
 
 __all__ = ["add_campaign_parser", "finish_campaign"]
-
-CM = 100.0
 
 
 def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
@@ -102,7 +101,7 @@ def finish_campaign(records: dict, out: Path, console: Console | None = None) ->
     labels = tables["flights"].groupby("condition_key")["condition"].first()
 
     def cm(x: float) -> str:
-        return "" if not math.isfinite(x) else f"{x * CM:+.1f}"
+        return "" if not math.isfinite(x) else f"{x * CM_PER_M:+.1f}"
 
     for _, r in stats.iterrows():
         t.add_row(

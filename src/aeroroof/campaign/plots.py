@@ -13,10 +13,9 @@ import pandas as pd
 
 from aeroroof.campaign.analysis import group_stats
 from aeroroof.config.models import MissionConfig
+from aeroroof.units import CM_PER_M
 
 __all__ = ["plot_error_boxes", "plot_nails_per_test", "plot_rates", "campaign_plots"]
-
-CM = 100.0
 
 
 def plot_error_boxes(nails: pd.DataFrame, path: Path, title: str = "") -> None:
@@ -30,7 +29,7 @@ def plot_error_boxes(nails: pd.DataFrame, path: Path, title: str = "") -> None:
         for c, stage in enumerate([None, *stages]):
             ax = axes[row, c]
             sel = fired if stage is None else fired[fired["stage"] == stage]
-            data = [sel.loc[sel["slope_deg"] == s, col].to_numpy(float) * CM for s in slopes]
+            data = [sel.loc[sel["slope_deg"] == s, col].to_numpy(float) * CM_PER_M for s in slopes]
             ax.boxplot(data, tick_labels=[f"{s:g}" for s in slopes], showfliers=True)
             ax.axhline(0.0, color="k", lw=0.6)
             ax.set_xlabel("slope (deg)")
@@ -54,16 +53,22 @@ def plot_nails_per_test(
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 2.4 * nrow), squeeze=False)
     y0 = s.origin_R_m[1]
     for ax, ((cond, stage), g) in zip(axes.flat, groups, strict=False):
-        ax.axhspan(s.shingle_line_x_m * CM, s.tar_line_x_m * CM, color="tab:green", alpha=0.12)
-        ax.axhline(s.shingle_line_x_m * CM, color="tab:red", lw=1.0)
-        ax.axhline(s.tar_line_x_m * CM, color="tab:orange", lw=1.0)
-        ax.scatter(g["y_d"] * CM, g["x_d"] * CM, marker="x", color="k", s=30)
+        ax.axhspan(
+            s.shingle_line_x_m * CM_PER_M, s.tar_line_x_m * CM_PER_M, color="tab:green", alpha=0.12
+        )
+        ax.axhline(s.shingle_line_x_m * CM_PER_M, color="tab:red", lw=1.0)
+        ax.axhline(s.tar_line_x_m * CM_PER_M, color="tab:orange", lw=1.0)
+        ax.scatter(g["y_d"] * CM_PER_M, g["x_d"] * CM_PER_M, marker="x", color="k", s=30)
         f = g[g["fired"].fillna(False).astype(bool)]
         inb = f["above_shingle_line"].astype(bool) & f["below_tar_line"].astype(bool)
-        ax.scatter(f.loc[inb, "y_a"] * CM, f.loc[inb, "x_a"] * CM, s=10, color="tab:green")
-        ax.scatter(f.loc[~inb, "y_a"] * CM, f.loc[~inb, "x_a"] * CM, s=10, color="tab:red")
-        ax.set_xlim(y0 * CM - 3, (y0 + s.length_m) * CM + 3)
-        ax.set_ylim(s.shingle_line_x_m * CM - 4, s.tar_line_x_m * CM + 4)
+        ax.scatter(
+            f.loc[inb, "y_a"] * CM_PER_M, f.loc[inb, "x_a"] * CM_PER_M, s=10, color="tab:green"
+        )
+        ax.scatter(
+            f.loc[~inb, "y_a"] * CM_PER_M, f.loc[~inb, "x_a"] * CM_PER_M, s=10, color="tab:red"
+        )
+        ax.set_xlim(y0 * CM_PER_M - 3, (y0 + s.length_m) * CM_PER_M + 3)
+        ax.set_ylim(s.shingle_line_x_m * CM_PER_M - 4, s.tar_line_x_m * CM_PER_M + 4)
         ax.set_title(f"{cond}, test {stage}", fontsize=8)
         ax.tick_params(labelsize=7)
     for ax in list(axes.flat)[len(groups) :]:

@@ -17,7 +17,6 @@ error (``strict``) or a note.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -132,12 +131,11 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
     if est_type is None:
         raise LogError(f"{path}: no EKF estimate (XKF1 or NKF1 messages) among {n_msgs} messages")
     est = _table(rows[est_type], cols[est_type])
-    deg = math.radians(1.0)
     est_stream = Stream(est["TimeUS"] * S_PER_US, {
         "est_x": est["PN"], "est_y": est["PE"], "est_z": est["PD"],
         "est_vx": est["VN"], "est_vy": est["VE"], "est_vz": est["VD"],
-        "est_roll": est["Roll"] * deg, "est_pitch": est["Pitch"] * deg,
-        "est_yaw": np.angle(np.exp(1j * est["Yaw"] * deg)),
+        "est_roll": np.radians(est["Roll"]), "est_pitch": np.radians(est["Pitch"]),
+        "est_yaw": np.angle(np.exp(1j * np.radians(est["Yaw"]))),
     })  # fmt: skip
     sp_streams = _setpoint_streams(rows, cols)
     if not sp_streams:

@@ -52,6 +52,7 @@ import numpy as np
 
 from aeroroof.analysis.logs.model import LogError, check_file
 from aeroroof.geometry.rotations import euler_zyx_from_matrix, matrix_from_quat, quat_wxyz_from_xyzw
+from aeroroof.units import CM_PER_M, MM_PER_M
 
 __all__ = [
     "MocapTrack",
@@ -61,7 +62,8 @@ __all__ = [
     "read_motive_csv",
 ]
 
-_UNIT_TO_M = {"meters": 1.0, "centimeters": 0.01, "millimeters": 0.001}
+_UNIT_TO_M = {"meters": 1.0, "centimeters": 1.0 / CM_PER_M, "millimeters": 1.0 / MM_PER_M}
+"""Metres per Motive ``Length Units`` (lower case)."""
 _HEADER_ROWS = ("type", "name", "id", "parent")
 MIN_FRAMES = 2
 """Fewest tracked frames a usable rigid body needs (velocities are differences)."""
