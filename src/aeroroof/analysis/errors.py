@@ -11,18 +11,58 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
+from typing import NotRequired, TypedDict
 
 import numpy as np
 
 from aeroroof.config.models import ShingleConfig
 
-__all__ = ["NAILS_COLUMNS", "NailHitR", "NailResult", "nail_results", "summarize_errors"]
+__all__ = [
+    "NAILS_COLUMNS",
+    "ErrorSummary",
+    "NailHitR",
+    "NailResult",
+    "NailRow",
+    "nail_results",
+    "summarize_errors",
+]
 
 NAILS_COLUMNS = (
     "nail", "x_d", "y_d", "fired", "t_fire", "x_a", "y_a", "e_h", "e_v",
     "above_shingle_line", "below_tar_line",
 )  # fmt: skip
 """Leading columns of nails.csv (R frame, metres, seconds)."""
+
+
+class NailRow(TypedDict):
+    """One row of nails.csv as a mapping, :data:`NAILS_COLUMNS` order (R frame, m, s)."""
+
+    nail: int
+    x_d: float
+    y_d: float
+    fired: bool
+    t_fire: float | None
+    x_a: float | None
+    y_a: float | None
+    e_h: float | None
+    e_v: float | None
+    above_shingle_line: bool | None
+    below_tar_line: bool | None
+
+
+class ErrorSummary(TypedDict):
+    """Error statistics over the fired nails (m); NaN when none fired."""
+
+    e_h_mean: float
+    e_v_mean: float
+    e_h_median: NotRequired[float]
+    """Only when a nail fired."""
+    e_v_median: NotRequired[float]
+    """Only when a nail fired."""
+    abs_err_max: float
+    """Largest ``hypot(e_h, e_v)``."""
+    in_band_rate: float
+    """In-band nails over all planned nails."""
 
 
 @dataclass(frozen=True)
@@ -56,9 +96,9 @@ class NailResult:
         """Fired, above the shingle line and below the tar line."""
         return bool(self.fired and self.above_shingle_line and self.below_tar_line)
 
-    def as_row(self) -> dict:
+    def as_row(self) -> NailRow:
         """Mapping in :data:`NAILS_COLUMNS` order."""
-        return asdict(self)
+        return NailRow(**asdict(self))
 
 
 def nail_results(
@@ -105,7 +145,7 @@ def nail_results(
     return out
 
 
-def summarize_errors(results: Sequence[NailResult]) -> dict[str, float]:
+def summarize_errors(results: Sequence[NailResult]) -> ErrorSummary:
     """Mean/median/max |error| (m) over fired nails and the in-band rate (NaN when none)."""
     fired = [r for r in results if r.fired]
     if not fired:

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
@@ -12,6 +14,9 @@ from rich.table import Table
 
 from aeroroof.config.loader import ConfigError
 from aeroroof.units import CM_PER_M
+
+if TYPE_CHECKING:
+    from aeroroof.campaign.records import FlightRecord
 
 __all__ = ["add_campaign_parser", "finish_campaign"]
 
@@ -78,7 +83,9 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
     return 0
 
 
-def finish_campaign(records: dict, out: Path, console: Console | None = None) -> None:
+def finish_campaign(
+    records: Mapping[str, FlightRecord], out: Path, console: Console | None = None
+) -> None:
     """Tables, statistics, plots, the report and the summary table of a finished campaign."""
     from aeroroof.campaign.analysis import group_stats
     from aeroroof.campaign.store import tables_from_records, write_tables

@@ -6,21 +6,24 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from aeroroof import __version__
+from aeroroof.campaign.records import (
+    FlightRecord,
+    FlightRow,
+    FlightTask,
+    MissionData,
+    RecordNailRow,
+)
 from aeroroof.config.loader import mission_from_dict
 from aeroroof.config.models import MissionConfig
 
-__all__ = ["FlightTask", "mission_for", "fly_task", "result_path"]
-
-FlightTask = dict[str, Any]
-"""A JSON-ready description of one flight (picklable for process pools and Ray)."""
+__all__ = ["mission_for", "fly_task", "result_path"]
 
 
-def mission_for(base: dict[str, Any], task: FlightTask) -> tuple[MissionConfig, np.ndarray]:
+def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.ndarray]:
     """The mission flown by ``task`` and the target nail points in R (N, 2) (m).
 
     The condition sets the roof slope, the mount angle and guidance overrides; a bias
@@ -49,7 +52,7 @@ def result_path(out: Path, flight_id: str) -> Path:
     return out / "flights" / f"{flight_id}.json"
 
 
-def fly_task(task: FlightTask) -> dict[str, Any]:
+def fly_task(task: FlightTask) -> FlightRecord:
     """Fly one flight and write its record atomically to ``task['out']``; returns the record.
 
     The record has ``flight`` (spec and provenance), ``summary`` (summary.json fields) and
@@ -70,7 +73,7 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
     config_hash = hashlib.sha256(
         json.dumps(mission.model_dump(mode="json"), sort_keys=True).encode()
     ).hexdigest()[:12]
-    flight = {
+    flight: FlightRow = {
         "flight_id": task["flight_id"],
         "campaign": task["campaign"],
         "campaign_hash": task["campaign_hash"],
@@ -90,10 +93,11 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
     }
     summary = {k: v for k, v in summary_of(run).items() if not isinstance(v, dict | list)}
     cmd = mission.shingle.nail_points_R()
-    nails = []
-    for n, c in zip(run.nails, cmd, strict=True):
-        nails.append({**n.as_row(), "x_cmd": float(c[0]), "y_cmd": float(c[1])})
-    record = {
+    nails = [
+        RecordNailRow(**n.as_row(), x_cmd=float(c[0]), y_cmd=float(c[1]))
+        for n, c in zip(run.nails, cmd, strict=True)
+    ]
+    record: FlightRecord = {
         "flight": flight,
         "summary": json_ready(summary),
         "nails": nails,

@@ -9,10 +9,12 @@ flight: summary.json fields). Every row carries ``campaign_hash``, ``config_hash
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import pandas as pd
+
+from aeroroof.campaign.records import FlightRecord
 
 __all__ = ["tables_from_records", "write_tables", "read_tables", "TABLES"]
 
@@ -22,7 +24,7 @@ _COND = ("condition_key", "condition", "slope_deg", "gains", "wind", "mount_angl
          "guidance", "stage", "seed")  # fmt: skip
 
 
-def tables_from_records(records: dict[str, dict[str, Any]]) -> dict[str, pd.DataFrame]:
+def tables_from_records(records: Mapping[str, FlightRecord]) -> dict[str, pd.DataFrame]:
     """The three tables from flight records (see :func:`aeroroof.campaign.flight.fly_task`)."""
     flights, nails, sums = [], [], []
     for fid in sorted(records):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -50,11 +51,11 @@ def write_trajectory_csv(plan: MissionPlan, path: Path, rate_hz: float = 100.0) 
     return len(num)
 
 
-def plan_to_dict(plan: MissionPlan) -> dict:
+def plan_to_dict(plan: MissionPlan) -> dict[str, Any]:
     """JSON-ready description: frames, segments with boundary conditions, nails, windows."""
     segs = []
     for seg in plan.segments:
-        d: dict = {"kind": seg.kind.value, "nail": seg.nail, **seg.boundary()}
+        d: dict[str, Any] = {"kind": seg.kind.value, "nail": seg.nail, **seg.boundary()}
         if seg.profile is not None:
             pr = seg.profile
             d["profile"] = {

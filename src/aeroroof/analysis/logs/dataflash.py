@@ -26,6 +26,7 @@ from aeroroof.analysis.logs.model import (
     Interp,
     LogError,
     LogFormat,
+    ModeEvent,
     Stream,
     assemble,
     check_file,
@@ -77,7 +78,7 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
     reader = _open(path)
     rows: dict[str, list[list[float]]] = {}
     cols: dict[str, list[str]] = {}
-    modes: list[dict] = []
+    modes: list[ModeEvent] = []
     skipped_at: list[tuple[int, int]] = []
     n_msgs = 0
     with quiet():
@@ -166,7 +167,9 @@ def _table(rows: list[list[float]], names: list[str]) -> dict[str, np.ndarray]:
     return {n: a[:, i] for i, n in enumerate(names)}
 
 
-def _setpoint_streams(rows: dict, cols: dict) -> list[Stream]:
+def _setpoint_streams(
+    rows: dict[str, list[list[float]]], cols: dict[str, list[str]]
+) -> list[Stream]:
     out = []
     if all(rows.get(k) for k in _SP_NEW):
         for name, (axis, tp, tv, ta) in _SP_NEW.items():

@@ -22,6 +22,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
+from typing import Literal, TypedDict
 
 import numpy as np
 
@@ -35,6 +36,7 @@ __all__ = [
     "Interp",
     "LogError",
     "LogFormat",
+    "ModeEvent",
     "Stream",
     "quiet",
     "resample",
@@ -65,6 +67,18 @@ class LogFormat(str, Enum):
     DATAFLASH = "dataflash"
     TLOG = "tlog"
     ULOG = "ulog"
+
+
+class ModeEvent(TypedDict):
+    """A flight-mode change read from a log (a line of events.jsonl)."""
+
+    t: float
+    """Time on the autopilot's clock since boot (s)."""
+    kind: Literal["mode"]
+    mode: str
+    """Mode name (ArduCopter mode, or PX4 navigation state)."""
+    mode_num: int
+    """The autopilot's mode number."""
 
 
 class Interp(str, Enum):
@@ -112,7 +126,7 @@ class FlightLog:
         optional ``sp_*`` and, with motion capture, ``x, y, z, vx, vy, vz, roll, pitch, yaw``.
         NED, SI units, radians.
     events
-        Mode changes and other events, each a dict with at least ``t`` (s) and ``kind``.
+        Mode changes, in time order.
     notes
         What the reader did that a user should know (skipped messages, time alignment).
     meta
@@ -122,7 +136,7 @@ class FlightLog:
     source: Path
     format: LogFormat
     telemetry: dict[str, np.ndarray]
-    events: tuple[dict, ...] = ()
+    events: tuple[ModeEvent, ...] = ()
     notes: tuple[str, ...] = ()
     meta: dict[str, float | str] = field(default_factory=dict)
 

@@ -33,6 +33,7 @@ from aeroroof.analysis.logs.model import (
     Interp,
     LogError,
     LogFormat,
+    ModeEvent,
     Stream,
     assemble,
     check_file,
@@ -203,7 +204,8 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
     else:
         notes.append("no position targets in MAV_FRAME_LOCAL_NED: no sp_*")
     tel = assemble(path, est, others, "LOCAL_POSITION_NED samples")
-    events, last = [], None
+    events: list[ModeEvent] = []
+    last = None
     for t_log, m in hb:
         name = _mode_name(m)
         if name != last:

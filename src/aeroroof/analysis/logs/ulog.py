@@ -25,6 +25,7 @@ from aeroroof.analysis.logs.model import (
     Interp,
     LogError,
     LogFormat,
+    ModeEvent,
     Stream,
     assemble,
     check_file,
@@ -144,7 +145,7 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
     else:
         notes.append("no trajectory_setpoint or vehicle_local_position_setpoint: no sp_*")
     tel = assemble(path, est, others, "vehicle_local_position samples")
-    events = []
+    events: list[ModeEvent] = []
     status = _dataset(ulog, "vehicle_status")
     if status is not None:
         last = None
