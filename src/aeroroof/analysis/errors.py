@@ -97,7 +97,13 @@ class NailResult:
         return bool(self.fired and self.above_shingle_line and self.below_tar_line)
 
     def as_row(self) -> NailRow:
-        """Mapping in :data:`NAILS_COLUMNS` order."""
+        """This result as a nails.csv row.
+
+        Returns
+        -------
+        NailRow
+            The fields as a mapping, in :data:`NAILS_COLUMNS` order.
+        """
         return NailRow(**asdict(self))
 
 
@@ -146,7 +152,19 @@ def nail_results(
 
 
 def summarize_errors(results: Sequence[NailResult]) -> ErrorSummary:
-    """Mean/median/max |error| (m) over fired nails and the in-band rate (NaN when none)."""
+    """Mean/median/max |error| over fired nails and the in-band rate.
+
+    Parameters
+    ----------
+    results : sequence of NailResult
+        A row per planned nail.
+
+    Returns
+    -------
+    ErrorSummary
+        Errors in m; with no fired nail the means, the maximum and the rate are NaN and the
+        medians are absent.
+    """
     fired = [r for r in results if r.fired]
     if not fired:
         nan = math.nan

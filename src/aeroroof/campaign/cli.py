@@ -86,7 +86,18 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
 def finish_campaign(
     records: Mapping[str, FlightRecord], out: Path, console: Console | None = None
 ) -> None:
-    """Tables, statistics, plots, the report and the summary table of a finished campaign."""
+    """Tables, statistics, plots, the report and the summary table of a finished campaign.
+
+    Parameters
+    ----------
+    records : mapping of str to FlightRecord
+        Every flight's record by flight id (:func:`aeroroof.campaign.runner.run_campaign`).
+    out : Path
+        The campaign folder: ``results/``, ``group_stats.csv``, ``plots/`` and
+        ``report.html`` are written there.
+    console : Console, optional
+        Where the summary table goes; None prints nothing.
+    """
     from aeroroof.campaign.analysis import group_stats
     from aeroroof.campaign.store import tables_from_records, write_tables
 

@@ -24,11 +24,25 @@ __all__ = ["mission_for", "fly_task", "result_path"]
 
 
 def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.ndarray]:
-    """The mission flown by ``task`` and the target nail points in R (N, 2) (m).
+    """The mission flown by ``task`` and its target nail points.
 
     The condition sets the roof slope, the mount angle and guidance overrides; a bias
     correction shifts the commanded nail points by ``task['shift_R']`` (x_R, y_R) (m) while
     the targets stay where the nails should go.
+
+    Parameters
+    ----------
+    base : MissionData
+        The campaign's base mission as JSON.
+    task : FlightTask
+        The flight.
+
+    Returns
+    -------
+    mission : MissionConfig
+        The mission to fly (explicit, shifted nail points when a shift is set).
+    targets : ndarray, shape (N, 2)
+        Where the nails should go, ``(x_R, y_R)`` (m).
     """
     cond = task["condition"]
     data = json.loads(json.dumps(base))
@@ -53,10 +67,19 @@ def result_path(out: Path, flight_id: str) -> Path:
 
 
 def fly_task(task: FlightTask) -> FlightRecord:
-    """Fly one flight and write its record atomically to ``task['out']``; returns the record.
+    """Fly one flight and write its record atomically to ``task['out']``.
 
-    The record has ``flight`` (spec and provenance), ``summary`` (summary.json fields) and
-    ``nails`` (nails.csv rows plus the commanded points).
+    Parameters
+    ----------
+    task : FlightTask
+        The flight.
+
+    Returns
+    -------
+    FlightRecord
+        ``flight`` (spec and provenance), ``summary`` (summary.json fields) and ``nails``
+        (nails.csv rows plus the commanded points), as written to
+        :func:`result_path`.
     """
     from aeroroof.analysis.rundir import json_ready
     from aeroroof.runs import parse_wind, simulate_mission, summary_of

@@ -36,7 +36,18 @@ def default_workers() -> int:
 
 
 def load_records(out: Path) -> dict[str, FlightRecord]:
-    """Finished flight records by flight id."""
+    """Finished flight records by flight id.
+
+    Parameters
+    ----------
+    out : Path
+        The campaign folder.
+
+    Returns
+    -------
+    dict of str to FlightRecord
+        The records in ``out/flights/*.json``, by file stem (flight id).
+    """
     folder = out / "flights"
     recs = {}
     if folder.is_dir():
@@ -53,6 +64,20 @@ def stage_shift(
     With nails landing at ``x_cmd - b`` the vertical error is ``e_v = -shift + b``, so adding
     the mean e_v to the shift cancels the bias b (the paper's correction); repeated, it is a
     run-to-run (integral) correction. The horizontal error is used only when asked.
+
+    Parameters
+    ----------
+    records : iterable of FlightRecord
+        The flights of one test of one condition.
+    previous : tuple of float
+        The shift ``(x_R, y_R)`` (m) those flights were flown with.
+    horizontal : bool
+        Also correct along y_R.
+
+    Returns
+    -------
+    tuple of float
+        The next shift ``(x_R, y_R)`` (m); ``previous`` when no nail fired.
     """
     ev, eh = [], []
     for r in records:
@@ -75,7 +100,26 @@ def plan_stage(
     stage: int,
     records: dict[str, FlightRecord],
 ) -> list[FlightTask]:
-    """Tasks of one stage (all conditions x seeds), shifts from the stage before."""
+    """Tasks of one stage (all conditions x seeds), shifts from the stages before.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign.
+    base : MissionData
+        The base mission as JSON.
+    out : Path
+        The campaign folder.
+    stage : int
+        Test number (1 = first).
+    records : dict of str to FlightRecord
+        Records of every earlier stage, by flight id.
+
+    Returns
+    -------
+    list of FlightTask
+        One task per condition and seed.
+    """
     tasks = []
     h = spec.content_hash()
     for cond in spec.conditions():
@@ -182,6 +226,11 @@ def run_campaign(
         None for the local pool, ``"local"`` to start a local Ray cluster, else an address.
     on_progress
         Called with (flights done, flights total) after each flight.
+
+    Returns
+    -------
+    dict of str to FlightRecord
+        Every flight's record by flight id.
     """
     workers = workers or default_workers()
     if workers < 1:

@@ -25,7 +25,18 @@ _COND = ("condition_key", "condition", "slope_deg", "gains", "wind", "mount_angl
 
 
 def tables_from_records(records: Mapping[str, FlightRecord]) -> dict[str, pd.DataFrame]:
-    """The three tables from flight records (see :func:`aeroroof.campaign.flight.fly_task`)."""
+    """The three tables from flight records (see :func:`aeroroof.campaign.flight.fly_task`).
+
+    Parameters
+    ----------
+    records : mapping of str to FlightRecord
+        Records by flight id.
+
+    Returns
+    -------
+    dict of str to DataFrame
+        ``flights``, ``nails`` and ``summaries``, rows sorted by flight id.
+    """
     flights, nails, sums = [], [], []
     for fid in sorted(records):
         r = records[fid]

@@ -217,7 +217,13 @@ class ShingleConfig(Frozen):
         return self.shingle_line_x_m + self.band_m
 
     def cutout_y_m(self) -> list[float]:
-        """y_R of the cutout centres (m)."""
+        """y_R of the cutout centres (:func:`aeroroof.geometry.roof.cutout_y_R`).
+
+        Returns
+        -------
+        list of float
+            The ``tabs - 1`` cutout centres (m).
+        """
         return roof_geometry.cutout_y_R(self.origin_R_m[1], self.length_m, self.tabs)
 
     def nail_points_R(self) -> np.ndarray:

@@ -52,7 +52,18 @@ def write_trajectory_csv(plan: MissionPlan, path: Path, rate_hz: float = 100.0) 
 
 
 def plan_to_dict(plan: MissionPlan) -> dict[str, Any]:
-    """JSON-ready description: frames, segments with boundary conditions, nails, windows."""
+    """JSON-ready description: frames, segments with boundary conditions, nails, windows.
+
+    Parameters
+    ----------
+    plan : MissionPlan
+        The plan.
+
+    Returns
+    -------
+    dict of str to object
+        plan.json's content (SI units, positions in G NED); JSON-shaped for ``json.dump``.
+    """
     segs = []
     for seg in plan.segments:
         d: dict[str, Any] = {"kind": seg.kind.value, "nail": seg.nail, **seg.boundary()}
