@@ -54,13 +54,13 @@ def by_executive(name: str, believed, true, cfg=None, gust_at=None) -> None:
     t0, k, done = ap.time_s(), 0, False
     while ex.tick() not in TERMINAL_STATES and ap.time_s() < t0 + 300.0:
         if gust_at is not None and not done and ap.time_s() >= gust_at:
-            world.inject_gust(world.t, 3.0, np.array([0.0, 12.0, 0.0]))
+            world.faults.inject_gust(world.t, 3.0, np.array([0.0, 12.0, 0.0]))
             done = True
         k += 1
         ap.wait_until(t0 + k * ex.config.dt)
     nailer.set_relay(False)
     r = ex.result()
-    hits = [(h.t, *map(float, h.p_R)) for h in world.nails]
+    hits = [(h.t, *map(float, h.p_R)) for h in world.nailgun.nails]
     print(name, digest(r.telemetry_columns(), [*r.events(), {"hits": hits}]), flush=True)
 
 

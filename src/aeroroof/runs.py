@@ -126,9 +126,9 @@ class _RecordingAutopilot:
 
     def _record(self) -> None:
         w = self._world
-        s = w.true_state()
+        s = w.readout.true_state()
         yaw, pitch, roll = (float(a) for a in s.euler)
-        f, p = w.tip_force_R, w.p_tip_R
+        f, p = w.readout.tip_force_R, w.readout.p_tip_R
         self.times.append(w.t)
         self.rows.append(
             (
@@ -137,11 +137,11 @@ class _RecordingAutopilot:
                 roll,
                 pitch,
                 yaw,
-                float(w.tip_compression_m),
+                float(w.readout.tip_compression_m),
                 *(float(v) for v in f),
                 *(float(v) for v in p),
-                float(w.tip_in_contact),
-                float(w.prop_clearance_m),
+                float(w.readout.tip_in_contact),
+                float(w.readout.prop_clearance_m),
             )
         )
 
@@ -151,7 +151,7 @@ class _RecordingAutopilot:
 
     def wait_until(self, t_s: float) -> None:
         while self._pending and self._pending[-1].t_s <= t_s:
-            self._world.set_battery_fraction(self._pending.pop().value)
+            self._world.faults.set_battery_fraction(self._pending.pop().value)
         self._inner.wait_until(t_s)
         self._record()
         if self._progress is not None:
@@ -258,11 +258,11 @@ def simulate_mission(
                 raise ConfigError(
                     "stuck_switch faults start at t_s = 0 (switch stuck from power-on)"
                 )
-            world.inject_switch_stuck(True)
+            world.faults.inject_switch_stuck(True)
         elif f.kind == "estimate_loss":
-            world.inject_estimate_loss(f.t_s, f.duration_s)
+            world.faults.inject_estimate_loss(f.t_s, f.duration_s)
         elif f.kind == "gust":
-            world.inject_gust(f.t_s, f.duration_s, np.asarray(f.v_G, float))
+            world.faults.inject_gust(f.t_s, f.duration_s, np.asarray(f.v_G, float))
         elif f.kind != "low_battery":
             raise ConfigError(f"fault kind: got {f.kind!r}: expected stuck_switch, estimate_loss, "
                               "gust or low_battery")  # fmt: skip
@@ -277,7 +277,7 @@ def simulate_mission(
 
     hits = []
     fires = sorted(result.nailer_fires, key=lambda e: e.t)
-    for h in world.nails:
+    for h in world.nailgun.nails:
         nail = h.nail
         if nail is None and fires:
             nail = min(fires, key=lambda e: abs(e.t - h.t)).nail
@@ -302,8 +302,8 @@ def simulate_mission(
         seed=seed,
         gains=gains,
         wind=wind,
-        min_prop_clearance_m=float(world.min_prop_clearance_m),
-        prop_strike=bool(world.prop_strike),
+        min_prop_clearance_m=float(world.readout.min_prop_clearance_m),
+        prop_strike=bool(world.readout.prop_strike),
         faults=tuple(faults),
     )
 

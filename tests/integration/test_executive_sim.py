@@ -82,12 +82,12 @@ def assert_interlock_held(f: SimFlight) -> None:
     nails = f.result.nails_fired
     assert len(nails) == len(set(nails))
     # Every physical fire of the simulated nailgun is a nail the executive counted.
-    assert len(f.world.nails) == len(f.result.fires)
+    assert len(f.world.nailgun.nails) == len(f.result.fires)
 
 
 def assert_on_the_ground(f: SimFlight) -> None:
     assert f.result.landed and not f.result.armed
-    truth = f.world.true_state()
+    truth = f.world.readout.true_state()
     assert truth.landed and not truth.armed
 
 
@@ -99,11 +99,11 @@ def test_bundled_mission_nails_four_of_four(slope_deg: float) -> None:
     assert r.final_state is S.DONE, [(t.t, t.to_state.value, t.reason.value) for t in r.transitions]
     assert r.exit_reason is ExitReason.COMPLETED
     assert r.nails_fired == (1, 2, 3, 4)
-    assert all(hit.in_contact for hit in f.world.nails)
+    assert all(hit.in_contact for hit in f.world.nailgun.nails)
     assert_interlock_held(f)
     assert_on_the_ground(f)
     # Nails within 3 cm of their points in the roof plane (the band between the lines is 3 cm).
-    for hit, w in zip(f.world.nails, f.plan.windows, strict=True):
+    for hit, w in zip(f.world.nailgun.nails, f.plan.windows, strict=True):
         assert np.linalg.norm(hit.p_R[:2] - w.p_nail_R[:2]) < 0.03
 
 
@@ -130,10 +130,10 @@ def at(t_fault: float, action: Callable[[SimWorld], None]) -> Hook:
 
 @pytest.mark.slow
 def test_stuck_switch_in_sim_disables_nailing_and_lands() -> None:
-    f = fly_sim(30.0, hook=at(15.0, lambda w: w.inject_switch_stuck(True)))
+    f = fly_sim(30.0, hook=at(15.0, lambda w: w.faults.inject_switch_stuck(True)))
     r = f.result
     assert r.final_state is S.ABORTED and r.abort_reason is Reason.STUCK_SWITCH
-    assert r.nails_fired == () and f.world.nails == []
+    assert r.nails_fired == () and f.world.nailgun.nails == []
     assert_interlock_held(f)
     assert_on_the_ground(f)
 
@@ -141,7 +141,7 @@ def test_stuck_switch_in_sim_disables_nailing_and_lands() -> None:
 @pytest.mark.slow
 def test_low_battery_in_sim_stops_nailing_and_lands() -> None:
     t_fault = nominal(30.0).result.fires[1].t + 1.0  # just after the second nail
-    f = fly_sim(30.0, hook=at(t_fault, lambda w: w.set_battery_fraction(0.15)))
+    f = fly_sim(30.0, hook=at(t_fault, lambda w: w.faults.set_battery_fraction(0.15)))
     r = f.result
     assert r.final_state is S.ABORTED and r.abort_reason is Reason.LOW_BATTERY
     assert r.nails_fired == (1, 2)
@@ -152,7 +152,7 @@ def test_low_battery_in_sim_stops_nailing_and_lands() -> None:
 @pytest.mark.slow
 def test_estimate_loss_in_sim_lands() -> None:
     t_fault = nominal(30.0).result.fires[0].t + 2.0  # during the first retract
-    f = fly_sim(30.0, hook=at(t_fault, lambda w: w.inject_estimate_loss(w.t, 60.0)))
+    f = fly_sim(30.0, hook=at(t_fault, lambda w: w.faults.inject_estimate_loss(w.t, 60.0)))
     r = f.result
     assert r.abort_reason is Reason.ESTIMATE_LOST
     assert r.final_state is S.ABORTED

@@ -64,10 +64,10 @@ def check_safe(plan: MissionPlan, world: SimWorld, r: ExecutiveResult) -> None:
         w = plan.windows[int(c["nail"][k]) - 1]
         assert w.t_open - TOL <= c["plan_t"][k] <= w.t_close + TOL
     # every physical fire happened with the relay closed by the executive
-    assert len(world.nails) == len(r.fires)
+    assert len(world.nailgun.nails) == len(r.fires)
     assert len(set(r.nails_fired)) == len(r.nails_fired)
     assert r.landed and not r.armed
-    truth = world.true_state()
+    truth = world.readout.true_state()
     assert truth.landed and not truth.armed
 
 
@@ -78,7 +78,7 @@ def test_no_contact_retracts_retries_once_then_skips() -> None:
     plan, world, r = fly(believed, mission_from_dict(d))
     assert Reason.NO_CONTACT in r.reasons()
     assert r.attempts == {1: 2, 2: 2, 3: 2, 4: 2}  # retry once (on_no_contact: retry)
-    assert r.skipped == (1, 2, 3, 4) and r.nails_fired == () and world.nails == []
+    assert r.skipped == (1, 2, 3, 4) and r.nails_fired == () and world.nailgun.nails == []
     assert r.final_state is S.DONE and r.exit_reason is ExitReason.COMPLETED_WITH_SKIPS
     check_safe(plan, world, r)
 
@@ -105,7 +105,7 @@ def test_tip_slip_opens_the_relay_and_retracts() -> None:
         if tr.reason is Reason.TIP_SLIP:
             k = int(np.searchsorted(c["t"], tr.t + TOL))
             assert not c["relay"][min(k, len(c["relay"]) - 1)]
-    assert world.nails == []  # nothing fired while sliding
+    assert world.nailgun.nails == []  # nothing fired while sliding
     check_safe(plan, world, r)
 
 
@@ -124,7 +124,7 @@ def test_gust_beyond_limits_holds_then_continues() -> None:
 
     def gust(world: SimWorld, t: float) -> None:
         if not done and t >= GUST_AT_S:
-            world.inject_gust(world.t, GUST_FOR_S, np.array(GUST_G_M_S))
+            world.faults.inject_gust(world.t, GUST_FOR_S, np.array(GUST_G_M_S))
             done.append(True)
 
     plan, world, r = fly(m, m, hook=gust)

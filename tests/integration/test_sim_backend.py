@@ -29,9 +29,9 @@ def test_protocols_are_implemented() -> None:
 
 def test_arming_checks() -> None:
     w = SimWorld(load_mission())
-    w.set_battery_fraction(0.1)
+    w.faults.set_battery_fraction(0.1)
     assert not SimAutopilot(w).arm() and not w.armed
-    w.set_battery_fraction(1.0)
+    w.faults.set_battery_fraction(1.0)
     assert w.arm() and w.armed and w.landed
 
 
@@ -42,7 +42,7 @@ def test_takeoff_reaches_altitude_then_guided_setpoint() -> None:
     target = np.array([1.0, 0.5, -2.5])
     ap.send_setpoint(Setpoint(p_G=target, yaw=0.0))
     ap.wait_until(ap.time_s() + 10.0)
-    assert np.linalg.norm(w.true_state().p_G - target) < 0.03
+    assert np.linalg.norm(w.readout.true_state().p_G - target) < 0.03
 
 
 @pytest.mark.parametrize("mode", [FlightMode.BRAKE, FlightMode.LOITER])
@@ -51,14 +51,14 @@ def test_brake_and_loiter_hold_position(mode: FlightMode) -> None:
     ap.send_setpoint(Setpoint(p_G=np.array([3.0, 0.0, -2.0])))
     ap.wait_until(ap.time_s() + 1.5)  # moving towards it
     assert ap.set_mode(mode)
-    here = w.true_state().p_G
+    here = w.readout.true_state().p_G
     ap.wait_until(ap.time_s() + 6.0)
-    st = w.true_state()
+    st = w.readout.true_state()
     assert np.linalg.norm(st.v_G) < 0.05
     assert np.linalg.norm(st.p_G - here) < 0.6  # stopped near where it was braked
     ap.send_setpoint(Setpoint(p_G=np.zeros(3)))  # ignored outside GUIDED
     ap.wait_until(ap.time_s() + 1.0)
-    assert np.linalg.norm(w.true_state().p_G - st.p_G) < 0.03
+    assert np.linalg.norm(w.readout.true_state().p_G - st.p_G) < 0.03
 
 
 def test_land_descends_at_land_speed_and_disarms() -> None:
@@ -67,7 +67,7 @@ def test_land_descends_at_land_speed_and_disarms() -> None:
     ap.wait_until(ap.time_s() + 1.5)
     assert ap.state().v_G[2] == pytest.approx(w.gains.LAND_SPEED / 100.0, abs=0.08)
     ap.wait_until(ap.time_s() + 8.0)
-    st = w.true_state()
+    st = w.readout.true_state()
     assert st.landed and not st.armed
     assert st.p_G[2] == pytest.approx(-w.mission.vehicle.landed_height_m, abs=0.02)
 
@@ -80,16 +80,16 @@ def test_rtl_returns_above_takeoff_and_lands() -> None:
     peak = 0.0
     for _ in range(30):
         ap.wait_until(ap.time_s() + 1.0)
-        peak = max(peak, -w.true_state().p_G[2])
-    st = w.true_state()
-    assert peak == pytest.approx(w.hold_altitude_m, abs=0.15)  # climb overshoot
+        peak = max(peak, -w.readout.true_state().p_G[2])
+    st = w.readout.true_state()
+    assert peak == pytest.approx(w.readout.hold_altitude_m, abs=0.15)  # climb overshoot
     assert np.linalg.norm(st.p_G[:2]) < 0.15 and not st.armed and st.landed
 
 
 def test_estimate_loss_flags_unhealthy_and_failsafe_lands() -> None:
     w, ap = _flying()
     t0 = ap.time_s()
-    w.inject_estimate_loss(t0 + 0.5, 3.0)
+    w.faults.inject_estimate_loss(t0 + 0.5, 3.0)
     ap.wait_until(t0 + 0.6)
     assert ap.state().position_healthy
     ap.wait_until(t0 + 0.5 + w.mission.sim.sensors.mocap_timeout_s + 0.05)
@@ -104,16 +104,16 @@ def test_estimate_loss_flags_unhealthy_and_failsafe_lands() -> None:
 
 def test_gust_pushes_and_position_recovers() -> None:
     w, ap = _flying()
-    here = w.true_state().p_G
+    here = w.readout.true_state().p_G
     t0 = ap.time_s()
-    w.inject_gust(t0 + 0.5, 3.0, np.array([0.0, 6.0, 0.0]))
+    w.faults.inject_gust(t0 + 0.5, 3.0, np.array([0.0, 6.0, 0.0]))
     worst = 0.0
     while ap.time_s() < t0 + 4.0:
         ap.wait_until(ap.time_s() + 0.1)
-        worst = max(worst, np.linalg.norm(w.true_state().p_G - here))
+        worst = max(worst, np.linalg.norm(w.readout.true_state().p_G - here))
     ap.wait_until(t0 + 12.0)
     assert worst > 0.05
-    assert np.linalg.norm(w.true_state().p_G - here) < 0.03
+    assert np.linalg.norm(w.readout.true_state().p_G - here) < 0.03
 
 
 def test_sequential_trigger_fires_once_per_press() -> None:
@@ -123,7 +123,7 @@ def test_sequential_trigger_fires_once_per_press() -> None:
     gun.set_relay(True)
     ap.wait_until(ap.time_s() + 1.0)
     assert gun.poll_fired() == [] and not gun.switch_pressed()  # relay alone: nothing
-    w.inject_switch_stuck(True)
+    w.faults.inject_switch_stuck(True)
     t_press = ap.time_s()
     ap.wait_until(t_press + 0.49)
     assert gun.poll_fired() == []
@@ -132,12 +132,24 @@ def test_sequential_trigger_fires_once_per_press() -> None:
     assert len(fired) == 1 and fired[0].nail == 2
     assert fired[0].t == pytest.approx(t_press + 0.5, abs=1.0 / w.ctrl_hz + 1e-9)
     # in the air: recorded, not in contact
-    assert len(w.nails) == 1 and not w.nails[0].in_contact
-    w.inject_switch_stuck(False)
+    assert len(w.nailgun.nails) == 1 and not w.nailgun.nails[0].in_contact
+    w.faults.inject_switch_stuck(False)
     ap.wait_until(ap.time_s() + 0.1)
-    w.inject_switch_stuck(True)
+    w.faults.inject_switch_stuck(True)
     ap.wait_until(ap.time_s() + 0.6)
     assert len(gun.poll_fired()) == 1  # re-armed by the release
     gun.set_relay(False)
-    w.clear_switch_fault()
+    w.faults.clear_switch_fault()
     assert not gun.relay_closed() and not gun.switch_pressed()
+
+
+def test_live_gain_change_equals_a_world_built_with_those_gains() -> None:
+    a = SimWorld(load_mission(), seed=3, gains="set1")
+    b = SimWorld(load_mission(), seed=3, gains="set2")
+    b.set_gains(a.gains)
+    assert b.gains is a.gains
+    hover = Setpoint(p_G=np.array([0.0, 0.0, -1.0]))
+    for w in (a, b):
+        assert w.arm()
+        w.run_for(1.0, hover)
+    assert np.array_equal(a.data.qpos, b.data.qpos)

@@ -28,8 +28,8 @@ def test_batch_world_equals_single_worlds() -> None:
             w.step(sp if k == 0 else None)
     for bw, w in zip(batch.worlds, singles, strict=True):
         assert np.array_equal(bw.data.qpos, w.data.qpos)
-        assert np.array_equal(bw.estimated_state().p_G, w.estimated_state().p_G)
-    assert np.array_equal(batch.true_positions()[1], singles[1].true_state().p_G)
+        assert np.array_equal(bw.readout.estimated_state().p_G, w.readout.estimated_state().p_G)
+    assert np.array_equal(batch.true_positions()[1], singles[1].readout.true_state().p_G)
 
 
 def test_batch_world_blocks_in_threads_equal_single_worlds() -> None:
@@ -44,7 +44,7 @@ def test_batch_world_blocks_in_threads_equal_single_worlds() -> None:
         for k in range(TICKS):
             w.step_array(sp[0, k])
         assert np.array_equal(bw.data.qpos, w.data.qpos)
-        assert np.array_equal(bw.estimated_state().p_G, w.estimated_state().p_G)
+        assert np.array_equal(bw.readout.estimated_state().p_G, w.readout.estimated_state().p_G)
 
 
 @pytest.mark.parametrize("mode", list(BatchMode))

@@ -45,7 +45,7 @@ def test_approach_presses_switch_fires_and_balances(slope_deg: float) -> None:
     assert near_full.any()
     assert np.median(a.force_R[near_full, 2]) == pytest.approx(k * c, rel=0.15)
     # the sequential trigger fired once, on the roof, near the nail point
-    hits = a.world.nails
+    hits = a.world.nailgun.nails
     assert len(hits) == 1 and hits[0].in_contact
     assert np.linalg.norm(hits[0].p_R[:2] - a.plan.windows[0].p_nail_R[:2]) < 0.03
     # attitude while pressing vs the static force-and-moment balance of thrust, weight and
@@ -101,8 +101,8 @@ def test_physics_rate_doubling_moves_contact_point_less_than_2mm() -> None:
     pts = []
     for hz in (m.sim.rates.physics_hz, 2 * m.sim.rates.physics_hz):
         a = fly_first_approach(m, physics_hz=hz)
-        assert len(a.world.nails) == 1
-        pts.append(a.world.nails[0].p_R)
+        assert len(a.world.nailgun.nails) == 1
+        pts.append(a.world.nailgun.nails[0].p_R)
     assert np.linalg.norm(pts[0] - pts[1]) < 0.002
 
 

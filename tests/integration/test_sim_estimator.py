@@ -35,14 +35,14 @@ SAMPLE_EVERY = 8
 
 def accel_bias_tilt_deg(w: SimWorld) -> float:
     """The tilt an unobservable horizontal accelerometer bias gives the estimate (deg)."""
-    b_a = w.imu_bias[1]
+    b_a = w.readout.imu_bias[1]
     return float(np.degrees(np.hypot(b_a[0], b_a[1]) / GRAVITY_M_S2))
 
 
 def attitude_error_deg(w: SimWorld) -> float:
     """Angle between the true and the estimated attitude (deg)."""
-    R_true = matrix_from_euler_zyx(*w.true_state().euler)
-    R_est = matrix_from_euler_zyx(*w.estimated_state().euler)
+    R_true = matrix_from_euler_zyx(*w.readout.true_state().euler)
+    R_est = matrix_from_euler_zyx(*w.readout.estimated_state().euler)
     c = (np.trace(R_true.T @ R_est) - 1.0) / 2.0
     return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
 
@@ -50,7 +50,9 @@ def attitude_error_deg(w: SimWorld) -> float:
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_attitude_estimate_in_hover(seed: int) -> None:
     w = SimWorld(load_mission(), seed=seed)
-    assert np.linalg.norm(w.imu_bias[0]) > 0.0 and np.linalg.norm(w.imu_bias[1]) > 0.0
+    assert (
+        np.linalg.norm(w.readout.imu_bias[0]) > 0.0 and np.linalg.norm(w.readout.imu_bias[1]) > 0.0
+    )
     assert w.arm()
     w.step(Setpoint(p_G=HOVER_G, yaw=0.0))
     errs, t = [], []
@@ -63,7 +65,7 @@ def test_attitude_estimate_in_hover(seed: int) -> None:
     tilt = accel_bias_tilt_deg(w)
     assert max(errs) < tilt + HOVER_MARGIN_DEG
     assert np.all(np.abs(errs_a[settled] - tilt) < SETTLED_MARGIN_DEG)
-    assert np.linalg.norm(w.true_state().p_G - HOVER_G) < 0.02
+    assert np.linalg.norm(w.readout.true_state().p_G - HOVER_G) < 0.02
 
 
 @pytest.mark.slow
@@ -88,7 +90,7 @@ def test_attitude_estimate_during_transfer() -> None:
 def test_gyro_bias_is_rejected_over_60s() -> None:
     m = mission_at(0.0, sim={"sensors": {"gyro_bias_rad_s": LARGE_GYRO_BIAS_RAD_S}})
     w = SimWorld(m, seed=5)
-    b_g = w.imu_bias[0]
+    b_g = w.readout.imu_bias[0]
     assert np.linalg.norm(b_g) > LARGE_GYRO_BIAS_RAD_S  # ~1.7 sigma for this seed
     assert w.arm()
     w.step(Setpoint(p_G=HOVER_G, yaw=0.0))
@@ -104,5 +106,5 @@ def test_gyro_bias_is_rejected_over_60s() -> None:
     transient = np.degrees(np.linalg.norm(b_g) / kp)
     assert max(errs) < tilt + transient + BIAS_TRANSIENT_MARGIN_DEG
     assert np.all(np.abs(np.array(errs[-len(errs) // 4 :]) - tilt) < SETTLED_MARGIN_DEG)
-    np.testing.assert_allclose(w.gyro_bias_estimate, b_g, atol=0.05 * np.linalg.norm(b_g))
-    assert np.linalg.norm(w.true_state().p_G - HOVER_G) < 0.02
+    np.testing.assert_allclose(w.readout.gyro_bias_estimate, b_g, atol=0.05 * np.linalg.norm(b_g))
+    assert np.linalg.norm(w.readout.true_state().p_G - HOVER_G) < 0.02

@@ -27,8 +27,8 @@ def _hover(mission: MissionConfig, seed: int = 0) -> tuple[SimWorld, np.ndarray]
     thr = []
     for _ in range(round(MEASURE_S * w.ctrl_hz)):
         w.step()
-        err.append(np.linalg.norm(w.true_state().p_G - HOVER_G))
-        thr.append(w.throttle)
+        err.append(np.linalg.norm(w.readout.true_state().p_G - HOVER_G))
+        thr.append(w.readout.throttle)
     return w, np.array([np.max(err), np.mean(thr)])
 
 
@@ -37,7 +37,7 @@ def test_hover_holds_within_2cm_with_noise() -> None:
     assert mission.sim.sensors.noise_enabled
     w, (max_err, _) = _hover(mission)
     assert max_err < 0.02
-    assert w.position_healthy and not w.landed
+    assert w.readout.position_healthy and not w.landed
 
 
 @pytest.mark.parametrize("mass_kg", [9.2, 11.0])
@@ -51,7 +51,7 @@ def test_hover_throttle_matches_weight(mass_kg: float) -> None:
     expected = mass_kg * GRAVITY_M_S2 / (8 * af.rotor_thrust_max_N * cos_tilt)
     assert thr == pytest.approx(expected, rel=0.02)
     # the learned MOT_THST_HOVER moves from 0.35 towards it
-    assert abs(w.hover_throttle - expected) < abs(0.35 - expected)
+    assert abs(w.readout.hover_throttle - expected) < abs(0.35 - expected)
 
 
 @pytest.mark.slow

@@ -63,7 +63,7 @@ def _push(w: SimWorld, f_G: np.ndarray, n_G: np.ndarray, seconds: float) -> None
         v_n = float(ned_from_mj(w.data.qvel[0:3]) @ n_G)
         f_W = mj_from_ned(f_G - RIG_DAMPING_N_S_M * v_n * n_G)
         # xfrc_applied acts at the body's CoM: add the moment of the force about it
-        r_W = mj_from_ned(w.p_tip_G) - w.data.xipos[body]
+        r_W = mj_from_ned(w.readout.p_tip_G) - w.data.xipos[body]
         w.data.xfrc_applied[body, :3] = f_W
         w.data.xfrc_applied[body, 3:] = np.cross(r_W, f_W) - RIG_ANGULAR_DAMPING_N_M_S * (
             w.data.xmat[body].reshape(3, 3) @ w.data.qvel[3:6]
@@ -72,7 +72,7 @@ def _push(w: SimWorld, f_G: np.ndarray, n_G: np.ndarray, seconds: float) -> None
 
 
 def _tangential_tip_travel(w: SimWorld, p0_R: np.ndarray) -> float:
-    return float(np.linalg.norm(w.p_tip_R[:2] - p0_R[:2]))
+    return float(np.linalg.norm(w.readout.p_tip_R[:2] - p0_R[:2]))
 
 
 @pytest.mark.parametrize("slope_deg", [0.0, 30.0])
@@ -82,25 +82,25 @@ def test_tip_slides_only_outside_the_friction_cone(slope_deg: float) -> None:
         w, n_G, t_G = _pressed_world(slope_deg)
         # a pure normal push: pressed, compressed, not sliding
         _push(w, NORMAL_N * n_G, n_G, SETTLE_S)
-        p0_R = w.p_tip_R
-        assert w.tip_in_contact
-        assert w.tip_force_R[2] == pytest.approx(NORMAL_N, rel=0.02)
-        assert np.linalg.norm(w.tip_force_R[:2]) < 0.01 * NORMAL_N
-        assert w.tip_compression_m == pytest.approx(
+        p0_R = w.readout.p_tip_R
+        assert w.readout.tip_in_contact
+        assert w.readout.tip_force_R[2] == pytest.approx(NORMAL_N, rel=0.02)
+        assert np.linalg.norm(w.readout.tip_force_R[:2]) < 0.01 * NORMAL_N
+        assert w.readout.tip_compression_m == pytest.approx(
             NORMAL_N / w.mission.tool.spring_k_N_m, rel=0.05
         )
         _push(w, NORMAL_N * n_G, n_G, HOLD_S)
         assert _tangential_tip_travel(w, p0_R) < STICK_M
         # add T = fraction * mu N up the slope
-        p0_R = w.p_tip_R
+        p0_R = w.readout.p_tip_R
         tangential = fraction * mu * NORMAL_N
         _push(w, NORMAL_N * n_G + tangential * t_G, n_G, PUSH_S)
         travel = _tangential_tip_travel(w, p0_R)
         v_tip_along = float(ned_from_mj(w.data.qvel[0:3]) @ t_G)
-        assert w.tip_in_contact
+        assert w.readout.tip_in_contact
         if fraction < 1.0:
             assert travel < STICK_M and abs(v_tip_along) < 1e-3
-            assert np.linalg.norm(w.tip_force_R[:2]) == pytest.approx(tangential, rel=0.05)
+            assert np.linalg.norm(w.readout.tip_force_R[:2]) == pytest.approx(tangential, rel=0.05)
         else:
             # sliding: accelerated by (T - mu N) / m, ~2 cm in 0.5 s; T - mu N is only 10 % of
             # mu N, so a 3 % softer kinetic friction of the soft contact shows as +30 %
@@ -108,4 +108,6 @@ def test_tip_slides_only_outside_the_friction_cone(slope_deg: float) -> None:
             assert travel > SLIDE_M
             assert travel == pytest.approx(0.5 * accel * PUSH_S**2, rel=0.5)
             assert v_tip_along == pytest.approx(accel * PUSH_S, rel=0.5)
-            assert np.linalg.norm(w.tip_force_R[:2]) == pytest.approx(mu * NORMAL_N, rel=0.05)
+            assert np.linalg.norm(w.readout.tip_force_R[:2]) == pytest.approx(
+                mu * NORMAL_N, rel=0.05
+            )

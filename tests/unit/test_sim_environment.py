@@ -80,7 +80,7 @@ def test_world_applies_the_roof_gain_to_the_rotor_over_the_deck() -> None:
     w.data.qpos[0:3] = mj_from_ned(p_G)
     w.data.qpos[3:7] = mj_quat_from_ned(np.array([1.0, 0.0, 0.0, 0.0]))
     w.step()
-    gains = w.rotor_ground_effect_gain
+    gains = w.readout.rotor_ground_effect_gain
     tilt = math.radians(m.sim.airframe.thrust_axis_tilt_deg)
     down_G = np.array([math.sin(tilt), 0.0, math.cos(tilt)])
     n_G = T.R @ np.array([0.0, 0.0, 1.0])  # into the roof

@@ -24,22 +24,9 @@ closed for (empty when unknown), true tooltip contact point in R (m), touching t
 
 
 def apply_gains(world: Any, gains: GainsConfig) -> None:
-    """Use ``gains`` from the world's next tick.
-
-    ``SimWorld.set_gains`` when the world has it; otherwise the world's constant record is
-    rebuilt with :func:`aeroroof.sim.records.make_params` in place, keeping the fire hold time
-    that :class:`~aeroroof.sim.backend.SimNailer` set.
-    """
-    setter = getattr(world, "set_gains", None)
-    if callable(setter):
-        setter(gains)
-        return
-    from aeroroof.sim.records import make_params
-
-    new = make_params(world.mission, world.sim_model, gains)
-    new[0]["hold_s"] = world._params[0]["hold_s"]
-    world._params[0] = new[0]
-    world.gains = gains
+    """Use ``gains`` from the world's next tick (``SimWorld.set_gains``, which keeps the fire
+    hold time that :class:`~aeroroof.sim.backend.SimNailer` set)."""
+    world.set_gains(gains)
 
 
 def write_vehicle_record(server: SitlServer, world: Any | None, out: str | Path) -> None:
@@ -52,6 +39,6 @@ def write_vehicle_record(server: SitlServer, world: Any | None, out: str | Path)
     with (d / VEHICLE_NAILS_FILE).open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(VEHICLE_NAILS_COLUMNS)
-        for k, h in enumerate(world.nails, start=1):
+        for k, h in enumerate(world.nailgun.nails, start=1):
             p = [repr(float(x)) for x in h.p_R]
             w.writerow([k, repr(float(h.t)), "" if h.nail is None else h.nail, *p, h.in_contact])

@@ -73,7 +73,7 @@ class SimAutopilot:
 
     def _check_ekf(self) -> None:
         S = self.world
-        if S.position_healthy:
+        if S.readout.position_healthy:
             self._unhealthy_since = None
             return
         if self._unhealthy_since is None:
@@ -84,7 +84,7 @@ class SimAutopilot:
     # ------------------------------------------------------------------ state, arming
     def state(self) -> VehicleState:
         """Estimated state (what ArduPilot's EKF reports)."""
-        return self.world.estimated_state()
+        return self.world.readout.estimated_state()
 
     def arm(self) -> bool:
         """Arm when landed, the estimate is healthy and the battery above the threshold."""
@@ -101,7 +101,7 @@ class SimAutopilot:
 
     # ------------------------------------------------------------------ modes
     def _hold_here(self) -> Setpoint:
-        st = self.world.estimated_state()
+        st = self.world.readout.estimated_state()
         return Setpoint(p_G=st.p_G.copy(), yaw=float(st.euler[0]))
 
     def set_mode(self, mode: FlightMode) -> bool:
@@ -134,7 +134,7 @@ class SimAutopilot:
 
         def target(t: float) -> Setpoint:
             # Velocity control in z as ArduPilot's LAND: the position target follows the estimate.
-            z = float(w.p_est_G[2])
+            z = float(w.readout.p_est_G[2])
             return Setpoint(
                 p_G=np.array([xy[0], xy[1], z]), v_G=np.array([0.0, 0.0, speed]), yaw=yaw
             )
@@ -144,18 +144,18 @@ class SimAutopilot:
     def _rtl_target(self, t: float) -> Setpoint:
         w = self.world
         g = w.gains
-        est = w.p_est_G
-        yaw = w.yaw0
+        est = w.readout.p_est_G
+        yaw = w.readout.yaw0
         if self._rtl_ramp is None:
             p0 = np.array(est)
-            z_rtl = min(float(p0[2]), float(w.takeoff_G[2] - w.hold_altitude_m))
+            z_rtl = min(float(p0[2]), float(w.readout.takeoff_G[2] - w.readout.hold_altitude_m))
             climb = np.array([p0[0], p0[1], z_rtl])
             self._rtl_ramp = LineRamp(
                 p0, climb, g.WPNAV_SPEED_UP / CM_PER_M, g.WPNAV_ACCEL_Z / CM_PER_M, t
             )
         ramp = self._rtl_ramp
         if t >= ramp.t_end and self._rtl_phase == 0:
-            home = np.array([w.takeoff_G[0], w.takeoff_G[1], ramp.p1[2]])
+            home = np.array([w.readout.takeoff_G[0], w.readout.takeoff_G[1], ramp.p1[2]])
             self._rtl_ramp = LineRamp(
                 ramp.p1, home, g.WPNAV_SPEED / CM_PER_M, g.WPNAV_ACCEL / CM_PER_M, t
             )
@@ -177,10 +177,10 @@ class SimAutopilot:
         if not w.armed or self._mode is not FlightMode.GUIDED or altitude_m <= 0.0:
             return False
         g = w.gains
-        p0 = w.p_est_G
-        p1 = np.array([p0[0], p0[1], float(w.takeoff_G[2]) - altitude_m])
+        p0 = w.readout.p_est_G
+        p1 = np.array([p0[0], p0[1], float(w.readout.takeoff_G[2]) - altitude_m])
         ramp = LineRamp(p0, p1, g.WPNAV_SPEED_UP / CM_PER_M, g.WPNAV_ACCEL_Z / CM_PER_M, w.t)
-        yaw = w.yaw0
+        yaw = w.readout.yaw0
         self._guided = Setpoint(p_G=p1, yaw=yaw)
 
         def target(t: float) -> Setpoint:
@@ -203,27 +203,27 @@ class SimNailer:
     """The nailgun's relay and limit switch on a :class:`SimWorld` (implements ``Nailer``).
 
     The world models the sequential trigger: with the relay closed and the switch pressed
-    together for ``hold_s`` it fires once (``world.fire``) and re-arms after the switch
+    together for ``hold_s`` it fires once (``world.nailgun.fire``) and re-arms after the switch
     releases. ``nail`` labels the fires (the executive may set it before closing the relay).
     """
 
     def __init__(self, world: SimWorld, hold_s: float | None = None) -> None:
         self.world = world
-        world.set_fire_hold(world.mission.tool.fire_hold_s if hold_s is None else hold_s)
+        world.nailgun.set_fire_hold(world.mission.tool.fire_hold_s if hold_s is None else hold_s)
         self.nail: int | None = None
 
     def switch_pressed(self) -> bool:
         """Limit switch (including an injected stuck fault)."""
-        return self.world.switch_pressed
+        return self.world.nailgun.switch_pressed
 
     def set_relay(self, closed: bool) -> None:
         """Close or open the trigger relay."""
-        self.world.set_relay(closed, self.nail)
+        self.world.nailgun.set_relay(closed, self.nail)
 
     def relay_closed(self) -> bool:
         """Commanded relay state."""
-        return self.world.relay_closed
+        return self.world.nailgun.relay_closed
 
     def poll_fired(self) -> list[FireEvent]:
         """Fires since the last poll."""
-        return self.world.pop_fire_events()
+        return self.world.nailgun.pop_fire_events()

@@ -115,7 +115,7 @@ class BatchWorld:
 
     def true_positions(self) -> np.ndarray:
         """True vehicle positions in G (m), shape (N, 3)."""
-        return np.stack([w.true_state().p_G for w in self.worlds])
+        return np.stack([w.readout.true_state().p_G for w in self.worlds])
 
 
 @dataclass(frozen=True)

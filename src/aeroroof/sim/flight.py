@@ -106,15 +106,15 @@ def fly_plan(
         log.t[j] = world.t
         p_mj[j] = qpos[0:3]
         q_mj[j] = qpos[3:7]
-        log.p_est[j] = world.p_est_G
-        log.compression[j] = world.tip_compression_m
+        log.p_est[j] = world.readout.p_est_G
+        log.compression[j] = world.readout.tip_compression_m
         world.run_block(sps[k : k + every], relay[k : k + every])
     log.p_ref[:] = sps[::every, 0:3]
     log.segment[:] = seg[::every]
     log.p_true[:] = ned_from_mj(p_mj)
     for j in range(n_log):
         log.euler[j] = euler_zyx_from_quat(ned_quat_from_mj(q_mj[j]))
-    log.nails = list(world.nails)
-    log.min_prop_clearance_m = world.min_prop_clearance_m
-    log.prop_strike = world.prop_strike
+    log.nails = list(world.nailgun.nails)
+    log.min_prop_clearance_m = world.readout.min_prop_clearance_m
+    log.prop_strike = world.readout.prop_strike
     return log

@@ -3,7 +3,9 @@
 The numba tick works on two structured numpy records per world: ``params`` (constants: rates,
 airframe, gains in SI, roof pose) and ``state`` (everything that evolves: estimator, controller
 integrators and filters, motors, land detector, battery, wind, nailgun, clearance). Field
-names are the contract between :mod:`aeroroof.sim.functional` and :mod:`aeroroof.sim.world`.
+names are the contract between :mod:`aeroroof.sim.functional` and the Python side
+(:mod:`aeroroof.sim.world`, :mod:`~aeroroof.sim.readout`, :mod:`~aeroroof.sim.faults`,
+:mod:`~aeroroof.sim.nailgun`), which share one world's records through a :class:`WorldCore`.
 Vectors are in G (NED) or V (FRD) as their names say.
 """
 
@@ -12,11 +14,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainsConfig, TurbulenceModel
 from aeroroof.geometry.roof import T_R2G_from_roof
+from aeroroof.interfaces import FlightMode
 from aeroroof.sim.frames import GRAVITY_M_S2
 from aeroroof.sim.gains import si_gains
 from aeroroof.sim.model import SimModel
@@ -28,6 +32,7 @@ __all__ = [
     "STATE_DTYPE",
     "SETPOINT_SIZE",
     "NailHit",
+    "WorldCore",
     "make_params",
     "make_state",
 ]
@@ -204,6 +209,50 @@ class NailHit:
     nail: int | None
     p_R: np.ndarray
     in_contact: bool
+
+
+@dataclass(eq=False)
+class WorldCore:
+    """What one world's stepping, readouts, faults and nailgun share; no behaviour.
+
+    :class:`aeroroof.sim.world.SimWorld` creates it, advances ``data`` and the records and
+    keeps ``t``; the other pieces read and write through it.
+
+    Attributes
+    ----------
+    mission : MissionConfig
+        The world's mission (its ``sim`` section is the simulator's truth).
+    sim_model : SimModel
+        Compiled model and its indices.
+    data : mujoco.MjData
+        MuJoCo state (W, B frames; convert with :mod:`aeroroof.sim.frames`).
+    params : ndarray, shape (1,) of :data:`PARAMS_DTYPE`
+        Constants of the tick.
+    state : ndarray, shape (1,) of :data:`STATE_DTYPE`
+        Evolving state of the tick.
+    t : float
+        Sim time at the end of the last tick (s).
+    mode : FlightMode
+        Flight mode the autopilot reports (set by :class:`aeroroof.sim.backend.SimAutopilot`).
+    """
+
+    mission: MissionConfig
+    sim_model: SimModel
+    data: mujoco.MjData
+    params: np.ndarray
+    state: np.ndarray
+    t: float = 0.0
+    mode: FlightMode = FlightMode.GUIDED
+
+    @property
+    def P(self) -> np.void:
+        """The constant record ``params[0]`` (a view)."""
+        return self.params[0]
+
+    @property
+    def S(self) -> np.void:
+        """The state record ``state[0]`` (a view)."""
+        return self.state[0]
 
 
 def make_params(mission: MissionConfig, sm: SimModel, gains: GainsConfig) -> np.ndarray:

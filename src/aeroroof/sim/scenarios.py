@@ -99,24 +99,24 @@ def fly_first_approach(
     for k in range(sps.shape[0]):
         t = k / world.ctrl_hz
         if relay:
-            world.set_relay(win.t_open <= t <= win.t_close, 1)
+            world.nailgun.set_relay(win.t_open <= t <= win.t_close, 1)
         world.step_array(sps[k])
         if world.t >= t_rec:
-            st = world.true_state()
+            st = world.readout.true_state()
             rows.append(
                 (
                     world.t,
-                    world.tip_compression_m,
-                    world.switch_pressed,
-                    world.tip_in_contact,
-                    world.tip_force_R,
-                    world.p_tip_R,
+                    world.readout.tip_compression_m,
+                    world.nailgun.switch_pressed,
+                    world.readout.tip_in_contact,
+                    world.readout.tip_force_R,
+                    world.readout.p_tip_R,
                     st.euler,
                     st.omega_V,
                     st.v_G,
                     st.p_G,
                     ned_from_mj(world.data.subtree_com[body]),
-                    world.rotor_thrust_N,
+                    world.readout.rotor_thrust_N,
                 )
             )
     cols = list(zip(*rows, strict=True))
@@ -132,7 +132,7 @@ def thrust_direction_G(world: SimWorld, euler: np.ndarray) -> np.ndarray:
 
 def balance_thrust_direction_G(world: SimWorld, force_on_roof_R: np.ndarray) -> np.ndarray:
     """Static force balance: thrust direction that cancels gravity and the contact force."""
-    R_R2G = world.R_R2G
+    R_R2G = world.readout.R_R2G
     f_contact_on_vehicle_G = -(R_R2G @ force_on_roof_R)
     weight_G = np.array([0.0, 0.0, world.mission.vehicle.mass_kg * GRAVITY_M_S2])
     thrust = -(weight_G + f_contact_on_vehicle_G)
@@ -152,8 +152,8 @@ def contact_moment_V(
 ) -> np.ndarray:
     """Moment (N m, V) about the centre of mass ``com_G`` (m, G) of the roof's push on the
     tip at ``p_tip_R`` (m, R), for the attitude ``euler`` (yaw, pitch, roll) (rad)."""
-    R_R2G, R_V2G = world.R_R2G, _R_V2G(euler)
-    p_tip_G = world.T_R2G_t + R_R2G @ p_tip_R
+    R_R2G, R_V2G = world.readout.R_R2G, _R_V2G(euler)
+    p_tip_G = world.readout.T_R2G_t + R_R2G @ p_tip_R
     f_on_vehicle_G = -(R_R2G @ force_on_roof_R)
     return R_V2G.T @ np.cross(p_tip_G - com_G, f_on_vehicle_G)
 
@@ -201,7 +201,7 @@ def balance_rotor_thrusts(
     t_V = np.array([-np.sin(tilt), 0.0, -np.cos(tilt)])
     R_V2G = _R_V2G(euler)
     weight_G = np.array([0.0, 0.0, world.mission.vehicle.mass_kg * GRAVITY_M_S2])
-    f_contact_G = -(world.R_R2G @ force_on_roof_R)
+    f_contact_G = -(world.readout.R_R2G @ force_on_roof_R)
     total = -float((R_V2G @ t_V) @ (weight_G + f_contact_G))
     mixer = world.sim_model.mixer
     pattern = np.stack([np.ones(8), mixer.roll, mixer.pitch, mixer.yaw], axis=1)  # (8, 4)
