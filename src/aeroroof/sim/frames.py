@@ -27,6 +27,7 @@ __all__ = [
     "mj_frame_rot_from_ned",
     "mj_quat_from_ned",
     "ned_quat_from_mj",
+    "mj_ground_plane_from_ned",
     "gravity_mj",
     "state_ned_from_mj_nb",
     "force_mj_from_ned_nb",
@@ -73,6 +74,21 @@ def ned_quat_from_mj(q_B2W: np.ndarray) -> np.ndarray:
     """Body quaternion ``q_V2G`` (w, x, y, z) from MuJoCo's ``q_B2W``, shape (4,)."""
     w, x, y, z = np.asarray(q_B2W, dtype=float)
     return np.array([w, x, -y, -z])
+
+
+def mj_ground_plane_from_ned(z_G: float) -> tuple[np.ndarray, np.ndarray]:
+    """Pose in W of the horizontal ground plane at height ``z_G`` (m, NED), normal up.
+
+    A MuJoCo plane faces along its local +z, which is W's up already.
+
+    Returns
+    -------
+    pos_W : ndarray, shape (3,)
+        A point of the plane (m, W).
+    quat_W : ndarray, shape (4,)
+        Its orientation (w, x, y, z): the identity.
+    """
+    return np.array([0.0, 0.0, -z_G]), np.array([1.0, 0.0, 0.0, 0.0])
 
 
 def gravity_mj() -> np.ndarray:

@@ -22,6 +22,9 @@ it lies under the deck's edge, which the strike check already covers, and a disc
 test at every step near the eave would cost more than the rest of the physics. The propeller
 discs do not collide with the deck: a strike on the deck is detected geometrically
 (:mod:`aeroroof.sim.clearance`) and reported.
+
+The model is built with :class:`mujoco.MjSpec` (:func:`model_spec`), positions and directions
+converted to MuJoCo's frames by :mod:`aeroroof.sim.frames`, then compiled (:func:`build_model`).
 """
 
 from __future__ import annotations
@@ -37,15 +40,16 @@ from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.geometry.rotations import quat_from_euler_zyx, quat_from_matrix
 from aeroroof.geometry.tool import tool_axis_in_vehicle, tooltip_in_vehicle
 from aeroroof.sim.frames import (
-    GRAVITY_M_S2,
+    gravity_mj,
     mj_body_from_frd,
     mj_frame_rot_from_ned,
     mj_from_ned,
+    mj_ground_plane_from_ned,
     mj_quat_from_ned,
 )
 from aeroroof.sim.mixer import MixerTable, octo_x_mixer
 
-__all__ = ["SimModel", "build_model", "mjcf_text"]
+__all__ = ["SimModel", "build_model", "model_spec"]
 
 #: Collision bits: ground and deck (contype) against feet and tip (conaffinity).
 GROUND_BIT = 1
@@ -77,6 +81,12 @@ TIP_OVERTRAVEL_M = 0.0005
 #: Torsional and rolling friction of the world geoms (MuJoCo's defaults, m).
 TORSIONAL_FRICTION_M = 0.005
 ROLLING_FRICTION_M = 0.0001
+#: Half height of the (visual) rotor disc sites (m).
+ROTOR_SITE_HALF_HEIGHT_M = 0.005
+#: Colours (RGBA): take-off pad, sawhorses, rotor envelope (translucent).
+PAD_RGBA = (0.9, 0.6, 0.1, 1.0)
+SAWHORSE_RGBA = (0.7, 0.55, 0.35, 1.0)
+ENVELOPE_RGBA = (0.2, 0.2, 0.2, 0.2)
 
 
 @dataclass(frozen=True)
@@ -127,71 +137,90 @@ def _rz(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def _fmt(v: np.ndarray | list[float] | tuple[float, ...]) -> str:
-    return " ".join(f"{float(x):.12g}" for x in np.ravel(v))
+def _dec(v: float | np.ndarray | list[float] | tuple[float, ...]) -> list[float]:
+    """Values rounded to 12 significant decimal digits, as a list.
+
+    The model was first written as MJCF text with 12 digits per number; rounding the same way
+    keeps the compiled model, and so every simulated run, bitwise as it was (a change far
+    below any physical tolerance, 1e-12 relative).
+    """
+    return [float(f"{float(x):.12g}") for x in np.ravel(v)]
 
 
-def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
-    """MJCF (XML) of the mission's world; ``physics_hz`` overrides ``sim.rates.physics_hz``."""
-    sim = mission.sim
-    af, veh, tool, roof = sim.airframe, mission.vehicle, mission.tool, mission.roof
-    hz = sim.rates.physics_hz if physics_hz is None else physics_hz
-    tc = sim.contact.solref_time_constant_s
-    if tc < 2.0 / hz:
-        raise ValueError(
-            f"sim.contact.solref_time_constant_s must be >= 2 physics steps ({2.0 / hz:.4g} s "
-            f"at {hz:g} Hz), got {tc}"
-        )
-    solref = f"{tc:.12g} {CONTACT_DAMPING_RATIO:g}"
-    mixer = octo_x_mixer(veh.arm_radius_m)
-    delta = mission.delta
-    p_tip_V = tooltip_in_vehicle(tool.w_m, tool.l_m, tool.h_m, delta)
-    axis_V = tool_axis_in_vehicle(delta)
-    tip_centre_V = p_tip_V - af.tip_radius_m * axis_V
+def _add_geom(
+    body: mujoco.MjsBody,
+    name: str,
+    kind: mujoco.mjtGeom,
+    size: list[float],
+    contype: int = 0,
+    conaffinity: int = 0,
+    **attrs: object,
+) -> mujoco.MjsGeom:
+    """A geom of ``body`` with collision bits ``contype``/``conaffinity`` (0: none); ``attrs``
+    (pos, quat, fromto, friction, solref, rgba, mass) are set on it as given."""
+    geom = body.add_geom(name=name, type=kind, size=size + [0.0] * (3 - len(size)))
+    geom.contype, geom.conaffinity = contype, conaffinity
+    for k, v in attrs.items():
+        setattr(geom, k, v)
+    return geom
 
+
+def _add_scene(world: mujoco.MjsBody, mission: MissionConfig, solref: list[float]) -> None:
+    """Ground, deck, hinge, take-off pad and sawhorses (see the module docstring)."""
+    roof, contact = mission.roof, mission.sim.contact
     ground_z_G = float(mission.guidance.takeoff_G_m[2])
     takeoff = np.asarray(mission.guidance.takeoff_G_m, float)
-    p0_G = takeoff - np.array([0.0, 0.0, veh.landed_height_m])
-    q0 = mj_quat_from_ned(quat_from_euler_zyx(roof.psi, 0.0, 0.0))
+    G = mujoco.mjtGeom
+    ground_pos, ground_quat = mj_ground_plane_from_ned(ground_z_G)
+    friction_gnd = _dec([contact.ground_friction_mu, TORSIONAL_FRICTION_M, ROLLING_FRICTION_M])
+    _add_geom(
+        world,
+        "ground",
+        G.mjGEOM_PLANE,
+        [0.0, 0.0, 1.0],
+        GROUND_BIT,
+        pos=_dec(ground_pos),
+        quat=ground_quat,
+        friction=friction_gnd,
+        solref=solref,
+    )
 
     T_R2G = T_R2G_from_roof(roof)
     half = np.array([roof.deck_length_m, roof.deck_width_m, roof.deck_thickness_m]) / 2.0
-    deck_centre_G = T_R2G @ half
     deck_quat = quat_from_matrix(mj_frame_rot_from_ned(T_R2G.R))
-
-    body_mass = veh.mass_kg - af.tip_mass_kg
-    if body_mass <= 0.0:
-        raise ValueError(
-            f"sim.airframe.tip_mass_kg ({af.tip_mass_kg}) must be below vehicle.mass_kg "
-            f"({veh.mass_kg})"
-        )
-    tilt = math.radians(af.thrust_axis_tilt_deg)
-    # Thrust (up, -z_V) leaning aft by `tilt`: (-sin t, 0, -cos t) in V; the site z axis.
-    rotor_z_B = mj_body_from_frd(np.array([-math.sin(tilt), 0.0, -math.cos(tilt)]))
-
-    s, r_f = af.gear_half_span_m, af.foot_radius_m
-    feet = [
-        mj_body_from_frd(np.array([sx * s, sy * s, veh.landed_height_m - r_f]))
-        for sx in (1.0, -1.0)
-        for sy in (1.0, -1.0)
-    ]
-    friction_deck = f"{sim.contact.friction_mu:g} {TORSIONAL_FRICTION_M} {ROLLING_FRICTION_M}"
-    friction_gnd = f"{sim.contact.ground_friction_mu:g} {TORSIONAL_FRICTION_M} {ROLLING_FRICTION_M}"
-    t_max = af.rotor_thrust_max_N * sim.ground_effect.max_gain
+    friction_deck = _dec([contact.friction_mu, TORSIONAL_FRICTION_M, ROLLING_FRICTION_M])
+    _add_geom(
+        world,
+        "deck",
+        G.mjGEOM_BOX,
+        _dec(half),
+        DECK_BIT,
+        pos=_dec(mj_from_ned(T_R2G @ half)),
+        quat=_dec(deck_quat),
+        friction=friction_deck,
+        solref=solref,
+    )
 
     # hinge along the lower edge, centred in the deck's thickness; sawhorses up to its bottom
     r_h = roof.deck_thickness_m / 2.0
     hinge_a_G = T_R2G @ np.array([0.0, 0.0, r_h])
     hinge_b_G = T_R2G @ np.array([0.0, roof.deck_width_m, r_h])
-    scene = [
-        f'    <geom name="hinge" type="cylinder" size="{r_h:.12g}" '
-        f'fromto="{_fmt(mj_from_ned(hinge_a_G))} {_fmt(mj_from_ned(hinge_b_G))}" '
-        'contype="0" conaffinity="0"/>',
-        f'    <geom name="takeoff_pad" type="cylinder" size="{PAD_RADIUS_M:g} '
-        f'{PAD_HALF_THICKNESS_M:g}" pos="{_fmt(mj_from_ned(takeoff))}" contype="0" '
-        'conaffinity="0" rgba="0.9 0.6 0.1 1"/>',
-    ]
-    yaw_quat = quat_from_matrix(mj_frame_rot_from_ned(_rz(roof.psi)))
+    _add_geom(
+        world,
+        "hinge",
+        G.mjGEOM_CYLINDER,
+        _dec(r_h),
+        fromto=_dec([*mj_from_ned(hinge_a_G), *mj_from_ned(hinge_b_G)]),
+    )
+    _add_geom(
+        world,
+        "takeoff_pad",
+        G.mjGEOM_CYLINDER,
+        _dec([PAD_RADIUS_M, PAD_HALF_THICKNESS_M]),
+        pos=_dec(mj_from_ned(takeoff)),
+        rgba=PAD_RGBA,
+    )
+    yaw_quat = _dec(quat_from_matrix(mj_frame_rot_from_ned(_rz(roof.psi))))
     for j, frac in enumerate(SAWHORSE_Y_FRACTIONS):
         top_G = T_R2G @ np.array([0.0, frac * roof.deck_width_m, r_h])
         top_G[2] += r_h  # NED: the hinge's lowest point
@@ -200,76 +229,188 @@ def mjcf_text(mission: MissionConfig, physics_hz: float | None = None) -> str:
             continue
         centre_G = np.array([top_G[0], top_G[1], top_G[2] + height / 2.0])
         size = [SAWHORSE_DEPTH_M / 2.0, SAWHORSE_LENGTH_M / 2.0, height / 2.0]
-        scene.append(
-            f'    <geom name="sawhorse{j}" type="box" size="{_fmt(size)}" '
-            f'pos="{_fmt(mj_from_ned(centre_G))}" quat="{_fmt(yaw_quat)}" '
-            f'contype="{OBSTACLE_BIT}" conaffinity="0" rgba="0.7 0.55 0.35 1"/>'
+        _add_geom(
+            world,
+            f"sawhorse{j}",
+            G.mjGEOM_BOX,
+            _dec(size),
+            OBSTACLE_BIT,
+            pos=_dec(mj_from_ned(centre_G)),
+            quat=yaw_quat,
+            rgba=SAWHORSE_RGBA,
         )
 
-    lines = [
-        '<mujoco model="aeroroof">',
-        '  <compiler angle="radian" autolimits="true"/>',
-        f'  <option timestep="{1.0 / hz:.12g}" integrator="implicitfast" cone="elliptic" '
-        f'noslip_iterations="{NOSLIP_ITERATIONS}" gravity="0 0 {-GRAVITY_M_S2:.12g}"/>',
-        "  <worldbody>",
-        f'    <geom name="ground" type="plane" size="0 0 1" pos="0 0 {-ground_z_G:.12g}" '
-        f'contype="{GROUND_BIT}" conaffinity="0" friction="{friction_gnd}" solref="{solref}"/>',
-        f'    <geom name="deck" type="box" size="{_fmt(half)}" '
-        f'pos="{_fmt(mj_from_ned(deck_centre_G))}" quat="{_fmt(deck_quat)}" '
-        f'contype="{DECK_BIT}" conaffinity="0" friction="{friction_deck}" solref="{solref}"/>',
-        *scene,
-        f'    <body name="vehicle" pos="{_fmt(mj_from_ned(p0_G))}" quat="{_fmt(q0)}">',
-        '      <freejoint name="root"/>',
-        f'      <inertial pos="{_fmt(mj_body_from_frd(np.asarray(af.com_V_m)))}" '
-        f'mass="{body_mass:.12g}" diaginertia="{_fmt(af.inertia_kg_m2)}"/>',
-    ]
+
+def _add_vehicle(
+    world: mujoco.MjsBody, mission: MissionConfig, mixer: MixerTable, solref: list[float]
+) -> None:
+    """The vehicle body (free joint, inertia, envelope, feet, rotor sites) and its tooltip."""
+    af, veh, tool = mission.sim.airframe, mission.vehicle, mission.tool
+    G = mujoco.mjtGeom
+    p0_G = np.asarray(mission.guidance.takeoff_G_m, float) - [0.0, 0.0, veh.landed_height_m]
+    q0 = mj_quat_from_ned(quat_from_euler_zyx(mission.roof.psi, 0.0, 0.0))
+    vehicle = world.add_body(name="vehicle", pos=_dec(mj_from_ned(p0_G)), quat=_dec(q0))
+    vehicle.add_freejoint(name="root")
+    vehicle.explicitinertial = True
+    vehicle.ipos = _dec(mj_body_from_frd(np.asarray(af.com_V_m)))
+    vehicle.mass = _dec(veh.mass_kg - af.tip_mass_kg)[0]
+    vehicle.inertia = _dec(af.inertia_kg_m2)
+
     r_env = veh.arm_radius_m + veh.prop_radius_m
-    lines.append(
-        f'      <geom name="rotor_envelope" type="cylinder" size="{r_env:.12g} '
-        f'{ROTOR_ENVELOPE_HALF_HEIGHT_M:g}" contype="0" conaffinity="{OBSTACLE_BIT}" mass="0" '
-        'rgba="0.2 0.2 0.2 0.2"/>'
+    _add_geom(
+        vehicle,
+        "rotor_envelope",
+        G.mjGEOM_CYLINDER,
+        _dec([r_env, ROTOR_ENVELOPE_HALF_HEIGHT_M]),
+        0,
+        OBSTACLE_BIT,
+        mass=0.0,
+        rgba=ENVELOPE_RGBA,
     )
-    for i, p in enumerate(feet):
-        lines.append(
-            f'      <geom name="foot{i}" type="sphere" size="{r_f:g}" pos="{_fmt(p)}" '
-            f'contype="0" conaffinity="{GROUND_BIT}" friction="0 0 0" mass="0"/>'
+    s, r_f = af.gear_half_span_m, af.foot_radius_m
+    for i, (sx, sy) in enumerate([(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]):
+        p_V = np.array([sx * s, sy * s, veh.landed_height_m - r_f])
+        _add_geom(
+            vehicle,
+            f"foot{i}",
+            G.mjGEOM_SPHERE,
+            _dec(r_f),
+            0,
+            GROUND_BIT,
+            pos=_dec(mj_body_from_frd(p_V)),
+            friction=[0.0, 0.0, 0.0],
+            mass=0.0,
         )
+    tilt = math.radians(af.thrust_axis_tilt_deg)
+    # Thrust (up, -z_V) leaning aft by `tilt`: (-sin t, 0, -cos t) in V; the site z axis.
+    rotor_z_B = mj_body_from_frd(np.array([-math.sin(tilt), 0.0, -math.cos(tilt)]))
     for i, p in enumerate(mixer.p_rotor_V):
-        lines.append(
-            f'      <site name="rotor{i + 1}" pos="{_fmt(mj_body_from_frd(p))}" '
-            f'zaxis="{_fmt(rotor_z_B)}" size="{veh.prop_radius_m:g} 0.005" type="cylinder"/>'
+        site = vehicle.add_site(
+            name=f"rotor{i + 1}",
+            type=G.mjGEOM_CYLINDER,
+            pos=_dec(mj_body_from_frd(p)),
+            size=_dec([veh.prop_radius_m, ROTOR_SITE_HALF_HEIGHT_M, ROTOR_SITE_HALF_HEIGHT_M]),
         )
+        site.alt.type = mujoco.mjtOrientation.mjORIENTATION_ZAXIS
+        site.alt.zaxis = _dec(rotor_z_B)
 
-    lines += [
-        f'      <body name="tip" pos="{_fmt(mj_body_from_frd(tip_centre_V))}">',
-        f'        <joint name="tool" type="slide" axis="{_fmt(mj_body_from_frd(-axis_V))}" '
-        f'range="{-TIP_OVERTRAVEL_M:.12g} {tool.travel_m:.12g}" '
-        f'stiffness="{tool.spring_k_N_m:.12g}" springref="0" '
-        f'damping="{af.tip_damping_N_s_m:.12g}" solreflimit="{solref}"/>',
-        f'        <inertial pos="0 0 0" mass="{af.tip_mass_kg:.12g}" '
-        f'diaginertia="{_fmt([TIP_INERTIA_KG_M2] * 3)}"/>',
-        f'        <geom name="tip" type="sphere" size="{af.tip_radius_m:g}" contype="0" '
-        f'conaffinity="{GROUND_BIT | DECK_BIT}" friction="0 0 0" mass="0"/>',
-        "      </body>",
-        "    </body>",
-        "  </worldbody>",
-        "  <actuator>",
-    ]
-    for i in range(8):
+    axis_V = tool_axis_in_vehicle(mission.delta)
+    tip_centre_V = tooltip_in_vehicle(tool.w_m, tool.l_m, tool.h_m, mission.delta)
+    tip_centre_V -= af.tip_radius_m * axis_V
+    tip = vehicle.add_body(name="tip", pos=_dec(mj_body_from_frd(tip_centre_V)))
+    joint = tip.add_joint(
+        name="tool",
+        type=mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=_dec(mj_body_from_frd(-axis_V)),
+        range=_dec([-TIP_OVERTRAVEL_M, tool.travel_m]),
+    )
+    # polynomial spring and damper: only the linear terms
+    joint.stiffness = _dec([tool.spring_k_N_m, 0.0, 0.0])
+    joint.springref = 0.0
+    joint.damping = _dec([af.tip_damping_N_s_m, 0.0, 0.0])
+    joint.solref_limit = solref
+    tip.explicitinertial = True
+    tip.ipos = [0.0, 0.0, 0.0]
+    tip.mass = _dec(af.tip_mass_kg)[0]
+    tip.inertia = _dec([TIP_INERTIA_KG_M2] * 3)
+    _add_geom(
+        tip,
+        "tip",
+        G.mjGEOM_SPHERE,
+        _dec(af.tip_radius_m),
+        0,
+        GROUND_BIT | DECK_BIT,
+        friction=[0.0, 0.0, 0.0],
+        mass=0.0,
+    )
+
+
+def _add_motors(spec: mujoco.MjSpec, mission: MissionConfig, mixer: MixerTable) -> None:
+    """One ``general`` actuator per rotor site: lagged thrust (N) and drag torque."""
+    af = mission.sim.airframe
+    t_max = af.rotor_thrust_max_N * mission.sim.ground_effect.max_gain
+    for i in range(len(mixer.spin)):
         # CW rotors push the body counter-clockwise seen from above: +z torque in B (up).
         km = -mixer.spin[i] * af.rotor_torque_ratio_m
-        lines.append(
-            f'    <general name="motor{i + 1}" site="rotor{i + 1}" gear="0 0 1 0 0 {km:.12g}" '
-            f'dyntype="filterexact" dynprm="{af.motor_time_constant_s:.12g}" gainprm="1" '
-            f'ctrlrange="0 {t_max:.12g}"/>'
+        motor = spec.add_actuator(
+            name=f"motor{i + 1}",
+            target=f"rotor{i + 1}",
+            trntype=mujoco.mjtTrn.mjTRN_SITE,
+            dyntype=mujoco.mjtDyn.mjDYN_FILTEREXACT,
+            gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+            biastype=mujoco.mjtBias.mjBIAS_NONE,
         )
-    lines += ["  </actuator>", "</mujoco>"]
-    return "\n".join(lines)
+        motor.gear = _dec([0.0, 0.0, 1.0, 0.0, 0.0, km])
+        motor.dynprm = [_dec(af.motor_time_constant_s)[0]] + [0.0] * (len(motor.dynprm) - 1)
+        motor.gainprm = [1.0] + [0.0] * (len(motor.gainprm) - 1)
+        motor.ctrlrange = _dec([0.0, t_max])
+
+
+def model_spec(mission: MissionConfig, physics_hz: float | None = None) -> mujoco.MjSpec:
+    """The mission's world as an uncompiled :class:`mujoco.MjSpec` (see the module docstring).
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        Mission: roof, vehicle, tool and the ``sim`` section.
+    physics_hz : float or None
+        Physics rate (Hz); None: ``sim.rates.physics_hz``.
+
+    Returns
+    -------
+    mujoco.MjSpec
+        The spec, in MuJoCo's z-up frames (converted through :mod:`aeroroof.sim.frames`);
+        ``spec.to_xml()`` gives its MJCF.
+    """
+    sim = mission.sim
+    hz = sim.rates.physics_hz if physics_hz is None else physics_hz
+    tc = sim.contact.solref_time_constant_s
+    if tc < 2.0 / hz:
+        raise ValueError(
+            f"sim.contact.solref_time_constant_s must be >= 2 physics steps ({2.0 / hz:.4g} s "
+            f"at {hz:g} Hz), got {tc}"
+        )
+    if mission.vehicle.mass_kg - sim.airframe.tip_mass_kg <= 0.0:
+        raise ValueError(
+            f"sim.airframe.tip_mass_kg ({sim.airframe.tip_mass_kg}) must be below "
+            f"vehicle.mass_kg ({mission.vehicle.mass_kg})"
+        )
+    spec = mujoco.MjSpec()
+    spec.modelname = "aeroroof"
+    # MjSpec's defaults, set for the reader: angles in radians (MJCF's default is degrees),
+    # and a joint or actuator with a range is limited.
+    spec.compiler.degree = False
+    spec.compiler.autolimits = True
+    opt = spec.option
+    opt.timestep = _dec(1.0 / hz)[0]
+    opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    opt.noslip_iterations = NOSLIP_ITERATIONS
+    opt.gravity = _dec(gravity_mj())
+    solref = _dec([tc, CONTACT_DAMPING_RATIO])
+    mixer = octo_x_mixer(mission.vehicle.arm_radius_m)
+    _add_scene(spec.worldbody, mission, solref)
+    _add_vehicle(spec.worldbody, mission, mixer, solref)
+    _add_motors(spec, mission, mixer)
+    return spec
 
 
 def build_model(mission: MissionConfig, physics_hz: float | None = None) -> SimModel:
-    """Compile the mission's MuJoCo model (see :func:`mjcf_text`)."""
-    m = mujoco.MjModel.from_xml_string(mjcf_text(mission, physics_hz))
+    """Compile the mission's MuJoCo model (:func:`model_spec`) and find its indices.
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        Mission.
+    physics_hz : float or None
+        Physics rate (Hz); None: ``sim.rates.physics_hz``.
+
+    Returns
+    -------
+    SimModel
+        The compiled model with its geom, body and joint indices.
+    """
+    m = model_spec(mission, physics_hz).compile()
     tool = mission.tool
     delta = mission.delta
     jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "tool")
