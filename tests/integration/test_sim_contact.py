@@ -7,7 +7,7 @@ import pytest
 
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.sim import SimWorld, fly_plan
-from aeroroof.sim.scenarios import (
+from tests.support.scenarios import (
     balance_rotor_thrusts,
     balance_thrust_direction_G,
     contact_moment_V,

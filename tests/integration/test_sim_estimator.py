@@ -15,7 +15,7 @@ from aeroroof.interfaces import Setpoint
 from aeroroof.sim import SimWorld
 from aeroroof.sim.flight import plan_setpoints
 from aeroroof.sim.frames import GRAVITY_M_S2
-from aeroroof.sim.scenarios import mission_at
+from tests.support.scenarios import mission_at
 
 HOVER_G = np.array([0.0, 0.0, -2.0])
 #: The horizontal accelerometer bias b_xy is not observable in hover: it tilts the estimate by

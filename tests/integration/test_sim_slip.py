@@ -15,7 +15,7 @@ from aeroroof.geometry.roof import T_R2G_from_roof
 from aeroroof.geometry.rotations import matrix_from_euler_zyx, quat_from_euler_zyx
 from aeroroof.sim import SimWorld
 from aeroroof.sim.frames import mj_from_ned, mj_quat_from_ned, ned_from_mj
-from aeroroof.sim.scenarios import mission_at
+from tests.support.scenarios import mission_at
 
 NORMAL_N = 20.0  # below k c = 24.5 N: the tip rests on its spring, not on the stop
 SETTLE_S = 0.6

@@ -30,7 +30,7 @@
 # slides down the slope (3-7 cm per approach), so the switch chatters and never stays closed
 # 0.55 s. A vertical push gives |F_t| / F_n = tan(alpha): 0.58 < mu at 30 deg (sticks), 1.0 > mu
 # at 45 deg, where the push on the roof must lean >= alpha - atan(mu) = 10 deg from vertical
-# towards the deck. The vehicle could do it: the static balance (aeroroof.sim.scenarios) for F_n
+# towards the deck. The vehicle could do it: the static balance (tests/support/scenarios.py) for F_n
 # = 22 N (0.9 k c) needs pitch -6.2 deg at the cone's edge or -13.8 deg pushing along the normal
 # (thrust 64-76 N of 220 N, rotors 5-11 N); a pure-normal press reaches ~44 N at ANGLE_MAX. But
 # the controller leans only to pitch -5..-6 deg (commanded -8): the vehicle cannot accelerate

@@ -1,5 +1,6 @@
 """Scripted test scenarios: the first nail approach recorded tick by tick, and the static
-force and moment balance of the vehicle pressing on the roof (used by tests and tuning).
+force and moment balance of the vehicle pressing on the roof (used by the contact, slip and
+estimator tests, and when tuning the gain sets; not part of the installed package).
 
 The balance, computed apart from the simulation: with the vehicle at rest, thrust, weight and
 the roof's push on the tip cancel (force), which fixes the thrust direction and so the
@@ -139,10 +140,6 @@ def balance_thrust_direction_G(world: SimWorld, force_on_roof_R: np.ndarray) -> 
     return thrust / np.linalg.norm(thrust)
 
 
-def _R_V2G(euler: np.ndarray) -> np.ndarray:
-    return matrix_from_euler_zyx(*euler)
-
-
 def contact_moment_V(
     world: SimWorld,
     euler: np.ndarray,
@@ -152,7 +149,7 @@ def contact_moment_V(
 ) -> np.ndarray:
     """Moment (N m, V) about the centre of mass ``com_G`` (m, G) of the roof's push on the
     tip at ``p_tip_R`` (m, R), for the attitude ``euler`` (yaw, pitch, roll) (rad)."""
-    R_R2G, R_V2G = world.readout.R_R2G, _R_V2G(euler)
+    R_R2G, R_V2G = world.readout.R_R2G, matrix_from_euler_zyx(*euler)
     p_tip_G = world.readout.T_R2G_t + R_R2G @ p_tip_R
     f_on_vehicle_G = -(R_R2G @ force_on_roof_R)
     return R_V2G.T @ np.cross(p_tip_G - com_G, f_on_vehicle_G)
@@ -167,7 +164,7 @@ def _rotor_wrench_basis(
     tilt = np.radians(af.thrust_axis_tilt_deg)
     t_V = np.array([-np.sin(tilt), 0.0, -np.cos(tilt)])
     mixer = world.sim_model.mixer
-    com_V = _R_V2G(euler).T @ (com_G - p_G)
+    com_V = matrix_from_euler_zyx(*euler).T @ (com_G - p_G)
     # MuJoCo's gear: drag torque -spin * k_m * T about the site's z axis (the thrust axis)
     cols = [
         np.cross(r - com_V, t_V) - mixer.spin[i] * af.rotor_torque_ratio_m * t_V
@@ -199,7 +196,7 @@ def balance_rotor_thrusts(
     af = world.mission.sim.airframe
     tilt = np.radians(af.thrust_axis_tilt_deg)
     t_V = np.array([-np.sin(tilt), 0.0, -np.cos(tilt)])
-    R_V2G = _R_V2G(euler)
+    R_V2G = matrix_from_euler_zyx(*euler)
     weight_G = np.array([0.0, 0.0, world.mission.vehicle.mass_kg * GRAVITY_M_S2])
     f_contact_G = -(world.readout.R_R2G @ force_on_roof_R)
     total = -float((R_V2G @ t_V) @ (weight_G + f_contact_G))

@@ -1,0 +1,1 @@
+"""Helpers shared by tests (scripted scenarios), not part of the installed package."""
