@@ -35,7 +35,7 @@ SAMPLE_EVERY = 8
 
 def accel_bias_tilt_deg(w: SimWorld) -> float:
     """The tilt an unobservable horizontal accelerometer bias gives the estimate (deg)."""
-    b_a = w.readout.imu_bias[1]
+    b_a = w.readout.imu_bias.accel_m_s2
     return float(np.degrees(np.hypot(b_a[0], b_a[1]) / GRAVITY_M_S2))
 
 
@@ -51,7 +51,8 @@ def attitude_error_deg(w: SimWorld) -> float:
 def test_attitude_estimate_in_hover(seed: int) -> None:
     w = SimWorld(load_mission(), seed=seed)
     assert (
-        np.linalg.norm(w.readout.imu_bias[0]) > 0.0 and np.linalg.norm(w.readout.imu_bias[1]) > 0.0
+        np.linalg.norm(w.readout.imu_bias.gyro_rad_s) > 0.0
+        and np.linalg.norm(w.readout.imu_bias.accel_m_s2) > 0.0
     )
     assert w.arm()
     w.step(Setpoint(p_G=HOVER_G, yaw=0.0))
@@ -90,7 +91,7 @@ def test_attitude_estimate_during_transfer() -> None:
 def test_gyro_bias_is_rejected_over_60s() -> None:
     m = mission_at(0.0, sim={"sensors": {"gyro_bias_rad_s": LARGE_GYRO_BIAS_RAD_S}})
     w = SimWorld(m, seed=5)
-    b_g = w.readout.imu_bias[0]
+    b_g = w.readout.imu_bias.gyro_rad_s
     assert np.linalg.norm(b_g) > LARGE_GYRO_BIAS_RAD_S  # ~1.7 sigma for this seed
     assert w.arm()
     w.step(Setpoint(p_G=HOVER_G, yaw=0.0))

@@ -10,6 +10,8 @@ what the vehicle believes and commands. MuJoCo's frames are converted with
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import mujoco
 import numpy as np
 
@@ -18,7 +20,22 @@ from aeroroof.interfaces import VehicleState
 from aeroroof.sim.frames import frd_from_mj_body, ned_from_mj, ned_quat_from_mj
 from aeroroof.sim.records import WorldCore
 
-__all__ = ["WorldReadout"]
+__all__ = ["ImuBias", "WorldReadout"]
+
+
+class ImuBias(NamedTuple):
+    """The IMU's true constant biases, drawn per seed.
+
+    Attributes
+    ----------
+    gyro_rad_s : ndarray, shape (3,)
+        Gyro bias in V (rad/s).
+    accel_m_s2 : ndarray, shape (3,)
+        Accelerometer bias in V (m/s^2).
+    """
+
+    gyro_rad_s: np.ndarray
+    accel_m_s2: np.ndarray
 
 
 class WorldReadout:
@@ -126,9 +143,9 @@ class WorldReadout:
         return np.array(self._S["wind"])
 
     @property
-    def imu_bias(self) -> tuple[np.ndarray, np.ndarray]:
-        """True IMU biases ``(gyro (rad/s), accel (m/s^2))`` in V, each shape (3,)."""
-        return np.array(self._S["b_g"]), np.array(self._S["b_a"])
+    def imu_bias(self) -> ImuBias:
+        """True IMU biases (gyro, accelerometer) in V, each shape (3,)."""
+        return ImuBias(np.array(self._S["b_g"]), np.array(self._S["b_a"]))
 
     @property
     def gyro_bias_estimate(self) -> np.ndarray:
