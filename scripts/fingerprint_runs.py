@@ -19,11 +19,12 @@ import numpy as np
 
 from aeroroof.analysis.rundir import json_ready
 from aeroroof.config.loader import load_mission, mission_from_dict
+from aeroroof.config.wind import parse_wind
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
 from aeroroof.executive.states import TERMINAL_STATES
 from aeroroof.guidance.plan import plan_mission
-from aeroroof.runs import Fault, parse_wind, simulate_mission
+from aeroroof.runs import Fault, simulate_mission
 from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.world import SimWorld
 

@@ -94,9 +94,10 @@ def _simulate_and_write(
     """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+    from aeroroof.config.wind import parse_wind
     from aeroroof.guidance.plan import plan_mission
     from aeroroof.run_summary import print_run_summary
-    from aeroroof.runs import parse_wind, simulate_mission, summary_of, write_run
+    from aeroroof.runs import simulate_mission, summary_of, write_run
 
     mission = load_mission(mission_path, slope)
     wind = parse_wind(wind_spec)

@@ -24,6 +24,7 @@ from aeroroof.analysis.errors import NailHitR, NailResult, nail_results, summari
 from aeroroof.config.loader import ConfigError
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import WindConfig
+from aeroroof.config.wind import WIND_PRESETS, WindPreset
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
 from aeroroof.executive.record import ExecutiveResult
@@ -35,24 +36,12 @@ from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.world import SimWorld
 
 __all__ = [
-    "WIND_PRESETS",
     "Fault",
     "SimRun",
-    "parse_wind",
     "simulate_mission",
     "write_run",
     "summary_of",
 ]
-
-WIND_PRESETS: dict[str, WindConfig] = {
-    "calm": WindConfig(),
-    # Outdoor netted facility on a breezy day: 2.5 m/s mean from the north-west, gusty.
-    "windy": WindConfig(
-        mean_G_m_s=[-2.5 * math.cos(math.radians(315.0)), -2.5 * math.sin(math.radians(315.0)), 0],
-        turbulence_std_m_s=0.7,
-    ),
-}
-"""Named wind conditions for ``--wind``."""
 
 TRUTH_COLUMNS = (
     "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
@@ -63,31 +52,6 @@ TRUTH_COLUMNS = (
 
 MAX_TIME_FACTOR = 3.0
 """A run is stopped after this many times the planned duration (plus retries) at most."""
-
-
-def parse_wind(spec: str | None) -> WindConfig:
-    """``calm``, ``windy`` or ``SPEED_M_S[,FROM_DEG[,TURB_M_S]]`` (wind blowing from FROM_DEG,
-    clockwise from north, as weather reports give it) to a :class:`WindConfig`."""
-    if spec is None:
-        return WIND_PRESETS["calm"]
-    if spec in WIND_PRESETS:
-        return WIND_PRESETS[spec]
-    parts = spec.split(",")
-    try:
-        nums = [float(p) for p in parts]
-    except ValueError:
-        nums = []
-    if not 1 <= len(nums) <= 3 or nums[0] < 0 or (len(nums) == 3 and nums[2] < 0):
-        raise ConfigError(
-            f"--wind: got {spec!r}: expected 'calm', 'windy' or SPEED_M_S[,FROM_DEG[,TURB_M_S]] "
-            "with SPEED >= 0 and TURB >= 0"
-        )
-    speed, from_deg = nums[0], (nums[1] if len(nums) > 1 else 0.0)
-    turb = nums[2] if len(nums) > 2 else 0.0
-    to = math.radians(from_deg + 180.0)  # the air moves towards the opposite direction
-    return WindConfig(
-        mean_G_m_s=[speed * math.cos(to), speed * math.sin(to), 0.0], turbulence_std_m_s=turb
-    )
 
 
 @dataclass(frozen=True)
@@ -250,7 +214,7 @@ def simulate_mission(
         these. Default: the mission's nail points.
     """
     plan = plan_mission(mission)
-    wind = wind or WIND_PRESETS["calm"]
+    wind = wind or WIND_PRESETS[WindPreset.CALM]
     world = SimWorld(mission, seed=seed, gains=gains, wind=wind)
     for f in faults:
         if f.kind == "stuck_switch":

@@ -57,7 +57,8 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
     ``nails`` (nails.csv rows plus the commanded points).
     """
     from aeroroof.analysis.rundir import json_ready
-    from aeroroof.runs import parse_wind, simulate_mission, summary_of
+    from aeroroof.config.wind import parse_wind
+    from aeroroof.runs import simulate_mission, summary_of
 
     mission, targets = mission_for(task["base_mission"], task)
     cond = task["condition"]
