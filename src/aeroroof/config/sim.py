@@ -10,7 +10,7 @@ Values marked ESTIMATE follow ``reference/vehicle.md`` (DJI S1000 with the paper
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import Enum, StrEnum
 
 from pydantic import Field, model_validator
 
@@ -18,6 +18,7 @@ from aeroroof.config.base import Frozen, Vec3
 
 __all__ = [
     "BUNDLED_GAIN_SETS",
+    "GainSet",
     "TurbulenceModel",
     "AirframeConfig",
     "RatesConfig",
@@ -31,10 +32,22 @@ __all__ = [
     "SimConfig",
 ]
 
-BUNDLED_GAIN_SETS = ("set1", "set2", "steep")
-"""Gain sets shipped in ``aeroroof/sim/data``: set1 = ArduPilot Copter's defaults, set2 = tuned
-for this airframe with its tool (the default), steep = set2 with the position-loop integrators
-rebalanced so the press leans into steep (45 deg) roofs (see each file's header)."""
+
+class GainSet(StrEnum):
+    """Gain sets shipped in ``aeroroof/sim/data`` (one ``<value>.yaml`` each, its header says
+    how it was made); the values are what ``--gains``, campaign files and summary.json spell."""
+
+    SET1 = "set1"
+    """ArduPilot Copter's defaults."""
+    SET2 = "set2"
+    """Tuned for this airframe with its tool (the default)."""
+    STEEP = "steep"
+    """set2 with the position-loop integrators rebalanced so the press leans into steep
+    (45 deg) roofs."""
+
+
+BUNDLED_GAIN_SETS: tuple[str, ...] = tuple(g.value for g in GainSet)
+"""The values of :class:`GainSet` as plain strings (CLI choices, messages)."""
 
 
 class AirframeConfig(Frozen):
