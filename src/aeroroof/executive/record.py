@@ -9,7 +9,8 @@ and the transitions and fires as JSON-ready dicts (:meth:`ExecutiveResult.events
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from enum import StrEnum
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -19,9 +20,14 @@ from aeroroof.interfaces import FireEvent, Setpoint, VehicleState
 __all__ = [
     "NO_NAIL",
     "TELEMETRY_COLUMNS",
+    "EventType",
+    "ExecutiveEvent",
     "ExecutiveResult",
+    "FireEventDict",
     "NailFire",
+    "NailerFireEventDict",
     "TelemetryRecorder",
+    "TransitionEventDict",
 ]
 
 NO_NAIL = 0
@@ -78,6 +84,56 @@ _FLOAT_COLUMNS = frozenset(TELEMETRY_COLUMNS) - {
     "switch",
 }
 _BOOL_COLUMNS = frozenset({"sp_valid", "est_healthy", "armed", "landed", "relay", "switch"})
+
+
+class EventType(StrEnum):
+    """The ``type`` of an event in events.jsonl (and of :meth:`ExecutiveResult.events`)."""
+
+    TRANSITION = "transition"
+    """A change of state (:class:`~aeroroof.executive.states.Transition`)."""
+    FIRE = "fire"
+    """A nail the executive counted as fired (:class:`NailFire`)."""
+    NAILER_FIRE = "nailer_fire"
+    """A fire the nailer reported (:class:`~aeroroof.interfaces.FireEvent`)."""
+    LINK = "link"
+    """Not the executive's: an event of the MAVLink link, merged into the run record by
+    ``aeroroof fly`` (:class:`aeroroof.flight.events.LinkEventKind` gives its ``kind``)."""
+
+
+class TransitionEventDict(TypedDict):
+    """A transition as :meth:`ExecutiveResult.events` gives it (state and reason values)."""
+
+    t: float
+    type: EventType
+    nail: int | None
+    from_state: str
+    to_state: str
+    reason: str
+    detail: str
+
+
+class FireEventDict(TypedDict):
+    """A counted fire as :meth:`ExecutiveResult.events` gives it (``p_est_G`` G, NED, m)."""
+
+    t: float
+    type: EventType
+    nail: int
+    press_s: float
+    attempt: int
+    source: str
+    p_est_G: list[float]
+
+
+class NailerFireEventDict(TypedDict):
+    """A fire the nailer reported, as :meth:`ExecutiveResult.events` gives it."""
+
+    t: float
+    type: EventType
+    nail: int | None
+
+
+ExecutiveEvent = TransitionEventDict | FireEventDict | NailerFireEventDict
+"""One JSON-ready event of :meth:`ExecutiveResult.events`."""
 
 
 @dataclass(frozen=True)
@@ -251,15 +307,15 @@ class ExecutiveResult:
         """Per-tick telemetry as flat columns (see :data:`TELEMETRY_COLUMNS`), each shape (n,)."""
         return {k: v.copy() for k, v in self._columns.items()}
 
-    def events(self) -> list[dict[str, Any]]:
+    def events(self) -> list[ExecutiveEvent]:
         """Transitions and fires as JSON-serialisable dicts, ordered by time.
 
-        Every event has ``t`` (s), ``type`` (``"transition"``, ``"fire"`` or
-        ``"nailer_fire"``) and ``nail`` (int or None). Transitions add ``from_state``,
-        ``to_state``, ``reason`` and ``detail``; fires add ``press_s`` (s), ``attempt``,
-        ``source`` and ``p_est_G`` (list of 3 floats, G, NED, m).
+        Every event has ``t`` (s), ``type`` (an :class:`EventType`: ``"transition"``,
+        ``"fire"`` or ``"nailer_fire"``) and ``nail`` (int or None). Transitions add
+        ``from_state``, ``to_state``, ``reason`` and ``detail``; fires add ``press_s`` (s),
+        ``attempt``, ``source`` and ``p_est_G`` (list of 3 floats, G, NED, m).
         """
-        out: list[tuple[float, int, dict[str, Any]]] = []
+        out: list[tuple[float, int, ExecutiveEvent]] = []
         for k, tr in enumerate(self.transitions):
             out.append(
                 (
@@ -267,7 +323,7 @@ class ExecutiveResult:
                     k,
                     {
                         "t": float(tr.t),
-                        "type": "transition",
+                        "type": EventType.TRANSITION,
                         "nail": tr.nail,
                         "from_state": tr.from_state.value,
                         "to_state": tr.to_state.value,
@@ -284,7 +340,7 @@ class ExecutiveResult:
                     base + k,
                     {
                         "t": float(f.t),
-                        "type": "fire",
+                        "type": EventType.FIRE,
                         "nail": int(f.nail),
                         "press_s": float(f.press_s),
                         "attempt": int(f.attempt),
@@ -295,6 +351,11 @@ class ExecutiveResult:
             )
         base = len(out)
         for k, ev in enumerate(self.nailer_fires):
-            out.append((ev.t, base + k, {"t": float(ev.t), "type": "nailer_fire", "nail": ev.nail}))
+            row: NailerFireEventDict = {
+                "t": float(ev.t),
+                "type": EventType.NAILER_FIRE,
+                "nail": ev.nail,
+            }
+            out.append((ev.t, base + k, row))
         out.sort(key=lambda e: (e[0], e[1]))
         return [e[2] for e in out]
