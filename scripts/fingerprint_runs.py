@@ -23,8 +23,9 @@ from aeroroof.config.wind import parse_wind
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
 from aeroroof.executive.states import TERMINAL_STATES
+from aeroroof.flight.faults import Fault
+from aeroroof.flight.simulated import simulate_mission
 from aeroroof.guidance.plan import plan_mission
-from aeroroof.runs import Fault, simulate_mission
 from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.world import SimWorld
 

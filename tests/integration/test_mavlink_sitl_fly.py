@@ -22,7 +22,7 @@ from pymavlink import mavutil
 
 from aeroroof.analysis.rundir import read_nails_csv
 from aeroroof.config import load_mission
-from aeroroof.runs import simulate_mission
+from aeroroof.flight.simulated import simulate_mission
 
 SLOPE_DEG = 30.0
 SEED = 0

@@ -14,7 +14,7 @@ import pytest
 from aeroroof.analysis.errors import NAILS_COLUMNS
 from aeroroof.config import load_mission
 from aeroroof.config.wind import parse_wind
-from aeroroof.runs import simulate_mission
+from aeroroof.flight.simulated import simulate_mission
 
 EXE = shutil.which("aeroroof") or str(Path(sys.executable).with_name("aeroroof"))
 

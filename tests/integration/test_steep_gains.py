@@ -13,7 +13,7 @@ import pytest
 
 from aeroroof.config import load_mission
 from aeroroof.config.sim import BUNDLED_GAIN_SETS
-from aeroroof.runs import simulate_mission
+from aeroroof.flight.simulated import simulate_mission
 
 pytestmark = pytest.mark.slow
 STEEP_DEG = 45.0
@@ -32,7 +32,8 @@ def test_steep_gains_nail_four_of_four_at_45_deg():
     assert all(n.in_band for n in run.nails)
     for n in run.nails:
         assert math.hypot(n.e_h, n.e_v) < BAND_M / 2
-    assert run.min_prop_clearance_m > 0.0 and not run.prop_strike
+    assert run.sim is not None
+    assert run.sim.min_prop_clearance_m > 0.0 and not run.sim.prop_strike
     # the press leaned into the deck: tangential/normal contact force inside the friction cone
     c = run.telemetry
     pressed = c["tip_fz_r"] > 10.0

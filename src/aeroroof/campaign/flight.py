@@ -58,7 +58,8 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
     """
     from aeroroof.analysis.rundir import json_ready
     from aeroroof.config.wind import parse_wind
-    from aeroroof.runs import simulate_mission, summary_of
+    from aeroroof.flight.record import summary_of
+    from aeroroof.flight.simulated import simulate_mission
 
     mission, targets = mission_for(task["base_mission"], task)
     cond = task["condition"]

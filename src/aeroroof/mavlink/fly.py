@@ -3,9 +3,11 @@
 :func:`fly_mission` connects (:class:`~aeroroof.mavlink.gcs.MavlinkAutopilot`), picks the
 nailer (relay through the autopilot, :class:`~aeroroof.mavlink.nailer.MavlinkNailer`, or on
 the companion computer's GPIO, :class:`~aeroroof.hw.gpio_nailer.GpioNailer`), runs the
-executive and returns a :class:`FlyRun`. :func:`write_fly_run` writes the same run directory
-as ``aeroroof simulate`` (through :func:`aeroroof.runs.write_run`) plus the link's ``.tlog``
-and its link events.
+executive (:func:`aeroroof.flight.execute.run_executive`, as ``aeroroof simulate`` does) and
+returns a :class:`~aeroroof.flight.record.RunRecord` with the link's section
+(:class:`~aeroroof.flight.record.LinkInfo`). :func:`aeroroof.flight.record.write_run` writes
+the same run directory as for ``aeroroof simulate``; the simulator's fields are null, the link's
+``.tlog`` and its events are added.
 
 Where a nail went is not measured in flight: it is the estimated tooltip at the fire (vehicle
 position and attitude from the autopilot's estimate, the tool geometry of the plan), projected
@@ -15,28 +17,28 @@ into the roof frame.
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
-from enum import Enum
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from aeroroof.analysis.errors import NailHitR, NailResult, nail_results
+from aeroroof.analysis.errors import NailHitR, nail_results
 from aeroroof.config.models import MissionConfig
 from aeroroof.executive.config import ExecutiveConfig
-from aeroroof.executive.executive import NailingExecutive
 from aeroroof.executive.record import ExecutiveResult
+from aeroroof.flight.events import RecordedLinkEvent
+from aeroroof.flight.execute import run_executive
+from aeroroof.flight.record import TLOG_NAME, Backend, LinkInfo, RelayKind, RunRecord, write_run
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import Nailer
-from aeroroof.mavlink.gcs import LinkEvent, MavlinkAutopilot
+from aeroroof.mavlink.gcs import MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig
 from aeroroof.mavlink.nailer import MavlinkNailer
 from aeroroof.mavlink.signing import SigningKey
 from aeroroof.mavlink.url import LinkUrl
 
-__all__ = ["FlyRun", "RelayKind", "fly_mission", "nail_hits_from_estimate", "write_fly_run"]
+# TLOG_NAME and RelayKind live in the run record; the CLI imports them from here.
+__all__ = ["TLOG_NAME", "RelayKind", "fly_mission", "nail_hits_from_estimate", "write_fly_run"]
 
 LINK_FIRE_HOLD_MARGIN_S = 0.3
 """Least time the relay is held beyond the tool's hold over a link (s, vehicle clock): the relay
@@ -61,37 +63,6 @@ def link_fire_margin(ap: MavlinkAutopilot) -> float:
         time.sleep(RATE_POLL_S)
         rate, known = ap.clock_rate()
     return max(LINK_FIRE_HOLD_MARGIN_S, rate * LINK_LATENCY_BUDGET_WALL_S)
-
-
-TLOG_NAME = "link.tlog"
-"""The link's record in the run directory."""
-MAX_TIME_FACTOR = 3.0
-"""Stop the executive after this many planned durations at most."""
-
-
-class RelayKind(str, Enum):
-    """Who drives the nailgun's trigger relay."""
-
-    MAVLINK = "mavlink"
-    """The autopilot (MAV_CMD_DO_SET_RELAY); the switch comes back as NAILSW."""
-    GPIO = "gpio"
-    """The companion computer's GPIO (libgpiod)."""
-
-
-@dataclass
-class FlyRun:
-    """A flight over MAVLink: the executive's result and what the link recorded."""
-
-    mission: MissionConfig
-    plan: MissionPlan
-    result: ExecutiveResult
-    nails: list[NailResult]
-    link_events: list[LinkEvent]
-    url: str
-    tlog_path: Path | None
-    relay: RelayKind
-    signed: bool
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def nail_hits_from_estimate(result: ExecutiveResult, plan: MissionPlan) -> list[NailHitR]:
@@ -119,7 +90,7 @@ def fly_mission(
     exec_config: ExecutiveConfig | None = None,
     tlog_path: Path | None = None,
     max_time_s: float | None = None,
-) -> FlyRun:
+) -> RunRecord:
     """Fly ``mission`` with the executive against the vehicle at ``url``.
 
     Parameters
@@ -142,7 +113,14 @@ def fly_mission(
     tlog_path
         Where the link's ``.tlog`` goes.
     max_time_s
-        Executive time limit on the vehicle clock (s); default 3 x the planned duration.
+        Executive time limit on the vehicle clock (s); default
+        :data:`~aeroroof.flight.execute.MAX_TIME_FACTOR` x the planned duration.
+
+    Returns
+    -------
+    RunRecord
+        With ``backend`` mavlink, no simulator section and the link's section; its telemetry
+        is the executive's.
     """
     plan = plan_mission(mission)
     ap = MavlinkAutopilot(url, gcs, signing_key, tlog_path).connect()
@@ -155,60 +133,34 @@ def fly_mission(
         else:
             nailer = MavlinkNailer(ap)
         cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=link_fire_margin(ap))
-        execu = NailingExecutive(plan, ap, nailer, cfg)
-        limit = max_time_s if max_time_s is not None else MAX_TIME_FACTOR * plan.duration
-        result = execu.run(limit)
+        result = run_executive(plan, ap, nailer, cfg, max_time_s)
     finally:
         ap.close()
     targets = np.array([w.p_nail_R[:2] for w in plan.windows])
     nails = nail_results(targets, nail_hits_from_estimate(result, plan), mission.shingle)
-    return FlyRun(
+    link = LinkInfo(
+        connect=str(ap.url),
+        relay=relay,
+        signed=signing_key is not None,
+        tlog_path=ap.tlog.path if ap.tlog is not None else None,
+        events=tuple(RecordedLinkEvent(e.wall_s, e.vehicle_s, e.kind, e.detail) for e in ap.events),
+    )
+    return RunRecord(
         mission=mission,
         plan=plan,
         result=result,
+        telemetry=result.telemetry_columns(),
         nails=nails,
-        link_events=list(ap.events),
-        url=str(ap.url),
-        tlog_path=ap.tlog.path if ap.tlog is not None else None,
-        relay=relay,
-        signed=signing_key is not None,
+        backend=Backend.MAVLINK,
+        link=link,
     )
 
 
-def write_fly_run(run: FlyRun, out: Path, plots: bool = True) -> dict[str, Path]:
-    """Write the run directory of ``aeroroof simulate`` for a flight, plus the link records.
+def write_fly_run(run: RunRecord, out: Path, plots: bool = True) -> dict[str, Path]:
+    """Write the run directory of a flight: :func:`aeroroof.flight.record.write_run`.
 
-    The simulator-only summary fields (seed, gains, wind, propeller clearance) are null; the
-    summary adds ``backend``, ``connect``, ``relay``, ``signed`` and ``tlog``; events.jsonl
-    adds the link events (``type`` ``link``, vehicle clock ``t``).
+    Kept for the CLI; the summary's simulator fields (seed, gains, wind, propeller clearance)
+    are null and it adds ``connect``, ``relay``, ``signed`` and ``tlog``; events.jsonl adds
+    the link events (``type`` ``link``, vehicle clock ``t``); the paths add ``tlog``.
     """
-    from aeroroof.runs import SimRun, write_run
-
-    link_events = [
-        {"t": e.vehicle_s, "type": "link", "kind": e.kind, "nail": None, **asdict(e)}
-        for e in run.link_events
-    ]
-    as_run = SimRun(
-        mission=run.mission,
-        plan=run.plan,
-        result=run.result,
-        telemetry=run.result.telemetry_columns(),
-        nails=run.nails,
-        seed=None,
-        gains=None,
-        wind=None,
-        min_prop_clearance_m=None,
-        prop_strike=None,
-        extra={
-            "backend": "mavlink",
-            "connect": run.url,
-            "relay": run.relay.value,
-            "signed": run.signed,
-            "tlog": TLOG_NAME if run.tlog_path is not None else None,
-        },
-        extra_events=link_events,
-    )
-    paths = write_run(as_run, out, plots=plots)
-    if run.tlog_path is not None:
-        paths["tlog"] = run.tlog_path
-    return paths
+    return write_run(run, out, plots=plots)

@@ -1,0 +1,108 @@
+"""The rows of events.jsonl: the executive's events and, for a real flight, the link's.
+
+Every row has ``t`` (s, the autopilot / vehicle clock), ``type`` (an
+:class:`~aeroroof.executive.record.EventType`) and ``kind``: the type again for the executive's
+events, a :class:`LinkEventKind` for the link's. Rows are ordered by ``t``; rows at the same
+time keep the executive's order, then the link's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any, TypedDict
+
+from aeroroof.executive.record import EventType, ExecutiveResult
+
+__all__ = ["LinkEventDict", "LinkEventKind", "RecordedLinkEvent", "RunEventRow", "run_events"]
+
+RunEventRow = Mapping[str, Any]
+"""One row of events.jsonl: an :class:`~aeroroof.executive.record.ExecutiveEvent` with ``kind``
+added, or a :class:`LinkEventDict`."""
+
+
+class LinkEventKind(StrEnum):
+    """What happened on a MAVLink link (``kind`` of a ``link`` row in events.jsonl)."""
+
+    CONNECTED = "connected"
+    """The vehicle's HEARTBEAT and position arrived; the detail names system and URL."""
+    LINK_LOST = "link_lost"
+    """No HEARTBEAT or position for the link timeout."""
+    LINK_BACK = "link_back"
+    """The link came back after a loss."""
+    COMMAND = "command"
+    """A command and its COMMAND_ACK result (or none)."""
+    STATUSTEXT = "statustext"
+    """A STATUSTEXT from the vehicle."""
+
+
+class LinkEventDict(TypedDict):
+    """A link event as an events.jsonl row."""
+
+    t: float
+    type: EventType
+    kind: LinkEventKind
+    nail: None
+    wall_s: float
+    vehicle_s: float
+    detail: str
+
+
+@dataclass(frozen=True)
+class RecordedLinkEvent:
+    """Something that happened on the link of a real flight.
+
+    Attributes
+    ----------
+    wall_s : float
+        ``time.monotonic()`` of the ground station at the event (s).
+    vehicle_s : float
+        Vehicle clock at the event (s), the row's ``t``.
+    kind : LinkEventKind
+        What happened (a value such as ``"command"`` is converted).
+    detail : str
+        Human-readable detail.
+    """
+
+    wall_s: float
+    vehicle_s: float
+    kind: LinkEventKind
+    detail: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kind", LinkEventKind(self.kind))
+
+    def row(self) -> LinkEventDict:
+        """The events.jsonl row of this event."""
+        return {
+            "t": self.vehicle_s,
+            "type": EventType.LINK,
+            "kind": self.kind,
+            "nail": None,
+            "wall_s": self.wall_s,
+            "vehicle_s": self.vehicle_s,
+            "detail": self.detail,
+        }
+
+
+def run_events(
+    result: ExecutiveResult, link_events: Sequence[RecordedLinkEvent] = ()
+) -> list[RunEventRow]:
+    """All rows of events.jsonl of a run, ordered by ``t`` (stable).
+
+    Parameters
+    ----------
+    result
+        The executive's run; each of its events gets ``kind`` = its ``type``.
+    link_events
+        The link's events of a real flight (none for a simulated one).
+
+    Returns
+    -------
+    list of mapping
+        JSON-ready rows (Enum members stand for their values).
+    """
+    rows: list[RunEventRow] = [{**e, "kind": e["type"]} for e in result.events()]
+    rows += [e.row() for e in link_events]
+    return sorted(rows, key=lambda e: e["t"])

@@ -1,0 +1,324 @@
+"""The run record of a flight, simulated or real, its summary and its run directory.
+
+A :class:`RunRecord` holds what every flight produces (mission, plan, the executive's result,
+telemetry, nails) and, in explicit sections, what only one kind of flight has: the simulator's
+truth (:class:`SimTruth`: seed, gain set, wind, faults, propeller clearance) or the link of a
+real flight (:class:`LinkInfo`: URL, relay, signing, .tlog, link events). :func:`summary_of`
+gives summary.json (a section that is absent writes its fields as null, so the keys are the
+same for every flight) and :func:`write_run` the run directory that ``aeroroof report``,
+``aeroroof analyze`` and the campaign tools read: telemetry.parquet, events.jsonl, nails.csv,
+summary.json, mission.yaml, plan.json and the plots.
+
+This module imports neither the simulator nor MuJoCo: a lean install records real flights.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass
+from enum import StrEnum
+from pathlib import Path
+from typing import Any, NotRequired, TypedDict
+
+import numpy as np
+import yaml
+
+from aeroroof import __version__
+from aeroroof.analysis.errors import NailResult, summarize_errors
+from aeroroof.config.models import MissionConfig
+from aeroroof.config.sim import GainSet, WindConfig
+from aeroroof.executive.record import ExecutiveResult
+from aeroroof.executive.states import MissionState
+from aeroroof.flight.events import RecordedLinkEvent, run_events
+from aeroroof.flight.faults import Fault
+from aeroroof.guidance.export import plan_to_dict
+from aeroroof.guidance.plan import MissionPlan
+
+__all__ = [
+    "TLOG_NAME",
+    "Backend",
+    "LinkInfo",
+    "RelayKind",
+    "RunRecord",
+    "RunSummary",
+    "SimTruth",
+    "summary_of",
+    "write_run",
+]
+
+TLOG_NAME = "link.tlog"
+"""The link's record in the run directory of a real flight."""
+
+
+class Backend(StrEnum):
+    """What the executive flew against (summary.json's ``backend``)."""
+
+    SIM = "sim"
+    """The MuJoCo world in process (``aeroroof simulate``)."""
+    MAVLINK = "mavlink"
+    """A vehicle over MAVLink (``aeroroof fly``: ArduPilot, or ``aeroroof sitl``)."""
+
+
+class RelayKind(StrEnum):
+    """Who drives the nailgun's trigger relay in a real flight (summary.json's ``relay``)."""
+
+    MAVLINK = "mavlink"
+    """The autopilot (MAV_CMD_DO_SET_RELAY); the switch comes back as NAILSW."""
+    GPIO = "gpio"
+    """The companion computer's GPIO (libgpiod)."""
+
+
+@dataclass(frozen=True)
+class SimTruth:
+    """What only the simulator knows about a flight.
+
+    Attributes
+    ----------
+    seed : int
+        Seed of sensor noise and turbulence.
+    gains : GainSet
+        Controller gain set.
+    wind : WindConfig
+        Wind condition.
+    faults : tuple[Fault, ...]
+        Faults injected.
+    min_prop_clearance_m : float
+        Least distance of a propeller disc to the deck or the ground over the flight (m).
+    prop_strike : bool
+        Whether a propeller touched anything.
+    """
+
+    seed: int
+    gains: GainSet
+    wind: WindConfig
+    faults: tuple[Fault, ...]
+    min_prop_clearance_m: float
+    prop_strike: bool
+
+
+@dataclass(frozen=True)
+class LinkInfo:
+    """The link of a real flight.
+
+    Attributes
+    ----------
+    connect : str
+        Vehicle URL as connected (``udpout:HOST:PORT``, ...).
+    relay : RelayKind
+        Who drove the trigger relay.
+    signed : bool
+        Whether MAVLink2 signing was used.
+    tlog_path : Path or None
+        Where the link's ``.tlog`` was written (None when none was).
+    events : tuple[RecordedLinkEvent, ...]
+        What happened on the link, merged into events.jsonl.
+    """
+
+    connect: str
+    relay: RelayKind
+    signed: bool
+    tlog_path: Path | None
+    events: tuple[RecordedLinkEvent, ...] = ()
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """Everything a flight produced; the sections say which kind of flight it was.
+
+    Attributes
+    ----------
+    mission : MissionConfig
+        The mission flown.
+    plan : MissionPlan
+        Its plan.
+    result : ExecutiveResult
+        The executive's run.
+    telemetry : dict of str to ndarray
+        Flat columns, each shape (n,): the executive's (see
+        :data:`~aeroroof.executive.record.TELEMETRY_COLUMNS`), plus the simulator's truth columns
+        for a simulated flight.
+    nails : list[NailResult]
+        Per planned nail: where it went and its errors (for a real flight, from the estimate).
+    backend : Backend
+        What the executive flew against.
+    sim : SimTruth or None
+        The simulator's truth (simulated flights only).
+    link : LinkInfo or None
+        The link (flights over MAVLink only).
+    """
+
+    mission: MissionConfig
+    plan: MissionPlan
+    result: ExecutiveResult
+    telemetry: dict[str, np.ndarray]
+    nails: list[NailResult]
+    backend: Backend
+    sim: SimTruth | None = None
+    link: LinkInfo | None = None
+
+
+class RunSummary(TypedDict):
+    """summary.json, key by key in file order; enum fields hold their values (str).
+
+    The simulator's fields (``seed`` to ``faults``, ``min_prop_clearance_m``,
+    ``prop_strike``) are null for a real flight, which adds the link fields at the end.
+    Errors are in m over fired nails (NaN, written null, when none fired; the medians are
+    then absent).
+    """
+
+    aeroroof_version: str
+    mission: str
+    slope_deg: float
+    seed: int | None
+    gains: str | None
+    wind: dict[str, Any] | None
+    faults: list[dict[str, Any]]
+    nails_planned: int
+    nails_attempted: int
+    nails_deployed: int
+    nails_in_band: int
+    final_state: str
+    exit_reason: str
+    abort_reason: str | None
+    landed: bool
+    armed: bool
+    flight_time_s: float
+    time_per_nail_s: float
+    planned_duration_s: float
+    min_prop_clearance_m: float | None
+    prop_strike: bool | None
+    backend: str
+    e_h_mean: float
+    e_v_mean: float
+    e_h_median: NotRequired[float]
+    e_v_median: NotRequired[float]
+    abs_err_max: float
+    in_band_rate: float
+    connect: NotRequired[str]
+    relay: NotRequired[str]
+    signed: NotRequired[bool]
+    tlog: NotRequired[str | None]
+
+
+def _time_per_nail_s(run: RunRecord) -> float:
+    """From the first approach's hold to the return, per attempted nail (s); NaN if none."""
+    res = run.result
+    attempted = sum(1 for k in res.attempts.values() if k > 0)
+    t_first = next((tr.t for tr in res.transitions if tr.to_state is MissionState.APPROACH), None)
+    t_ret = next((tr.t for tr in res.transitions if tr.to_state is MissionState.RETURN), res.t_end)
+    if not attempted or t_first is None:
+        return math.nan
+    return (t_ret - (t_first - run.mission.guidance.hold_s)) / attempted
+
+
+def summary_of(run: RunRecord) -> RunSummary:
+    """The run's summary (summary.json): counts, errors, times, final state, provenance.
+
+    Parameters
+    ----------
+    run
+        The record.
+
+    Returns
+    -------
+    RunSummary
+        In summary.json's key order; NaN where unknown (``json_ready`` writes null).
+    """
+    res, sim, link = run.result, run.sim, run.link
+    summary: RunSummary = {
+        "aeroroof_version": __version__,
+        "mission": run.mission.name,
+        "slope_deg": run.mission.roof.slope_deg,
+        "seed": None if sim is None else sim.seed,
+        "gains": None if sim is None else sim.gains,
+        "wind": None if sim is None else sim.wind.model_dump(mode="json"),
+        "faults": [] if sim is None else [asdict(f) for f in sim.faults],
+        "nails_planned": run.plan.nail_count,
+        "nails_attempted": sum(1 for k in res.attempts.values() if k > 0),
+        "nails_deployed": sum(1 for n in run.nails if n.fired),
+        "nails_in_band": sum(1 for n in run.nails if n.in_band),
+        "final_state": res.final_state.value,
+        "exit_reason": res.exit_reason.value,
+        "abort_reason": None if res.abort_reason is None else res.abort_reason.value,
+        "landed": res.landed,
+        "armed": res.armed,
+        "flight_time_s": res.flight_time_s,
+        "time_per_nail_s": _time_per_nail_s(run),
+        "planned_duration_s": run.plan.duration,
+        "min_prop_clearance_m": None if sim is None else sim.min_prop_clearance_m,
+        "prop_strike": None if sim is None else sim.prop_strike,
+        "backend": run.backend,
+        **summarize_errors(run.nails),  # type: ignore[typeddict-item]
+    }
+    if link is not None:
+        summary["connect"] = link.connect
+        summary["relay"] = link.relay
+        summary["signed"] = link.signed
+        summary["tlog"] = TLOG_NAME if link.tlog_path is not None else None
+    return summary
+
+
+def write_run(run: RunRecord, out: Path, plots: bool = True) -> dict[str, Path]:
+    """Write the run directory ``out`` (created if needed).
+
+    Parameters
+    ----------
+    run
+        The record.
+    out
+        The run directory.
+    plots
+        Also draw tracking.png, nails.png and path3d.png.
+
+    Returns
+    -------
+    dict of str to Path
+        The files by name: ``telemetry``, ``events``, ``nails``, ``summary``, ``mission``,
+        ``plan``, with plots ``tracking``, ``nails_plot``, ``path3d``, and for a real flight
+        with a .tlog ``tlog``.
+    """
+    from aeroroof.analysis.rundir import (
+        json_ready,
+        write_events_jsonl,
+        write_nails_csv,
+        write_telemetry_parquet,
+    )
+
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {
+        "telemetry": out / "telemetry.parquet",
+        "events": out / "events.jsonl",
+        "nails": out / "nails.csv",
+        "summary": out / "summary.json",
+        "mission": out / "mission.yaml",
+        "plan": out / "plan.json",
+    }
+    write_telemetry_parquet(run.telemetry, paths["telemetry"])
+    link_events = () if run.link is None else run.link.events
+    write_events_jsonl(run_events(run.result, link_events), paths["events"])
+    write_nails_csv(run.nails, paths["nails"])
+    paths["summary"].write_text(json.dumps(json_ready(summary_of(run)), indent=2) + "\n")
+    paths["mission"].write_text(
+        yaml.safe_dump(run.mission.model_dump(mode="json"), sort_keys=False)
+    )
+    paths["plan"].write_text(json.dumps(json_ready(plan_to_dict(run.plan)), indent=1) + "\n")
+    if plots:
+        from aeroroof.analysis.flight_plots import (
+            plot_nails_on_shingle,
+            plot_path_3d,
+            plot_tracking,
+        )
+
+        sim = run.sim
+        how = "flown" if sim is None else f"gains {sim.gains}, seed {sim.seed}"
+        title = f"{run.mission.name}: slope {run.mission.roof.slope_deg:g} deg, {how}"
+        paths["tracking"] = out / "tracking.png"
+        plot_tracking(run.telemetry, paths["tracking"], title=title)
+        paths["nails_plot"] = out / "nails.png"
+        plot_nails_on_shingle(run.mission, run.nails, paths["nails_plot"], title=title)
+        paths["path3d"] = out / "path3d.png"
+        plot_path_3d(run.mission, run.telemetry, paths["path3d"], run.nails)
+    if run.link is not None and run.link.tlog_path is not None:
+        paths["tlog"] = run.link.tlog_path
+    return paths

@@ -1,0 +1,247 @@
+"""A simulated flight, end to end: plan -> executive over the MuJoCo world -> run record.
+
+:func:`simulate_mission` flies a mission with the nailing executive (through
+:func:`~aeroroof.flight.execute.run_executive`) against
+:class:`aeroroof.sim.backend.SimAutopilot` / :class:`~aeroroof.sim.backend.SimNailer`,
+injects the requested faults, records the true state and the tool next to the executive's own
+telemetry and returns a :class:`~aeroroof.flight.record.RunRecord` with its
+:class:`~aeroroof.flight.record.SimTruth`; :func:`~aeroroof.flight.record.write_run` writes it.
+This is the only module of :mod:`aeroroof.flight` that imports the simulator (and MuJoCo).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from aeroroof.analysis.errors import NailHitR, nail_results
+from aeroroof.config.loader import ConfigError
+from aeroroof.config.models import MissionConfig
+from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet, WindConfig
+from aeroroof.config.wind import WIND_PRESETS, WindPreset
+from aeroroof.executive.config import ExecutiveConfig
+from aeroroof.executive.record import ExecutiveResult
+from aeroroof.flight.execute import run_executive
+from aeroroof.flight.faults import Fault, FaultKind
+from aeroroof.flight.record import Backend, RunRecord, SimTruth
+from aeroroof.guidance.plan import MissionPlan, plan_mission
+from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
+from aeroroof.sim.backend import SimAutopilot, SimNailer
+from aeroroof.sim.world import SimWorld
+
+__all__ = ["TRUTH_COLUMNS", "simulate_mission"]
+
+TRUTH_COLUMNS = (
+    "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
+    "tip_compression", "tip_fx_r", "tip_fy_r", "tip_fz_r", "tip_xr", "tip_yr", "tip_zr",
+    "tip_contact", "prop_clearance",
+)  # fmt: skip
+"""Columns the simulator adds to the executive's telemetry (truth, tool, clearance)."""
+
+_CLOCK_MATCH_S = 1e-9
+"""A truth sample at most this much after a telemetry row's time still matches it (s)."""
+
+
+class _RecordingAutopilot:
+    """Delegates to a :class:`SimAutopilot` and samples the world's truth after each wait."""
+
+    def __init__(
+        self,
+        inner: SimAutopilot,
+        world: SimWorld,
+        faults: Sequence[Fault],
+        progress: Callable[[float], None] | None,
+    ) -> None:
+        self._inner, self._world, self._progress = inner, world, progress
+        self._pending = sorted(
+            (f for f in faults if f.kind is FaultKind.LOW_BATTERY),
+            key=lambda f: f.t_s,
+            reverse=True,
+        )
+        self.rows: list[tuple[float, ...]] = []
+        self.times: list[float] = []
+        self._record()
+
+    def _record(self) -> None:
+        w = self._world
+        s = w.true_state()
+        yaw, pitch, roll = (float(a) for a in s.euler)
+        f, p = w.tip_force_R, w.p_tip_R
+        self.times.append(w.t)
+        self.rows.append(
+            (
+                *(float(v) for v in s.p_G),
+                *(float(v) for v in s.v_G),
+                roll,
+                pitch,
+                yaw,
+                float(w.tip_compression_m),
+                *(float(v) for v in f),
+                *(float(v) for v in p),
+                float(w.tip_in_contact),
+                float(w.prop_clearance_m),
+            )
+        )
+
+    # -- Autopilot protocol --------------------------------------------------------------
+    def time_s(self) -> float:
+        return self._inner.time_s()
+
+    def wait_until(self, t_s: float) -> None:
+        while self._pending and self._pending[-1].t_s <= t_s:
+            self._world.set_battery_fraction(self._pending.pop().value)
+        self._inner.wait_until(t_s)
+        self._record()
+        if self._progress is not None:
+            self._progress(self._world.t)
+
+    def state(self) -> VehicleState:
+        return self._inner.state()
+
+    def arm(self) -> bool:
+        return self._inner.arm()
+
+    def disarm(self) -> None:
+        self._inner.disarm()
+
+    def set_mode(self, mode: FlightMode) -> bool:
+        return self._inner.set_mode(mode)
+
+    def takeoff(self, altitude_m: float) -> bool:
+        return self._inner.takeoff(altitude_m)
+
+    def send_setpoint(self, sp: Setpoint) -> None:
+        self._inner.send_setpoint(sp)
+
+
+def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.ndarray) -> None:
+    """Add truth columns to the executive's telemetry, matched on the autopilot clock."""
+    t = exec_cols["t"]
+    k = np.clip(np.searchsorted(times, t - _CLOCK_MATCH_S), 0, len(times) - 1)
+    for j, name in enumerate(TRUTH_COLUMNS):
+        exec_cols[name] = rows[k, j]
+    exec_cols["tip_contact"] = exec_cols["tip_contact"] > 0.5
+
+
+def _inject(world: SimWorld, faults: Sequence[Fault]) -> None:
+    """Schedule the faults the world applies itself (low battery is the autopilot's)."""
+    for f in faults:
+        if f.kind is FaultKind.STUCK_SWITCH:
+            if f.t_s > 0:
+                raise ConfigError(
+                    "stuck_switch faults start at t_s = 0 (switch stuck from power-on)"
+                )
+            world.inject_switch_stuck(True)
+        elif f.kind is FaultKind.ESTIMATE_LOSS:
+            world.inject_estimate_loss(f.t_s, f.duration_s)
+        elif f.kind is FaultKind.GUST:
+            world.inject_gust(f.t_s, f.duration_s, np.asarray(f.v_G, float))
+
+
+def _nails_hit(world: SimWorld, result: ExecutiveResult) -> list[NailHitR]:
+    """Where the world saw nails go (R), each attributed to its nail (else the nearest fire)."""
+    hits = []
+    fires = sorted(result.nailer_fires, key=lambda e: e.t)
+    for h in world.nails:
+        nail = h.nail
+        if nail is None and fires:
+            nail = min(fires, key=lambda e: abs(e.t - h.t)).nail
+        if nail is not None:
+            hits.append(NailHitR(int(nail), float(h.t), float(h.p_R[0]), float(h.p_R[1])))
+    return hits
+
+
+def _targets(plan: MissionPlan, targets_R: np.ndarray | None) -> np.ndarray:
+    """Where the nails should go, shape (N, 2) in R (m)."""
+    targets = (
+        np.asarray(targets_R, float)[:, :2]
+        if targets_R is not None
+        else np.array([w.p_nail_R[:2] for w in plan.windows])
+    )
+    if len(targets) != plan.nail_count:
+        raise ConfigError(
+            f"targets_R: got {len(targets)} points for {plan.nail_count} planned nails"
+        )
+    return targets
+
+
+def _gain_set(gains: GainSet | str) -> GainSet:
+    try:
+        return GainSet(gains)
+    except ValueError:
+        raise ConfigError(
+            f"gains: got {gains!r}: expected one of {', '.join(BUNDLED_GAIN_SETS)}"
+        ) from None
+
+
+def simulate_mission(
+    mission: MissionConfig,
+    seed: int = 0,
+    gains: GainSet | str = GainSet.SET2,
+    wind: WindConfig | None = None,
+    exec_config: ExecutiveConfig | None = None,
+    faults: Sequence[Fault] = (),
+    progress: Callable[[float], None] | None = None,
+    max_time_s: float | None = None,
+    targets_R: np.ndarray | None = None,
+) -> RunRecord:
+    """Fly ``mission`` in simulation with the nailing executive.
+
+    Parameters
+    ----------
+    mission
+        The mission; its plan is made here.
+    seed
+        Seeds sensor noise and turbulence: the same seed gives the same run.
+    gains
+        Controller gain set (a :class:`~aeroroof.config.sim.GainSet` or its value).
+    wind
+        Wind condition (calm when None).
+    exec_config
+        Executive limits (defaults when None).
+    faults
+        Faults to inject.
+    progress
+        Called with the sim time (s) after every executive tick.
+    max_time_s
+        Give up after this sim time (s); default
+        :data:`~aeroroof.flight.execute.MAX_TIME_FACTOR` x planned duration.
+    targets_R
+        Where the nails should go, shape (N, 2) in R (m), when the commanded nail points of
+        the mission differ from them (a bias-corrected test); errors are measured against
+        these. Default: the mission's nail points.
+
+    Returns
+    -------
+    RunRecord
+        With ``backend`` sim and the :class:`~aeroroof.flight.record.SimTruth` section.
+    """
+    gain_set = _gain_set(gains)
+    plan = plan_mission(mission)
+    wind = wind or WIND_PRESETS[WindPreset.CALM]
+    world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)
+    _inject(world, faults)
+    ap = _RecordingAutopilot(SimAutopilot(world), world, faults, progress)
+    nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
+    result = run_executive(plan, ap, nailer, exec_config, max_time_s)
+    cols = result.telemetry_columns()
+    _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))
+    nails = nail_results(_targets(plan, targets_R), _nails_hit(world, result), mission.shingle)
+    truth = SimTruth(
+        seed=seed,
+        gains=gain_set,
+        wind=wind,
+        faults=tuple(faults),
+        min_prop_clearance_m=float(world.min_prop_clearance_m),
+        prop_strike=bool(world.prop_strike),
+    )
+    return RunRecord(
+        mission=mission,
+        plan=plan,
+        result=result,
+        telemetry=cols,
+        nails=nails,
+        backend=Backend.SIM,
+        sim=truth,
+    )
