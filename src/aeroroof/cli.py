@@ -97,8 +97,8 @@ def _simulate_and_write(
     from aeroroof.config.wind import parse_wind
     from aeroroof.flight.record import summary_of, write_run
     from aeroroof.flight.simulated import simulate_mission
+    from aeroroof.flight.summary_table import print_run_summary
     from aeroroof.guidance.plan import plan_mission
-    from aeroroof.run_summary import print_run_summary
 
     mission = load_mission(mission_path, slope)
     wind = parse_wind(wind_spec)

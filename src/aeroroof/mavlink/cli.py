@@ -228,7 +228,7 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
         if gpio is not None:
             gpio.close()
     paths = write_fly_run(run, out, plots=not args.no_plot)
-    from aeroroof.run_summary import print_run_summary
+    from aeroroof.flight.summary_table import print_run_summary
 
     print_run_summary(json.loads(paths["summary"].read_text()), run.nails, console)
     fired = sum(n.fired for n in run.nails)

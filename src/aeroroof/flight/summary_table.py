@@ -1,14 +1,19 @@
-"""Terminal summary of a simulated (or flown) run: a rich table per nail and totals."""
+"""Terminal summary of a simulated or flown run: a rich table per nail and one of totals.
+
+The tables read a :class:`~aeroroof.flight.record.RunSummary` (from
+:func:`~aeroroof.flight.record.summary_of`, or summary.json read back) and the run's nails.
+"""
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Sequence
 
 from rich.console import Console
 from rich.table import Table
 
 from aeroroof.analysis.errors import NailResult
+from aeroroof.flight.record import RunSummary
 from aeroroof.units import CM_PER_M
 
 __all__ = ["run_tables", "print_run_summary"]
@@ -23,8 +28,21 @@ def _num(x: float | None, scale: float) -> str:
     return "n/a" if x is None or not math.isfinite(x) else f"{x * scale:.1f}"
 
 
-def run_tables(summary: dict[str, Any], nails: list[NailResult]) -> tuple[Table, Table]:
-    """(per-nail table, totals table)."""
+def run_tables(summary: RunSummary, nails: Sequence[NailResult]) -> tuple[Table, Table]:
+    """The tables of a run.
+
+    Parameters
+    ----------
+    summary
+        The run's summary (errors in m, shown in cm).
+    nails
+        Its nails, in order.
+
+    Returns
+    -------
+    tuple of Table
+        (per-nail table, totals table).
+    """
     per = Table(title="nails (roof frame; errors e_h = y_d - y_a, e_v = x_d - x_a)")
     for col in ("nail", "fired", "t_fire s", "e_h cm", "e_v cm", "above shingle line",
                 "below tar line"):  # fmt: skip
@@ -63,9 +81,9 @@ def run_tables(summary: dict[str, Any], nails: list[NailResult]) -> tuple[Table,
 
 
 def print_run_summary(
-    summary: dict[str, Any], nails: list[NailResult], console: Console | None = None
+    summary: RunSummary, nails: Sequence[NailResult], console: Console | None = None
 ) -> None:
-    """Print both tables."""
+    """Print both tables of :func:`run_tables` to ``console`` (a new one when None)."""
     console = console or Console()
     for t in run_tables(summary, nails):
         console.print(t)
