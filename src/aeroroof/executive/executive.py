@@ -343,20 +343,23 @@ class NailingExecutive:
                 if m.state is not S.HOLD:
                     return cur.setpoint(cur.local, t) if cur.local is not None else None
             else:
-                detail = "settled" if seg.kind is SegmentKind.HOLD else ""
-                seg = self._advance(detail)
+                settled = seg.kind is SegmentKind.HOLD
+                seg = self._advance(Reason.SETTLED if settled else Reason.PLAN_SEGMENT_DONE)
         return cur.plan_setpoint(seg, tau)
 
-    def _advance(self, detail: str) -> Segment:
-        """Move to the next plan segment without changing the plan time; returns it."""
+    def _advance(self, reason: Reason) -> Segment:
+        """Move to the next plan segment without changing the plan time; returns it.
+
+        ``reason`` is SETTLED at the end of a hold (logged with detail ``"settled"``), else
+        PLAN_SEGMENT_DONE.
+        """
         m = self._machine
         seg = self._cursor.advance()
         state = state_of(seg)
         m.nail = seg.nail
         if state is S.APPROACH:
             self._ledger.begin_attempt(m.nail)
-        reason = Reason.SETTLED if detail == "settled" else Reason.PLAN_SEGMENT_DONE
-        m.transition(state, reason, detail)
+        m.transition(state, reason, "settled" if reason is Reason.SETTLED else "")
         return seg
 
     def _settled(self, seg: Segment, st: VehicleState) -> bool:
