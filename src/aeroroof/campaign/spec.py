@@ -13,7 +13,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-from enum import Enum
+from enum import Enum, StrEnum
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -23,10 +23,11 @@ from pydantic import Field, ValidationError, model_validator
 
 from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError, format_validation_error
-from aeroroof.config.sim import BUNDLED_GAIN_SETS
+from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
 
 __all__ = [
     "BUILTIN_CAMPAIGNS",
+    "BuiltinCampaign",
     "Procedure",
     "CampaignSpec",
     "Condition",
@@ -35,7 +36,18 @@ __all__ = [
     "builtin_campaign",
 ]
 
-BUILTIN_CAMPAIGNS = ("smoke", "paper-test-sets")
+
+class BuiltinCampaign(StrEnum):
+    """Campaigns bundled in ``aeroroof/campaign/data`` (``<value>.yaml``; ``--builtin``)."""
+
+    SMOKE = "smoke"
+    """A quick check: 8 flights."""
+    PAPER_TEST_SETS = "paper-test-sets"
+    """The paper's test sets."""
+
+
+BUILTIN_CAMPAIGNS: tuple[str, ...] = tuple(c.value for c in BuiltinCampaign)
+"""The values of :class:`BuiltinCampaign` as plain strings."""
 
 
 class Procedure(str, Enum):
@@ -49,8 +61,8 @@ class Matrix(Frozen):
     """The factors; the campaign flies their full cross product."""
 
     slope_deg: list[float] = Field([30.0], min_length=1, description="roof slopes (deg)")
-    gains: list[str] = Field(
-        ["set2"], min_length=1, description=f"gain sets ({', '.join(BUNDLED_GAIN_SETS)})"
+    gains: list[GainSet] = Field(
+        [GainSet.SET2], min_length=1, description=f"gain sets ({', '.join(BUNDLED_GAIN_SETS)})"
     )
     wind: list[str] = Field(["calm"], min_length=1, description="wind specs (see --wind)")
     mount_angle_deg: list[float | None] = Field(
@@ -62,11 +74,6 @@ class Matrix(Frozen):
 
     @model_validator(mode="after")
     def _check(self) -> Matrix:
-        for g in self.gains:
-            if g not in BUNDLED_GAIN_SETS:
-                raise ValueError(
-                    f"matrix.gains: got {g!r}: expected one of {', '.join(BUNDLED_GAIN_SETS)}"
-                )
         for s in self.slope_deg:
             if not 0.0 <= s < 90.0:
                 raise ValueError(f"matrix.slope_deg: got {s}: must be in [0, 90) deg")
@@ -138,7 +145,7 @@ class Condition(Frozen):
     """One cell of the matrix."""
 
     slope_deg: float
-    gains: str
+    gains: GainSet
     wind: str
     mount_angle_deg: float | None
     guidance: dict[str, float]
@@ -192,11 +199,12 @@ def load_campaign(path: Path) -> tuple[CampaignSpec, Path | None]:
     return spec, mission
 
 
-def builtin_campaign(name: str) -> CampaignSpec:
-    """A bundled campaign by name (see :data:`BUILTIN_CAMPAIGNS`)."""
+def builtin_campaign(name: BuiltinCampaign | str) -> CampaignSpec:
+    """A bundled campaign by name (a :class:`BuiltinCampaign` or its value)."""
     if name not in BUILTIN_CAMPAIGNS:
         raise ConfigError(
             f"--builtin: got {name!r}: expected one of {', '.join(BUILTIN_CAMPAIGNS)}"
         )
-    text = resources.files("aeroroof.campaign.data").joinpath(f"{name}.yaml").read_text()
-    return _parse(yaml.safe_load(text), f"<bundled {name}.yaml>")
+    campaign = BuiltinCampaign(name)
+    text = resources.files("aeroroof.campaign.data").joinpath(f"{campaign}.yaml").read_text()
+    return _parse(yaml.safe_load(text), f"<bundled {campaign}.yaml>")
