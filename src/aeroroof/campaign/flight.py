@@ -6,19 +6,85 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
 from aeroroof import __version__
 from aeroroof.config.loader import mission_from_dict
-from aeroroof.config.models import MissionConfig
+from aeroroof.config.models import MissionConfig, NailPattern
 from aeroroof.geometry.roof import nail_points_R
 
-__all__ = ["FlightTask", "mission_for", "fly_task", "result_path"]
+__all__ = [
+    "ConditionDict",
+    "FlightInfo",
+    "FlightRecord",
+    "FlightTask",
+    "mission_for",
+    "fly_task",
+    "result_path",
+]
 
-FlightTask = dict[str, Any]
-"""A JSON-ready description of one flight (picklable for process pools and Ray)."""
+
+class ConditionDict(TypedDict):
+    """A :class:`~aeroroof.campaign.spec.Condition` as JSON (``model_dump(mode="json")``)."""
+
+    slope_deg: float
+    gains: str
+    wind: str
+    mount_angle_deg: float | None
+    guidance: dict[str, float]
+
+
+class FlightTask(TypedDict):
+    """A JSON-ready description of one flight (picklable for process pools and Ray)."""
+
+    flight_id: str
+    campaign: str
+    campaign_hash: str
+    condition: ConditionDict
+    condition_key: str
+    condition_label: str
+    stage: int
+    seed: int
+    shift_R: list[float]
+    """Shift of the commanded nail points (x_R, y_R) (m)."""
+    base_mission: dict[str, Any]
+    """The base mission as JSON (``MissionConfig.model_dump(mode="json")``)."""
+    out: str
+    """The campaign folder."""
+
+
+class FlightInfo(TypedDict):
+    """The ``flight`` part of a flight record: spec and provenance (a flights.parquet row)."""
+
+    flight_id: str
+    campaign: str
+    campaign_hash: str
+    config_hash: str
+    aeroroof_version: str
+    condition_key: str
+    condition: str
+    slope_deg: float
+    gains: str
+    wind: str
+    mount_angle_deg: float | None
+    guidance: str
+    """The guidance overrides as sorted JSON."""
+    stage: int
+    seed: int
+    shift_x: float
+    shift_y: float
+
+
+class FlightRecord(TypedDict):
+    """A finished flight's record file (``flights/<flight_id>.json``)."""
+
+    flight: FlightInfo
+    summary: dict[str, Any]
+    """summary.json's scalar fields (JSON-ready)."""
+    nails: list[dict[str, Any]]
+    """nails.csv rows plus the commanded points ``x_cmd``, ``y_cmd`` (m)."""
 
 
 def mission_for(base: dict[str, Any], task: FlightTask) -> tuple[MissionConfig, np.ndarray]:
@@ -39,7 +105,7 @@ def mission_for(base: dict[str, Any], task: FlightTask) -> tuple[MissionConfig, 
     if dx == 0.0 and dy == 0.0:
         return unshifted, targets
     shingle = dict(data.get("shingle") or {})
-    shingle["nail_pattern"] = "explicit"
+    shingle["nail_pattern"] = NailPattern.EXPLICIT.value
     shingle["nail_points_R_m"] = [[float(x + dx), float(y + dy)] for x, y in targets]
     data["shingle"] = shingle
     return mission_from_dict(data, source=f"campaign flight {task['flight_id']}"), targets
@@ -50,7 +116,7 @@ def result_path(out: Path, flight_id: str) -> Path:
     return out / "flights" / f"{flight_id}.json"
 
 
-def fly_task(task: FlightTask) -> dict[str, Any]:
+def fly_task(task: FlightTask) -> FlightRecord:
     """Fly one flight and write its record atomically to ``task['out']``; returns the record.
 
     The record has ``flight`` (spec and provenance), ``summary`` (summary.json fields) and
@@ -73,7 +139,7 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
     config_hash = hashlib.sha256(
         json.dumps(mission.model_dump(mode="json"), sort_keys=True).encode()
     ).hexdigest()[:12]
-    flight = {
+    flight: FlightInfo = {
         "flight_id": task["flight_id"],
         "campaign": task["campaign"],
         "campaign_hash": task["campaign_hash"],
@@ -96,7 +162,7 @@ def fly_task(task: FlightTask) -> dict[str, Any]:
     nails = []
     for n, c in zip(run.nails, cmd, strict=True):
         nails.append({**n.as_row(), "x_cmd": float(c[0]), "y_cmd": float(c[1])})
-    record = {
+    record: FlightRecord = {
         "flight": flight,
         "summary": json_ready(summary),
         "nails": nails,

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from aeroroof.campaign.flight import FlightTask, fly_task, result_path
+from aeroroof.campaign.flight import FlightRecord, FlightTask, fly_task, result_path
 from aeroroof.campaign.spec import CampaignSpec, Condition, FlightSpec
 from aeroroof.config.loader import ConfigError, load_mission
 
@@ -35,7 +35,7 @@ def default_workers() -> int:
     return os.cpu_count() or 1
 
 
-def load_records(out: Path) -> dict[str, dict[str, Any]]:
+def load_records(out: Path) -> dict[str, FlightRecord]:
     """Finished flight records by flight id."""
     folder = out / "flights"
     recs = {}
@@ -46,7 +46,7 @@ def load_records(out: Path) -> dict[str, dict[str, Any]]:
 
 
 def stage_shift(
-    records: Iterable[dict[str, Any]], previous: tuple[float, float], horizontal: bool
+    records: Iterable[FlightRecord], previous: tuple[float, float], horizontal: bool
 ) -> tuple[float, float]:
     """Next commanded-point shift from one test's nails: previous + mean error (m).
 
@@ -73,7 +73,7 @@ def plan_stage(
     base: dict[str, Any],
     out: Path,
     stage: int,
-    records: dict[str, dict[str, Any]],
+    records: dict[str, FlightRecord],
 ) -> list[FlightTask]:
     """Tasks of one stage (all conditions x seeds), shifts from the stage before."""
     tasks = []
@@ -165,7 +165,7 @@ def run_campaign(
     workers: int | None = None,
     ray_address: str | None = None,
     on_progress: Callable[[int, int], None] | None = None,
-) -> dict[str, dict[str, Any]]:
+) -> dict[str, FlightRecord]:
     """Fly every flight of ``spec`` not yet recorded in ``out``; returns all records.
 
     Parameters

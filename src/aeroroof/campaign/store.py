@@ -9,20 +9,36 @@ flight: summary.json fields). Every row carries ``campaign_hash``, ``config_hash
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from enum import StrEnum
 from pathlib import Path
-from typing import Any
 
 import pandas as pd
 
-__all__ = ["tables_from_records", "write_tables", "read_tables", "TABLES"]
+from aeroroof.campaign.flight import FlightRecord
 
-TABLES = ("flights", "nails", "summaries")
+__all__ = ["TABLES", "ResultTable", "read_tables", "tables_from_records", "write_tables"]
+
+
+class ResultTable(StrEnum):
+    """The tables of a campaign's ``results/`` (``<value>.parquet``); str keys work too."""
+
+    FLIGHTS = "flights"
+    """One row per flight: condition, test, seed, shift."""
+    NAILS = "nails"
+    """One row per planned nail of every flight."""
+    SUMMARIES = "summaries"
+    """One row per flight: summary.json fields."""
+
+
+TABLES: tuple[ResultTable, ...] = tuple(ResultTable)
+"""The tables, in file order."""
 _KEYS = ("flight_id", "campaign_hash", "config_hash", "aeroroof_version")
 _COND = ("condition_key", "condition", "slope_deg", "gains", "wind", "mount_angle_deg",
          "guidance", "stage", "seed")  # fmt: skip
 
 
-def tables_from_records(records: dict[str, dict[str, Any]]) -> dict[str, pd.DataFrame]:
+def tables_from_records(records: Mapping[str, FlightRecord]) -> dict[ResultTable, pd.DataFrame]:
     """The three tables from flight records (see :func:`aeroroof.campaign.flight.fly_task`)."""
     flights, nails, sums = [], [], []
     for fid in sorted(records):
@@ -34,17 +50,18 @@ def tables_from_records(records: dict[str, dict[str, Any]]) -> dict[str, pd.Data
         for n in r["nails"]:
             nails.append({**keys, **n})
     out = {
-        "flights": pd.DataFrame(flights),
-        "nails": pd.DataFrame(nails),
-        "summaries": pd.DataFrame(sums),
+        ResultTable.FLIGHTS: pd.DataFrame(flights),
+        ResultTable.NAILS: pd.DataFrame(nails),
+        ResultTable.SUMMARIES: pd.DataFrame(sums),
     }
-    if not out["nails"].empty:
+    nails_table = out[ResultTable.NAILS]
+    if not nails_table.empty:
         for col in ("fired", "above_shingle_line", "below_tar_line"):
-            out["nails"][col] = out["nails"][col].astype("boolean")
+            nails_table[col] = nails_table[col].astype("boolean")
     return out
 
 
-def write_tables(tables: dict[str, pd.DataFrame], out: Path) -> dict[str, Path]:
+def write_tables(tables: Mapping[str, pd.DataFrame], out: Path) -> dict[ResultTable, Path]:
     """Write ``out/results/<name>.parquet``; returns the paths."""
     folder = out / "results"
     folder.mkdir(parents=True, exist_ok=True)
@@ -56,6 +73,6 @@ def write_tables(tables: dict[str, pd.DataFrame], out: Path) -> dict[str, Path]:
     return paths
 
 
-def read_tables(out: Path) -> dict[str, pd.DataFrame]:
+def read_tables(out: Path) -> dict[ResultTable, pd.DataFrame]:
     """Read the three tables of a campaign folder."""
     return {name: pd.read_parquet(out / "results" / f"{name}.parquet") for name in TABLES}
