@@ -26,6 +26,18 @@ import yaml
 
 from aeroroof import __version__
 from aeroroof.analysis.errors import NailResult, summarize_errors
+from aeroroof.analysis.rundir import (
+    EVENTS_FILE,
+    MISSION_FILE,
+    NAILS_FILE,
+    PLAN_FILE,
+    SUMMARY_FILE,
+    TELEMETRY_FILE,
+    json_ready,
+    write_events_jsonl,
+    write_nails_csv,
+    write_telemetry_parquet,
+)
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainSet, WindConfig
 from aeroroof.executive.record import ExecutiveResult
@@ -40,6 +52,7 @@ __all__ = [
     "Backend",
     "LinkInfo",
     "RelayKind",
+    "RunFile",
     "RunRecord",
     "RunSummary",
     "SimTruth",
@@ -49,6 +62,45 @@ __all__ = [
 
 TLOG_NAME = "link.tlog"
 """The link's record in the run directory of a real flight."""
+
+
+class RunFile(StrEnum):
+    """The files of a run directory: keys of :func:`write_run`'s paths (str keys work too)."""
+
+    TELEMETRY = "telemetry"
+    EVENTS = "events"
+    NAILS = "nails"
+    SUMMARY = "summary"
+    MISSION = "mission"
+    PLAN = "plan"
+    TRACKING = "tracking"
+    NAILS_PLOT = "nails_plot"
+    PATH3D = "path3d"
+    TLOG = "tlog"
+    """The link's .tlog, where the flight wrote it (:data:`TLOG_NAME` from the CLI)."""
+
+    @property
+    def file_name(self) -> str:
+        """The file's name in the run directory."""
+        return _FILE_NAMES[self]
+
+
+_FILE_NAMES = {
+    RunFile.TELEMETRY: TELEMETRY_FILE,
+    RunFile.EVENTS: EVENTS_FILE,
+    RunFile.NAILS: NAILS_FILE,
+    RunFile.SUMMARY: SUMMARY_FILE,
+    RunFile.MISSION: MISSION_FILE,
+    RunFile.PLAN: PLAN_FILE,
+    RunFile.TRACKING: "tracking.png",
+    RunFile.NAILS_PLOT: "nails.png",
+    RunFile.PATH3D: "path3d.png",
+    RunFile.TLOG: TLOG_NAME,
+}
+_DATA_FILES = (
+    RunFile.TELEMETRY, RunFile.EVENTS, RunFile.NAILS, RunFile.SUMMARY, RunFile.MISSION,
+    RunFile.PLAN,
+)  # fmt: skip
 
 
 class Backend(StrEnum):
@@ -259,7 +311,7 @@ def summary_of(run: RunRecord) -> RunSummary:
     return summary
 
 
-def write_run(run: RunRecord, out: Path, plots: bool = True) -> dict[str, Path]:
+def write_run(run: RunRecord, out: Path, plots: bool = True) -> dict[RunFile, Path]:
     """Write the run directory ``out`` (created if needed).
 
     Parameters
@@ -273,36 +325,22 @@ def write_run(run: RunRecord, out: Path, plots: bool = True) -> dict[str, Path]:
 
     Returns
     -------
-    dict of str to Path
-        The files by name: ``telemetry``, ``events``, ``nails``, ``summary``, ``mission``,
-        ``plan``, with plots ``tracking``, ``nails_plot``, ``path3d``, and for a real flight
-        with a .tlog ``tlog``.
+    dict of RunFile to Path
+        The files written: the data files, with ``plots`` the plots, and for a real flight
+        with a .tlog where it is.
     """
-    from aeroroof.analysis.rundir import (
-        json_ready,
-        write_events_jsonl,
-        write_nails_csv,
-        write_telemetry_parquet,
-    )
-
     out.mkdir(parents=True, exist_ok=True)
-    paths = {
-        "telemetry": out / "telemetry.parquet",
-        "events": out / "events.jsonl",
-        "nails": out / "nails.csv",
-        "summary": out / "summary.json",
-        "mission": out / "mission.yaml",
-        "plan": out / "plan.json",
-    }
-    write_telemetry_parquet(run.telemetry, paths["telemetry"])
+    paths = {f: out / f.file_name for f in _DATA_FILES}
+    write_telemetry_parquet(run.telemetry, paths[RunFile.TELEMETRY])
     link_events = () if run.link is None else run.link.events
-    write_events_jsonl(run_events(run.result, link_events), paths["events"])
-    write_nails_csv(run.nails, paths["nails"])
-    paths["summary"].write_text(json.dumps(json_ready(summary_of(run)), indent=2) + "\n")
-    paths["mission"].write_text(
-        yaml.safe_dump(run.mission.model_dump(mode="json"), sort_keys=False)
-    )
-    paths["plan"].write_text(json.dumps(json_ready(plan_to_dict(run.plan)), indent=1) + "\n")
+    write_events_jsonl(run_events(run.result, link_events), paths[RunFile.EVENTS])
+    write_nails_csv(run.nails, paths[RunFile.NAILS])
+    summary = json.dumps(json_ready(summary_of(run)), indent=2) + "\n"
+    paths[RunFile.SUMMARY].write_text(summary)
+    mission = yaml.safe_dump(run.mission.model_dump(mode="json"), sort_keys=False)
+    paths[RunFile.MISSION].write_text(mission)
+    plan = json.dumps(json_ready(plan_to_dict(run.plan)), indent=1) + "\n"
+    paths[RunFile.PLAN].write_text(plan)
     if plots:
         from aeroroof.analysis.flight_plots import (
             plot_nails_on_shingle,
@@ -313,12 +351,11 @@ def write_run(run: RunRecord, out: Path, plots: bool = True) -> dict[str, Path]:
         sim = run.sim
         how = "flown" if sim is None else f"gains {sim.gains}, seed {sim.seed}"
         title = f"{run.mission.name}: slope {run.mission.roof.slope_deg:g} deg, {how}"
-        paths["tracking"] = out / "tracking.png"
-        plot_tracking(run.telemetry, paths["tracking"], title=title)
-        paths["nails_plot"] = out / "nails.png"
-        plot_nails_on_shingle(run.mission, run.nails, paths["nails_plot"], title=title)
-        paths["path3d"] = out / "path3d.png"
-        plot_path_3d(run.mission, run.telemetry, paths["path3d"], run.nails)
+        for f in (RunFile.TRACKING, RunFile.NAILS_PLOT, RunFile.PATH3D):
+            paths[f] = out / f.file_name
+        plot_tracking(run.telemetry, paths[RunFile.TRACKING], title=title)
+        plot_nails_on_shingle(run.mission, run.nails, paths[RunFile.NAILS_PLOT], title=title)
+        plot_path_3d(run.mission, run.telemetry, paths[RunFile.PATH3D], run.nails)
     if run.link is not None and run.link.tlog_path is not None:
-        paths["tlog"] = run.link.tlog_path
+        paths[RunFile.TLOG] = run.link.tlog_path
     return paths
