@@ -11,7 +11,7 @@ from rich.console import Console
 
 from aeroroof import __version__
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
-from aeroroof.config.sim import BUNDLED_GAIN_SETS
+from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
 
 __all__ = ["build_parser", "main"]
 
@@ -85,7 +85,7 @@ def _simulate_and_write(
     mission_path: Path | None,
     slope: float | None,
     seed: int,
-    gains: str,
+    gains: GainSet,
     wind_spec: str | None,
     out: Path,
     plots: bool,
@@ -137,14 +137,14 @@ def _simulate_and_write(
 
 def _cmd_simulate(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
-        args.mission, args.slope, args.seed, args.gains, args.wind, args.output,
+        args.mission, args.slope, args.seed, GainSet(args.gains), args.wind, args.output,
         not args.no_plots, console,
     )  # fmt: skip
 
 
 def _cmd_demo(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
-        None, args.slope, args.seed, "set2", None, args.output, True, console
+        None, args.slope, args.seed, GainSet.SET2, None, args.output, True, console
     )
 
 
@@ -201,7 +201,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_mission_args(p)
     p.add_argument("--seed", type=int, default=0, help="seed of sensor noise and turbulence")
     p.add_argument(
-        "--gains", choices=BUNDLED_GAIN_SETS, default="set2",
+        "--gains", choices=BUNDLED_GAIN_SETS, default=GainSet.SET2.value,
         help="controller gains: set1 = ArduPilot defaults, set2 = tuned for this vehicle "
         "(default), steep = set2 rebalanced to press into 45 deg roofs",
     )  # fmt: skip
