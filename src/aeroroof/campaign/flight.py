@@ -18,7 +18,7 @@ from aeroroof.campaign.records import (
     RecordNailRow,
 )
 from aeroroof.config.loader import mission_from_dict
-from aeroroof.config.models import MissionConfig
+from aeroroof.config.models import MissionConfig, NailPattern
 
 __all__ = ["mission_for", "fly_task", "result_path"]
 
@@ -55,7 +55,7 @@ def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.
     if dx == 0.0 and dy == 0.0:
         return unshifted, targets
     shingle = dict(data.get("shingle") or {})
-    shingle["nail_pattern"] = "explicit"
+    shingle["nail_pattern"] = NailPattern.EXPLICIT.value
     shingle["nail_points_R_m"] = [[float(x + dx), float(y + dy)] for x, y in targets]
     data["shingle"] = shingle
     return mission_from_dict(data, source=f"campaign flight {task['flight_id']}"), targets
@@ -82,7 +82,9 @@ def fly_task(task: FlightTask) -> FlightRecord:
         :func:`result_path`.
     """
     from aeroroof.analysis.rundir import json_ready
-    from aeroroof.runs import parse_wind, simulate_mission, summary_of
+    from aeroroof.config.wind import parse_wind
+    from aeroroof.flight.record import summary_of
+    from aeroroof.flight.simulated import simulate_mission
 
     mission, targets = mission_for(task["base_mission"], task)
     cond = task["condition"]
