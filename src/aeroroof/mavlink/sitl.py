@@ -349,8 +349,7 @@ class SitlServer:
         elif command == M.MAV_CMD_DO_SET_RELAY:
             result = copter.relay(int(p[0]), p[1] >= 1.0)
         elif command == M.MAV_CMD_SET_MESSAGE_INTERVAL:
-            set_message_interval(peer, int(p[0]), p[1])
-            result = M.MAV_RESULT_ACCEPTED
+            result = set_message_interval(peer, int(p[0]), p[1])
         elif command == M.MAV_CMD_REQUEST_MESSAGE:
             msgs = self._tm.by_id(int(p[0]), copter.st, copter.failsafe, copter.report(),
                                   copter.relay_pin())  # fmt: skip

@@ -3,6 +3,10 @@
 Every peer has its own message intervals (ArduPilot keeps them per link), set by
 MAV_CMD_SET_MESSAGE_INTERVAL or REQUEST_DATA_STREAM and scheduled on the vehicle clock; a
 PARAM_REQUEST_LIST is answered a few PARAM_VALUEs per tick.
+
+Requests are held to what ArduPilot accepts, since every stream is paid for inside the
+lock-step tick: SET_MESSAGE_INTERVAL only for messages the vehicle sends (else DENIED, and
+nothing is stored), REQUEST_DATA_STREAM rates within the SRn_* range (0 to 50 Hz).
 """
 
 from __future__ import annotations
@@ -14,10 +18,11 @@ from aeroroof.mavlink.ardupilot import mavlink2
 from aeroroof.mavlink.channel import Channel
 from aeroroof.mavlink.params import ParamStore
 from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.vehicle_messages import DATA_STREAM_GROUPS, DEFAULT_INTERVALS_S
+from aeroroof.mavlink.vehicle_messages import DATA_STREAM_GROUPS, DEFAULT_INTERVALS_S, STREAM_IDS
 from aeroroof.units import US_PER_S
 
 __all__ = [
+    "MAX_DATA_STREAM_HZ",
     "PARAMS_PER_TICK",
     "Peer",
     "due_stream_ids",
@@ -35,6 +40,8 @@ _NAME_LEN = 16
 """Length of PARAM_VALUE.param_id (chars)."""
 PARAMS_PER_TICK = 4
 """PARAM_VALUEs sent per tick while a list is being sent."""
+MAX_DATA_STREAM_HZ = 50
+"""Highest REQUEST_DATA_STREAM rate (Hz): the range of ArduPilot's SRn_* stream rates."""
 
 
 @dataclass
@@ -65,8 +72,17 @@ class Peer:
     params_left: list[int]
 
 
-def set_message_interval(peer: Peer, msg_id: int, interval_us: float) -> None:
-    """MAV_CMD_SET_MESSAGE_INTERVAL: -1 stops the stream, 0 restores its default (us)."""
+def set_message_interval(peer: Peer, msg_id: int, interval_us: float) -> int:
+    """MAV_CMD_SET_MESSAGE_INTERVAL: -1 stops the stream, 0 restores its default (us).
+
+    Returns
+    -------
+    int
+        The MAV_RESULT: DENIED (and nothing stored) for a message the vehicle does not send,
+        as ArduPilot answers; ACCEPTED otherwise.
+    """
+    if msg_id not in STREAM_IDS:
+        return M.MAV_RESULT_DENIED
     if interval_us == _STREAM_DISABLE:
         peer.intervals[msg_id] = 0.0
     elif interval_us == _STREAM_DEFAULT:
@@ -74,10 +90,15 @@ def set_message_interval(peer: Peer, msg_id: int, interval_us: float) -> None:
     elif interval_us > 0:
         peer.intervals[msg_id] = interval_us / US_PER_S
     peer.next_due.pop(msg_id, None)
+    return M.MAV_RESULT_ACCEPTED
 
 
 def request_data_stream(peer: Peer, stream: int, rate_hz: int, start: bool) -> None:
-    """REQUEST_DATA_STREAM: set every message of ``stream`` (or of all) to ``rate_hz`` (Hz)."""
+    """REQUEST_DATA_STREAM: set every message of ``stream`` (or of all) to ``rate_hz`` (Hz).
+
+    Rates above :data:`MAX_DATA_STREAM_HZ` are sent at that rate.
+    """
+    rate_hz = min(rate_hz, MAX_DATA_STREAM_HZ)
     groups = DATA_STREAM_GROUPS if stream == M.MAV_DATA_STREAM_ALL else {
         stream: DATA_STREAM_GROUPS.get(stream, ())
     }  # fmt: skip

@@ -15,7 +15,7 @@ from aeroroof.interfaces import FlightMode, VehicleState
 from aeroroof.mavlink.ardupilot import NailerValue, mavlink2
 from aeroroof.units import CM_PER_M, MM_PER_M, MS_PER_S, PERCENT, US_PER_S
 
-__all__ = ["DATA_STREAM_GROUPS", "DEFAULT_INTERVALS_S", "Home", "TelemetryBuilder"]
+__all__ = ["DATA_STREAM_GROUPS", "DEFAULT_INTERVALS_S", "STREAM_IDS", "Home", "TelemetryBuilder"]
 
 EARTH_RADIUS_M = 6_378_137.0
 """WGS-84 equatorial radius (m), for the flat-Earth home offsets."""
@@ -85,6 +85,24 @@ DATA_STREAM_GROUPS: dict[int, tuple[int, ...]] = {
     ),
 }
 """REQUEST_DATA_STREAM groups (MAV_DATA_STREAM_ALL is their union)."""
+
+STREAM_IDS: frozenset[int] = frozenset(
+    {
+        M.MAVLINK_MSG_ID_HEARTBEAT,
+        M.MAVLINK_MSG_ID_SYS_STATUS,
+        M.MAVLINK_MSG_ID_BATTERY_STATUS,
+        M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
+        M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,
+        M.MAVLINK_MSG_ID_ATTITUDE,
+        M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE,
+        M.MAVLINK_MSG_ID_EKF_STATUS_REPORT,
+        M.MAVLINK_MSG_ID_SYSTEM_TIME,
+        M.MAVLINK_MSG_ID_NAMED_VALUE_INT,
+        M.MAVLINK_MSG_ID_RELAY_STATUS,
+        M.MAVLINK_MSG_ID_AUTOPILOT_VERSION,
+    }
+)
+"""Message ids :meth:`TelemetryBuilder.by_id` builds: the only ones a stream can carry."""
 
 
 @dataclass(frozen=True)
