@@ -22,13 +22,13 @@ from aeroroof.config import load_mission
 from aeroroof.config.sim import GainsConfig
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.interfaces import FlightMode, Setpoint
-from aeroroof.mavlink.ardupilot import mavlink2
 from aeroroof.mavlink.gcs import MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig
 from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.url import parse_url
 from aeroroof.mavlink.params import ParamStore
 from aeroroof.mavlink.sitl import SitlConfig, SitlServer
-from aeroroof.mavlink.url import parse_url
 
 M = mavlink2
 FUZZ_S = float(os.environ.get("AEROROOF_FUZZ_S", "30"))

@@ -23,8 +23,8 @@ from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.gcs import MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig
 from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
+from aeroroof.mavlink.link.url import parse_url
 from aeroroof.mavlink.sitl import SitlConfig, SitlServer
-from aeroroof.mavlink.url import parse_url
 
 MAVPROXY = shutil.which("mavproxy.py") or str(Path(sys.executable).with_name("mavproxy.py"))
 TAKEOFF_ALT_M = 2.0

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from aeroroof.interfaces import FlightMode, VehicleState
-from aeroroof.mavlink.ardupilot import mavlink2
-from aeroroof.mavlink.channel import Channel
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.channel import Channel
 from aeroroof.mavlink.sitl_streams import (
     MAX_DATA_STREAM_HZ,
     Peer,

@@ -11,12 +11,12 @@ from pymavlink import mavutil
 from aeroroof.config import ConfigError
 from aeroroof.config.sim import GainsConfig
 from aeroroof.interfaces import FlightMode
-from aeroroof.mavlink.ardupilot import flight_mode_from_number, mavlink2
-from aeroroof.mavlink.channel import Channel
+from aeroroof.mavlink.link.ardupilot import flight_mode_from_number, mavlink2
+from aeroroof.mavlink.link.channel import Channel
+from aeroroof.mavlink.link.signing import KEY_BYTES, SigningKey, load_signing_key
+from aeroroof.mavlink.link.tlog import TlogWriter
+from aeroroof.mavlink.link.url import DEFAULT_BAUD, LinkKind, parse_url
 from aeroroof.mavlink.params import VEHICLE_PARAMS, ParamStore
-from aeroroof.mavlink.signing import KEY_BYTES, SigningKey, load_signing_key
-from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.url import DEFAULT_BAUD, LinkKind, parse_url
 
 M = mavlink2
 

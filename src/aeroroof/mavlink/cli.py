@@ -33,7 +33,7 @@ def _mission_args(p: argparse.ArgumentParser) -> None:
 def _key(path: Path | None) -> Any:
     if path is None:
         return None
-    from aeroroof.mavlink.signing import load_signing_key
+    from aeroroof.mavlink.link.signing import load_signing_key
 
     return load_signing_key(path)
 
@@ -61,9 +61,9 @@ def _parse_params(items: Sequence[str]) -> dict[str, float]:
 
 def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.guidance.plan import plan_mission
+    from aeroroof.mavlink.link.url import parse_url
     from aeroroof.mavlink.params import ParamStore
     from aeroroof.mavlink.sitl import SitlConfig, SitlServer
-    from aeroroof.mavlink.url import parse_url
 
     if args.speedup <= 0:
         raise ConfigError(f"--speedup: got {args.speedup}: must be positive")
@@ -192,7 +192,7 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.config.loader import format_validation_error
     from aeroroof.mavlink.fly import TLOG_NAME, RelayKind, fly_mission, write_fly_run
     from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction
-    from aeroroof.mavlink.url import parse_url
+    from aeroroof.mavlink.link.url import parse_url
 
     url = parse_url(args.connect)
     mission = load_mission(args.mission, args.slope)

@@ -32,9 +32,9 @@ from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import Nailer
 from aeroroof.mavlink.gcs import LinkEvent, MavlinkAutopilot
 from aeroroof.mavlink.gcs_config import GcsConfig
+from aeroroof.mavlink.link.signing import SigningKey
+from aeroroof.mavlink.link.url import LinkUrl
 from aeroroof.mavlink.nailer import MavlinkNailer
-from aeroroof.mavlink.signing import SigningKey
-from aeroroof.mavlink.url import LinkUrl
 
 __all__ = ["FlyRun", "RelayKind", "fly_mission", "nail_hits_from_estimate", "write_fly_run"]
 

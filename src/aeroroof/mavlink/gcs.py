@@ -34,7 +34,6 @@ import numpy as np
 
 from aeroroof.config.loader import ConfigError
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
-from aeroroof.mavlink.ardupilot import mavlink2
 from aeroroof.mavlink.gcs_clock import VehicleClock
 from aeroroof.mavlink.gcs_commands import (
     CommandAcks,
@@ -52,9 +51,10 @@ from aeroroof.mavlink.gcs_telemetry import (
     stream_rates_hz,
     vehicle_state_from_telemetry,
 )
-from aeroroof.mavlink.signing import SigningKey
-from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.url import LinkUrl, parse_url
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.signing import SigningKey
+from aeroroof.mavlink.link.tlog import TlogWriter
+from aeroroof.mavlink.link.url import LinkUrl, parse_url
 from aeroroof.units import MS_PER_S, US_PER_S
 
 # LinkEvent lives in gcs_link; it is re-exported here, where fly.py and callers import it.
@@ -67,7 +67,7 @@ class MavlinkAutopilot:
     Parameters
     ----------
     url
-        Connection URL (see :mod:`aeroroof.mavlink.url`), e.g. ``udpout:127.0.0.1:14550``.
+        Connection URL (see :mod:`aeroroof.mavlink.link.url`), e.g. ``udpout:127.0.0.1:14550``.
     config
         Link parameters.
     signing_key

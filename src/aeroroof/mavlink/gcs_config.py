@@ -12,7 +12,7 @@ from enum import Enum
 from pydantic import Field
 
 from aeroroof.config.base import Frozen
-from aeroroof.mavlink.ardupilot import GCS_COMPONENT_ID, GCS_SYSTEM_ID
+from aeroroof.mavlink.link.ardupilot import GCS_COMPONENT_ID, GCS_SYSTEM_ID
 
 __all__ = ["GcsConfig", "LinkLossAction", "MocapMessage"]
 

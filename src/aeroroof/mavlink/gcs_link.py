@@ -1,7 +1,7 @@
 """The GCS end of the link: transport, receive thread, our HEARTBEAT, link events and loss.
 
 :class:`GcsLink` opens the transport, binds the vehicle's peer (the first to speak on a
-``udpin`` listener), feeds its bytes through a :class:`~aeroroof.mavlink.channel.Channel` on a
+``udpin`` listener), feeds its bytes through a :class:`~aeroroof.mavlink.link.channel.Channel` on a
 receive thread and sends our HEARTBEAT at ``heartbeat_hz``. What the messages mean is the
 autopilot's business; the link only hands them over.
 
@@ -21,13 +21,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from aeroroof.interfaces import FlightMode
-from aeroroof.mavlink.ardupilot import mavlink2
-from aeroroof.mavlink.channel import Channel
 from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction
-from aeroroof.mavlink.signing import SigningKey
-from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.transport import PeerKey, Transport, UdpTransport, open_transport
-from aeroroof.mavlink.url import LinkKind, LinkUrl
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.channel import Channel
+from aeroroof.mavlink.link.signing import SigningKey
+from aeroroof.mavlink.link.tlog import TlogWriter
+from aeroroof.mavlink.link.transport import PeerKey, Transport, UdpTransport, open_transport
+from aeroroof.mavlink.link.url import LinkKind, LinkUrl
 
 __all__ = ["GcsLink", "LinkEvent", "LinkLoss", "heartbeat_message"]
 

@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aeroroof.interfaces import FlightMode, VehicleState
-from aeroroof.mavlink.ardupilot import flight_mode_from_number, mavlink2
 from aeroroof.mavlink.gcs_config import GcsConfig
+from aeroroof.mavlink.link.ardupilot import flight_mode_from_number, mavlink2
 from aeroroof.units import MS_PER_S, PERCENT
 
 __all__ = [

@@ -2,7 +2,7 @@
 
 For setups where the autopilot drives the nailgun's trigger relay and reads the tooltip limit
 switch. The switch, the relay state and a fire counter come back as NAMED_VALUE_INT messages
-``NAILSW``, ``NAILRLY`` and ``NAILFIRE`` (:class:`~aeroroof.mavlink.ardupilot.NailerValue`;
+``NAILSW``, ``NAILRLY`` and ``NAILFIRE`` (:class:`~aeroroof.mavlink.link.ardupilot.NailerValue`;
 on a real ArduPilot a small Lua script sends them, our simulated vehicle does so itself).
 
 A relay command is sent on every change and re-sent at ``resend_s`` (wall) while the vehicle
@@ -17,8 +17,8 @@ import threading
 import time
 
 from aeroroof.interfaces import FireEvent
-from aeroroof.mavlink.ardupilot import NailerValue
 from aeroroof.mavlink.gcs import MavlinkAutopilot
+from aeroroof.mavlink.link.ardupilot import NailerValue
 
 __all__ = ["MavlinkNailer"]
 

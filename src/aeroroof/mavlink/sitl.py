@@ -35,10 +35,13 @@ from pathlib import Path
 from types import TracebackType
 
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
-from aeroroof.mavlink.ardupilot import VEHICLE_COMPONENT_ID, mavlink2
-from aeroroof.mavlink.channel import Channel
+from aeroroof.mavlink.link.ardupilot import VEHICLE_COMPONENT_ID, mavlink2
+from aeroroof.mavlink.link.channel import Channel
+from aeroroof.mavlink.link.signing import SigningKey
+from aeroroof.mavlink.link.tlog import TlogWriter
+from aeroroof.mavlink.link.transport import PeerKey, Transport, UdpTransport, open_transport
+from aeroroof.mavlink.link.url import LinkUrl
 from aeroroof.mavlink.params import ParamStore
-from aeroroof.mavlink.signing import SigningKey
 from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent
 from aeroroof.mavlink.sitl_copter import FORCE_MAGIC, SitlCopter
 from aeroroof.mavlink.sitl_streams import (
@@ -50,9 +53,6 @@ from aeroroof.mavlink.sitl_streams import (
     request_data_stream,
     set_message_interval,
 )
-from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.transport import PeerKey, Transport, UdpTransport, open_transport
-from aeroroof.mavlink.url import LinkUrl
 from aeroroof.mavlink.vehicle_messages import (
     DEFAULT_INTERVALS_S,
     Home,

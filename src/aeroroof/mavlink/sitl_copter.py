@@ -14,7 +14,7 @@ import time
 from collections.abc import Callable
 
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
-from aeroroof.mavlink.ardupilot import ARMABLE_MODES, flight_mode_from_number, mavlink2
+from aeroroof.mavlink.link.ardupilot import ARMABLE_MODES, flight_mode_from_number, mavlink2
 from aeroroof.mavlink.params import FsGcsAction, ParamStore
 from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent
 from aeroroof.mavlink.sitl_guided import GuidedTarget, advance_guided, guided_target_from_message

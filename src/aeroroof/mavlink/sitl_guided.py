@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
-from aeroroof.mavlink.ardupilot import mavlink2
+from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.units import MS_PER_S
 
 __all__ = ["GuidedTarget", "advance_guided", "guided_target_from_message"]

@@ -14,10 +14,10 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from aeroroof.mavlink.ardupilot import mavlink2
-from aeroroof.mavlink.channel import Channel
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.channel import Channel
+from aeroroof.mavlink.link.tlog import TlogWriter
 from aeroroof.mavlink.params import ParamStore
-from aeroroof.mavlink.tlog import TlogWriter
 from aeroroof.mavlink.vehicle_messages import DATA_STREAM_GROUPS, DEFAULT_INTERVALS_S, STREAM_IDS
 from aeroroof.units import US_PER_S
 

@@ -12,7 +12,7 @@ import time
 from dataclasses import dataclass
 
 from aeroroof.interfaces import FlightMode, VehicleState
-from aeroroof.mavlink.ardupilot import NailerValue, mavlink2
+from aeroroof.mavlink.link.ardupilot import NailerValue, mavlink2
 from aeroroof.units import CM_PER_M, MM_PER_M, MS_PER_S, PERCENT, US_PER_S
 
 __all__ = ["DATA_STREAM_GROUPS", "DEFAULT_INTERVALS_S", "STREAM_IDS", "Home", "TelemetryBuilder"]

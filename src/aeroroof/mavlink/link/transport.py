@@ -14,7 +14,7 @@ import time
 from typing import Any, Protocol
 
 from aeroroof.config.loader import ConfigError
-from aeroroof.mavlink.url import LinkKind, LinkUrl
+from aeroroof.mavlink.link.url import LinkKind, LinkUrl
 
 __all__ = ["PeerKey", "Transport", "open_transport"]
 

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from aeroroof.mavlink.ardupilot import mavlink2
-from aeroroof.mavlink.signing import SigningKey, signing_timestamp_now
-from aeroroof.mavlink.tlog import TlogWriter
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.signing import SigningKey, signing_timestamp_now
+from aeroroof.mavlink.link.tlog import TlogWriter
 
 __all__ = ["Channel"]
 

@@ -1,0 +1,1 @@
+"""The link both MAVLink ends share: transports, URLs, channel, signing, .tlog, ArduPilot ids."""
