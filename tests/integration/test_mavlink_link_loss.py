@@ -25,10 +25,10 @@ from aeroroof.config import load_mission
 from aeroroof.executive.executive import NailingExecutive
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.interfaces import FlightMode
-from aeroroof.mavlink.gcs import MavlinkAutopilot
-from aeroroof.mavlink.gcs_config import GcsConfig
+from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
+from aeroroof.mavlink.ground.config import GcsConfig
+from aeroroof.mavlink.ground.nailer import MavlinkNailer
 from aeroroof.mavlink.link.ardupilot import mavlink2
-from aeroroof.mavlink.nailer import MavlinkNailer
 
 pytestmark = pytest.mark.slow
 

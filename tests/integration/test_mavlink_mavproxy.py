@@ -20,8 +20,8 @@ import pytest
 from aeroroof.config import load_mission
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.interfaces import FlightMode
-from aeroroof.mavlink.gcs import MavlinkAutopilot
-from aeroroof.mavlink.gcs_config import GcsConfig
+from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
+from aeroroof.mavlink.ground.config import GcsConfig
 from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
 from aeroroof.mavlink.link.url import parse_url
 from aeroroof.mavlink.sitl import SitlConfig, SitlServer

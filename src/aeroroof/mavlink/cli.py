@@ -190,8 +190,8 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from pydantic import ValidationError
 
     from aeroroof.config.loader import format_validation_error
-    from aeroroof.mavlink.fly import TLOG_NAME, RelayKind, fly_mission, write_fly_run
-    from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction
+    from aeroroof.mavlink.ground.config import GcsConfig, LinkLossAction
+    from aeroroof.mavlink.ground.fly import TLOG_NAME, RelayKind, fly_mission, write_fly_run
     from aeroroof.mavlink.link.url import parse_url
 
     url = parse_url(args.connect)

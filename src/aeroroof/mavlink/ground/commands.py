@@ -14,7 +14,7 @@ import numpy as np
 
 from aeroroof.geometry.rotations import quat_from_euler_zyx
 from aeroroof.interfaces import Setpoint
-from aeroroof.mavlink.gcs_config import MocapMessage
+from aeroroof.mavlink.ground.config import MocapMessage
 from aeroroof.mavlink.link.ardupilot import POS_VEL_ACC_YAW_MASK, mavlink2
 from aeroroof.units import MS_PER_S, US_PER_S
 

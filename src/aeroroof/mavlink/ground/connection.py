@@ -21,7 +21,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from aeroroof.interfaces import FlightMode
-from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction
+from aeroroof.mavlink.ground.config import GcsConfig, LinkLossAction
 from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.mavlink.link.channel import Channel
 from aeroroof.mavlink.link.signing import SigningKey

@@ -1,9 +1,10 @@
 """Telemetry the GCS keeps from the vehicle, and how it becomes a :class:`VehicleState`.
 
-:class:`Telemetry` is the state container :class:`~aeroroof.mavlink.gcs.MavlinkAutopilot`
-fills from its receive thread; :func:`decode_telemetry` updates it from one message and
-:func:`vehicle_state_from_telemetry` turns it into what the executive reads. The stream ids
-are what the GCS asks the vehicle for (MAV_CMD_SET_MESSAGE_INTERVAL).
+:class:`Telemetry` is the state container that
+:class:`~aeroroof.mavlink.ground.autopilot.MavlinkAutopilot` fills from its receive thread;
+:func:`decode_telemetry` updates it from one message and :func:`vehicle_state_from_telemetry`
+turns it into what the executive reads. The stream ids are what the GCS asks the vehicle for
+(MAV_CMD_SET_MESSAGE_INTERVAL).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aeroroof.interfaces import FlightMode, VehicleState
-from aeroroof.mavlink.gcs_config import GcsConfig
+from aeroroof.mavlink.ground.config import GcsConfig
 from aeroroof.mavlink.link.ardupilot import flight_mode_from_number, mavlink2
 from aeroroof.units import MS_PER_S, PERCENT
 

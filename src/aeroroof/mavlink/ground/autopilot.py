@@ -16,9 +16,9 @@ takes over and nailing stops) and, while no messages arrive, the clock is extrap
 measured vehicle/wall rate so the executive keeps ticking.
 
 The parts live beside this module: the transport, receive thread, HEARTBEAT and link-loss
-latch in :mod:`~aeroroof.mavlink.gcs_link`, telemetry decoding in
-:mod:`~aeroroof.mavlink.gcs_telemetry`, the clock in :mod:`~aeroroof.mavlink.gcs_clock` and
-the outgoing messages and ACK waits in :mod:`~aeroroof.mavlink.gcs_commands`.
+latch in :mod:`~aeroroof.mavlink.ground.connection`, telemetry decoding in
+:mod:`~aeroroof.mavlink.ground.telemetry`, the clock in :mod:`~aeroroof.mavlink.ground.clock` and
+the outgoing messages and ACK waits in :mod:`~aeroroof.mavlink.ground.commands`.
 """
 
 from __future__ import annotations
@@ -34,17 +34,17 @@ import numpy as np
 
 from aeroroof.config.loader import ConfigError
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
-from aeroroof.mavlink.gcs_clock import VehicleClock
-from aeroroof.mavlink.gcs_commands import (
+from aeroroof.mavlink.ground.clock import VehicleClock
+from aeroroof.mavlink.ground.commands import (
     CommandAcks,
     command_long_message,
     mocap_message,
     setpoint_due,
     setpoint_message,
 )
-from aeroroof.mavlink.gcs_config import GcsConfig
-from aeroroof.mavlink.gcs_link import GcsLink, LinkEvent, LinkLoss
-from aeroroof.mavlink.gcs_telemetry import (
+from aeroroof.mavlink.ground.config import GcsConfig
+from aeroroof.mavlink.ground.connection import GcsLink, LinkEvent, LinkLoss
+from aeroroof.mavlink.ground.telemetry import (
     Telemetry,
     decode_telemetry,
     named_value_name,
@@ -57,7 +57,7 @@ from aeroroof.mavlink.link.tlog import TlogWriter
 from aeroroof.mavlink.link.url import LinkUrl, parse_url
 from aeroroof.units import MS_PER_S, US_PER_S
 
-# LinkEvent lives in gcs_link; it is re-exported here, where fly.py and callers import it.
+# LinkEvent lives in .connection; it is re-exported here, where fly.py and callers import it.
 __all__ = ["LinkEvent", "MavlinkAutopilot"]
 
 

@@ -30,11 +30,11 @@ from aeroroof.executive.record import ExecutiveResult
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import Nailer
-from aeroroof.mavlink.gcs import LinkEvent, MavlinkAutopilot
-from aeroroof.mavlink.gcs_config import GcsConfig
+from aeroroof.mavlink.ground.autopilot import LinkEvent, MavlinkAutopilot
+from aeroroof.mavlink.ground.config import GcsConfig
+from aeroroof.mavlink.ground.nailer import MavlinkNailer
 from aeroroof.mavlink.link.signing import SigningKey
 from aeroroof.mavlink.link.url import LinkUrl
-from aeroroof.mavlink.nailer import MavlinkNailer
 
 __all__ = ["FlyRun", "RelayKind", "fly_mission", "nail_hits_from_estimate", "write_fly_run"]
 

@@ -17,7 +17,7 @@ import threading
 import time
 
 from aeroroof.interfaces import FireEvent
-from aeroroof.mavlink.gcs import MavlinkAutopilot
+from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.link.ardupilot import NailerValue
 
 __all__ = ["MavlinkNailer"]
