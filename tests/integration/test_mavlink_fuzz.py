@@ -24,11 +24,11 @@ from aeroroof.guidance.plan import plan_mission
 from aeroroof.interfaces import FlightMode, Setpoint
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
-from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
 from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.mavlink.link.url import parse_url
-from aeroroof.mavlink.params import ParamStore
-from aeroroof.mavlink.sitl import SitlConfig, SitlServer
+from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
+from aeroroof.mavlink.vehicle.params import ParamStore
+from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
 
 M = mavlink2
 FUZZ_S = float(os.environ.get("AEROROOF_FUZZ_S", "30"))

@@ -22,9 +22,9 @@ from aeroroof.guidance.plan import plan_mission
 from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
-from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
 from aeroroof.mavlink.link.url import parse_url
-from aeroroof.mavlink.sitl import SitlConfig, SitlServer
+from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
+from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
 
 MAVPROXY = shutil.which("mavproxy.py") or str(Path(sys.executable).with_name("mavproxy.py"))
 TAKEOFF_ALT_M = 2.0

@@ -17,13 +17,13 @@ from aeroroof.interfaces import FlightMode, Setpoint
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
 from aeroroof.mavlink.ground.nailer import MavlinkNailer
-from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
 from aeroroof.mavlink.link.ardupilot import POS_VEL_ACC_YAW_MASK, mavlink2
 from aeroroof.mavlink.link.channel import Channel
 from aeroroof.mavlink.link.signing import SigningKey, load_signing_key
 from aeroroof.mavlink.link.transport import UdpTransport
 from aeroroof.mavlink.link.url import parse_url
-from aeroroof.mavlink.sitl import SitlConfig, SitlServer
+from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
+from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
 
 M = mavlink2
 LISTEN_S = 1.0

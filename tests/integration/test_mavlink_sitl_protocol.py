@@ -13,12 +13,12 @@ from aeroroof.guidance.plan import plan_mission
 from aeroroof.interfaces import FlightMode, Setpoint
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
-from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
 from aeroroof.mavlink.link.ardupilot import POS_VEL_ACC_YAW_MASK, mavlink2
 from aeroroof.mavlink.link.url import parse_url
-from aeroroof.mavlink.params import ParamStore
-from aeroroof.mavlink.sim_vehicle import apply_gains
-from aeroroof.mavlink.sitl import SitlConfig, SitlServer
+from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
+from aeroroof.mavlink.vehicle.params import ParamStore
+from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
+from aeroroof.mavlink.vehicle.sim_vehicle import apply_gains
 from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.world import SimWorld
 

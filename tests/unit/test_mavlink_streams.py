@@ -8,19 +8,19 @@ import pytest
 from aeroroof.interfaces import FlightMode, VehicleState
 from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.mavlink.link.channel import Channel
-from aeroroof.mavlink.sitl_streams import (
-    MAX_DATA_STREAM_HZ,
-    Peer,
-    due_stream_ids,
-    request_data_stream,
-    set_message_interval,
-)
-from aeroroof.mavlink.vehicle_messages import (
+from aeroroof.mavlink.vehicle.messages import (
     DATA_STREAM_GROUPS,
     DEFAULT_INTERVALS_S,
     STREAM_IDS,
     NailerReport,
     TelemetryBuilder,
+)
+from aeroroof.mavlink.vehicle.streams import (
+    MAX_DATA_STREAM_HZ,
+    Peer,
+    due_stream_ids,
+    request_data_stream,
+    set_message_interval,
 )
 from aeroroof.units import US_PER_S
 

@@ -16,7 +16,7 @@ from aeroroof.mavlink.link.channel import Channel
 from aeroroof.mavlink.link.signing import KEY_BYTES, SigningKey, load_signing_key
 from aeroroof.mavlink.link.tlog import TlogWriter
 from aeroroof.mavlink.link.url import DEFAULT_BAUD, LinkKind, parse_url
-from aeroroof.mavlink.params import VEHICLE_PARAMS, ParamStore
+from aeroroof.mavlink.vehicle.params import VEHICLE_PARAMS, ParamStore
 
 M = mavlink2
 

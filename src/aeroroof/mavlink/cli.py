@@ -62,8 +62,8 @@ def _parse_params(items: Sequence[str]) -> dict[str, float]:
 def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.guidance.plan import plan_mission
     from aeroroof.mavlink.link.url import parse_url
-    from aeroroof.mavlink.params import ParamStore
-    from aeroroof.mavlink.sitl import SitlConfig, SitlServer
+    from aeroroof.mavlink.vehicle.params import ParamStore
+    from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
 
     if args.speedup <= 0:
         raise ConfigError(f"--speedup: got {args.speedup}: must be positive")
@@ -72,7 +72,7 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     overrides = _parse_params(args.param or [])
     world = None
     if args.vehicle == "kinematic":
-        from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
+        from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
 
         plan = plan_mission(mission)
         ap: Any = KinematicVehicle(plan)
@@ -80,7 +80,7 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
         gains = None
         on_gains = None
     else:
-        from aeroroof.mavlink.sim_vehicle import apply_gains
+        from aeroroof.mavlink.vehicle.sim_vehicle import apply_gains
         from aeroroof.sim.backend import SimAutopilot, SimNailer
         from aeroroof.sim.world import SimWorld
 
@@ -114,7 +114,7 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     )
     server.serve(args.duration)
     if args.record:
-        from aeroroof.mavlink.sim_vehicle import write_vehicle_record
+        from aeroroof.mavlink.vehicle.sim_vehicle import write_vehicle_record
 
         write_vehicle_record(server, world, args.record)
     console.print(f"aeroroof sitl: stopped at t = {ap.time_s():.3f} s, {server.fires} fires")

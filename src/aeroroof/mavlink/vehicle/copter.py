@@ -15,10 +15,10 @@ from collections.abc import Callable
 
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
 from aeroroof.mavlink.link.ardupilot import ARMABLE_MODES, flight_mode_from_number, mavlink2
-from aeroroof.mavlink.params import FsGcsAction, ParamStore
-from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent
-from aeroroof.mavlink.sitl_guided import GuidedTarget, advance_guided, guided_target_from_message
-from aeroroof.mavlink.vehicle_messages import NailerReport
+from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
+from aeroroof.mavlink.vehicle.guided import GuidedTarget, advance_guided, guided_target_from_message
+from aeroroof.mavlink.vehicle.messages import NailerReport
+from aeroroof.mavlink.vehicle.params import FsGcsAction, ParamStore
 
 __all__ = ["FORCE_MAGIC", "SitlCopter"]
 

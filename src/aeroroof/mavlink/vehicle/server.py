@@ -20,9 +20,10 @@ it is disarmed, leaves GUIDED or enters the GCS failsafe (heartbeats from SYSID_
 for FS_GCS_TIMEOUT).
 
 This module is the endpoint: peers, I/O, the paced lock-step loop and message dispatch. The
-Copter rules live in :mod:`~aeroroof.mavlink.sitl_copter`, GUIDED targets in
-:mod:`~aeroroof.mavlink.sitl_guided`, per-peer streams and the parameter trickle in
-:mod:`~aeroroof.mavlink.sitl_streams`, the configuration in :mod:`~aeroroof.mavlink.sitl_config`.
+Copter rules live in :mod:`~aeroroof.mavlink.vehicle.copter`, GUIDED targets in
+:mod:`~aeroroof.mavlink.vehicle.guided`, per-peer streams and the parameter trickle in
+:mod:`~aeroroof.mavlink.vehicle.streams`, the configuration in
+:mod:`~aeroroof.mavlink.vehicle.config`.
 """
 
 from __future__ import annotations
@@ -41,10 +42,16 @@ from aeroroof.mavlink.link.signing import SigningKey
 from aeroroof.mavlink.link.tlog import TlogWriter
 from aeroroof.mavlink.link.transport import PeerKey, Transport, UdpTransport, open_transport
 from aeroroof.mavlink.link.url import LinkUrl
-from aeroroof.mavlink.params import ParamStore
-from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent
-from aeroroof.mavlink.sitl_copter import FORCE_MAGIC, SitlCopter
-from aeroroof.mavlink.sitl_streams import (
+from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
+from aeroroof.mavlink.vehicle.copter import FORCE_MAGIC, SitlCopter
+from aeroroof.mavlink.vehicle.messages import (
+    DEFAULT_INTERVALS_S,
+    Home,
+    NailerReport,
+    TelemetryBuilder,
+)
+from aeroroof.mavlink.vehicle.params import ParamStore
+from aeroroof.mavlink.vehicle.streams import (
     PARAMS_PER_TICK,
     Peer,
     due_stream_ids,
@@ -52,12 +59,6 @@ from aeroroof.mavlink.sitl_streams import (
     param_value_message,
     request_data_stream,
     set_message_interval,
-)
-from aeroroof.mavlink.vehicle_messages import (
-    DEFAULT_INTERVALS_S,
-    Home,
-    NailerReport,
-    TelemetryBuilder,
 )
 from aeroroof.units import MS_PER_S, US_PER_S
 

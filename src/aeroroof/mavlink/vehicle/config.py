@@ -1,6 +1,6 @@
 """How the simulated vehicle serves MAVLink (:class:`SitlConfig`) and what it records.
 
-Both are re-exported by :mod:`aeroroof.mavlink.sitl`, where callers import them.
+Both are re-exported by :mod:`aeroroof.mavlink.vehicle.server`, where callers import them.
 """
 
 from __future__ import annotations

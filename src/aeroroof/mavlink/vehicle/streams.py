@@ -17,8 +17,8 @@ from dataclasses import dataclass
 from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.mavlink.link.channel import Channel
 from aeroroof.mavlink.link.tlog import TlogWriter
-from aeroroof.mavlink.params import ParamStore
-from aeroroof.mavlink.vehicle_messages import DATA_STREAM_GROUPS, DEFAULT_INTERVALS_S, STREAM_IDS
+from aeroroof.mavlink.vehicle.messages import DATA_STREAM_GROUPS, DEFAULT_INTERVALS_S, STREAM_IDS
+from aeroroof.mavlink.vehicle.params import ParamStore
 from aeroroof.units import US_PER_S
 
 __all__ = [

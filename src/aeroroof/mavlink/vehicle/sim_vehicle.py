@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from aeroroof.config.sim import GainsConfig
-from aeroroof.mavlink.sitl import SitlServer
+from aeroroof.mavlink.vehicle.server import SitlServer
 
 __all__ = ["VEHICLE_EVENTS_FILE", "VEHICLE_NAILS_FILE", "apply_gains", "write_vehicle_record"]
 
