@@ -18,9 +18,9 @@ import pytest
 
 from aeroroof.config import load_mission
 from aeroroof.geometry.rotations import euler_zyx_from_quat
-from aeroroof.mavlink.physics_server import PhysicsServer, hover_pwm, pack_servo
 from aeroroof.sim.frames import GRAVITY_M_S2
 from aeroroof.sim.mixer import octo_x_mixer
+from aeroroof.sim.physics_server import PhysicsServer, hover_pwm, pack_servo
 
 FRAME_HZ = 1200
 HOVER_S = 3.0

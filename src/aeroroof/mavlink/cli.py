@@ -290,7 +290,7 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 # ---------------------------------------------------------------------------------- physics
 def _cmd_physics_server(args: argparse.Namespace, console: Console) -> int:
-    from aeroroof.mavlink.physics_server import PhysicsServer, hover_pwm
+    from aeroroof.sim.physics_server import PhysicsServer, hover_pwm
 
     mission = load_mission(args.mission, args.slope)
     host, _, port = args.bind.rpartition(":")
