@@ -159,3 +159,36 @@ def test_garbage_leaves_sitl_serving() -> None:
             s.close()
         server.stop()
     assert sent > 1000
+
+
+def test_non_finite_command_parameters_are_denied() -> None:
+    """A well-formed COMMAND_LONG with NaN or infinite parameters is refused (DENIED for an
+    integer field, or a takeoff to no altitude), and the endpoint keeps serving a clean GCS."""
+    plan = plan_mission(load_mission(None, 30.0))
+    veh = KinematicVehicle(plan)
+    server = SitlServer(
+        veh,
+        KinematicNailer(veh, plan),
+        parse_url("udpin:127.0.0.1:0"),
+        ParamStore(),
+        SitlConfig(speedup=SPEEDUP),
+    ).start()
+    port = server.local_address[1]
+    try:
+        with MavlinkAutopilot(f"udpout:127.0.0.1:{port}", GcsConfig(connect_timeout_s=10.0)) as ap:
+            nan, inf, denied = math.nan, math.inf, M.MAV_RESULT_DENIED
+            assert ap.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1.0, nan) == denied
+            assert ap.command(M.MAV_CMD_DO_SET_MODE, inf, 4.0) == denied
+            assert ap.command(M.MAV_CMD_DO_SET_RELAY, nan, 1.0) == denied
+            assert ap.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, nan, 1e4) == denied
+            assert ap.set_mode(FlightMode.GUIDED)
+            assert ap.arm()
+            assert ap.command(M.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, nan) == denied
+            assert ap.takeoff(1.0)
+            ap.wait_until(ap.time_s() + 3.0)
+            assert server._thread is not None and server._thread.is_alive()
+            assert np.all(np.isfinite(veh.p))
+            assert abs(ap.state().p_G[2] + 1.0) < 0.05
+            assert ap.set_mode(FlightMode.LAND)
+    finally:
+        server.stop()

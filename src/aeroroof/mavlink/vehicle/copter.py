@@ -10,6 +10,7 @@ GUIDED or enters the GCS failsafe (heartbeats from SYSID_MYGCS missing for FS_GC
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 
@@ -203,6 +204,8 @@ class SitlCopter:
 
     def takeoff(self, altitude_m: float) -> int:
         """MAV_CMD_NAV_TAKEOFF to ``altitude_m`` (m), only armed in GUIDED; the MAV_RESULT."""
+        if not math.isfinite(altitude_m):
+            return M.MAV_RESULT_DENIED
         ok = self.st.armed and self.st.mode is FlightMode.GUIDED and self.ap.takeoff(altitude_m)
         if ok:
             self.event("takeoff", f"{altitude_m:.3f} m")

@@ -334,6 +334,15 @@ class SitlServer:
         self._send(peer, M.MAVLink_command_ack_message(command, result))
 
     def _command(self, peer: Peer, command: int, p: list[float]) -> None:
+        try:
+            result = self._dispatch(peer, command, p)
+        except (ValueError, OverflowError):
+            # A NaN or infinite parameter where an integer is meant (a mode, an id, a relay):
+            # refuse the command rather than let it end the serving thread.
+            result = M.MAV_RESULT_DENIED
+        self._ack(peer, command, result)
+
+    def _dispatch(self, peer: Peer, command: int, p: list[float]) -> int:
         copter = self.copter
         result = M.MAV_RESULT_UNSUPPORTED
         if command == M.MAV_CMD_COMPONENT_ARM_DISARM:
@@ -360,4 +369,4 @@ class SitlServer:
         elif command == M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES:
             self._send(peer, self._tm.autopilot_version())
             result = M.MAV_RESULT_ACCEPTED
-        self._ack(peer, command, result)
+        return result
