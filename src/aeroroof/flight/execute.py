@@ -1,7 +1,7 @@
 """Run the nailing executive to the end: the one place both backends build and run it.
 
 ``aeroroof simulate`` (:func:`aeroroof.flight.simulated.simulate_mission`) and ``aeroroof fly``
-(:func:`aeroroof.mavlink.fly.fly_mission`) hand their :class:`~aeroroof.interfaces.Autopilot`
+(:func:`aeroroof.mavlink.ground.fly.fly_mission`) hand their :class:`~aeroroof.interfaces.Autopilot`
 and :class:`~aeroroof.interfaces.Nailer` to :func:`run_executive`; what differs between them
 (the autopilot, the nailer, the relay-hold margin) is an argument.
 """

@@ -33,7 +33,7 @@ def _mission_args(p: argparse.ArgumentParser) -> None:
 def _key(path: Path | None) -> Any:
     if path is None:
         return None
-    from aeroroof.mavlink.signing import load_signing_key
+    from aeroroof.mavlink.link.signing import load_signing_key
 
     return load_signing_key(path)
 
@@ -61,9 +61,9 @@ def _parse_params(items: Sequence[str]) -> dict[str, float]:
 
 def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.guidance.plan import plan_mission
-    from aeroroof.mavlink.params import ParamStore
-    from aeroroof.mavlink.sitl import SitlConfig, SitlServer
-    from aeroroof.mavlink.url import parse_url
+    from aeroroof.mavlink.link.url import parse_url
+    from aeroroof.mavlink.vehicle.params import ParamStore
+    from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
 
     if args.speedup <= 0:
         raise ConfigError(f"--speedup: got {args.speedup}: must be positive")
@@ -72,7 +72,7 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     overrides = _parse_params(args.param or [])
     world = None
     if args.vehicle == "kinematic":
-        from aeroroof.mavlink.kinematic import KinematicNailer, KinematicVehicle
+        from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
 
         plan = plan_mission(mission)
         ap: Any = KinematicVehicle(plan)
@@ -80,7 +80,7 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
         gains = None
         on_gains = None
     else:
-        from aeroroof.mavlink.sim_vehicle import apply_gains
+        from aeroroof.mavlink.vehicle.sim_vehicle import apply_gains
         from aeroroof.sim.backend import SimAutopilot, SimNailer
         from aeroroof.sim.world import SimWorld
 
@@ -114,7 +114,7 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     )
     server.serve(args.duration)
     if args.record:
-        from aeroroof.mavlink.sim_vehicle import write_vehicle_record
+        from aeroroof.mavlink.vehicle.sim_vehicle import write_vehicle_record
 
         write_vehicle_record(server, world, args.record)
     console.print(f"aeroroof sitl: stopped at t = {ap.time_s():.3f} s, {server.fires} fires")
@@ -190,9 +190,10 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from pydantic import ValidationError
 
     from aeroroof.config.loader import format_validation_error
-    from aeroroof.mavlink.fly import TLOG_NAME, RelayKind, fly_mission, write_fly_run
-    from aeroroof.mavlink.gcs_config import GcsConfig, LinkLossAction
-    from aeroroof.mavlink.url import parse_url
+    from aeroroof.flight.record import TLOG_NAME, RelayKind, write_run
+    from aeroroof.mavlink.ground.config import GcsConfig, LinkLossAction
+    from aeroroof.mavlink.ground.fly import fly_mission
+    from aeroroof.mavlink.link.url import parse_url
 
     url = parse_url(args.connect)
     mission = load_mission(args.mission, args.slope)
@@ -227,7 +228,7 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     finally:
         if gpio is not None:
             gpio.close()
-    paths = write_fly_run(run, out, plots=not args.no_plot)
+    paths = write_run(run, out, plots=not args.no_plot)
     from aeroroof.flight.summary_table import print_run_summary
 
     print_run_summary(json.loads(paths["summary"].read_text()), run.nails, console)
@@ -290,7 +291,7 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 # ---------------------------------------------------------------------------------- physics
 def _cmd_physics_server(args: argparse.Namespace, console: Console) -> int:
-    from aeroroof.mavlink.physics_server import PhysicsServer, hover_pwm
+    from aeroroof.sim.physics_server import PhysicsServer, hover_pwm
 
     mission = load_mission(args.mission, args.slope)
     host, _, port = args.bind.rpartition(":")

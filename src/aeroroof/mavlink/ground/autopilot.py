@@ -16,9 +16,9 @@ takes over and nailing stops) and, while no messages arrive, the clock is extrap
 measured vehicle/wall rate so the executive keeps ticking.
 
 The parts live beside this module: the transport, receive thread, HEARTBEAT and link-loss
-latch in :mod:`~aeroroof.mavlink.gcs_link`, telemetry decoding in
-:mod:`~aeroroof.mavlink.gcs_telemetry`, the clock in :mod:`~aeroroof.mavlink.gcs_clock` and
-the outgoing messages and ACK waits in :mod:`~aeroroof.mavlink.gcs_commands`.
+latch in :mod:`~aeroroof.mavlink.ground.connection`, telemetry decoding in
+:mod:`~aeroroof.mavlink.ground.telemetry`, the clock in :mod:`~aeroroof.mavlink.ground.clock` and
+the outgoing messages and ACK waits in :mod:`~aeroroof.mavlink.ground.commands`.
 """
 
 from __future__ import annotations
@@ -34,30 +34,30 @@ import numpy as np
 
 from aeroroof.config.loader import ConfigError
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
-from aeroroof.mavlink.ardupilot import mavlink2
-from aeroroof.mavlink.gcs_clock import VehicleClock
-from aeroroof.mavlink.gcs_commands import (
+from aeroroof.mavlink.ground.clock import VehicleClock
+from aeroroof.mavlink.ground.commands import (
     CommandAcks,
     command_long_message,
     mocap_message,
     setpoint_due,
     setpoint_message,
 )
-from aeroroof.mavlink.gcs_config import GcsConfig
-from aeroroof.mavlink.gcs_link import GcsLink, LinkEvent, LinkLoss
-from aeroroof.mavlink.gcs_telemetry import (
+from aeroroof.mavlink.ground.config import GcsConfig
+from aeroroof.mavlink.ground.connection import GcsLink, LinkEvent, LinkLoss
+from aeroroof.mavlink.ground.telemetry import (
     Telemetry,
     decode_telemetry,
     named_value_name,
     stream_rates_hz,
     vehicle_state_from_telemetry,
 )
-from aeroroof.mavlink.signing import SigningKey
-from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.url import LinkUrl, parse_url
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.signing import SigningKey
+from aeroroof.mavlink.link.tlog import TlogWriter
+from aeroroof.mavlink.link.url import LinkUrl, parse_url
 from aeroroof.units import MS_PER_S, US_PER_S
 
-# LinkEvent lives in gcs_link; it is re-exported here, where fly.py and callers import it.
+# LinkEvent lives in .connection; it is re-exported here, where fly.py and callers import it.
 __all__ = ["LinkEvent", "MavlinkAutopilot"]
 
 
@@ -67,7 +67,7 @@ class MavlinkAutopilot:
     Parameters
     ----------
     url
-        Connection URL (see :mod:`aeroroof.mavlink.url`), e.g. ``udpout:127.0.0.1:14550``.
+        Connection URL (see :mod:`aeroroof.mavlink.link.url`), e.g. ``udpout:127.0.0.1:14550``.
     config
         Link parameters.
     signing_key

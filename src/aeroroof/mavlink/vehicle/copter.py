@@ -10,15 +10,16 @@ GUIDED or enters the GCS failsafe (heartbeats from SYSID_MYGCS missing for FS_GC
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
-from aeroroof.mavlink.ardupilot import ARMABLE_MODES, flight_mode_from_number, mavlink2
-from aeroroof.mavlink.params import FsGcsAction, ParamStore
-from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent
-from aeroroof.mavlink.sitl_guided import GuidedTarget, advance_guided, guided_target_from_message
-from aeroroof.mavlink.vehicle_messages import NailerReport
+from aeroroof.mavlink.link.ardupilot import ARMABLE_MODES, flight_mode_from_number, mavlink2
+from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
+from aeroroof.mavlink.vehicle.guided import GuidedTarget, advance_guided, guided_target_from_message
+from aeroroof.mavlink.vehicle.messages import NailerReport
+from aeroroof.mavlink.vehicle.params import FsGcsAction, ParamStore
 
 __all__ = ["FORCE_MAGIC", "SitlCopter"]
 
@@ -203,6 +204,8 @@ class SitlCopter:
 
     def takeoff(self, altitude_m: float) -> int:
         """MAV_CMD_NAV_TAKEOFF to ``altitude_m`` (m), only armed in GUIDED; the MAV_RESULT."""
+        if not math.isfinite(altitude_m):
+            return M.MAV_RESULT_DENIED
         ok = self.st.armed and self.st.mode is FlightMode.GUIDED and self.ap.takeoff(altitude_m)
         if ok:
             self.event("takeoff", f"{altitude_m:.3f} m")

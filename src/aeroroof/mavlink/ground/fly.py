@@ -1,8 +1,9 @@
 """``aeroroof fly``: the nailing executive over MAVLink, recorded like ``aeroroof simulate``.
 
-:func:`fly_mission` connects (:class:`~aeroroof.mavlink.gcs.MavlinkAutopilot`), picks the
-nailer (relay through the autopilot, :class:`~aeroroof.mavlink.nailer.MavlinkNailer`, or on
-the companion computer's GPIO, :class:`~aeroroof.hw.gpio_nailer.GpioNailer`), runs the
+:func:`fly_mission` connects
+(:class:`~aeroroof.mavlink.ground.autopilot.MavlinkAutopilot`), picks the nailer (relay
+through the autopilot, :class:`~aeroroof.mavlink.ground.nailer.MavlinkNailer`, or on the
+companion computer's GPIO, :class:`~aeroroof.hw.gpio_nailer.GpioNailer`), runs the
 executive (:func:`aeroroof.flight.execute.run_executive`, as ``aeroroof simulate`` does) and
 returns a :class:`~aeroroof.flight.record.RunRecord` with the link's section
 (:class:`~aeroroof.flight.record.LinkInfo`). :func:`aeroroof.flight.record.write_run` writes
@@ -27,18 +28,17 @@ from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.events import RecordedLinkEvent
 from aeroroof.flight.execute import run_executive
-from aeroroof.flight.record import TLOG_NAME, Backend, LinkInfo, RelayKind, RunRecord, write_run
+from aeroroof.flight.record import Backend, LinkInfo, RelayKind, RunRecord
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import Nailer
-from aeroroof.mavlink.gcs import MavlinkAutopilot
-from aeroroof.mavlink.gcs_config import GcsConfig
-from aeroroof.mavlink.nailer import MavlinkNailer
-from aeroroof.mavlink.signing import SigningKey
-from aeroroof.mavlink.url import LinkUrl
+from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
+from aeroroof.mavlink.ground.config import GcsConfig
+from aeroroof.mavlink.ground.nailer import MavlinkNailer
+from aeroroof.mavlink.link.signing import SigningKey
+from aeroroof.mavlink.link.url import LinkUrl
 
-# TLOG_NAME and RelayKind live in the run record; the CLI imports them from here.
-__all__ = ["TLOG_NAME", "RelayKind", "fly_mission", "nail_hits_from_estimate", "write_fly_run"]
+__all__ = ["fly_mission", "nail_hits_from_estimate"]
 
 LINK_FIRE_HOLD_MARGIN_S = 0.3
 """Least time the relay is held beyond the tool's hold over a link (s, vehicle clock): the relay
@@ -154,13 +154,3 @@ def fly_mission(
         backend=Backend.MAVLINK,
         link=link,
     )
-
-
-def write_fly_run(run: RunRecord, out: Path, plots: bool = True) -> dict[str, Path]:
-    """Write the run directory of a flight: :func:`aeroroof.flight.record.write_run`.
-
-    Kept for the CLI; the summary's simulator fields (seed, gains, wind, propeller clearance)
-    are null and it adds ``connect``, ``relay``, ``signed`` and ``tlog``; events.jsonl adds
-    the link events (``type`` ``link``, vehicle clock ``t``); the paths add ``tlog``.
-    """
-    return write_run(run, out, plots=plots)

@@ -20,9 +20,10 @@ it is disarmed, leaves GUIDED or enters the GCS failsafe (heartbeats from SYSID_
 for FS_GCS_TIMEOUT).
 
 This module is the endpoint: peers, I/O, the paced lock-step loop and message dispatch. The
-Copter rules live in :mod:`~aeroroof.mavlink.sitl_copter`, GUIDED targets in
-:mod:`~aeroroof.mavlink.sitl_guided`, per-peer streams and the parameter trickle in
-:mod:`~aeroroof.mavlink.sitl_streams`, the configuration in :mod:`~aeroroof.mavlink.sitl_config`.
+Copter rules live in :mod:`~aeroroof.mavlink.vehicle.copter`, GUIDED targets in
+:mod:`~aeroroof.mavlink.vehicle.guided`, per-peer streams and the parameter trickle in
+:mod:`~aeroroof.mavlink.vehicle.streams`, the configuration in
+:mod:`~aeroroof.mavlink.vehicle.config`.
 """
 
 from __future__ import annotations
@@ -35,13 +36,22 @@ from pathlib import Path
 from types import TracebackType
 
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
-from aeroroof.mavlink.ardupilot import VEHICLE_COMPONENT_ID, mavlink2
-from aeroroof.mavlink.channel import Channel
-from aeroroof.mavlink.params import ParamStore
-from aeroroof.mavlink.signing import SigningKey
-from aeroroof.mavlink.sitl_config import SitlConfig, SitlEvent
-from aeroroof.mavlink.sitl_copter import FORCE_MAGIC, SitlCopter
-from aeroroof.mavlink.sitl_streams import (
+from aeroroof.mavlink.link.ardupilot import VEHICLE_COMPONENT_ID, mavlink2
+from aeroroof.mavlink.link.channel import Channel
+from aeroroof.mavlink.link.signing import SigningKey
+from aeroroof.mavlink.link.tlog import TlogWriter
+from aeroroof.mavlink.link.transport import PeerKey, Transport, UdpTransport, open_transport
+from aeroroof.mavlink.link.url import LinkUrl
+from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
+from aeroroof.mavlink.vehicle.copter import FORCE_MAGIC, SitlCopter
+from aeroroof.mavlink.vehicle.messages import (
+    DEFAULT_INTERVALS_S,
+    Home,
+    NailerReport,
+    TelemetryBuilder,
+)
+from aeroroof.mavlink.vehicle.params import ParamStore
+from aeroroof.mavlink.vehicle.streams import (
     PARAMS_PER_TICK,
     Peer,
     due_stream_ids,
@@ -49,15 +59,6 @@ from aeroroof.mavlink.sitl_streams import (
     param_value_message,
     request_data_stream,
     set_message_interval,
-)
-from aeroroof.mavlink.tlog import TlogWriter
-from aeroroof.mavlink.transport import PeerKey, Transport, UdpTransport, open_transport
-from aeroroof.mavlink.url import LinkUrl
-from aeroroof.mavlink.vehicle_messages import (
-    DEFAULT_INTERVALS_S,
-    Home,
-    NailerReport,
-    TelemetryBuilder,
 )
 from aeroroof.units import MS_PER_S, US_PER_S
 
@@ -333,6 +334,15 @@ class SitlServer:
         self._send(peer, M.MAVLink_command_ack_message(command, result))
 
     def _command(self, peer: Peer, command: int, p: list[float]) -> None:
+        try:
+            result = self._dispatch(peer, command, p)
+        except (ValueError, OverflowError):
+            # A NaN or infinite parameter where an integer is meant (a mode, an id, a relay):
+            # refuse the command rather than let it end the serving thread.
+            result = M.MAV_RESULT_DENIED
+        self._ack(peer, command, result)
+
+    def _dispatch(self, peer: Peer, command: int, p: list[float]) -> int:
         copter = self.copter
         result = M.MAV_RESULT_UNSUPPORTED
         if command == M.MAV_CMD_COMPONENT_ARM_DISARM:
@@ -349,8 +359,7 @@ class SitlServer:
         elif command == M.MAV_CMD_DO_SET_RELAY:
             result = copter.relay(int(p[0]), p[1] >= 1.0)
         elif command == M.MAV_CMD_SET_MESSAGE_INTERVAL:
-            set_message_interval(peer, int(p[0]), p[1])
-            result = M.MAV_RESULT_ACCEPTED
+            result = set_message_interval(peer, int(p[0]), p[1])
         elif command == M.MAV_CMD_REQUEST_MESSAGE:
             msgs = self._tm.by_id(int(p[0]), copter.st, copter.failsafe, copter.report(),
                                   copter.relay_pin())  # fmt: skip
@@ -360,4 +369,4 @@ class SitlServer:
         elif command == M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES:
             self._send(peer, self._tm.autopilot_version())
             result = M.MAV_RESULT_ACCEPTED
-        self._ack(peer, command, result)
+        return result
