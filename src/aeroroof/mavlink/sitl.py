@@ -35,12 +35,7 @@ from pathlib import Path
 from types import TracebackType
 
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
-from aeroroof.mavlink.ardupilot import (
-    MS_PER_S,
-    US_PER_S,
-    VEHICLE_COMPONENT_ID,
-    mavlink2,
-)
+from aeroroof.mavlink.ardupilot import VEHICLE_COMPONENT_ID, mavlink2
 from aeroroof.mavlink.channel import Channel
 from aeroroof.mavlink.params import ParamStore
 from aeroroof.mavlink.signing import SigningKey
@@ -64,6 +59,7 @@ from aeroroof.mavlink.vehicle_messages import (
     NailerReport,
     TelemetryBuilder,
 )
+from aeroroof.units import MS_PER_S, US_PER_S
 
 # SitlConfig, SitlEvent and FORCE_MAGIC live beside this module; callers import them from here.
 __all__ = ["FORCE_MAGIC", "SitlConfig", "SitlEvent", "SitlServer"]
