@@ -12,6 +12,7 @@ from rich.console import Console
 from aeroroof import __version__
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
 from aeroroof.config.sim import BUNDLED_GAIN_SETS
+from aeroroof.extras import require_simulator
 
 __all__ = ["build_parser", "main"]
 
@@ -21,6 +22,8 @@ PROGRESS_STEP_S = 0.5
 """Sim time between progress-bar updates (s)."""
 PIPE_WIDTH = 160
 """Console width when stdout is not a terminal (characters)."""
+SIMULATOR_COMMANDS = frozenset({"simulate", "demo", "campaign", "sitl", "physics-server"})
+"""Subcommands that fly the simulator (the ``sim`` extra); the rest run on the core."""
 
 DESCRIPTION = """\
 aeroroof: plan, simulate and fly autonomous roof-nailing missions for a nailgun-equipped
@@ -244,6 +247,11 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _needs_simulator(args: argparse.Namespace) -> bool:
+    # ``sitl --vehicle kinematic`` serves a point-mass stand-in, which the core can run.
+    return args.command in SIMULATOR_COMMANDS and getattr(args, "vehicle", "sim") != "kinematic"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code (2 for bad input, with one message, no traceback)."""
     parser = build_parser()
@@ -256,6 +264,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     func: Callable[[argparse.Namespace, Console], int] = args.func
     try:
+        if _needs_simulator(args):
+            require_simulator()
         return func(args, console)
     except ConfigError as err:
         print(f"aeroroof {args.command}: error: {err}", file=sys.stderr)

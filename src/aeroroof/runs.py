@@ -14,7 +14,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -31,8 +31,10 @@ from aeroroof.executive.states import MissionState
 from aeroroof.guidance.export import plan_to_dict
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
-from aeroroof.sim.backend import SimAutopilot, SimNailer
-from aeroroof.sim.world import SimWorld
+
+if TYPE_CHECKING:  # the simulator is imported where it flies, so write_run needs only the core
+    from aeroroof.sim.backend import SimAutopilot
+    from aeroroof.sim.world import SimWorld
 
 __all__ = [
     "WIND_PRESETS",
@@ -249,6 +251,9 @@ def simulate_mission(
         the mission differ from them (a bias-corrected test); errors are measured against
         these. Default: the mission's nail points.
     """
+    from aeroroof.sim.backend import SimAutopilot, SimNailer
+    from aeroroof.sim.world import SimWorld
+
     plan = plan_mission(mission)
     wind = wind or WIND_PRESETS["calm"]
     world = SimWorld(mission, seed=seed, gains=gains, wind=wind)
