@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from aeroroof.config import load_mission
@@ -16,6 +16,10 @@ from aeroroof.guidance import (
     rest_to_rest_duration,
     solve_quintic,
 )
+
+QUINTIC_RESIDUAL_EPS = 64 * np.finfo(float).eps
+"""Residual of the quintic solve and evaluation per unit of the summed terms (a few eps per row
+of the 6x6 system and per Horner step, with margin)."""
 
 vec = st.lists(st.floats(-5, 5, allow_nan=False), min_size=3, max_size=3).map(np.array)
 
@@ -73,14 +77,20 @@ def test_profile_rejects_short_distance():
 
 
 @given(st.floats(-10, 10), st.floats(0.1, 20), vec, vec, vec, vec, vec, vec)
+@example(1.0, 0.109375, np.array([0.0, 0.0, 1.0]), *[np.zeros(3)] * 5)  # failed at 1e-9 alone
 def test_quintic_meets_six_boundary_conditions(t0, dur, p0, v0, a0, pf, vf, af):
     tf = t0 + dur
     c = solve_quintic(t0, tf, p0, v0, a0, pf, vf, af)
     for t, p, v, a in ((t0, p0, v0, a0), (tf, pf, vf, af)):
         scale = max(1.0, abs(t)) ** 5
-        np.testing.assert_allclose(poly_eval(c, t, 0), p, atol=1e-9 * scale)
-        np.testing.assert_allclose(poly_eval(c, t, 1), v, atol=1e-9 * scale)
-        np.testing.assert_allclose(poly_eval(c, t, 2), a, atol=1e-9 * scale)
+        for order, want in ((0, p), (1, v), (2, a)):
+            # A backward-stable solve leaves a residual of a few eps against the terms it sums,
+            # sum_k |c_k| |d^order t^k / dt^order|, which grow as 1 / dur^5 on short segments
+            # (0.11 s at t = 1 s: terms ~1e7, residual ~1e-9): allow that on top of 1e-9.
+            terms = poly_eval(np.abs(c), abs(t), order)
+            atol = 1e-9 * scale + QUINTIC_RESIDUAL_EPS * terms
+            err = np.abs(poly_eval(c, t, order) - want)
+            assert np.all(err <= atol), (order, t, err, atol)
 
 
 def test_quintic_matrix_is_the_papers():
