@@ -150,7 +150,7 @@ def _cmd_demo(args: argparse.Namespace, console: Console) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with all subcommands."""
+    """Build the argument parser with all subcommands."""
     parser = argparse.ArgumentParser(
         prog="aeroroof",
         description=DESCRIPTION,

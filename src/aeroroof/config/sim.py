@@ -235,7 +235,8 @@ class WindConfig(Frozen):
 
 
 class GroundEffectConfig(Frozen):
-    """Ground effect per rotor, Cheeseman & Bennett (1955), ARC R&M 3021:
+    """Ground effect per rotor, Cheeseman & Bennett (1955), ARC R&M 3021.
+
     T / T_inf = 1 / (1 - (R / 4 z)^2), z the distance from the rotor along its axis to the
     surface below it: the roof deck where the axis meets the deck, else the ground; the
     nearer surface (the stronger effect) wins. Derived from a method-of-images source model

@@ -161,7 +161,15 @@ class AbortHandler:
 
     # ----------------------------------------------------------------------------- holding
     def enter_hold(self, p_G: np.ndarray, purpose: HoldPurpose | None) -> None:
-        """ABORT_HOLD at ``p_G`` (G, m), shape (3,), where the abort retract ended."""
+        """Enter ABORT_HOLD where the abort retract ended.
+
+        Parameters
+        ----------
+        p_G : ndarray, shape (3,)
+            Where to hover: vehicle position in G (m).
+        purpose : HoldPurpose or None
+            What ends the hold (calm air, a good estimate, ...).
+        """
         self.hold_p = p_G
         self.hold_purpose = purpose
         self._calm_since = None

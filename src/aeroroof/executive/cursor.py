@@ -54,7 +54,7 @@ class Next:
 
 
 def state_of(seg: Segment) -> MissionState:
-    """The mission state that flies plan segment ``seg``."""
+    """Return the mission state that flies plan segment ``seg``."""
     return _STATE_OF_KIND[seg.kind]
 
 
@@ -114,7 +114,7 @@ class PlanCursor:
         return Setpoint(p, v, a, self.plan.yaw)
 
     def plan_setpoint(self, seg: Segment, tau: float) -> Setpoint:
-        """The plan's setpoint at plan time ``tau`` (s), which becomes :attr:`tau`."""
+        """Return the plan's setpoint at plan time ``tau`` (s), which becomes :attr:`tau`."""
         self.tau = tau
         return self.setpoint(seg, tau)
 
@@ -137,7 +137,30 @@ class PlanCursor:
         detail: str,
         nxt: Next,
     ) -> Setpoint:
-        """Begin a re-planned path from the estimated state; returns its first setpoint."""
+        """Begin a re-planned path from the estimated state.
+
+        Parameters
+        ----------
+        kind : SegmentKind
+            Kind of the path (retract, return, ...).
+        st : VehicleState
+            The autopilot's estimate, where the path starts.
+        target_G : ndarray, shape (3,)
+            Where the path ends, at rest: vehicle position in G (m).
+        state : MissionState
+            The state that flies the path.
+        reason : Reason
+            Why, for the transition record.
+        detail : str
+            Free text for the transition record.
+        nxt : Next
+            What follows when the path ends.
+
+        Returns
+        -------
+        Setpoint
+            The path's first setpoint.
+        """
         m = self.machine
         self.local = path_from_state(
             kind,
@@ -155,12 +178,26 @@ class PlanCursor:
         return self.setpoint(self.local, m.t)
 
     def local_end(self) -> np.ndarray:
-        """End position of the re-planned path under way (G, m), shape (3,)."""
+        """End position of the re-planned path under way.
+
+        Returns
+        -------
+        ndarray, shape (3,)
+            Vehicle position in G (m).
+        """
         assert self.local is not None
         return self.local.state(self.local.t_end)[0]
 
     def take_local(self) -> tuple[np.ndarray, Next]:
-        """End the finished re-planned path: its end position (G, m) and what follows."""
+        """End the finished re-planned path.
+
+        Returns
+        -------
+        end_G : ndarray, shape (3,)
+            Its end position: vehicle in G (m).
+        nxt : Next
+            What follows it.
+        """
         nxt = self.next
         assert self.local is not None and nxt is not None
         end = self.local_end()

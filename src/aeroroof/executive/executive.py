@@ -209,7 +209,7 @@ class NailingExecutive:
         return m.state
 
     def result(self) -> ExecutiveResult:
-        """The run so far as an :class:`ExecutiveResult`."""
+        """Return the run so far as an :class:`ExecutiveResult`."""
         m = self._machine
         if m.state is S.DONE:
             all_fired = len(self.fires) == len(self.index.nails)

@@ -102,7 +102,7 @@ def detect_fault(
     roof_normal_G: np.ndarray,
     gust_since: float | None,
 ) -> tuple[Fault | None, float | None]:
-    """The fault shown by one tick's readings, if any.
+    """Find the fault shown by one tick's readings, if any.
 
     Parameters
     ----------

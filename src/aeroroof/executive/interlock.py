@@ -71,6 +71,7 @@ class InterlockLimits:
     max_tilt: float
 
     def __post_init__(self) -> None:
+        """Check that both limits are positive."""
         if not self.hold_s > 0.0:
             raise ValueError(f"InterlockLimits.hold_s must be > 0 s, got {self.hold_s}")
         if not self.max_tilt > 0.0:

@@ -77,7 +77,21 @@ class NailLedger:
     def record_fire(
         self, nail: int, t: float, press_s: float, source: FireSource, p_G: np.ndarray
     ) -> None:
-        """Record a fire of ``nail`` at clock ``t`` (s) with the vehicle at ``p_G`` (G, m)."""
+        """Record a fire of ``nail``.
+
+        Parameters
+        ----------
+        nail : int
+            The nail, from 1.
+        t : float
+            Autopilot clock at the fire (s).
+        press_s : float
+            How long the tip had been pressed with the relay closed (s).
+        source : FireSource
+            What counted the fire (the executive's press count or the nailer's report).
+        p_G : ndarray, shape (3,)
+            Estimated vehicle position in G (m), copied.
+        """
         p = np.array(p_G, float)
         self.fires.append(NailFire(nail, t, press_s, self.attempts.get(nail, 0), source, p))
 

@@ -14,7 +14,20 @@ __all__ = ["in_plane", "tip_estimate_G", "tracking_error"]
 
 
 def in_plane(d_G: np.ndarray, n_G: np.ndarray) -> np.ndarray:
-    """The part of vector ``d_G`` (3,) in the plane with unit normal ``n_G`` (3,)."""
+    """Project a vector onto a plane.
+
+    Parameters
+    ----------
+    d_G : ndarray, shape (3,)
+        The vector, in G (any unit).
+    n_G : ndarray, shape (3,)
+        Unit normal of the plane, in G.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The part of ``d_G`` in the plane (unit of ``d_G``).
+    """
     d, n = np.asarray(d_G, float), np.asarray(n_G, float)
     return d - float(d @ n) * n
 
@@ -22,11 +35,23 @@ def in_plane(d_G: np.ndarray, n_G: np.ndarray) -> np.ndarray:
 def tracking_error(
     sp: Setpoint, est: VehicleState, roof_normal_G: np.ndarray | None = None
 ) -> tuple[float, float]:
-    """Position (m) and velocity (m/s) error norms between setpoint and estimate.
+    """Position and velocity error norms between setpoint and estimate.
 
-    With ``roof_normal_G`` (unit, (3,)) only the components in the roof plane count: near
-    the roof the error along the normal is the intended pressing offset or the contact
-    stopping the vehicle, not a disturbance.
+    Parameters
+    ----------
+    sp : Setpoint
+        The setpoint flown.
+    est : VehicleState
+        The autopilot's estimate.
+    roof_normal_G : ndarray, shape (3,), optional
+        Unit roof normal in G. With it only the components in the roof plane count: near
+        the roof the error along the normal is the intended pressing offset or the contact
+        stopping the vehicle, not a disturbance.
+
+    Returns
+    -------
+    e_p, e_v : float
+        Position error (m) and velocity error (m/s).
     """
     ep = np.asarray(sp.p_G, float) - np.asarray(est.p_G, float)
     ev = np.asarray(sp.v_G, float) - np.asarray(est.v_G, float)
@@ -36,10 +61,22 @@ def tracking_error(
 
 
 def tip_estimate_G(est: VehicleState, p_tip_V: np.ndarray) -> np.ndarray:
-    """Tooltip position in G (m) from the estimated pose: ``p_G + R_V2G(euler) p_tip_V``.
+    """Tooltip position from the estimated pose: ``p_G + R_V2G(euler) p_tip_V``.
 
     This is the pose estimate carried to the tip through the tool geometry, not a tip sensor:
     rotating about the pressed tip does not move it, translating the vehicle does.
+
+    Parameters
+    ----------
+    est : VehicleState
+        Estimated pose (position in G, ZYX Euler angles).
+    p_tip_V : ndarray, shape (3,)
+        Tooltip in the vehicle frame V (m).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Estimated tooltip position in G, NED (m).
     """
     yaw, pitch, roll = (float(a) for a in est.euler)
     return np.asarray(est.p_G, float) + matrix_from_euler_zyx(yaw, pitch, roll) @ np.asarray(

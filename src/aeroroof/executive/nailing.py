@@ -164,7 +164,10 @@ class NailSteps:
         return m.relay_closed and m.press_nail == nail
 
     def nailer_fired(self, st: VehicleState, detail: str) -> Setpoint | None:
-        """The nailer reported a fire the count did not complete: never arm the nail again."""
+        """Handle a fire the nailer reported but the press count did not complete.
+
+        The nail is recorded as fired and never armed again.
+        """
         i = self.machine.nail
         assert i is not None
         self.ledger.blocked.add(i)

@@ -115,22 +115,27 @@ def path_from_state(
     t_min: float,
     nail: int | None = None,
 ) -> Segment:
-    """A quintic from the vehicle's state at ``t0`` to rest at ``pf_G``.
+    """Plan a quintic from the vehicle's state at ``t0`` to rest at ``pf_G``.
 
     Parameters
     ----------
-    kind
+    kind : SegmentKind
         Segment kind (for the record).
-    t0
+    t0 : float
         Start time on the autopilot clock (s).
     p0_G, v0_G : ndarray, shape (3,)
         Estimated position (m) and velocity (m/s) in G, NED; the acceleration starts at zero.
     pf_G : ndarray, shape (3,)
-        Target position (m).
-    v_max, a_max, t_min
+        Target position in G (m).
+    v_max, a_max, t_min : float
         Speed (m/s) and acceleration (m/s^2) limits and shortest duration (s).
-    nail
+    nail : int, optional
         Nail concerned, if any.
+
+    Returns
+    -------
+    Segment
+        One quintic piece from ``t0`` on the autopilot clock.
     """
     return quintic_segment(
         kind,
@@ -147,9 +152,22 @@ def path_from_state(
 
 
 def stop_point(p_G: np.ndarray, v_G: np.ndarray, a_max: float) -> np.ndarray:
-    """Where a vehicle at ``p_G`` (m) moving at ``v_G`` (m/s) stops braking at ``a_max`` (m/s^2).
+    """Where a vehicle stops when it brakes at constant deceleration: ``p + v |v| / (2 a_max)``.
 
-    ``p + v |v| / (2 a_max)``, shape (3,).
+    Parameters
+    ----------
+    p_G : ndarray, shape (3,)
+        Position in G (m).
+    v_G : ndarray, shape (3,)
+        Velocity in G (m/s).
+    a_max : float
+        Braking deceleration (m/s^2), positive.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Stop point in G (m); ``p_G`` itself when the stopping distance is below
+        :data:`MIN_STOP_DISTANCE_M`.
     """
     p, v = np.asarray(p_G, float), np.asarray(v_G, float)
     speed = float(np.linalg.norm(v))

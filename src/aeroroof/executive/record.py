@@ -115,6 +115,7 @@ class TelemetryRecorder:
         self._rows: list[tuple[Any, ...]] = []
 
     def __len__(self) -> int:
+        """Rows recorded so far."""
         return len(self._rows)
 
     def add(
@@ -163,7 +164,14 @@ class TelemetryRecorder:
         )
 
     def columns(self) -> dict[str, np.ndarray]:
-        """The rows as flat column arrays, keyed by :data:`TELEMETRY_COLUMNS`."""
+        """Return the rows as flat column arrays.
+
+        Returns
+        -------
+        dict of str to ndarray, each shape (n,)
+            Keyed by :data:`TELEMETRY_COLUMNS` (which gives each column's unit, frame and
+            kind), one entry per row.
+        """
         n = len(self._rows)
         cols = list(zip(*self._rows, strict=True)) if n else [() for _ in TELEMETRY_COLUMNS]
         out: dict[str, np.ndarray] = {}
@@ -236,7 +244,7 @@ class ExecutiveResult:
         return self.t_end - self.t_start
 
     def states_visited(self) -> tuple[MissionState, ...]:
-        """The sequence of states entered (the first state, then each transition's target)."""
+        """Return the states entered: the first state, then each transition's target."""
         if not self.transitions:
             return (self.final_state,)
         seq = [self.transitions[0].from_state]
@@ -248,7 +256,14 @@ class ExecutiveResult:
         return tuple(tr.reason for tr in self.transitions)
 
     def telemetry_columns(self) -> dict[str, np.ndarray]:
-        """Per-tick telemetry as flat columns (see :data:`TELEMETRY_COLUMNS`), each shape (n,)."""
+        """Return the per-tick telemetry as flat columns (copies).
+
+        Returns
+        -------
+        dict of str to ndarray, each shape (n,)
+            Keyed by :data:`TELEMETRY_COLUMNS` (which gives each column's unit, frame and
+            kind), one entry per executive tick.
+        """
         return {k: v.copy() for k, v in self._columns.items()}
 
     def events(self) -> list[dict[str, Any]]:

@@ -28,7 +28,21 @@ _NAILED_KINDS = (SegmentKind.APPROACH, SegmentKind.RETRACT)
 
 
 def sample_times(plan: MissionPlan, rate_hz: float) -> np.ndarray:
-    """Uniform sample times (s) from 0 to the end of the plan inclusive at ``rate_hz``."""
+    """Uniform sample times from 0 to the end of the plan inclusive.
+
+    Parameters
+    ----------
+    plan : MissionPlan
+        The plan.
+    rate_hz : float
+        Sample rate (Hz), positive.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Times (s) at ``1 / rate_hz`` spacing, with the plan's end appended when the grid
+        misses it.
+    """
     if rate_hz <= 0:
         raise ValueError(f"rate_hz must be positive, got {rate_hz}")
     n = int(np.floor(plan.duration * rate_hz + 1e-9)) + 1

@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from aeroroof.config.models import MissionConfig
 from aeroroof.geometry.roof import T_R2G_from_roof, nail_points_R
@@ -69,7 +70,21 @@ class NailWindow:
 
 @dataclass(frozen=True)
 class TrajectorySamples:
-    """The plan sampled at times ``t`` (n,): vehicle state in G and the tooltip in G and R."""
+    """The plan sampled at n times: vehicle state in G and the tooltip in G and R.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    p, v, a : ndarray, shape (n, 3)
+        Vehicle position (m), velocity (m/s) and acceleration (m/s^2) in G.
+    yaw : ndarray, shape (n,)
+        Vehicle yaw (rad), the hover attitude's.
+    p_tip_G, p_tip_R : ndarray, shape (n, 3)
+        Planned tooltip position in G and in R (m).
+    segment_index : ndarray of int, shape (n,)
+        Index into :attr:`MissionPlan.segments` of the segment active at each time.
+    """
 
     t: np.ndarray
     p: np.ndarray
@@ -82,7 +97,25 @@ class TrajectorySamples:
 
 
 class MissionPlan:
-    """Ordered segments, nail windows and the frames they were planned with."""
+    """Ordered segments, nail windows and the frames they were planned with.
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        The mission planned.
+    segments : list of Segment
+        The segments in time order, tiling [0, duration].
+    windows : list of NailWindow
+        One per nail, in nail order.
+    T_R2G : Transform
+        Roof frame R to ground frame G.
+    R_V2G : ndarray, shape (3, 3)
+        Hover attitude: vehicle frame V to G.
+    p_tip_V : ndarray, shape (3,)
+        Tooltip in V (m).
+    yaw : float
+        Hover yaw (rad).
+    """
 
     def __init__(
         self,
@@ -130,20 +163,53 @@ class MissionPlan:
         return (t1 - t0) / max(1, self.nail_count)
 
     def tip_from_vehicle(self, p_G: np.ndarray) -> np.ndarray:
-        """Planned tooltip position in G for vehicle positions p_G, shape (3,) or (n, 3)."""
+        """Planned tooltip position for vehicle positions, under the hover attitude.
+
+        Parameters
+        ----------
+        p_G : ndarray, shape (3,) or (n, 3)
+            Vehicle positions in G (m).
+
+        Returns
+        -------
+        ndarray, shape of ``p_G``
+            Tooltip positions in G (m).
+        """
         return np.asarray(p_G, float) + self._tip_offset_G
 
     def vehicle_from_tip(self, p_tip_G: np.ndarray) -> np.ndarray:
-        """Vehicle position for a tooltip position in G, under the hover attitude."""
+        """Vehicle position that puts the tooltip at ``p_tip_G``, under the hover attitude.
+
+        Parameters
+        ----------
+        p_tip_G : ndarray, shape (3,) or (n, 3)
+            Tooltip positions in G (m).
+
+        Returns
+        -------
+        ndarray, shape of ``p_tip_G``
+            Vehicle positions in G (m).
+        """
         return np.asarray(p_tip_G, float) - self._tip_offset_G
 
     def segment_at(self, t: float) -> Segment:
-        """The segment active at time t (the last one after the end)."""
+        """Return the segment active at time ``t`` (s): the first before 0, the last after."""
         k = int(np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, None))
         return self.segments[self._seg_of_piece[k]]
 
-    def sample(self, t: np.ndarray | float) -> TrajectorySamples:
-        """Sample the plan at times t (s), scalar or shape (n,); held at the ends."""
+    def sample(self, t: npt.ArrayLike) -> TrajectorySamples:
+        """Sample the plan, held at its ends.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (n,)
+            Times (s), in any order.
+
+        Returns
+        -------
+        TrajectorySamples
+            The samples in the order of ``t`` (n = 1 for a scalar).
+        """
         t = np.atleast_1d(np.asarray(t, float))
         order = None if np.all(np.diff(t) >= 0) else np.argsort(t, kind="stable")
         ts = t if order is None else t[order]

@@ -34,6 +34,7 @@ class ConstantVelocityProfile:
     delta_s: float
 
     def __post_init__(self) -> None:
+        """Check the limits, and that ``delta_s`` covers the acceleration phase."""
         if self.v_f <= 0 or self.a_max <= 0:
             raise ValueError(f"need v_f > 0 and a_max > 0, got v_f={self.v_f}, a_max={self.a_max}")
         if self.delta_s < self.s1:
@@ -84,9 +85,14 @@ class ConstantVelocityProfile:
         return 0.5 * (lo + hi)
 
     def pieces(self) -> list[tuple[float, float, np.ndarray]]:
-        """The profile as polynomial pieces ``(t_start, t_end, coeffs)``.
+        """Return the profile as polynomial pieces.
 
-        ``coeffs`` has shape (6,): the coefficients of s in the local time ``t - t_start``.
+        Returns
+        -------
+        list of (t_start, t_end, coeffs)
+            Profile times (s) of each piece and ``coeffs``, shape (6,): the coefficients of
+            s (m) in the local time ``t - t_start``. The acceleration piece, then the cruise
+            piece when there is one.
         """
         acc = np.array([0.0, 0.0, 0.0, self.b3, self.b4, 0.0])
         cruise = np.array([self.s1, self.v_f, 0.0, 0.0, 0.0, 0.0])
@@ -96,18 +102,51 @@ class ConstantVelocityProfile:
         return out
 
     def s(self, t: np.ndarray | float) -> np.ndarray:
-        """Distance s(t) (m); t clipped to [0, t_f]."""
+        """Distance along the profile.
+
+        Parameters
+        ----------
+        t : float or ndarray, shape (n,)
+            Profile time (s), clipped to [0, t_f].
+
+        Returns
+        -------
+        ndarray, shape () or (n,)
+            s(t) (m).
+        """
         t = np.clip(np.asarray(t, float), 0.0, self.t_f)
         return np.where(
             t <= self.t1, self.b3 * t**3 + self.b4 * t**4, self.s1 + self.v_f * (t - self.t1)
         )
 
     def s_dot(self, t: np.ndarray | float) -> np.ndarray:
-        """Speed s'(t) (m/s); t clipped to [0, t_f]."""
+        """Speed along the profile.
+
+        Parameters
+        ----------
+        t : float or ndarray, shape (n,)
+            Profile time (s), clipped to [0, t_f].
+
+        Returns
+        -------
+        ndarray, shape () or (n,)
+            s'(t) (m/s).
+        """
         t = np.clip(np.asarray(t, float), 0.0, self.t_f)
         return np.where(t <= self.t1, 3 * self.b3 * t**2 + 4 * self.b4 * t**3, self.v_f)
 
     def s_ddot(self, t: np.ndarray | float) -> np.ndarray:
-        """Acceleration s''(t) (m/s^2); t clipped to [0, t_f]."""
+        """Acceleration along the profile.
+
+        Parameters
+        ----------
+        t : float or ndarray, shape (n,)
+            Profile time (s), clipped to [0, t_f].
+
+        Returns
+        -------
+        ndarray, shape () or (n,)
+            s''(t) (m/s^2).
+        """
         t = np.clip(np.asarray(t, float), 0.0, self.t_f)
         return np.where(t <= self.t1, 6 * self.b3 * t + 12 * self.b4 * t**2, 0.0)

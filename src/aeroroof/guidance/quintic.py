@@ -35,7 +35,19 @@ PEAK_ACCEL_FACTOR = 10.0 / math.sqrt(3.0)
 
 
 def quintic_matrix(t0: float, tf: float) -> np.ndarray:
-    """The paper's 6x6 matrix mapping coefficients a_0..a_5 to [r, r', r''] at t0 and tf."""
+    """Build the paper's 6x6 matrix mapping coefficients a_0..a_5 to [r, r', r''] at t0, tf.
+
+    Parameters
+    ----------
+    t0, tf : float
+        Boundary times (s).
+
+    Returns
+    -------
+    ndarray, shape (6, 6)
+        Rows: position, velocity, acceleration at ``t0``, then the same at ``tf``; column j
+        multiplies a_j (the time variable is t itself, not t - t0).
+    """
     rows = []
     for t in (t0, tf):
         rows.append([1.0, t, t**2, t**3, t**4, t**5])
@@ -75,9 +87,22 @@ def solve_quintic(
 
 
 def poly_eval(coeffs: np.ndarray, t: np.ndarray | float, order: int = 0) -> np.ndarray:
-    """Evaluate a polynomial (coefficients shape (6, d)) or its derivative of ``order``.
+    """Evaluate a polynomial per axis, or its derivative of ``order``.
 
-    ``t`` is a scalar or shape (n,); the result is shape (d,) or (n, d).
+    Parameters
+    ----------
+    coeffs : ndarray, shape (k, d)
+        Row j holds the coefficient of t^j for each of the d axes (k = 6 for a quintic);
+        units: m/s^j for positions in m.
+    t : float or ndarray, shape (n,)
+        Times (s), in the time variable of ``coeffs``.
+    order : int
+        0 for the value, 1 for the first derivative (m/s), 2 for the second (m/s^2).
+
+    Returns
+    -------
+    ndarray, shape (d,) or (n, d)
+        The value or derivative at each time: shape (d,) for a scalar ``t``.
     """
     c = np.asarray(coeffs, dtype=float)
     for _ in range(order):
@@ -93,6 +118,22 @@ def rest_to_rest_duration(distance: float, v_max: float, a_max: float, t_min: fl
     """Shortest rest-to-rest quintic duration (s) meeting ``v_max`` and ``a_max``.
 
     ``T = max(t_min, 15 D / (8 v_max), sqrt(10 D / (sqrt(3) a_max)))`` for distance D (m).
+
+    Parameters
+    ----------
+    distance : float
+        Distance D between the end points (m); its sign is ignored.
+    v_max : float
+        Speed limit (m/s), positive.
+    a_max : float
+        Acceleration limit (m/s^2), positive.
+    t_min : float
+        Shortest allowed duration (s).
+
+    Returns
+    -------
+    float
+        The duration T (s).
     """
     if v_max <= 0 or a_max <= 0:
         raise ValueError(f"limits must be positive, got v_max={v_max}, a_max={a_max}")
@@ -118,7 +159,36 @@ def quintic_duration(
 
     Starts at the rest-to-rest estimate and grows it by ``growth`` until the speed and
     acceleration norms sampled at ``samples`` points are within the limits (or the limits at
-    the boundaries themselves, which no duration can lower). Raises if ``t_cap`` is reached.
+    the boundaries themselves, which no duration can lower).
+
+    Parameters
+    ----------
+    p0, v0, a0 : ndarray, shape (d,)
+        Position (m), velocity (m/s) and acceleration (m/s^2) at the start.
+    pf, vf, af : ndarray, shape (d,)
+        The same at the end.
+    v_max : float
+        Limit on the speed (norm of the velocity, m/s).
+    a_max : float
+        Limit on the norm of the acceleration (m/s^2).
+    t_min : float
+        Shortest allowed duration (s).
+    samples : int
+        Points, evenly spaced in time, at which the limits are checked.
+    growth : float
+        Factor by which the duration grows per try (> 1).
+    t_cap : float
+        Longest duration tried (s).
+
+    Returns
+    -------
+    float
+        The duration (s).
+
+    Raises
+    ------
+    ValueError
+        When no duration up to ``t_cap`` meets the limits.
     """
     p0, pf = np.asarray(p0, float), np.asarray(pf, float)
     v_lim = max(v_max, float(np.linalg.norm(v0)), float(np.linalg.norm(vf))) * (1 + 1e-9)

@@ -42,7 +42,20 @@ class Piece:
     coeffs: np.ndarray
 
     def eval(self, t: float, order: int = 0) -> np.ndarray:
-        """Position (order 0), velocity (1) or acceleration (2) at mission time t, shape (3,)."""
+        """Position (order 0), velocity (1) or acceleration (2) in G at mission time ``t``.
+
+        Parameters
+        ----------
+        t : float
+            Mission time (s).
+        order : int
+            0: position (m), 1: velocity (m/s), 2: acceleration (m/s^2).
+
+        Returns
+        -------
+        ndarray, shape (3,)
+            The vector in G.
+        """
         return poly_eval(self.coeffs, t - self.t_start, order)
 
 
@@ -71,7 +84,14 @@ class Segment:
         return self.t_end - self.t_start
 
     def state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Position (m), velocity (m/s), acceleration (m/s^2) in G at time t, each (3,)."""
+        """Position, velocity and acceleration in G at mission time ``t`` (s).
+
+        Returns
+        -------
+        p, v, a : ndarray, shape (3,)
+            Position (m), velocity (m/s) and acceleration (m/s^2) in G; after the end, the
+            last piece's polynomial continued.
+        """
         piece = self.pieces[-1]
         for pc in self.pieces:
             if t <= pc.t_end:
@@ -108,10 +128,33 @@ def quintic_segment(
     v0: np.ndarray | None = None,
     a0: np.ndarray | None = None,
 ) -> Segment:
-    """A quintic from ``(p0, v0, a0)`` at ``t0`` to rest at ``pf``, within the limits.
+    """Build a quintic from ``(p0, v0, a0)`` at ``t0`` to rest at ``pf``, within the limits.
 
-    ``v0`` and ``a0`` default to zero (rest to rest); the duration follows
-    :func:`aeroroof.guidance.quintic.quintic_duration`.
+    The duration follows :func:`aeroroof.guidance.quintic.quintic_duration`.
+
+    Parameters
+    ----------
+    kind : SegmentKind
+        What the segment is for.
+    t0 : float
+        Start time (s).
+    p0, pf : ndarray, shape (3,)
+        Start and end positions of the vehicle in G (m).
+    v_max : float
+        Speed limit (m/s).
+    a_max : float
+        Acceleration limit (m/s^2).
+    t_min : float
+        Shortest duration (s).
+    nail : int, optional
+        The nail (from 1) the segment belongs to.
+    v0, a0 : ndarray, shape (3,), optional
+        Velocity (m/s) and acceleration (m/s^2) in G at the start; zero (rest) by default.
+
+    Returns
+    -------
+    Segment
+        One quintic piece from ``t0``, ending at rest at ``pf``.
     """
     z = np.zeros(3)
     v0 = z if v0 is None else np.asarray(v0, float)
@@ -122,7 +165,22 @@ def quintic_segment(
 
 
 def hold_segment(t0: float, p: np.ndarray, duration: float) -> Segment:
-    """Hover at ``p`` (m, G) for ``duration`` (s)."""
+    """Build a hover at ``p`` from ``t0`` for ``duration``.
+
+    Parameters
+    ----------
+    t0 : float
+        Start time (s).
+    p : ndarray, shape (3,)
+        Vehicle position in G (m).
+    duration : float
+        Hold time (s).
+
+    Returns
+    -------
+    Segment
+        A :attr:`SegmentKind.HOLD` segment with one constant piece.
+    """
     c = np.zeros((6, 3))
     c[0] = p
     return Segment(SegmentKind.HOLD, (Piece(t0, t0 + duration, c),))
@@ -137,9 +195,30 @@ def line_segment(
     profile_a_max: float,
     nail: int | None = None,
 ) -> Segment:
-    """The constant-velocity-from-rest profile projected from ``p_a`` to ``p_b`` (m, G).
+    """Project the constant-velocity-from-rest profile on the line from ``p_a`` to ``p_b``.
 
     ``r(t) = (p_b - p_a) / |p_b - p_a| s(t) + p_a`` (paper eq. for the 3D projection).
+
+    Parameters
+    ----------
+    kind : SegmentKind
+        What the segment is for (the approach).
+    t0 : float
+        Start time (s).
+    p_a, p_b : ndarray, shape (3,)
+        Start and end positions of the vehicle in G (m), distinct.
+    profile_v_f : float
+        Cruise (nailing) speed v_f (m/s).
+    profile_a_max : float
+        Peak acceleration of the profile (m/s^2).
+    nail : int, optional
+        The nail (from 1) the segment belongs to.
+
+    Returns
+    -------
+    Segment
+        The acceleration piece and, when the line is longer than ``s1(t1)``, the cruise piece,
+        with the profile attached.
     """
     p_a, p_b = np.asarray(p_a, float), np.asarray(p_b, float)
     dist = float(np.linalg.norm(p_b - p_a))

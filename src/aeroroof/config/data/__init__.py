@@ -1,0 +1,1 @@
+"""Bundled mission files: ``paper_default.yaml``, the paper's setup."""
