@@ -56,6 +56,7 @@ def assert_same(a: dict[str, pd.DataFrame], b: dict[str, pd.DataFrame]) -> None:
         pd.testing.assert_frame_equal(a[name], b[name], check_exact=True)
 
 
+@pytest.mark.slow  # multi-flight campaign
 def test_reference_is_complete_and_corrected(reference):
     nails = reference["nails"]
     assert len(reference["flights"]) == 8 and len(nails) == 8
@@ -78,11 +79,13 @@ def test_reference_is_complete_and_corrected(reference):
     )
 
 
+@pytest.mark.slow  # multi-flight campaign
 def test_two_workers_give_identical_tables(campaign_file, reference, tmp_path):
     spec, mission = load_campaign(campaign_file)
     assert_same(tables_from_records(run_campaign(spec, tmp_path, mission, workers=2)), reference)
 
 
+@pytest.mark.slow  # multi-flight campaign
 def test_ray_local_gives_identical_tables(campaign_file, reference, tmp_path):
     pytest.importorskip("ray", reason="the ray extra is part of the test install")
     spec, mission = load_campaign(campaign_file)
@@ -90,6 +93,7 @@ def test_ray_local_gives_identical_tables(campaign_file, reference, tmp_path):
     assert_same(tables_from_records(recs), reference)
 
 
+@pytest.mark.slow  # multi-flight campaign
 def test_killed_campaign_resumes_to_the_same_tables(campaign_file, reference, tmp_path):
     out = tmp_path / "c"
     cmd = [EXE, "campaign", str(campaign_file), "-o", str(out), "--workers", "1"]
@@ -114,6 +118,7 @@ def test_killed_campaign_resumes_to_the_same_tables(campaign_file, reference, tm
     assert (out / "plots" / "errors_per_slope.png").read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.slow  # multi-flight campaign
 def test_finish_writes_tables_and_plots(reference, campaign_file, tmp_path):
     spec, mission = load_campaign(campaign_file)
     recs = run_campaign(spec, tmp_path, mission, workers=1)  # nothing new to fly: resumes

@@ -93,6 +93,7 @@ class Attacker:
         self.t.close()
 
 
+@pytest.mark.slow  # a take-off and hover over UDP at real time, per key
 @pytest.mark.parametrize("attacker_key", [None, SigningKey(b"\x01" * 32, "wrong")],
                          ids=["no-key", "wrong-key"])  # fmt: skip
 def test_unsigned_and_wrong_key_clients_are_ignored(

@@ -40,6 +40,7 @@ def run_dir(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow  # closed-loop flight (the run_dir fixture)
 def test_nails_csv_contract(run_dir):
     with (run_dir / "nails.csv").open() as f:
         rows = list(csv.reader(f))
@@ -55,6 +56,7 @@ def test_nails_csv_contract(run_dir):
         assert abs(x_d - x_a) < 0.05 and abs(y_d - y_a) < 0.02
 
 
+@pytest.mark.slow  # closed-loop flight (the run_dir fixture)
 def test_summary_and_telemetry(run_dir):
     s = json.loads((run_dir / "summary.json").read_text())
     assert s["nails_attempted"] == 4 and s["nails_deployed"] == 4
@@ -74,6 +76,7 @@ def test_summary_and_telemetry(run_dir):
         assert (run_dir / name).read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.slow  # closed-loop flight (the run_dir fixture)
 def test_report_of_a_simulated_run(run_dir, tmp_path):
     html = tmp_path / "r.html"
     r = subprocess.run([EXE, "report", str(run_dir), "-o", str(html)], capture_output=True,
@@ -83,6 +86,7 @@ def test_report_of_a_simulated_run(run_dir, tmp_path):
     assert text.count("data:image/png;base64,") >= 3 and "http://" not in text
 
 
+@pytest.mark.slow  # two closed-loop flights
 def test_same_seed_same_result():
     m = load_mission(slope_deg=0.0)
     a = simulate_mission(m, seed=7, wind=parse_wind("2,90,0.3"))

@@ -194,6 +194,7 @@ def test_retract_starts_from_the_actual_state(slope_deg: float) -> None:
         assert np.linalg.norm(sp_a[seg], axis=1).max() <= g.transfer_a_max_m_s2 * (1 + 1e-6)
 
 
+@pytest.mark.slow  # two flights
 def test_same_seed_same_result() -> None:
     a, b = fly(FAULT_SLOPE_DEG), fly(FAULT_SLOPE_DEG)
     ca, cb = a.result.telemetry_columns(), b.result.telemetry_columns()
@@ -202,6 +203,7 @@ def test_same_seed_same_result() -> None:
     assert a.result.events() == b.result.events()
 
 
+@pytest.mark.slow  # two flights
 def test_result_hardly_changes_when_the_executive_rate_doubles() -> None:
     a = nominal(FAULT_SLOPE_DEG).result
     b = fly(FAULT_SLOPE_DEG, exec_hz=200.0).result
