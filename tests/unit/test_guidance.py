@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from aeroroof.config import load_mission
@@ -16,6 +16,9 @@ from aeroroof.guidance import (
     rest_to_rest_duration,
     solve_quintic,
 )
+
+"""Residual of the quintic solve and evaluation per unit of the summed terms (a few eps per row
+of the 6x6 system and per Horner step, with margin)."""
 
 vec = st.lists(st.floats(-5, 5, allow_nan=False), min_size=3, max_size=3).map(np.array)
 
@@ -73,6 +76,7 @@ def test_profile_rejects_short_distance():
 
 
 @given(st.floats(-10, 10), st.floats(0.1, 20), vec, vec, vec, vec, vec, vec)
+@example(1.0, 0.109375, np.array([0.0, 0.0, 1.0]), *[np.zeros(3)] * 5)  # failed at 1e-9 alone
 def test_quintic_meets_six_boundary_conditions(t0, dur, p0, v0, a0, pf, vf, af):
     tf = t0 + dur
     c = solve_quintic(t0, tf, p0, v0, a0, pf, vf, af)
