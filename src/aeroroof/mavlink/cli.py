@@ -190,7 +190,7 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from pydantic import ValidationError
 
     from aeroroof.config.loader import format_validation_error
-    from aeroroof.flight.record import TLOG_NAME, RelayKind, write_run
+    from aeroroof.flight.record import TLOG_NAME, RelayKind, RunFile, write_run
     from aeroroof.mavlink.ground.config import GcsConfig, LinkLossAction
     from aeroroof.mavlink.ground.fly import fly_mission
     from aeroroof.mavlink.link.url import parse_url
@@ -231,7 +231,7 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     paths = write_run(run, out, plots=not args.no_plot)
     from aeroroof.flight.summary_table import print_run_summary
 
-    print_run_summary(json.loads(paths["summary"].read_text()), run.nails, console)
+    print_run_summary(json.loads(paths[RunFile.SUMMARY].read_text()), run.nails, console)
     fired = sum(n.fired for n in run.nails)
     console.print(
         f"aeroroof fly: {fired}/{len(run.nails)} nails, final state "
