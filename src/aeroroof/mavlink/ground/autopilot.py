@@ -33,6 +33,7 @@ from types import TracebackType
 import numpy as np
 
 from aeroroof.config.loader import ConfigError
+from aeroroof.flight.events import LinkEventKind
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 from aeroroof.mavlink.ground.clock import VehicleClock
 from aeroroof.mavlink.ground.commands import (
@@ -137,7 +138,7 @@ class MavlinkAutopilot:
                 self._lock.wait(min(left, cfg.command_timeout_s))
                 self._request_streams()
             self._connected = True
-        self._event("connected", f"system {self.target_system} over {self.url}")
+        self._event(LinkEventKind.CONNECTED, f"system {self.target_system} over {self.url}")
         return self
 
     def _request_streams(self) -> None:
@@ -212,7 +213,7 @@ class MavlinkAutopilot:
             for listener in self._named_listeners:
                 listener(name, msg.time_boot_ms / MS_PER_S, int(msg.value))
         elif kind == "STATUSTEXT":
-            self._event("statustext", str(msg.text).rstrip("\x00"))
+            self._event(LinkEventKind.STATUSTEXT, str(msg.text).rstrip("\x00"))
 
     def _watch_link(self, now: float) -> None:
         if not self._connected:
@@ -224,7 +225,7 @@ class MavlinkAutopilot:
                 loss.latch(now)
                 self._clock.floor = self._vehicle_now(now)
                 self._lock.notify_all()
-            self._event("link_lost", f"no HEARTBEAT/position for {silent:.3f} s")
+            self._event(LinkEventKind.LINK_LOST, f"no HEARTBEAT/position for {silent:.3f} s")
             for handler in self._loss_handlers:
                 handler()
             self._set_mode_nowait(FlightMode.BRAKE)
@@ -236,10 +237,10 @@ class MavlinkAutopilot:
             return
         mode, first = due
         if first:
-            self._event("command", f"link loss: {mode.value}")
+            self._event(LinkEventKind.COMMAND, f"link loss: {mode.value}")
         self._set_mode_nowait(mode)
 
-    def _event(self, kind: str, detail: str) -> None:
+    def _event(self, kind: LinkEventKind, detail: str) -> None:
         self.events.append(LinkEvent(time.monotonic(), self.time_s(), kind, detail))
 
     # ------------------------------------------------------------------ sending
@@ -272,9 +273,9 @@ class MavlinkAutopilot:
             self._command_nowait(command, *params, confirmation=attempt)
             result = self._acks.wait(command, cfg.command_timeout_s)
             if result is not None:
-                self._event("command", f"{command} -> {result}")
+                self._event(LinkEventKind.COMMAND, f"{command} -> {result}")
                 return result
-        self._event("command", f"{command}: no COMMAND_ACK")
+        self._event(LinkEventKind.COMMAND, f"{command}: no COMMAND_ACK")
         return None
 
     def set_relay(self, instance: int, closed: bool) -> None:

@@ -20,6 +20,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from aeroroof.flight.events import LinkEventKind
 from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.ground.config import GcsConfig, LinkLossAction
 from aeroroof.mavlink.link.ardupilot import mavlink2
@@ -47,15 +48,15 @@ class LinkEvent:
         ``time.monotonic()`` at the event (s).
     vehicle_s : float
         Vehicle clock at the event (s, extrapolated while the link is down).
-    kind : str
-        ``connected``, ``link_lost``, ``link_back``, ``command``, ``statustext``.
+    kind : LinkEventKind
+        What happened; the same closed set as a ``link`` row of events.jsonl.
     detail : str
         Human-readable detail.
     """
 
     wall_s: float
     vehicle_s: float
-    kind: str
+    kind: LinkEventKind
     detail: str = ""
 
 
