@@ -184,9 +184,10 @@ class MavlinkAutopilot:
 
     # ------------------------------------------------------------------ receive thread
     def _handle(self, msg: mavlink2.MAVLink_message) -> None:
-        kind = msg.get_type()
+        # Dispatch on the dialect's message classes (what the channel decodes into; each
+        # declares its fields), not on get_type() strings, so every field read is typed.
         src = msg.get_srcSystem()
-        if kind == "HEARTBEAT":
+        if isinstance(msg, mavlink2.MAVLink_heartbeat_message):
             if msg.type == mavlink2.MAV_TYPE_GCS or msg.autopilot == mavlink2.MAV_AUTOPILOT_INVALID:
                 return
             if self.target_system is None:
@@ -201,18 +202,17 @@ class MavlinkAutopilot:
             boot_ms = getattr(msg, "time_boot_ms", None)
             if boot_ms is not None:
                 self._clock.observe(now, boot_ms / MS_PER_S, self.config.rate_window_s)
-            decode_telemetry(t, kind, msg, now)
-            if kind == "COMMAND_ACK":
+            decode_telemetry(t, msg, now)
+            if isinstance(msg, mavlink2.MAVLink_command_ack_message):
                 self._acks.record(int(msg.command), int(msg.result))
-            elif kind == "NAMED_VALUE_INT":
-                name = msg.name.rstrip("\x00") if isinstance(msg.name, str) else msg.name
-                self._named[name] = (msg.time_boot_ms / MS_PER_S, int(msg.value))
+            elif isinstance(msg, mavlink2.MAVLink_named_value_int_message):
+                self._named[named_value_name(msg)] = (msg.time_boot_ms / MS_PER_S, int(msg.value))
             self._lock.notify_all()
-        if kind == "NAMED_VALUE_INT":
+        if isinstance(msg, mavlink2.MAVLink_named_value_int_message):
             name = named_value_name(msg)
             for listener in self._named_listeners:
                 listener(name, msg.time_boot_ms / MS_PER_S, int(msg.value))
-        elif kind == "STATUSTEXT":
+        elif isinstance(msg, mavlink2.MAVLink_statustext_message):
             self._event(LinkEventKind.STATUSTEXT, str(msg.text).rstrip("\x00"))
 
     def _watch_link(self, now: float) -> None:

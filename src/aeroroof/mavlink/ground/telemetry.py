@@ -32,6 +32,8 @@ __all__ = [
 ]
 
 _UNKNOWN_BATTERY = -1
+_BATTERY_MESSAGES = (mavlink2.MAVLink_sys_status_message, mavlink2.MAVLink_battery_status_message)
+"""The messages whose battery_remaining (%, -1 unknown) gives the battery fraction."""
 EKF_POSITION_OK = mavlink2.EKF_ATTITUDE | mavlink2.EKF_VELOCITY_HORIZ | mavlink2.EKF_POS_HORIZ_REL
 """EKF_STATUS_REPORT flags that must all be set for a usable position estimate."""
 TELEMETRY_IDS = (
@@ -94,28 +96,28 @@ class Telemetry:
     last_msg_wall: float = -math.inf
 
 
-def decode_telemetry(t: Telemetry, kind: str, msg: mavlink2.MAVLink_message, now: float) -> None:
+def decode_telemetry(t: Telemetry, msg: mavlink2.MAVLink_message, now: float) -> None:
     """Update ``t`` from one message of the target vehicle received at wall time ``now`` (s).
 
     Messages that carry no telemetry (COMMAND_ACK, NAMED_VALUE_INT, ...) leave it unchanged.
     """
-    if kind == "HEARTBEAT":
+    if isinstance(msg, mavlink2.MAVLink_heartbeat_message):
         t.last_hb_wall = now
         t.armed = bool(msg.base_mode & mavlink2.MAV_MODE_FLAG_SAFETY_ARMED)
         t.custom_mode = int(msg.custom_mode)
-    elif kind == "LOCAL_POSITION_NED":
+    elif isinstance(msg, mavlink2.MAVLink_local_position_ned_message):
         t.p_G = np.array([msg.x, msg.y, msg.z])
         t.v_G = np.array([msg.vx, msg.vy, msg.vz])
         t.pos_t = msg.time_boot_ms / MS_PER_S
         t.last_pos_wall = now
-    elif kind == "ATTITUDE":
+    elif isinstance(msg, mavlink2.MAVLink_attitude_message):
         t.euler = np.array([msg.yaw, msg.pitch, msg.roll])
         t.omega_V = np.array([msg.rollspeed, msg.pitchspeed, msg.yawspeed])
-    elif kind == "EXTENDED_SYS_STATE":
+    elif isinstance(msg, mavlink2.MAVLink_extended_sys_state_message):
         t.landed_state = int(msg.landed_state)
-    elif kind == "EKF_STATUS_REPORT":
+    elif isinstance(msg, mavlink2.MAVLink_ekf_status_report_message):
         t.ekf_flags = int(msg.flags)
-    elif kind in ("SYS_STATUS", "BATTERY_STATUS") and msg.battery_remaining != _UNKNOWN_BATTERY:
+    elif isinstance(msg, _BATTERY_MESSAGES) and msg.battery_remaining != _UNKNOWN_BATTERY:
         t.battery_fraction = msg.battery_remaining / PERCENT
 
 
@@ -149,8 +151,8 @@ def vehicle_state_from_telemetry(
     )
 
 
-def named_value_name(msg: mavlink2.MAVLink_message) -> str:
-    """The name of a NAMED_VALUE_INT as text, without its NUL padding."""
+def named_value_name(msg: mavlink2.MAVLink_named_value_int_message) -> str:
+    """Return the name of a NAMED_VALUE_INT as text, without its NUL padding."""
     name = msg.name
     if isinstance(name, bytes):
         name = name.decode("ascii", "replace")
