@@ -143,7 +143,7 @@ class SitlCopter:
         self.statustext(M.MAV_SEVERITY_CRITICAL, f"GCS Failsafe: {mode.value}")
 
     # ------------------------------------------------------------------ commands
-    def position_target(self, msg: mavlink2.MAVLink_message) -> None:
+    def position_target(self, msg: mavlink2.MAVLink_set_position_target_local_ned_message) -> None:
         """SET_POSITION_TARGET_LOCAL_NED: follow it when in GUIDED (else ignore it)."""
         target = guided_target_from_message(msg, self.st, self.ap.time_s(), self._guid_timeout_s())
         if target is not None:

@@ -47,7 +47,10 @@ class GuidedTarget:
 
 
 def guided_target_from_message(
-    msg: mavlink2.MAVLink_message, st: VehicleState, t: float, guid_timeout_s: float
+    msg: mavlink2.MAVLink_set_position_target_local_ned_message,
+    st: VehicleState,
+    t: float,
+    guid_timeout_s: float,
 ) -> GuidedTarget | None:
     """The target in a SET_POSITION_TARGET_LOCAL_NED received at vehicle time ``t`` (s).
 

@@ -291,41 +291,42 @@ class SitlServer:
 
     # ------------------------------------------------------------------ messages in
     def _handle(self, peer: Peer, msg: mavlink2.MAVLink_message) -> None:
-        kind = msg.get_type()
+        # Dispatch on the dialect's message classes (what the channel decodes into; each
+        # declares its fields), not on get_type() strings, so every field read is typed.
         mine = int(self.params.get("SYSID_THISMAV") or 1)
         target = getattr(msg, "target_system", None)
         if target not in (None, 0, mine):
             return
-        if kind == "HEARTBEAT":
+        if isinstance(msg, M.MAVLink_heartbeat_message):
             self.copter.gcs_heartbeat(msg.get_srcSystem())
-        elif kind == "COMMAND_LONG":
+        elif isinstance(msg, M.MAVLink_command_long_message):
             self._command(peer, int(msg.command), [msg.param1, msg.param2, msg.param3,
                           msg.param4, msg.param5, msg.param6, msg.param7])  # fmt: skip
-        elif kind == "COMMAND_INT":
+        elif isinstance(msg, M.MAVLink_command_int_message):
             self._command(peer, int(msg.command), [msg.param1, msg.param2, msg.param3,
                           msg.param4, float(msg.x), float(msg.y), float(msg.z)])  # fmt: skip
-        elif kind == "SET_MODE":
+        elif isinstance(msg, M.MAVLink_set_mode_message):
             self.copter.set_mode(int(msg.custom_mode))
-        elif kind == "SET_POSITION_TARGET_LOCAL_NED":
+        elif isinstance(msg, M.MAVLink_set_position_target_local_ned_message):
             self.copter.position_target(msg)
-        elif kind == "REQUEST_DATA_STREAM":
+        elif isinstance(msg, M.MAVLink_request_data_stream_message):
             request_data_stream(peer, int(msg.req_stream_id), int(msg.req_message_rate),
                                 bool(msg.start_stop))  # fmt: skip
-        elif kind == "PARAM_REQUEST_LIST":
+        elif isinstance(msg, M.MAVLink_param_request_list_message):
             peer.params_left = list(range(len(self.params)))
-        elif kind == "PARAM_REQUEST_READ":
+        elif isinstance(msg, M.MAVLink_param_request_read_message):
             name = param_name(msg.param_id)
             idx = self.params.index(name) if msg.param_index < 0 else int(msg.param_index)
             if 0 <= idx < len(self.params):
                 self._send(peer, param_value_message(self.params, idx))
-        elif kind == "PARAM_SET":
+        elif isinstance(msg, M.MAVLink_param_set_message):
             name = param_name(msg.param_id)
             if self.params.set(name, float(msg.param_value)) is not None:
                 self._event("param", f"{name} = {self.params.get(name)}")
             idx = self.params.index(name)
             if idx >= 0:
                 self._broadcast(param_value_message(self.params, idx))
-        elif kind == "TIMESYNC" and msg.tc1 == 0:
+        elif isinstance(msg, M.MAVLink_timesync_message) and msg.tc1 == 0:
             now_ns = int(self.ap.time_s() * US_PER_S * MS_PER_S)
             self._send(peer, M.MAVLink_timesync_message(now_ns, msg.ts1))
 
