@@ -40,7 +40,13 @@ from aeroroof.mavlink.link.ardupilot import VEHICLE_COMPONENT_ID, mavlink2
 from aeroroof.mavlink.link.channel import Channel
 from aeroroof.mavlink.link.signing import SigningKey
 from aeroroof.mavlink.link.tlog import TlogWriter
-from aeroroof.mavlink.link.transport import PeerKey, Transport, UdpTransport, open_transport
+from aeroroof.mavlink.link.transport import (
+    PeerKey,
+    TcpTransport,
+    Transport,
+    UdpTransport,
+    open_transport,
+)
 from aeroroof.mavlink.link.url import LinkUrl
 from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
 from aeroroof.mavlink.vehicle.copter import FORCE_MAGIC, SitlCopter
@@ -145,10 +151,18 @@ class SitlServer:
     # ------------------------------------------------------------------ lifecycle
     @property
     def local_address(self) -> tuple[str, int]:
-        """(host, port) the server is bound to (UDP or TCP listeners)."""
-        if isinstance(self.transport, UdpTransport):
+        """(host, port) the server is bound to (UDP or TCP listeners).
+
+        Raises
+        ------
+        AttributeError
+            The transport is a serial port, which has no address.
+        """
+        if isinstance(self.transport, UdpTransport | TcpTransport):
             return self.transport.local_address
-        return self.transport.local_address  # type: ignore[attr-defined]
+        raise AttributeError(
+            f"local_address: expected a UDP or TCP transport, got {type(self.transport).__name__}"
+        )
 
     def start(self) -> SitlServer:
         """Serve in a background thread."""
