@@ -75,12 +75,15 @@ class GpioLines:
         self._value = value_cls
 
     def get(self, offset: int) -> bool:
+        """Read the physical level of line ``offset``: True high."""
         return self._req.get_value(offset) == self._value.ACTIVE
 
     def set(self, offset: int, high: bool) -> None:
+        """Drive output line ``offset`` high (True) or low (False)."""
         self._req.set_value(offset, self._value.ACTIVE if high else self._value.INACTIVE)
 
     def release(self) -> None:
+        """Give the lines back to the kernel."""
         self._req.release()
 
 
@@ -200,7 +203,7 @@ class GpioNailer:
         return self._closed_relay
 
     def poll_fired(self) -> list[FireEvent]:
-        """Always empty: the nailgun has no fire sensor."""
+        """Return no fires (always empty): the nailgun has no fire sensor."""
         return []
 
     # ------------------------------------------------------------------ lifecycle
@@ -218,6 +221,7 @@ class GpioNailer:
         self._previous.clear()
 
     def __enter__(self) -> GpioNailer:
+        """Return the nailer (its relay is already open) for the ``with`` block."""
         return self
 
     def __exit__(
@@ -226,4 +230,5 @@ class GpioNailer:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
+        """Open the relay and release the lines on leaving the block (also by an exception)."""
         self.close()

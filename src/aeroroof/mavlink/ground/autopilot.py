@@ -154,6 +154,7 @@ class MavlinkAutopilot:
             self.tlog.close()
 
     def __enter__(self) -> MavlinkAutopilot:
+        """Connect (:meth:`connect`) and return the autopilot for the ``with`` block."""
         return self.connect()
 
     def __exit__(
@@ -162,6 +163,7 @@ class MavlinkAutopilot:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
+        """Close the link and the ``.tlog`` on leaving the block (also by an exception)."""
         self.close()
 
     @property
@@ -312,8 +314,16 @@ class MavlinkAutopilot:
         return self._clock.latest()
 
     def clock_rate(self) -> tuple[float, bool]:
-        """(vehicle seconds per wall second, whether it is measured yet): > 1 for a simulator
-        running faster than real time."""
+        """Return the vehicle clock's rate against the wall clock and whether it is measured.
+
+        Returns
+        -------
+        rate : float
+            Vehicle seconds per wall second (> 1 for a simulator running faster than real
+            time); 1.0 until it is measured.
+        known : bool
+            Enough time_boot_ms arrivals span the rate window for ``rate`` to be measured.
+        """
         with self._lock:
             return self._clock.rate(), self._clock.rate_known()
 

@@ -56,7 +56,7 @@ class VehicleClock:
         return max((s[-1][1] - s[0][1]) / (s[-1][0] - s[0][0]), _MIN_CLOCK_RATE)
 
     def latest(self) -> float:
-        """The newest vehicle time, not below the latched floor (s)."""
+        """Return the newest vehicle time, not below the latched floor (s)."""
         return max(self.vehicle_t, self.floor)
 
     def extrapolated(self, now: float, silent_since: float) -> float:

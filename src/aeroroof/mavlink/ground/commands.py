@@ -56,7 +56,7 @@ class CommandAcks:
         self._results[command] = result
 
     def wait(self, command: int, timeout_s: float) -> int | None:
-        """The MAV_RESULT of ``command`` once it arrives within ``timeout_s`` (s), else None."""
+        """Wait up to ``timeout_s`` (s, wall) for the ACK of ``command``; its MAV_RESULT or None."""
         deadline = time.monotonic() + timeout_s
         with self._lock:
             while command not in self._results:
@@ -112,7 +112,7 @@ def mocap_message(
     euler: np.ndarray,
     v_G: np.ndarray | None = None,
 ) -> mavlink2.MAVLink_message:
-    """A motion-capture pose as ODOMETRY or VISION_POSITION_ESTIMATE (covariances unknown).
+    """Build a motion-capture pose as ODOMETRY or VISION_POSITION_ESTIMATE (covariances unknown).
 
     Parameters
     ----------

@@ -208,7 +208,7 @@ class LinkLoss:
         self.since_wall = now
 
     def command_due(self, now: float, cfg: GcsConfig) -> tuple[FlightMode, bool] | None:
-        """The mode to command at wall time ``now`` (s) while lost, and mark it sent.
+        """Return the mode to command at wall time ``now`` (s) while lost, and mark it sent.
 
         Returns
         -------

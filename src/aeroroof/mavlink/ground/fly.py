@@ -55,8 +55,12 @@ RATE_POLL_S = 0.05
 
 
 def link_fire_margin(ap: MavlinkAutopilot) -> float:
-    """Relay hold margin (s, vehicle clock) for this link: the larger of
-    :data:`LINK_FIRE_HOLD_MARGIN_S` and the clock rate times :data:`LINK_LATENCY_BUDGET_WALL_S`."""
+    """Return the relay hold margin for this link (s, vehicle clock).
+
+    It is the larger of :data:`LINK_FIRE_HOLD_MARGIN_S` and the clock rate times
+    :data:`LINK_LATENCY_BUDGET_WALL_S`; the rate is waited for up to :data:`RATE_WAIT_S` (s,
+    wall) after connecting, and taken as 1 if still not measured.
+    """
     deadline = time.monotonic() + RATE_WAIT_S
     rate, known = ap.clock_rate()
     while not known and time.monotonic() < deadline:

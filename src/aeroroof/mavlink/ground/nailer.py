@@ -116,7 +116,7 @@ class MavlinkNailer:
             return self._reported_relay
 
     def poll_fired(self) -> list[FireEvent]:
-        """Fires the vehicle counted since the last poll (vehicle clock)."""
+        """Return the fires the vehicle counted since the last poll (vehicle clock)."""
         with self._lock:
             out, self._fires = self._fires, []
         return out

@@ -124,7 +124,7 @@ def decode_telemetry(t: Telemetry, msg: mavlink2.MAVLink_message, now: float) ->
 def vehicle_state_from_telemetry(
     t: Telemetry, now: float, link_timeout_s: float, link_lost: bool
 ) -> VehicleState:
-    """The executive's view of ``t`` at wall time ``now`` (s).
+    """Build the executive's view of ``t`` at wall time ``now`` (s).
 
     The position is healthy only while LOCAL_POSITION_NED is fresher than ``link_timeout_s``,
     the EKF reports a position (or never said otherwise) and no link loss is latched. Modes

@@ -47,7 +47,7 @@ _BY_NUMBER = {m.ardupilot_number: m for m in FlightMode}
 
 
 def flight_mode_from_number(custom_mode: int) -> FlightMode | None:
-    """The :class:`FlightMode` of an ArduCopter custom_mode number, None when not one of ours."""
+    """Return the :class:`FlightMode` of an ArduCopter custom_mode number (None: not ours)."""
     return _BY_NUMBER.get(int(custom_mode))
 
 

@@ -24,10 +24,12 @@ UNSIGNED_ALLOWED_IDS = frozenset(
 
 
 class _MAVLink(mavlink2.MAVLink):
-    """pymavlink's MAVLink with one fix: a packet whose signature fails does not move its
-    stream's replay timestamp. pymavlink records the timestamp before checking the hash, so a
-    sender with a wrong key and a future timestamp could make the real GCS's packets look like
-    replays (a denial of service)."""
+    """pymavlink's MAVLink with one fix: a failed signature does not move the replay timestamp.
+
+    pymavlink records a stream's timestamp before checking the hash, so a sender with a wrong
+    key and a future timestamp could make the real GCS's packets look like replays (a denial
+    of service).
+    """
 
     def check_signature(self, msgbuf: bytearray, srcSystem: int, srcComponent: int) -> bool:
         stream = (msgbuf[-13], srcSystem, srcComponent)

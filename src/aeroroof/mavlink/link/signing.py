@@ -39,6 +39,7 @@ class SigningKey:
     source: str = "<memory>"
 
     def __post_init__(self) -> None:
+        """Check the key's length (its bytes stay out of the message)."""
         if len(self.secret) != KEY_BYTES:
             raise ConfigError(
                 f"signing key from {self.source}: expected {KEY_BYTES} bytes, got "
@@ -46,6 +47,7 @@ class SigningKey:
             )
 
     def __str__(self) -> str:
+        """Name where the key came from, never its bytes."""
         return f"signing key from {self.source}"
 
     @property
@@ -55,7 +57,7 @@ class SigningKey:
 
     @classmethod
     def from_passphrase(cls, passphrase: str, source: str = "<passphrase>") -> SigningKey:
-        """The key MAVProxy derives from a passphrase: sha256 of its UTF-8 bytes."""
+        """Derive the key from a passphrase as MAVProxy does: sha256 of its UTF-8 bytes."""
         return cls(hashlib.sha256(passphrase.encode("utf-8")).digest(), source)
 
 
@@ -91,5 +93,5 @@ def load_signing_key(path: str | Path) -> SigningKey:
 
 
 def signing_timestamp_now() -> int:
-    """Current MAVLink2 signing timestamp (10 us ticks since 2015-01-01)."""
+    """Return the current MAVLink2 signing timestamp (10 us ticks since 2015-01-01 UTC)."""
     return int(max(time.time() - SIGNING_EPOCH_UNIX_S, 0.0) * SIGNING_TICKS_PER_S)

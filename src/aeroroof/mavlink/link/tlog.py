@@ -61,6 +61,7 @@ class TlogWriter:
                 self._file.close()
 
     def __enter__(self) -> TlogWriter:
+        """Return the writer for the ``with`` block."""
         return self
 
     def __exit__(
@@ -69,4 +70,5 @@ class TlogWriter:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
+        """Close the file on leaving the block (also by an exception)."""
         self.close()

@@ -122,8 +122,10 @@ class UdpTransport:
 
 
 class TcpTransport:
-    """TCP: ``tcp`` connects to a server (retrying until ``connect_timeout_s``); ``tcpin``
-    listens and serves any number of clients."""
+    """TCP: ``tcp`` connects to a server, ``tcpin`` listens and serves any number of clients.
+
+    A ``tcp`` link retries the connection until ``connect_timeout_s`` (s, wall) has passed.
+    """
 
     def __init__(self, url: LinkUrl, connect_timeout_s: float = 10.0) -> None:
         self.url = url
@@ -259,7 +261,7 @@ class SerialTransport:
 
 
 def open_transport(url: LinkUrl, connect_timeout_s: float = 10.0) -> Transport:
-    """The transport for ``url`` (raises ConfigError when it cannot be opened)."""
+    """Open the transport for ``url`` (raises ConfigError when it cannot be opened)."""
     if url.kind in (LinkKind.UDPIN, LinkKind.UDPOUT):
         return UdpTransport(url)
     if url.kind in (LinkKind.TCP, LinkKind.TCPIN):

@@ -1,5 +1,7 @@
-"""MAVLink connection URLs: ``udpin:HOST:PORT``, ``udpout:HOST:PORT``, ``tcp:HOST:PORT``,
-``tcpin:HOST:PORT`` and ``serial:DEVICE[:BAUD]`` (pymavlink's spellings).
+"""MAVLink connection URLs, in pymavlink's spellings.
+
+The kinds are ``udpin:HOST:PORT``, ``udpout:HOST:PORT``, ``tcp:HOST:PORT``,
+``tcpin:HOST:PORT`` and ``serial:DEVICE[:BAUD]``.
 
 ``udp:`` is an alias of ``udpin:`` (listen, answer whoever sends), as in pymavlink and MAVProxy;
 a bare device path (``/dev/ttyACM0[:BAUD]``) is a serial port. Bad URLs raise
@@ -58,6 +60,7 @@ class LinkUrl:
     port: int
 
     def __str__(self) -> str:
+        """Spell the URL as ``KIND:HOST:PORT`` (the baud rate as PORT for serial)."""
         return f"{self.kind.value}:{self.host}:{self.port}"
 
     @property
