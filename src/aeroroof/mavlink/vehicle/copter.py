@@ -90,7 +90,7 @@ class SitlCopter:
         self._broadcast(M.MAVLink_statustext_message(severity, text.encode()[:_STATUSTEXT_LEN]))
 
     def report(self) -> NailerReport:
-        """The nailer's state for NAMED_VALUE_INT and RELAY_STATUS."""
+        """Return the nailer's state for NAMED_VALUE_INT and RELAY_STATUS."""
         return NailerReport(self.nailer.switch_pressed(), self.nailer.relay_closed(), self.fires)
 
     def relay_pin(self) -> int:
@@ -122,7 +122,7 @@ class SitlCopter:
         return st
 
     def gcs_heartbeat(self, src_system: int) -> None:
-        """A HEARTBEAT from ``src_system``: it feeds the failsafe when it is SYSID_MYGCS."""
+        """Note a HEARTBEAT from ``src_system``: it feeds the failsafe when it is SYSID_MYGCS."""
         if src_system == int(self.params.get("SYSID_MYGCS") or 0):
             self._last_gcs_hb_t = self.ap.time_s()
 

@@ -52,11 +52,29 @@ def guided_target_from_message(
     t: float,
     guid_timeout_s: float,
 ) -> GuidedTarget | None:
-    """The target in a SET_POSITION_TARGET_LOCAL_NED received at vehicle time ``t`` (s).
+    """Build the GUIDED target of a SET_POSITION_TARGET_LOCAL_NED.
 
-    Ignored fields come from the vehicle state ``st`` (position, yaw) or are zero (velocity,
-    acceleration). None when the vehicle is not in GUIDED, the frame is not LOCAL_NED or a
-    value is not finite.
+    Ignored fields (``type_mask``) come from the vehicle state ``st`` (position, yaw) or are
+    zero (velocity, acceleration).
+
+    Parameters
+    ----------
+    msg
+        The message: position (m), velocity (m/s) and acceleration (m/s^2) in G, NED, yaw
+        (rad), and the vehicle time the target is for (time_boot_ms).
+    st
+        The vehicle state when it arrived (its estimate).
+    t
+        Vehicle time of arrival (s).
+    guid_timeout_s
+        GUID_TIMEOUT (s): a time_boot_ms older than this (or in the future) is replaced by
+        ``t``.
+
+    Returns
+    -------
+    GuidedTarget or None
+        None when the vehicle is not in GUIDED, the frame is not LOCAL_NED or a value is not
+        finite.
     """
     if st.mode is not FlightMode.GUIDED or msg.coordinate_frame != mavlink2.MAV_FRAME_LOCAL_NED:
         return None
@@ -79,7 +97,7 @@ def guided_target_from_message(
 
 
 def advance_guided(g: GuidedTarget, t: float, guid_timeout_s: float) -> Setpoint:
-    """The setpoint ``g`` gives at vehicle time ``t`` (s)."""
+    """Advance ``g`` to vehicle time ``t`` (s); after GUID_TIMEOUT hold the advanced position."""
     dt = t - g.t_ref
     if dt > guid_timeout_s:
         # ArduPilot zeroes the velocity and acceleration targets after GUID_TIMEOUT.

@@ -68,13 +68,16 @@ class KinematicVehicle:
 
     # -------------------------------------------------------------------- Autopilot
     def time_s(self) -> float:
+        """Return the vehicle clock (s), in whole steps of 1 / :data:`STEP_HZ`."""
         return self.t
 
     def wait_until(self, t_s: float) -> None:
+        """Integrate at :data:`STEP_HZ` until the clock reaches ``t_s`` (s)."""
         while self.t + _CLOCK_EPS < t_s:
             self._step()
 
     def state(self) -> VehicleState:
+        """Return the exact state (no estimator: the position is always healthy, no body rates)."""
         return VehicleState(
             t=self.t,
             p_G=self.p.copy(),
@@ -89,16 +92,19 @@ class KinematicVehicle:
         )
 
     def arm(self) -> bool:
+        """Arm in GUIDED, LOITER or STABILIZE (no other checks); True when armed."""
         if self.mode not in (FlightMode.GUIDED, FlightMode.LOITER, FlightMode.STABILIZE):
             return False
         self.armed = True
         return True
 
     def disarm(self) -> None:
+        """Disarm and drop the GUIDED target."""
         self.armed = False
         self._sp = None
 
     def set_mode(self, mode: FlightMode) -> bool:
+        """Enter ``mode`` (always accepted); BRAKE, LOITER and GUIDED hold the current position."""
         if mode in (FlightMode.BRAKE, FlightMode.LOITER, FlightMode.GUIDED):
             self._hold = self.p.copy()
         if mode is FlightMode.RTL:
@@ -109,18 +115,21 @@ class KinematicVehicle:
         return True
 
     def takeoff(self, altitude_m: float) -> bool:
+        """Climb to ``altitude_m`` (m) above home when armed in GUIDED; True when accepted."""
         if not self.armed or self.mode is not FlightMode.GUIDED:
             return False
         self._sp = Setpoint(self.home_G - np.array([0.0, 0.0, altitude_m]))
         return True
 
     def send_setpoint(self, sp: Setpoint) -> None:
+        """Follow ``sp`` while in GUIDED (ignored in other modes)."""
         if self.mode is FlightMode.GUIDED:
             self._sp = sp
 
     # -------------------------------------------------------------------- dynamics
     @property
     def landed(self) -> bool:
+        """Within :data:`LANDED_TOL_M` (m) of the ground."""
         return bool(self.p[2] >= self.ground_z - LANDED_TOL_M)
 
     def _target(self) -> tuple[np.ndarray, np.ndarray]:
@@ -195,14 +204,17 @@ class KinematicNailer:
         return self._T_G2R @ (self.vehicle.p + self._R_V2G @ self._tip_V)
 
     def switch_pressed(self) -> bool:
+        """Tell whether the tip is on the deck and at least the switch point into it."""
         r = self.tip_R()
         on_deck = 0.0 <= r[0] <= self._deck[0] and 0.0 <= r[1] <= self._deck[1]
         return bool(on_deck and r[2] >= self._switch_at)
 
     def set_relay(self, closed: bool) -> None:
+        """Close (True) or open (False) the trigger relay."""
         self._relay = bool(closed)
 
     def relay_closed(self) -> bool:
+        """Return the commanded relay state."""
         return self._relay
 
     def poll_fired(self) -> list[FireEvent]:

@@ -141,6 +141,7 @@ class TelemetryBuilder:
         return round(t_s * MS_PER_S)
 
     def heartbeat(self, st: VehicleState, failsafe: bool) -> mavlink2.MAVLink_message:
+        """Build HEARTBEAT: an ArduPilot octorotor in ``st.mode`` (CRITICAL in the failsafe)."""
         base = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | M.MAV_MODE_FLAG_STABILIZE_ENABLED
         if st.mode is FlightMode.GUIDED:
             base |= M.MAV_MODE_FLAG_GUIDED_ENABLED
@@ -164,6 +165,7 @@ class TelemetryBuilder:
         return int(CELLS * cell * MM_PER_M)
 
     def sys_status(self, st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build SYS_STATUS: sensor health, pack voltage (mV) and battery remaining (%)."""
         health = (
             _SENSORS
             if st.position_healthy
@@ -175,6 +177,7 @@ class TelemetryBuilder:
         )  # fmt: skip
 
     def battery_status(self, st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build BATTERY_STATUS: the pack voltage in the first cell slot (mV) and remaining (%)."""
         volts = [self._voltage_mv(st)] + [UINT16_UNKNOWN] * 9
         return M.MAVLink_battery_status_message(
             0, M.MAV_BATTERY_FUNCTION_ALL, M.MAV_BATTERY_TYPE_LIPO, INT16_UNKNOWN, volts,
@@ -182,6 +185,7 @@ class TelemetryBuilder:
         )  # fmt: skip
 
     def local_position(self, st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build LOCAL_POSITION_NED: position (m) and velocity (m/s) in G, NED."""
         p, v = st.p_G, st.v_G
         return M.MAVLink_local_position_ned_message(
             self.boot_ms(st.t), float(p[0]), float(p[1]), float(p[2]),
@@ -189,6 +193,7 @@ class TelemetryBuilder:
         )  # fmt: skip
 
     def attitude(self, st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build ATTITUDE: roll, pitch, yaw of V in G (rad) and body rates in V (rad/s)."""
         yaw, pitch, roll = (float(x) for x in st.euler)
         w = st.omega_V
         return M.MAVLink_attitude_message(
@@ -196,6 +201,11 @@ class TelemetryBuilder:
         )
 
     def global_position(self, st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build GLOBAL_POSITION_INT: G placed at :attr:`home` by flat-Earth offsets.
+
+        Latitude and longitude in degE7, altitudes AMSL and above home (mm), velocity in G, NED
+        (cm/s) and heading (cdeg).
+        """
         h = self.home
         n, e, d = (float(x) for x in st.p_G)
         lat = h.lat_deg + math.degrees(n / EARTH_RADIUS_M)
@@ -210,6 +220,7 @@ class TelemetryBuilder:
 
     @staticmethod
     def extended_sys_state(st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build EXTENDED_SYS_STATE: on the ground, landing (in LAND) or in the air."""
         if st.landed:
             landed = M.MAV_LANDED_STATE_ON_GROUND
         elif st.mode is FlightMode.LAND:
@@ -220,13 +231,16 @@ class TelemetryBuilder:
 
     @staticmethod
     def ekf_status(st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build EKF_STATUS_REPORT: position flags set while the position is healthy, else not."""
         flags = _EKF_GOOD if st.position_healthy else M.EKF_ATTITUDE
         return M.MAVLink_ekf_status_report_message(flags, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     def system_time(self, st: VehicleState) -> mavlink2.MAVLink_message:
+        """Build SYSTEM_TIME: wall-clock Unix time (us) and the vehicle's time_boot_ms."""
         return M.MAVLink_system_time_message(int(time.time() * US_PER_S), self.boot_ms(st.t))
 
     def nailer_values(self, t_s: float, rep: NailerReport) -> list[mavlink2.MAVLink_message]:
+        """Build the NAMED_VALUE_INTs of :class:`NailerValue` at vehicle time ``t_s`` (s)."""
         ms = self.boot_ms(t_s)
         return [
             M.MAVLink_named_value_int_message(
@@ -239,12 +253,14 @@ class TelemetryBuilder:
     def relay_status(
         self, t_s: float, rep: NailerReport, instance: int
     ) -> mavlink2.MAVLink_message:
+        """Build RELAY_STATUS at vehicle time ``t_s`` (s): relay ``instance``, set when closed."""
         return M.MAVLink_relay_status_message(
             self.boot_ms(t_s), int(rep.relay) << instance, 1 << instance
         )
 
     @staticmethod
     def autopilot_version() -> mavlink2.MAVLink_message:
+        """Build AUTOPILOT_VERSION: our protocol capabilities and the Copter version we claim."""
         zeros8 = [0] * 8
         return M.MAVLink_autopilot_version_message(
             _CAPABILITIES, ARDUPILOT_VERSION, 0, 0, 0, zeros8, zeros8, zeros8, 0, 0, 0
@@ -253,7 +269,7 @@ class TelemetryBuilder:
     def by_id(
         self, msg_id: int, st: VehicleState, failsafe: bool, rep: NailerReport, relay: int
     ) -> list[mavlink2.MAVLink_message]:
-        """The message(s) of a stream id; empty for ids we do not stream."""
+        """Build the message(s) of a stream id; empty for ids we do not stream."""
         makers = {
             M.MAVLINK_MSG_ID_HEARTBEAT: lambda: [self.heartbeat(st, failsafe)],
             M.MAVLINK_MSG_ID_SYS_STATUS: lambda: [self.sys_status(st)],

@@ -84,6 +84,7 @@ class ParamStore:
         return list(self._names)
 
     def __len__(self) -> int:
+        """Count the parameters: the vehicle's own and the gains."""
         return len(self._names)
 
     def index(self, name: str) -> int:
@@ -99,7 +100,7 @@ class ParamStore:
         return None
 
     def is_integer(self, name: str) -> bool:
-        """True for integer-valued parameters."""
+        """Tell whether ``name`` is integer-valued (sent as INT32, else REAL32)."""
         spec = VEHICLE_PARAMS.get(name)
         if spec is not None:
             return spec.integer

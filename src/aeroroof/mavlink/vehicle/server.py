@@ -177,6 +177,7 @@ class SitlServer:
             self._thread.join(timeout=5.0)
 
     def __enter__(self) -> SitlServer:
+        """Start serving (:meth:`start`) and return the server for the ``with`` block."""
         return self.start()
 
     def __exit__(
@@ -185,6 +186,7 @@ class SitlServer:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
+        """Stop serving on leaving the block (also by an exception)."""
         self.stop()
 
     def serve(self, max_vehicle_s: float | None = None) -> None:

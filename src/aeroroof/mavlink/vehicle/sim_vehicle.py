@@ -24,8 +24,11 @@ closed for (empty when unknown), true tooltip contact point in R (m), touching t
 
 
 def apply_gains(world: Any, gains: GainsConfig) -> None:
-    """Use ``gains`` from the world's next tick (``SimWorld.set_gains``, which keeps the fire
-    hold time that :class:`~aeroroof.sim.backend.SimNailer` set)."""
+    """Use ``gains`` from the world's next tick.
+
+    Through ``SimWorld.set_gains``, which keeps the fire hold time that
+    :class:`~aeroroof.sim.backend.SimNailer` set.
+    """
     world.set_gains(gains)
 
 

@@ -108,7 +108,7 @@ def request_data_stream(peer: Peer, stream: int, rate_hz: int, start: bool) -> N
 
 
 def due_stream_ids(peer: Peer, t: float, nailer_changed: bool) -> Iterator[int]:
-    """The streams due at vehicle time ``t`` (s), advancing their next slot as they go.
+    """Yield the streams due at vehicle time ``t`` (s), advancing their next slot as they go.
 
     A change of the nailer's state sends NAMED_VALUE_INT at once (without moving its slot), so
     the GCS sees a press or a fire within a tick.
@@ -133,7 +133,7 @@ def param_value_message(params: ParamStore, idx: int) -> mavlink2.MAVLink_messag
 
 
 def param_name(param_id: str | bytes) -> str:
-    """A PARAM_* message's param_id as text, without its NUL padding."""
+    """Return a PARAM_* message's param_id as text, without its NUL padding."""
     if isinstance(param_id, bytes):
         param_id = param_id.decode("ascii", "replace")
     return param_id.rstrip("\x00")
