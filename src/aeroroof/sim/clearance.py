@@ -14,6 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
+from aeroroof.sim.records import ParamsRecord, StateRecord
+
 __all__ = ["prop_clearance"]
 
 #: A disc this close to parallel with the deck is treated as parallel (-).
@@ -21,7 +23,7 @@ PARALLEL_EPS = 1e-12
 
 
 @njit(cache=True, nogil=True)
-def prop_clearance(P: np.void, S: np.void, R_V2G: np.ndarray) -> float:
+def prop_clearance(P: ParamsRecord, S: StateRecord, R_V2G: np.ndarray) -> float:
     """Minimum clearance (m) of the rotor discs to the deck for the true pose in ``S``."""
     A = P.R_G2R
     # disc normal (z_V) in R

@@ -31,6 +31,7 @@ from aeroroof.sim.nbmath import (
     sqrt_controller,
     wrap_pi,
 )
+from aeroroof.sim.records import ParamsRecord, StateRecord
 
 __all__ = [
     "thrust_to_actuator",
@@ -70,7 +71,9 @@ def actuator_to_thrust(u: float, expo: float, u0: float, u1: float) -> float:
 
 
 @njit(cache=True, nogil=True)
-def position_control(P: np.void, S: np.void, sp: np.ndarray, rpy: np.ndarray, dt: float) -> None:
+def position_control(
+    P: ParamsRecord, S: StateRecord, sp: np.ndarray, rpy: np.ndarray, dt: float
+) -> None:
     """Position/velocity/acceleration loops: sets ``S.roll_cmd, S.pitch_cmd, S.throttle``.
 
     ``sp`` is the setpoint (10,): p_G, v_G, a_G (NED), yaw; ``rpy`` the current attitude.
@@ -143,7 +146,9 @@ def position_control(P: np.void, S: np.void, sp: np.ndarray, rpy: np.ndarray, dt
 
 
 @njit(cache=True, nogil=True)
-def attitude_control(P: np.void, S: np.void, yaw_cmd: float, rpy: np.ndarray, dt: float) -> None:
+def attitude_control(
+    P: ParamsRecord, S: StateRecord, yaw_cmd: float, rpy: np.ndarray, dt: float
+) -> None:
     """Shape the attitude target and compute body-rate targets ``S.rate_tgt`` (rad/s, FRD)
     from the attitude estimate ``S.q_hat``; ``rpy`` is its (roll, pitch, yaw) (rad)."""
     # input shaping towards the commanded lean angles and heading
@@ -181,7 +186,7 @@ def attitude_control(P: np.void, S: np.void, yaw_cmd: float, rpy: np.ndarray, dt
 
 @njit(cache=True, nogil=True)
 def _rate_axis(
-    S: np.void,
+    S: StateRecord,
     k: int,
     kp: float,
     ki: float,
@@ -203,7 +208,7 @@ def _rate_axis(
 
 
 @njit(cache=True, nogil=True)
-def rate_control(P: np.void, S: np.void, dt: float) -> None:
+def rate_control(P: ParamsRecord, S: StateRecord, dt: float) -> None:
     """Rate PIDs (AC_PID): ``S.rpy_out`` (-), the mixer's roll, pitch, yaw inputs."""
     S.rpy_out[0] = _rate_axis(
         S, 0, P.rat_p_r, P.rat_i_r, P.rat_d_r, P.rat_imax_r, P.rat_flte_r, P.rat_fltd_r, dt
@@ -217,7 +222,7 @@ def rate_control(P: np.void, S: np.void, dt: float) -> None:
 
 
 @njit(cache=True, nogil=True)
-def mix(P: np.void, S: np.void) -> None:
+def mix(P: ParamsRecord, S: StateRecord) -> None:
     """Octo-X mixer: ``S.actuator`` (8,) from throttle and ``S.rpy_out``; roll/pitch first.
 
     Disarmed: all zero. Armed before the first setpoint: MOT_SPIN_ARM (ground idle).

@@ -22,6 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
+from aeroroof.sim.records import ParamsRecord, StateRecord
 from aeroroof.units import FT_PER_M
 
 __all__ = [
@@ -123,7 +124,7 @@ def _dryden_second_order(x: np.ndarray, i: int, c: float, n1: float, n2: float) 
 
 
 @njit(cache=True, nogil=True)
-def _dryden_step(P: np.void, S: np.void, nz: np.ndarray) -> None:
+def _dryden_step(P: ParamsRecord, S: StateRecord, nz: np.ndarray) -> None:
     wx, wy, wz = P.wind_mean[0], P.wind_mean[1], P.wind_mean[2]
     speed = math.sqrt(wx * wx + wy * wy + wz * wz)
     sc = S.scratch4[0]
@@ -147,7 +148,7 @@ def _dryden_step(P: np.void, S: np.void, nz: np.ndarray) -> None:
 
 
 @njit(cache=True, nogil=True)
-def wind_step(P: np.void, S: np.void, nz: np.ndarray, gusts: np.ndarray) -> None:
+def wind_step(P: ParamsRecord, S: StateRecord, nz: np.ndarray, gusts: np.ndarray) -> None:
     """Advance turbulence and set ``S.wind`` (m/s, G).
 
     Gust rows are ``(t0, duration, v_G(3), shape)``, shape GUST_RAMP or GUST_ONE_MINUS_COSINE.
@@ -169,7 +170,7 @@ def wind_step(P: np.void, S: np.void, nz: np.ndarray, gusts: np.ndarray) -> None
 
 
 @njit(cache=True, nogil=True)
-def aero_force(P: np.void, S: np.void, f_G: np.ndarray) -> None:
+def aero_force(P: ParamsRecord, S: StateRecord, f_G: np.ndarray) -> None:
     """Drag on the airframe from the airspeed ``v - wind``: quadratic plus linear (N, G)."""
     vx, vy, vz = S.v[0] - S.wind[0], S.v[1] - S.wind[1], S.v[2] - S.wind[2]
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
@@ -178,7 +179,7 @@ def aero_force(P: np.void, S: np.void, f_G: np.ndarray) -> None:
 
 
 @njit(cache=True, nogil=True)
-def ground_effect_gain(P: np.void, height_m: float) -> float:
+def ground_effect_gain(P: ParamsRecord, height_m: float) -> float:
     """Cheeseman & Bennett (1955) thrust gain ``1 / (1 - (R / 4h)^2)`` for a rotor ``height_m``
     from a surface along its axis; evaluated no closer than GE_MIN_HEIGHT_RATIO R and capped
     at ``P.ge_max`` (the formula diverges at h = R / 4 and is only validated for h / R >~ 0.5).
@@ -191,7 +192,7 @@ def ground_effect_gain(P: np.void, height_m: float) -> float:
 
 
 @njit(cache=True, nogil=True)
-def rotor_surface_distance(P: np.void, c_G: np.ndarray, d_G: np.ndarray) -> float:
+def rotor_surface_distance(P: ParamsRecord, c_G: np.ndarray, d_G: np.ndarray) -> float:
     """Distance (m) from a rotor hub ``c_G`` (m, G) along its downwash ``d_G`` (unit, G) to the
     nearer of the roof deck's top face (where the axis meets it) and the ground; inf if the
     axis meets neither (pointing up, or the hub beyond the surface). Shapes (3,)."""
@@ -200,7 +201,7 @@ def rotor_surface_distance(P: np.void, c_G: np.ndarray, d_G: np.ndarray) -> floa
 
 @njit(cache=True, nogil=True)
 def rotor_surface_distance_xyz(
-    P: np.void, c0: float, c1: float, c2: float, d0: float, d1: float, d2: float
+    P: ParamsRecord, c0: float, c1: float, c2: float, d0: float, d1: float, d2: float
 ) -> float:
     """:func:`rotor_surface_distance` on scalars (no array in the per-tick loop)."""
     best = np.inf
@@ -226,7 +227,7 @@ def rotor_surface_distance_xyz(
 
 
 @njit(cache=True, nogil=True)
-def battery_step(P: np.void, S: np.void, thrust_total_N: float) -> None:
+def battery_step(P: ParamsRecord, S: StateRecord, thrust_total_N: float) -> None:
     """Drain the battery fraction; hover thrust empties it in ``P.endurance`` seconds."""
     ratio = thrust_total_N / P.weight
     S.battery = max(0.0, S.battery - P.dt / P.endurance * ratio**POWER_EXPONENT)

@@ -40,6 +40,7 @@ from numba import njit
 
 from aeroroof.sim.frames import GRAVITY_M_S2
 from aeroroof.sim.nbmath import lpf_alpha, matrix_from_quat_nb, wrap_pi
+from aeroroof.sim.records import ParamsRecord, StateRecord
 
 __all__ = ["estimator_step", "mocap_lost"]
 
@@ -83,7 +84,7 @@ def _integrate_quat(q: np.ndarray, wx: float, wy: float, wz: float, dt: float) -
 
 @njit(cache=True, nogil=True)
 def estimator_step(
-    P: np.void, S: np.void, nz: np.ndarray, mocap_ok: bool, R_V2G: np.ndarray
+    P: ParamsRecord, S: StateRecord, nz: np.ndarray, mocap_ok: bool, R_V2G: np.ndarray
 ) -> None:
     """One estimator tick on the truth in ``S`` (p, v, w, q) with this tick's noise row ``nz``.
 

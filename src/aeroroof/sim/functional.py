@@ -37,6 +37,7 @@ from aeroroof.sim.estimator import estimator_step, mocap_lost
 from aeroroof.sim.frames import force_mj_from_ned_nb, state_ned_from_mj_nb
 from aeroroof.sim.nailgun import nailgun_step
 from aeroroof.sim.nbmath import matrix_from_quat_nb, rpy_from_quat
+from aeroroof.sim.records import ParamsRecord, StateRecord
 
 __all__ = ["tick", "tick_record"]
 
@@ -45,7 +46,7 @@ LIFTOFF_THROTTLE_RATIO = 0.8
 
 
 @njit(cache=True, nogil=True)
-def _relax(S: np.void, rpy: np.ndarray) -> None:
+def _relax(S: StateRecord, rpy: np.ndarray) -> None:
     """Controllers idle (disarmed or ground idle): integrators and filters to rest."""
     for k in range(3):
         S.rpy_tgt[k] = rpy[k]
@@ -65,7 +66,7 @@ def _relax(S: np.void, rpy: np.ndarray) -> None:
 
 
 @njit(cache=True, nogil=True)
-def _land_detector(P: np.void, S: np.void) -> None:
+def _land_detector(P: ParamsRecord, S: StateRecord) -> None:
     if S.armed == 0:
         S.landed = 1
         S.land_timer = 0.0
@@ -86,8 +87,8 @@ def _land_detector(P: np.void, S: np.void) -> None:
 
 @njit(cache=True, nogil=True)
 def tick_record(
-    P: np.void,
-    S: np.void,
+    P: ParamsRecord,
+    S: StateRecord,
     qpos: np.ndarray,
     qvel: np.ndarray,
     sp: np.ndarray,

@@ -4,12 +4,11 @@ together for ``fire_hold_s`` fires once; it re-arms only after the switch releas
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from aeroroof.interfaces import FireEvent
 from aeroroof.sim.readout import WorldReadout
-from aeroroof.sim.records import NailHit, WorldCore
+from aeroroof.sim.records import NailHit, ParamsRecord, StateRecord, WorldCore
 
 __all__ = ["Nailgun", "nailgun_step"]
 
@@ -18,7 +17,7 @@ HOLD_EPS_S = 1e-9
 
 
 @njit(cache=True, nogil=True)
-def nailgun_step(P: np.void, S: np.void, compression_m: float) -> bool:
+def nailgun_step(P: ParamsRecord, S: StateRecord, compression_m: float) -> bool:
     """Update the switch and trigger state at ``S.t``; True when the gun fires now."""
     if S.switch_stuck >= 0:
         S.switch = S.switch_stuck

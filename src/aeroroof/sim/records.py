@@ -7,12 +7,21 @@ names are the contract between :mod:`aeroroof.sim.functional` and the Python sid
 (:mod:`aeroroof.sim.world`, :mod:`~aeroroof.sim.readout`, :mod:`~aeroroof.sim.faults`,
 :mod:`~aeroroof.sim.nailgun`), which share one world's records through a :class:`WorldCore`.
 Vectors are in G (NED) or V (FRD) as their names say.
+
+Static types: a numba function receives one element of these arrays (``params[0]``) and reads
+its fields as attributes (``P.dt``, ``S.p_hat``); numba checks each field name and type when
+it compiles the function. Numpy's stubs type the element as :class:`numpy.void`, which has
+no fields, and the field lists live in the dtypes, so :data:`ParamsRecord` and
+:data:`StateRecord` are aliases of ``Any`` that name which dtype a numba parameter expects:
+the fields are checked by numba at JIT, not by the type checker. Python code holds the same
+element as a :class:`numpy.void` and reads it by subscript (``P["dt"]``).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, TypeAlias
 
 import mujoco
 import numpy as np
@@ -31,6 +40,8 @@ __all__ = [
     "STATE_DTYPE",
     "SETPOINT_SIZE",
     "NailHit",
+    "ParamsRecord",
+    "StateRecord",
     "WorldCore",
     "make_params",
     "make_state",
@@ -51,6 +62,13 @@ TURB_GAUSS_MARKOV = 0
 TURB_DRYDEN = 1
 #: ``turb_sigma`` when the intensity follows the mean wind (``turbulence_std_m_s: null``).
 TURB_SIGMA_FROM_WIND = -1.0
+
+#: A :data:`PARAMS_DTYPE` record as a numba function receives it (fields read as attributes,
+#: checked by numba at JIT, not statically; see the module docstring).
+ParamsRecord: TypeAlias = Any
+#: A :data:`STATE_DTYPE` record as a numba function receives it (fields read and written as
+#: attributes, checked by numba at JIT, not statically; see the module docstring).
+StateRecord: TypeAlias = Any
 
 _GAIN_FIELDS = tuple(si_gains(GainsConfig()).keys())
 
