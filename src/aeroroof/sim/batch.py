@@ -167,7 +167,11 @@ def run_batch(
     if BatchMode(mode) is BatchMode.THREADS:
         with ThreadPoolExecutor(max_workers=n) as pool:
             return list(pool.map(run_job, jobs))
-    methods = multiprocessing.get_all_start_methods()
-    ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
+    # fork where the platform has it, else the platform's default start method; two calls,
+    # as get_context's overloads type each literal method, not an optional one
+    if "fork" in multiprocessing.get_all_start_methods():
+        ctx = multiprocessing.get_context("fork")
+    else:
+        ctx = multiprocessing.get_context()
     with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as pool:
         return list(pool.map(run_job, jobs))
