@@ -24,7 +24,23 @@ PARALLEL_EPS = 1e-12
 
 @njit(cache=True, nogil=True)
 def prop_clearance(P: ParamsRecord, S: StateRecord, R_V2G: np.ndarray) -> float:
-    """Minimum clearance (m) of the rotor discs to the deck for the true pose in ``S``."""
+    """Minimum clearance (m) of the rotor discs to the deck for the true pose in ``S``.
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants: hubs ``rotor_V`` (8, 3) (m, V), ``prop_radius`` (m), roof pose ``R_G2R``,
+        ``t_R2G`` and deck size ``deck_len``, ``deck_wid`` (m).
+    S : StateRecord
+        State; reads the true position ``p`` (m, G).
+    R_V2G : ndarray, shape (3, 3)
+        True attitude, V to G.
+
+    Returns
+    -------
+    float
+        Smallest disc clearance (m); negative when a disc cuts the deck.
+    """
     A = P.R_G2R
     # disc normal (z_V) in R
     nx = A[0, 0] * R_V2G[0, 2] + A[0, 1] * R_V2G[1, 2] + A[0, 2] * R_V2G[2, 2]

@@ -1,5 +1,7 @@
-"""ArduPilot-style multicopter controller as pure numba functions (AC_PosControl,
-AC_AttitudeControl_Multi, AP_MotorsMatrix), on the records of :mod:`aeroroof.sim.records`.
+"""ArduPilot-style multicopter controller as pure numba functions.
+
+The functions follow AC_PosControl, AC_AttitudeControl_Multi and AP_MotorsMatrix and work on
+the records of :mod:`aeroroof.sim.records`.
 
 Chain: position (sqrt controller, P) -> + velocity feed-forward -> velocity PID (xy) / P (z)
 -> + acceleration feed-forward -> lean angles (``accel_to_lean_angles``) and the z-accel PID
@@ -74,9 +76,23 @@ def actuator_to_thrust(u: float, expo: float, u0: float, u1: float) -> float:
 def position_control(
     P: ParamsRecord, S: StateRecord, sp: np.ndarray, rpy: np.ndarray, dt: float
 ) -> None:
-    """Position/velocity/acceleration loops: sets ``S.roll_cmd, S.pitch_cmd, S.throttle``.
+    """Run the position, velocity and acceleration loops on the estimate in ``S``.
 
-    ``sp`` is the setpoint (10,): p_G, v_G, a_G (NED), yaw; ``rpy`` the current attitude.
+    Sets ``S.roll_cmd``, ``S.pitch_cmd`` (rad), ``S.throttle`` (0..1) and ``S.a_cmd``
+    (m/s^2, G), and updates the loops' filters and integrators and the learned hover throttle.
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants (gains in SI, limits).
+    S : StateRecord
+        State; reads the estimate ``p_hat``, ``v_hat``, ``a_meas`` (G).
+    sp : ndarray, shape (10,)
+        Setpoint: p_G (m), v_G (m/s), a_G (m/s^2) in G (NED), yaw (rad; unused here).
+    rpy : ndarray, shape (3,)
+        Estimated attitude (roll, pitch, yaw) (rad).
+    dt : float
+        Position-loop period (s).
     """
     # --- horizontal ---
     ex = sp[0] - S.p_hat[0]
@@ -149,8 +165,23 @@ def position_control(
 def attitude_control(
     P: ParamsRecord, S: StateRecord, yaw_cmd: float, rpy: np.ndarray, dt: float
 ) -> None:
-    """Shape the attitude target and compute body-rate targets ``S.rate_tgt`` (rad/s, FRD)
-    from the attitude estimate ``S.q_hat``; ``rpy`` is its (roll, pitch, yaw) (rad)."""
+    """Shape the attitude target and compute the body-rate targets ``S.rate_tgt``.
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants (attitude gains and limits in SI).
+    S : StateRecord
+        State; reads ``roll_cmd``, ``pitch_cmd`` and the attitude estimate ``q_hat``
+        (scalar-first, V to G), writes ``rpy_tgt``, ``rpy_rate_tgt`` and ``rate_tgt``
+        (rad/s, V).
+    yaw_cmd : float
+        Commanded heading (rad).
+    rpy : ndarray, shape (3,)
+        The estimate's (roll, pitch, yaw) (rad).
+    dt : float
+        Controller tick (s).
+    """
     # input shaping towards the commanded lean angles and heading
     er = wrap_pi(S.roll_cmd - S.rpy_tgt[0])
     ep = wrap_pi(S.pitch_cmd - S.rpy_tgt[1])
@@ -209,7 +240,17 @@ def _rate_axis(
 
 @njit(cache=True, nogil=True)
 def rate_control(P: ParamsRecord, S: StateRecord, dt: float) -> None:
-    """Rate PIDs (AC_PID): ``S.rpy_out`` (-), the mixer's roll, pitch, yaw inputs."""
+    """Run the rate PIDs (AC_PID) into ``S.rpy_out`` (-), the mixer's roll, pitch, yaw inputs.
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants (rate gains and filters).
+    S : StateRecord
+        State; reads ``rate_tgt`` and the filtered gyro ``gyro_f`` (rad/s, V).
+    dt : float
+        Controller tick (s).
+    """
     S.rpy_out[0] = _rate_axis(
         S, 0, P.rat_p_r, P.rat_i_r, P.rat_d_r, P.rat_imax_r, P.rat_flte_r, P.rat_fltd_r, dt
     )
@@ -226,6 +267,15 @@ def mix(P: ParamsRecord, S: StateRecord) -> None:
     """Octo-X mixer: ``S.actuator`` (8,) from throttle and ``S.rpy_out``; roll/pitch first.
 
     Disarmed: all zero. Armed before the first setpoint: MOT_SPIN_ARM (ground idle).
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants: the mixer factors ``roll_f``, ``pitch_f``, ``yaw_f`` (8,) and the thrust
+        curve (MOT_THST_EXPO, MOT_SPIN_*).
+    S : StateRecord
+        State; reads ``armed``, ``spool``, ``throttle``, ``rpy_out``, writes ``thrust_cmd``
+        (thrust fractions) and ``actuator`` (actuator fractions), shape (8,).
     """
     n = S.actuator.shape[0]
     if S.armed == 0:

@@ -1,5 +1,7 @@
-"""Wind (mean, Dryden or Gauss-Markov turbulence, injected gusts), airframe drag, ground
-effect and the battery, as pure numba functions on the records of :mod:`aeroroof.sim.records`.
+"""Wind, airframe drag, ground effect and the battery as pure numba functions.
+
+The wind is the mean wind plus Dryden or Gauss-Markov turbulence plus injected gusts; the
+functions work on the records of :mod:`aeroroof.sim.records`.
 
 Dryden turbulence follows MIL-F-8785C (sec. 3.7.2) / MIL-HDBK-1797 (low altitude, h < 1000 ft)
 with the spectra
@@ -51,7 +53,6 @@ GUST_ONE_MINUS_COSINE = 1
 POWER_EXPONENT = 1.5
 #: Ground effect is evaluated no closer than this fraction of the rotor radius (m/m).
 GE_MIN_HEIGHT_RATIO = 0.3
-#: Feet per metre (the MIL-F-8785C formulas are in ft).
 #: Low-altitude Dryden model: scale-length polynomial 0.177 + 0.000823 h (h in ft) and its
 #: exponents, the 10 ft floor of its validity and sigma_w = 0.1 W_20 (light turbulence).
 DRYDEN_A0 = 0.177
@@ -72,7 +73,8 @@ def gust_speed_factor(t: float, t0: float, duration: float, shape: int = GUST_RA
     """Gust envelope 0..1 at time ``t`` for a gust over ``[t0, t0 + duration]`` (s).
 
     ``shape`` GUST_RAMP: trapezoid with GUST_RAMP_S ramps (a quarter of a short gust);
-    GUST_ONE_MINUS_COSINE: ``(1 - cos(2 pi (t - t0) / duration)) / 2``.
+    GUST_ONE_MINUS_COSINE: ``(1 - cos(2 pi (t - t0) / duration)) / 2``. Zero outside the
+    gust and for ``duration <= 0``.
     """
     if t < t0 or t > t0 + duration or duration <= 0.0:
         return 0.0
@@ -86,9 +88,19 @@ def gust_speed_factor(t: float, t0: float, duration: float, shape: int = GUST_RA
 def dryden_scales(altitude_m: float, sigma_u: float, w20_m_s: float, out: np.ndarray) -> None:
     """Low-altitude Dryden scales: ``out = (L_u, L_w, sigma_u, sigma_w)`` (m, m, m/s, m/s).
 
-    ``altitude_m`` above the ground (clamped to 10 ft); ``sigma_u`` < 0 takes the intensity
-    from ``w20_m_s``, the mean wind at 20 ft (m/s): sigma_w = 0.1 W_20. L_v = L_u, sigma_v =
-    sigma_u.
+    L_v = L_u and sigma_v = sigma_u.
+
+    Parameters
+    ----------
+    altitude_m : float
+        Height above the ground (m), clamped to 10 ft.
+    sigma_u : float
+        Horizontal turbulence intensity (m/s); < 0 takes the intensity from ``w20_m_s``
+        (sigma_w = 0.1 W_20).
+    w20_m_s : float
+        Mean wind at 20 ft (m/s).
+    out : ndarray, shape (4,)
+        Written: L_u (m), L_w (m), sigma_u (m/s), sigma_w (m/s).
     """
     h = max(altitude_m, DRYDEN_H_MIN_M)
     poly = DRYDEN_A0 + DRYDEN_A1_PER_FT * h * FT_PER_M
@@ -105,9 +117,12 @@ def dryden_scales(altitude_m: float, sigma_u: float, w20_m_s: float, out: np.nda
 
 @njit(cache=True, nogil=True)
 def _dryden_second_order(x: np.ndarray, i: int, c: float, n1: float, n2: float) -> float:
-    """Advance the unit-variance (1 + sqrt3 T s) / (1 + T s)^2 filter in ``x[i:i+2]`` by
-    ``c = dt / T``; returns its output. States x1' = a (x2 - x1), x2' = a (n - x2); output
-    (1 - sqrt3) x1 + sqrt3 x2; stationary covariance [[1/4, 1/4], [1/4, 1/2]]."""
+    """Advance the unit-variance (1 + sqrt3 T s) / (1 + T s)^2 filter in ``x[i:i+2]``.
+
+    The step is ``c = dt / T``; returns the filter's output. States x1' = a (x2 - x1),
+    x2' = a (n - x2); output (1 - sqrt3) x1 + sqrt3 x2; stationary covariance
+    [[1/4, 1/4], [1/4, 1/2]]. ``n1``, ``n2`` are this step's standard normal draws.
+    """
     phi = math.exp(-c)
     e2 = math.exp(-2.0 * c)
     # Q_d = int_0^c e^(-2s) [[s^2, s], [s, 1]] ds (exact)
@@ -149,9 +164,19 @@ def _dryden_step(P: ParamsRecord, S: StateRecord, nz: np.ndarray) -> None:
 
 @njit(cache=True, nogil=True)
 def wind_step(P: ParamsRecord, S: StateRecord, nz: np.ndarray, gusts: np.ndarray) -> None:
-    """Advance turbulence and set ``S.wind`` (m/s, G).
+    """Advance the turbulence and set ``S.wind`` (m/s, G) at ``S.t``.
 
-    Gust rows are ``(t0, duration, v_G(3), shape)``, shape GUST_RAMP or GUST_ONE_MINUS_COSINE.
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants: mean wind ``wind_mean`` (m/s, G), turbulence model and scales.
+    S : StateRecord
+        State; advances ``turb`` (m/s, G) and ``turb_x``, writes ``wind`` (m/s, G).
+    nz : ndarray, shape (15,)
+        This tick's standard normal draws (:data:`aeroroof.sim.records.NOISE_COLUMNS`).
+    gusts : ndarray, shape (n, 6)
+        Injected gusts, rows ``(t0 (s), duration (s), v_G (3, m/s, G), shape)``, shape
+        GUST_RAMP or GUST_ONE_MINUS_COSINE.
     """
     if P.turb_model == 1:
         _dryden_step(P, S, nz)
@@ -171,7 +196,17 @@ def wind_step(P: ParamsRecord, S: StateRecord, nz: np.ndarray, gusts: np.ndarray
 
 @njit(cache=True, nogil=True)
 def aero_force(P: ParamsRecord, S: StateRecord, f_G: np.ndarray) -> None:
-    """Drag on the airframe from the airspeed ``v - wind``: quadratic plus linear (N, G)."""
+    """Drag on the airframe from the airspeed ``v - wind``: quadratic plus linear.
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants: ``drag_quad`` (kg/m), ``drag_lin`` (N s/m).
+    S : StateRecord
+        State; reads the true velocity ``v`` and ``wind`` (m/s, G).
+    f_G : ndarray, shape (3,)
+        Written: the drag force (N, G).
+    """
     vx, vy, vz = S.v[0] - S.wind[0], S.v[1] - S.wind[1], S.v[2] - S.wind[2]
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
     c = P.drag_quad * speed + P.drag_lin
@@ -180,9 +215,11 @@ def aero_force(P: ParamsRecord, S: StateRecord, f_G: np.ndarray) -> None:
 
 @njit(cache=True, nogil=True)
 def ground_effect_gain(P: ParamsRecord, height_m: float) -> float:
-    """Cheeseman & Bennett (1955) thrust gain ``1 / (1 - (R / 4h)^2)`` for a rotor ``height_m``
-    from a surface along its axis; evaluated no closer than GE_MIN_HEIGHT_RATIO R and capped
-    at ``P.ge_max`` (the formula diverges at h = R / 4 and is only validated for h / R >~ 0.5).
+    """Cheeseman & Bennett (1955) ground-effect thrust gain ``1 / (1 - (R / 4h)^2)`` (-).
+
+    ``height_m`` (m) is the rotor's distance from a surface along its axis. The gain is
+    evaluated no closer than GE_MIN_HEIGHT_RATIO R and capped at ``P.ge_max`` (the formula
+    diverges at h = R / 4 and is only validated for h / R >~ 0.5); 1 when ``P.ge_on`` is 0.
     """
     if P.ge_on == 0.0:
         return 1.0
@@ -193,9 +230,21 @@ def ground_effect_gain(P: ParamsRecord, height_m: float) -> float:
 
 @njit(cache=True, nogil=True)
 def rotor_surface_distance(P: ParamsRecord, c_G: np.ndarray, d_G: np.ndarray) -> float:
-    """Distance (m) from a rotor hub ``c_G`` (m, G) along its downwash ``d_G`` (unit, G) to the
-    nearer of the roof deck's top face (where the axis meets it) and the ground; inf if the
-    axis meets neither (pointing up, or the hub beyond the surface). Shapes (3,)."""
+    """Distance (m) from a rotor hub along its downwash to the roof deck or the ground.
+
+    The nearer of the roof deck's top face (where the axis meets it) and the ground; inf if
+    the axis meets neither (pointing up, or the hub beyond the surface).
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants: ground height ``ground_z`` (m, G), roof pose ``R_G2R``, ``t_R2G`` and deck
+        size ``deck_len``, ``deck_wid`` (m).
+    c_G : ndarray, shape (3,)
+        Rotor hub position (m, G).
+    d_G : ndarray, shape (3,)
+        Unit downwash direction (G).
+    """
     return rotor_surface_distance_xyz(P, c_G[0], c_G[1], c_G[2], d_G[0], d_G[1], d_G[2])
 
 
@@ -203,7 +252,10 @@ def rotor_surface_distance(P: ParamsRecord, c_G: np.ndarray, d_G: np.ndarray) ->
 def rotor_surface_distance_xyz(
     P: ParamsRecord, c0: float, c1: float, c2: float, d0: float, d1: float, d2: float
 ) -> float:
-    """:func:`rotor_surface_distance` on scalars (no array in the per-tick loop)."""
+    """Compute :func:`rotor_surface_distance` on scalars (no array in the per-tick loop).
+
+    ``c0, c1, c2`` are the hub position (m, G), ``d0, d1, d2`` the unit downwash (G).
+    """
     best = np.inf
     if d2 > GE_AXIS_COS_MIN:  # ground plane z_G = ground_z, below (NED: larger z)
         s = (P.ground_z - c2) / d2
@@ -228,6 +280,10 @@ def rotor_surface_distance_xyz(
 
 @njit(cache=True, nogil=True)
 def battery_step(P: ParamsRecord, S: StateRecord, thrust_total_N: float) -> None:
-    """Drain the battery fraction; hover thrust empties it in ``P.endurance`` seconds."""
+    """Drain the battery fraction ``S.battery``; hover thrust empties it in ``P.endurance`` (s).
+
+    ``thrust_total_N`` is the rotors' total thrust this tick (N); the drain rate scales with
+    its ratio to the weight to the power POWER_EXPONENT.
+    """
     ratio = thrust_total_N / P.weight
     S.battery = max(0.0, S.battery - P.dt / P.endurance * ratio**POWER_EXPONENT)

@@ -1,5 +1,6 @@
-"""IMU, motion capture and the estimate the controller uses (a stand-in for EKF3 with
-external navigation), as pure numba functions.
+"""IMU, motion capture and the controller's state estimate as pure numba functions.
+
+The estimate is a stand-in for EKF3 with external navigation.
 
 IMU: the gyro reads ``omega_V + b_g + noise``, the accelerometer the specific force
 ``R_V2G^T (a_G - g_G) + b_a + noise`` (V), with constant seeded biases b_g, b_a.
@@ -55,7 +56,20 @@ TILT_SPECIFIC_FORCE_MIN_M_S2 = 0.5 * GRAVITY_M_S2
 
 @njit(cache=True, nogil=True)
 def mocap_lost(t: float, losses: np.ndarray) -> bool:
-    """True when ``t`` (s) lies in one of the loss windows, rows ``(t_start, t_end)`` (s)."""
+    """Tell whether motion capture is lost at ``t`` (s).
+
+    Parameters
+    ----------
+    t : float
+        Sim time (s).
+    losses : ndarray, shape (m, 2)
+        Loss windows, rows ``(t_start, t_end)`` (s), each half-open ``[t_start, t_end)``.
+
+    Returns
+    -------
+    bool
+        True when ``t`` lies in one of the windows.
+    """
     for k in range(losses.shape[0]):
         if losses[k, 0] <= t < losses[k, 1]:
             return True
@@ -64,8 +78,11 @@ def mocap_lost(t: float, losses: np.ndarray) -> bool:
 
 @njit(cache=True, nogil=True)
 def _integrate_quat(q: np.ndarray, wx: float, wy: float, wz: float, dt: float) -> None:
-    """``q <- q * exp(omega dt / 2)`` for a body rate omega (rad/s, V), exact for a constant
-    rate over ``dt``; renormalised."""
+    """Integrate the attitude quaternion: ``q <- q * exp(omega dt / 2)``, renormalised.
+
+    ``q`` (4,) is scalar-first (V to G) and updated in place; ``wx, wy, wz`` is the body rate
+    omega (rad/s, V), taken as constant over ``dt`` (s), for which the step is exact.
+    """
     n = math.sqrt(wx * wx + wy * wy + wz * wz)
     half = 0.5 * n * dt
     if n > 0.0:
@@ -86,11 +103,23 @@ def _integrate_quat(q: np.ndarray, wx: float, wy: float, wz: float, dt: float) -
 def estimator_step(
     P: ParamsRecord, S: StateRecord, nz: np.ndarray, mocap_ok: bool, R_V2G: np.ndarray
 ) -> None:
-    """One estimator tick on the truth in ``S`` (p, v, w, q) with this tick's noise row ``nz``.
+    """Run one estimator tick on the truth in ``S`` (p, v, w, q).
 
-    ``R_V2G`` (3, 3) is the true attitude (to synthesise the accelerometer). Updates
-    ``q_hat``, ``bg_hat``, ``gyro_f`` (bias-corrected, filtered, rad/s, V), ``a_meas``
-    (IMU acceleration in G, m/s^2), ``p_hat``, ``v_hat`` and ``healthy``.
+    Updates ``q_hat``, ``bg_hat``, ``gyro_f`` (bias-corrected, filtered, rad/s, V),
+    ``a_meas`` (IMU acceleration in G, m/s^2), ``p_hat``, ``v_hat`` and ``healthy``.
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants: sensor noise, observer and filter gains, motion-capture rate and latency.
+    S : StateRecord
+        State: the truth (read) and the estimate (updated).
+    nz : ndarray, shape (15,)
+        This tick's standard normal draws (:data:`aeroroof.sim.records.NOISE_COLUMNS`).
+    mocap_ok : bool
+        Motion capture is available this tick (False inside a loss window).
+    R_V2G : ndarray, shape (3, 3)
+        True attitude, V to G (to synthesise the accelerometer).
     """
     dt = P.dt
     buf = S.buf_true.shape[0]

@@ -47,7 +47,10 @@ LIFTOFF_THROTTLE_RATIO = 0.8
 
 @njit(cache=True, nogil=True)
 def _relax(S: StateRecord, rpy: np.ndarray) -> None:
-    """Controllers idle (disarmed or ground idle): integrators and filters to rest."""
+    """Bring the idle controllers' integrators and filters to rest (disarmed or ground idle).
+
+    The attitude target follows the estimate ``rpy`` (3,) (roll, pitch, yaw, rad).
+    """
     for k in range(3):
         S.rpy_tgt[k] = rpy[k]
         S.rpy_rate_tgt[k] = 0.0
@@ -67,6 +70,11 @@ def _relax(S: StateRecord, rpy: np.ndarray) -> None:
 
 @njit(cache=True, nogil=True)
 def _land_detector(P: ParamsRecord, S: StateRecord) -> None:
+    """Update ``S.landed`` from the throttle and the estimated speed.
+
+    Landed while disarmed, or after ``P.land_trigger`` (s) of low throttle and low speed;
+    cleared when the spooled throttle exceeds LIFTOFF_THROTTLE_RATIO of the hover throttle.
+    """
     if S.armed == 0:
         S.landed = 1
         S.land_timer = 0.0
@@ -98,26 +106,33 @@ def tick_record(
     ctrl: np.ndarray,
     xfrc: np.ndarray,
 ) -> bool:
-    """One tick for one world's records; returns True when the nailgun fires this tick.
+    """Run one controller tick on one world's records.
 
     Parameters
     ----------
-    P, S : numpy records
-        Constants and state (:data:`aeroroof.sim.records.PARAMS_DTYPE`, ``STATE_DTYPE``).
+    P : ParamsRecord
+        Constants of the world (:data:`aeroroof.sim.records.PARAMS_DTYPE`).
+    S : StateRecord
+        State of the world (:data:`aeroroof.sim.records.STATE_DTYPE`), advanced one tick.
     qpos, qvel : ndarray
-        MuJoCo state (read).
+        MuJoCo state (read; W frame, see :mod:`aeroroof.sim.frames`).
     sp : ndarray, shape (10,)
         Setpoint p_G (m), v_G (m/s), a_G (m/s^2) in NED, yaw (rad).
-    nz : ndarray, shape (12,)
-        This tick's standard normal draws.
-    gusts : ndarray, shape (n, 5)
-        Injected gusts ``(t0, duration, v_G)``.
+    nz : ndarray, shape (15,)
+        This tick's standard normal draws (:data:`aeroroof.sim.records.NOISE_COLUMNS`).
+    gusts : ndarray, shape (n, 6)
+        Injected gusts, rows ``(t0 (s), duration (s), v_G (3, m/s, G), shape)``.
     losses : ndarray, shape (m, 2)
         Motion-capture loss windows ``(t_start, t_end)`` (s).
     ctrl : ndarray, shape (8,)
         MuJoCo actuator controls (written): rotor thrust targets (N).
     xfrc : ndarray, shape (6,)
         The vehicle's ``xfrc_applied`` row (written): drag force in W, no torque.
+
+    Returns
+    -------
+    bool
+        True when the nailgun fires this tick.
     """
     dt = P.dt
     S.t = S.tick * dt
@@ -183,5 +198,10 @@ def tick(
     ctrl: np.ndarray,
     xfrc: np.ndarray,
 ) -> bool:
-    """:func:`tick_record` on ``params[0]``, ``state[0]`` with noise row ``noise[row]``."""
+    """Run :func:`tick_record` on ``params[0]``, ``state[0]`` with noise row ``noise[row]``.
+
+    ``params`` and ``state`` are shape (1,) arrays of :data:`aeroroof.sim.records.PARAMS_DTYPE`
+    and ``STATE_DTYPE``; ``noise`` is (k, 15); the other arguments are as for
+    :func:`tick_record`.
+    """
     return tick_record(params[0], state[0], qpos, qvel, sp, noise[row], gusts, losses, ctrl, xfrc)

@@ -1,6 +1,9 @@
-"""The nailgun: its sequential trigger as a numba step (relay closed and tooltip switch pressed
-together for ``fire_hold_s`` fires once; it re-arms only after the switch releases), and
-:class:`Nailgun`, the world's relay, switch and record of the nails fired."""
+"""Simulated nailgun: its sequential trigger and its record of the nails fired.
+
+The trigger is a numba step (:func:`nailgun_step`): relay closed and tooltip switch pressed
+together for ``fire_hold_s`` fires once; it re-arms only after the switch releases.
+:class:`Nailgun` holds the world's relay, switch and record of the nails fired.
+"""
 
 from __future__ import annotations
 
@@ -18,7 +21,24 @@ HOLD_EPS_S = 1e-9
 
 @njit(cache=True, nogil=True)
 def nailgun_step(P: ParamsRecord, S: StateRecord, compression_m: float) -> bool:
-    """Update the switch and trigger state at ``S.t``; True when the gun fires now."""
+    """Update the switch and trigger state at ``S.t``.
+
+    Parameters
+    ----------
+    P : ParamsRecord
+        Constants: ``switch_q`` (m), the compression that presses the switch, and ``hold_s``
+        (s), how long relay and switch must be held together.
+    S : StateRecord
+        State: reads ``t``, ``relay``, ``switch_stuck``; writes ``switch``, ``press_t0``,
+        ``fire_ready``.
+    compression_m : float
+        Tooltip compression now (m, >= 0).
+
+    Returns
+    -------
+    bool
+        True when the gun fires now.
+    """
     if S.switch_stuck >= 0:
         S.switch = S.switch_stuck
     else:
@@ -108,7 +128,7 @@ class Nailgun:
         self._P["hold_s"] = hold_s
 
     def pop_fire_events(self) -> list[FireEvent]:
-        """Fires of the sequential trigger since the last call."""
+        """Return the sequential trigger's fires since the last call and forget them."""
         out, self._fire_events = self._fire_events, []
         return out
 
@@ -132,6 +152,6 @@ class Nailgun:
         return hit if hit.in_contact else None
 
     def record_fire(self) -> None:
-        """The trigger fired this tick: record the nail and the fire event at the clock now."""
+        """Record the nail and the fire event at the clock now (the trigger fired this tick)."""
         self.fire(self.relay_nail)
         self._fire_events.append(FireEvent(self._core.t, self.relay_nail))
