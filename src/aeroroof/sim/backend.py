@@ -1,5 +1,7 @@
-"""The simulator as the executive sees it: :class:`SimAutopilot` (the ``Autopilot`` Protocol)
-and :class:`SimNailer` (the ``Nailer`` Protocol), both over one :class:`SimWorld`.
+"""Simulator backend of the executive: an ``Autopilot`` and a ``Nailer`` over one world.
+
+:class:`SimAutopilot` implements the ``Autopilot`` Protocol and :class:`SimNailer` the
+``Nailer`` Protocol, both over one :class:`SimWorld`.
 
 Modes follow ArduCopter: GUIDED follows the last setpoint; BRAKE and LOITER hold the position
 where they were entered; LAND descends at LAND_SPEED holding x/y and disarms once the land
@@ -225,5 +227,5 @@ class SimNailer:
         return self.world.nailgun.relay_closed
 
     def poll_fired(self) -> list[FireEvent]:
-        """Fires since the last poll."""
+        """Return the fires since the last poll (the sequential trigger's, in order)."""
         return self.world.nailgun.pop_fire_events()

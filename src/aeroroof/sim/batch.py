@@ -1,10 +1,13 @@
-"""Many worlds at once: lock-step in one process (:class:`BatchWorld`) or whole scripted
-flights spread over threads or processes (:func:`run_batch`). Each world owns its seeded
-noise, so a world in a batch gives exactly the result of the same world stepped alone.
+"""Many worlds at once: lock-step in one process, or scripted flights in threads or processes.
+
+:class:`BatchWorld` steps worlds in lock-step in one process; :func:`run_batch` spreads whole
+scripted flights over threads or processes. Each world owns its seeded noise, so a world in a
+batch gives exactly the result of the same world stepped alone.
 
 Threads are the default: a flight advances in blocks of ticks in compiled code that releases
 the GIL (:meth:`aeroroof.sim.SimWorld.run_block`), so worlds in threads run in parallel on
-the cores without the start-up and transfer costs of processes."""
+the cores without the start-up and transfer costs of processes.
+"""
 
 from __future__ import annotations
 
@@ -68,6 +71,7 @@ class BatchWorld:
         ]
 
     def __len__(self) -> int:
+        """Return the number of worlds, N."""
         return len(self.worlds)
 
     @property
@@ -76,12 +80,29 @@ class BatchWorld:
         return self.worlds[0].t
 
     def arm(self) -> np.ndarray:
-        """Arm every world; shape (N,) bool, True where arming succeeded."""
+        """Arm every world.
+
+        Returns
+        -------
+        ndarray of bool, shape (N,)
+            True where arming succeeded.
+        """
         return np.array([w.arm() for w in self.worlds])
 
     def step(self, setpoints: Sequence[Setpoint | None] | np.ndarray | None = None) -> None:
-        """One tick for every world: a setpoint per world (None: keep), or an (N, 10) array
-        of p_G, v_G, a_G (NED) and yaw, or None for all."""
+        """Advance every world by one controller tick.
+
+        Parameters
+        ----------
+        setpoints : sequence of Setpoint or None, or ndarray, shape (N, 10), or None
+            A setpoint per world (None: keep that world's), or one row per world of p_G (m),
+            v_G (m/s), a_G (m/s^2) in G (NED) and yaw (rad), or None to keep every world's.
+
+        Raises
+        ------
+        ValueError
+            If the array's shape is not (N, 10).
+        """
         if setpoints is None:
             for w in self.worlds:
                 w.step(None)
@@ -98,8 +119,21 @@ class BatchWorld:
                 w.step(sp)
 
     def run_block(self, sps: np.ndarray, workers: int | None = None) -> None:
-        """Advance every world ``sps.shape[1]`` ticks with its setpoints ``sps[i]`` (N, n, 10)
-        in ``workers`` threads (default: the CPU count); equals :meth:`step` tick by tick."""
+        """Advance every world ``n`` ticks in threads; equals :meth:`step` tick by tick.
+
+        Parameters
+        ----------
+        sps : ndarray, shape (N, n, 10)
+            Setpoint rows per world and tick: p_G (m), v_G (m/s), a_G (m/s^2) in G (NED) and
+            yaw (rad); world ``i`` flies ``sps[i]``.
+        workers : int or None
+            Threads (default: the CPU count); 1 or fewer steps the worlds in turn.
+
+        Raises
+        ------
+        ValueError
+            If ``sps`` is not (N, n, 10).
+        """
         if sps.ndim != 3 or sps.shape[0] != len(self.worlds) or sps.shape[2] != SETPOINT_SIZE:
             raise ValueError(
                 f"setpoint blocks must have shape ({len(self.worlds)}, n, {SETPOINT_SIZE}), "
@@ -114,7 +148,13 @@ class BatchWorld:
             list(pool.map(lambda wb: wb[0].run_block(wb[1]), zip(self.worlds, sps, strict=True)))
 
     def true_positions(self) -> np.ndarray:
-        """True vehicle positions in G (m), shape (N, 3)."""
+        """Return the true vehicle positions.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            Each world's true position in G (m).
+        """
         return np.stack([w.readout.true_state().p_G for w in self.worlds])
 
 
@@ -157,8 +197,23 @@ def run_batch(
     workers: int | None = None,
     mode: BatchMode = BatchMode.THREADS,
 ) -> list[FlightLog]:
-    """Fly ``jobs`` on ``workers`` threads or processes (default: the CPU count); the logs
-    come back in job order and equal :func:`run_job` of each job alone."""
+    """Fly ``jobs`` on threads or processes; each log equals :func:`run_job` of its job alone.
+
+    Parameters
+    ----------
+    jobs : sequence of BatchJob
+        Flights to fly.
+    workers : int or None
+        Threads or processes (default: the CPU count); with 1 or fewer, or a single job, the
+        jobs fly in turn in this thread.
+    mode : BatchMode
+        Threads (default) or processes (forked where the platform can fork).
+
+    Returns
+    -------
+    list of FlightLog
+        One log per job, in job order.
+    """
     jobs = list(jobs)
     workers = (os.cpu_count() or 1) if workers is None else workers
     if workers <= 1 or len(jobs) <= 1:

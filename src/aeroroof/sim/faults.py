@@ -1,6 +1,8 @@
-"""Fault injection into one world: a stuck limit switch, motion-capture loss windows, gusts
-and a drained battery. Faults change the truth (or the nailgun's switch) the next tick sees;
-the vehicle only learns of them through its sensors.
+"""Fault injection into one world.
+
+The faults are a stuck limit switch, motion-capture loss windows, gusts and a drained
+battery. Faults change the truth (or the nailgun's switch) the next tick sees; the vehicle
+only learns of them through its sensors.
 
 Loss windows and gusts are tables the numba tick reads each tick (:attr:`FaultInjector.losses`,
 :attr:`FaultInjector.gusts`); the switch and battery faults write the state record directly.
@@ -50,7 +52,7 @@ class FaultInjector:
         self.losses = np.zeros((0, 2))
 
     def inject_switch_stuck(self, pressed: bool = True) -> None:
-        """The limit switch reads ``pressed`` whatever the tooltip does.
+        """Stick the limit switch at ``pressed``, whatever the tooltip does.
 
         Parameters
         ----------

@@ -1,5 +1,8 @@
-"""Scripted flights without the executive: follow a mission plan open loop, close the relay
-inside the nail windows, log at a chosen rate. Used by tests, the benchmark and the batch."""
+"""Scripted flights without the executive.
+
+A scripted flight follows a mission plan open loop, closes the relay inside the nail windows
+and logs at a chosen rate. Used by tests, the benchmark and the batch.
+"""
 
 from __future__ import annotations
 
@@ -49,7 +52,22 @@ class FlightLog:
 
 
 def plan_setpoints(plan: MissionPlan, ctrl_hz: float, t_end: float | None = None) -> np.ndarray:
-    """The plan sampled at every controller tick, shape (n, 10): p, v, a (G), yaw."""
+    """Sample the plan at every controller tick from t = 0.
+
+    Parameters
+    ----------
+    plan : MissionPlan
+        Plan to sample.
+    ctrl_hz : float
+        Controller rate (Hz).
+    t_end : float or None
+        End of the samples (s, exclusive); None: the plan's duration.
+
+    Returns
+    -------
+    ndarray, shape (n, 10)
+        One setpoint row per tick: p_G (m), v_G (m/s), a_G (m/s^2) in G (NED), yaw (rad).
+    """
     t_end = plan.duration if t_end is None else t_end
     t = np.arange(round(t_end * ctrl_hz)) / ctrl_hz
     s = plan.sample(t)

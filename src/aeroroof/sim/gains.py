@@ -31,7 +31,23 @@ ACCEL_Y_CONTROLLER_MAX_DEG_S2 = 120.0
 
 
 def load_gains(name_or_path: str) -> GainsConfig:
-    """A bundled gain set (:data:`BUNDLED_GAIN_SETS`) or a YAML file of ArduPilot parameters."""
+    """Load a bundled gain set (:data:`BUNDLED_GAIN_SETS`) or a YAML file of ArduPilot parameters.
+
+    Parameters
+    ----------
+    name_or_path : str
+        Name of a bundled set, or the path of a YAML mapping of ArduPilot parameter names.
+
+    Returns
+    -------
+    GainsConfig
+        The validated gains (ArduPilot's units).
+
+    Raises
+    ------
+    ConfigError
+        If the name is neither a bundled set nor a file, or the file is not a valid mapping.
+    """
     if name_or_path in BUNDLED_GAIN_SETS:
         source = f"<bundled {name_or_path}.yaml>"
         text = resources.files("aeroroof.sim.data").joinpath(f"{name_or_path}.yaml").read_text()
@@ -56,7 +72,13 @@ def _rad(cdeg: float) -> float:
 
 
 def si_gains(g: GainsConfig) -> dict[str, float]:
-    """Controller constants in SI (m, s, rad; throttle 0..1) keyed by controller field name."""
+    """Convert ArduPilot gains to the controller's constants in SI (m, s, rad; throttle 0..1).
+
+    Returns
+    -------
+    dict of str to float
+        Constants keyed by their field name in :data:`aeroroof.sim.records.PARAMS_DTYPE`.
+    """
     acc_r, acc_p, acc_y = _rad(g.ATC_ACCEL_R_MAX), _rad(g.ATC_ACCEL_P_MAX), _rad(g.ATC_ACCEL_Y_MAX)
     rp_lo, rp_hi = (
         math.radians(ACCEL_RP_CONTROLLER_MIN_DEG_S2),

@@ -58,7 +58,7 @@ class MixerTable:
 
 
 def octo_x_mixer(arm_radius_m: float) -> MixerTable:
-    """The octo-X table for rotors on a ring of radius ``arm_radius_m`` (m)."""
+    """Build the octo-X table for rotors on a ring of radius ``arm_radius_m`` (m)."""
     ang = np.radians([a for _, a, _ in OCTO_X_TABLE])
     spin = np.array([Spin.CW if s == "CW" else Spin.CCW for _, _, s in OCTO_X_TABLE])
     roll = np.cos(ang + math.pi / 2)

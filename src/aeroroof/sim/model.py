@@ -155,8 +155,11 @@ def _add_geom(
     conaffinity: int = 0,
     **attrs: object,
 ) -> mujoco.MjsGeom:
-    """A geom of ``body`` with collision bits ``contype``/``conaffinity`` (0: none); ``attrs``
-    (pos, quat, fromto, friction, solref, rgba, mass) are set on it as given."""
+    """Add a geom to ``body`` with collision bits ``contype``/``conaffinity`` (0: none).
+
+    ``size`` holds up to 3 numbers (padded with zeros); ``attrs`` (pos, quat, fromto,
+    friction, solref, rgba, mass) are set on the geom as given, in MuJoCo's frames and units.
+    """
     geom = body.add_geom(name=name, type=kind, size=size + [0.0] * (3 - len(size)))
     geom.contype, geom.conaffinity = contype, conaffinity
     for k, v in attrs.items():
@@ -165,7 +168,7 @@ def _add_geom(
 
 
 def _add_scene(world: mujoco.MjsBody, mission: MissionConfig, solref: list[float]) -> None:
-    """Ground, deck, hinge, take-off pad and sawhorses (see the module docstring)."""
+    """Add the ground, deck, hinge, take-off pad and sawhorses (see the module docstring)."""
     roof, contact = mission.roof, mission.sim.contact
     ground_z_G = float(mission.guidance.takeoff_G_m[2])
     takeoff = np.asarray(mission.guidance.takeoff_G_m, float)
@@ -243,7 +246,7 @@ def _add_scene(world: mujoco.MjsBody, mission: MissionConfig, solref: list[float
 def _add_vehicle(
     world: mujoco.MjsBody, mission: MissionConfig, mixer: MixerTable, solref: list[float]
 ) -> None:
-    """The vehicle body (free joint, inertia, envelope, feet, rotor sites) and its tooltip."""
+    """Add the vehicle body (free joint, inertia, envelope, feet, rotor sites) and its tooltip."""
     af, veh, tool = mission.sim.airframe, mission.vehicle, mission.tool
     G = mujoco.mjtGeom
     p0_G = np.asarray(mission.guidance.takeoff_G_m, float) - [0.0, 0.0, veh.landed_height_m]
@@ -346,7 +349,7 @@ def _add_motors(spec: mujoco.MjSpec, mission: MissionConfig, mixer: MixerTable) 
 
 
 def model_spec(mission: MissionConfig, physics_hz: float | None = None) -> mujoco.MjSpec:
-    """The mission's world as an uncompiled :class:`mujoco.MjSpec` (see the module docstring).
+    """Build the mission's world as an uncompiled :class:`mujoco.MjSpec` (see the module docstring).
 
     Parameters
     ----------

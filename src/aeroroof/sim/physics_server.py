@@ -200,7 +200,14 @@ class PhysicsServer:
         return self._line
 
     def state_line(self) -> str:
-        """The current state as ArduPilot's JSON line (newline-terminated)."""
+        """Format the current state as ArduPilot's JSON line (newline-terminated).
+
+        Returns
+        -------
+        str
+            The JSON object between newlines: time (s), gyro (rad/s, V), specific force
+            (m/s^2, V), position (m, G), velocity (m/s, G), attitude quaternion (V to G).
+        """
         d = self.data
         state = {
             "timestamp": self.t,

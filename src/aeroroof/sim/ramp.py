@@ -10,8 +10,24 @@ __all__ = ["LineRamp"]
 
 
 class LineRamp:
-    """Rest-to-rest motion from ``p0`` to ``p1`` (m, G) within ``v_max`` (m/s), ``a_max``
-    (m/s^2), starting at ``t0`` (s): trapezoidal (or triangular) speed profile."""
+    """Rest-to-rest motion along a straight line with a trapezoidal (or triangular) speed profile.
+
+    Parameters
+    ----------
+    p0, p1 : ndarray, shape (3,)
+        Start and end points (m, G).
+    v_max : float
+        Speed limit (m/s), > 0.
+    a_max : float
+        Acceleration limit (m/s^2), > 0.
+    t0 : float
+        Start time (s).
+
+    Raises
+    ------
+    ValueError
+        If ``v_max`` or ``a_max`` is not positive.
+    """
 
     def __init__(
         self, p0: np.ndarray, p1: np.ndarray, v_max: float, a_max: float, t0: float
@@ -32,7 +48,13 @@ class LineRamp:
         self.t_end = self.t0 + 2.0 * self.t_acc + self.t_cruise
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Position (m), velocity (m/s) and acceleration (m/s^2) in G at time ``t``."""
+        """Sample the motion at time ``t`` (s), clamped to ``[t0, t_end]``.
+
+        Returns
+        -------
+        tuple of ndarray, each shape (3,)
+            Position (m), velocity (m/s) and acceleration (m/s^2) in G.
+        """
         tau = min(max(t - self.t0, 0.0), self.t_end - self.t0)
         ta, tc, a, v = self.t_acc, self.t_cruise, self.a, self.v
         if tau < ta:

@@ -1,6 +1,8 @@
-"""Read-only view of one world: the truth from the physics, the controller's estimate and
-outputs, the tooltip against the roof, propeller clearance, battery, and the mission's fixed
-frames. Nothing here changes the world; every array returned is a copy.
+"""Read-only view of one world.
+
+It shows the truth from the physics, the controller's estimate and outputs, the tooltip
+against the roof, propeller clearance, battery, and the mission's fixed frames. Nothing here
+changes the world; every array returned is a copy.
 
 Truth readouts (``true_state``, ``p_tip_R``, ``tip_force_R``, ``imu_bias``, ...) are what the
 simulator knows and the vehicle does not; ``estimated_state`` and the controller outputs are
@@ -56,7 +58,7 @@ class WorldReadout:
 
     # ------------------------------------------------------------------ vehicle
     def true_state(self) -> VehicleState:
-        """The true vehicle state now, from the physics.
+        """Read the true vehicle state now, from the physics.
 
         Returns
         -------
@@ -82,7 +84,7 @@ class WorldReadout:
         )
 
     def estimated_state(self) -> VehicleState:
-        """The controller's estimate (motion capture + IMU) at the last tick.
+        """Read the controller's estimate (motion capture + IMU) at the last tick.
 
         Returns
         -------
@@ -133,8 +135,10 @@ class WorldReadout:
 
     @property
     def rotor_ground_effect_gain(self) -> np.ndarray:
-        """Ground-effect thrust gain of each rotor at the last tick (-), shape (8,), motor
-        order: 1 far from any surface, up to ``ground_effect.max_gain`` near the deck/ground."""
+        """Ground-effect thrust gain of each rotor at the last tick (-), shape (8,), motor order.
+
+        1 far from any surface, up to ``ground_effect.max_gain`` near the deck or the ground.
+        """
         return np.array(self._S["ge_gain"])
 
     @property
@@ -197,8 +201,10 @@ class WorldReadout:
 
     @property
     def p_tip_G(self) -> np.ndarray:
-        """Tooltip contact point (front of the tip sphere along the tool axis) in G (m),
-        shape (3,)."""
+        """Tooltip contact point in G (m), shape (3,).
+
+        The front of the tip sphere along the tool axis.
+        """
         core = self._core
         sm = core.sim_model
         centre = ned_from_mj(core.data.xpos[sm.tip_body])

@@ -359,11 +359,30 @@ def make_state(
     gyro_bias_V: np.ndarray | None = None,
     accel_bias_V: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Initial state record, landed and disarmed at ``p0_G`` (m, G) with yaw ``yaw0`` (rad).
+    """Make the initial state record of one world: landed and disarmed, at rest.
 
-    ``gyro_bias_V`` (rad/s) and ``accel_bias_V`` (m/s^2), shape (3,) in V, are the IMU's
-    constant biases (None: zero). The attitude estimate starts at the true attitude (the
-    vehicle is levelled and aligned with motion capture before arming).
+    The attitude estimate starts at the true attitude (the vehicle is levelled and aligned
+    with motion capture before arming).
+
+    Parameters
+    ----------
+    params : ndarray, shape (1,) of :data:`PARAMS_DTYPE`
+        The world's constants (:func:`make_params`); gives the initial hover throttle.
+    p0_G : ndarray, shape (3,)
+        Initial position (m, G), true and estimated.
+    yaw0 : float
+        Initial heading (rad), level attitude.
+    battery : float
+        Initial battery fraction (0..1).
+    gyro_bias_V : ndarray, shape (3,), or None
+        The gyro's constant bias (rad/s, V); None: zero.
+    accel_bias_V : ndarray, shape (3,), or None
+        The accelerometer's constant bias (m/s^2, V); None: zero.
+
+    Returns
+    -------
+    ndarray, shape (1,) of :data:`STATE_DTYPE`
+        The state record.
     """
     s = np.zeros(1, STATE_DTYPE)
     r = s[0]

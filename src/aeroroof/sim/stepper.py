@@ -28,8 +28,10 @@ __all__ = ["advance", "tick_and_step", "mj_step_raw"]
 
 
 def _load_libmujoco() -> None:
-    """Make the bindings' ``libmujoco`` symbols visible to numba's linker (by name, so the
-    compiled functions can be cached)."""
+    """Make the bindings' ``libmujoco`` symbols visible to numba's linker.
+
+    By name, so the compiled functions can be cached.
+    """
     here = os.path.dirname(mujoco.__file__)
     libs = sorted(glob.glob(os.path.join(here, "libmujoco.so*")))
     libs += sorted(glob.glob(os.path.join(here, "libmujoco*.dylib")))
@@ -67,7 +69,12 @@ def tick_and_step(
     d_addr: int,
     substeps: int,
 ) -> bool:
-    """One tick then its physics; True (physics not yet stepped) when the nailgun fired."""
+    """Run one tick then its physics; True (physics not yet stepped) when the nailgun fired.
+
+    ``m_addr``, ``d_addr`` are the addresses of the world's ``MjModel`` and ``MjData``, and
+    ``substeps`` the physics steps per tick; the other arguments are as for
+    :func:`aeroroof.sim.functional.tick`.
+    """
     fired = tick_record(params[0], state[0], qpos, qvel, sp, noise[row], gusts, losses, ctrl, xfrc)
     if not fired:
         _physics(m_addr, d_addr, substeps)
@@ -92,11 +99,36 @@ def advance(
     d_addr: int,
     substeps: int,
 ) -> tuple[int, bool]:
-    """Up to ``sps.shape[0]`` ticks with setpoint rows ``sps`` (n, 10) and relay states
-    ``relay`` (n,) (1 closed, 0 open, < 0 unchanged), noise rows from ``row`` on.
+    """Run up to ``sps.shape[0]`` ticks and their physics, noise rows from ``row`` on.
 
-    Returns ``(ticks, fired)``: ticks run; when ``fired``, the last tick fired the nailgun
-    and its physics step is left to the caller.
+    Stops early at a tick that fires the nailgun, or when the noise rows run out.
+
+    Parameters
+    ----------
+    params, state : ndarray, shape (1,)
+        The world's records (:data:`aeroroof.sim.records.PARAMS_DTYPE`, ``STATE_DTYPE``).
+    qpos, qvel : ndarray
+        MuJoCo state (read; W frame).
+    sps : ndarray, shape (n, 10)
+        Setpoint rows: p_G (m), v_G (m/s), a_G (m/s^2) in G (NED), yaw (rad).
+    relay : ndarray of int, shape (n,)
+        Relay per tick: > 0 closed, 0 open, < 0 unchanged.
+    noise : ndarray, shape (k, 15)
+        Standard normal draws, one row per tick.
+    row : int
+        First noise row to use.
+    gusts, losses, ctrl, xfrc
+        As for :func:`aeroroof.sim.functional.tick_record`.
+    m_addr, d_addr : int
+        Addresses of the world's ``MjModel`` and ``MjData`` (``_address``).
+    substeps : int
+        Physics steps per tick.
+
+    Returns
+    -------
+    tuple of (int, bool)
+        ``(ticks, fired)``: ticks run; when ``fired``, the last tick fired the nailgun and its
+        physics step is left to the caller.
     """
     S = state[0]
     n = min(sps.shape[0], noise.shape[0] - row)

@@ -1,5 +1,7 @@
-"""SimWorld: one simulated flight (MuJoCo physics + ArduPilot-style controller), stepped per
-controller tick, and armed or disarmed. Sensors, wind and faults are seeded and deterministic.
+"""SimWorld: one simulated flight (MuJoCo physics + ArduPilot-style controller).
+
+The world is stepped per controller tick, and armed or disarmed. Sensors, wind and faults are
+seeded and deterministic.
 
 The world owns the MuJoCo model and data and the tick's records (a
 :class:`~aeroroof.sim.records.WorldCore`) and advances them. Three views share that core:
@@ -189,17 +191,28 @@ class SimWorld:
             self._row = 0
 
     def _record_fire(self) -> None:
-        """The tick fired: record the nail on the pre-physics state, then step the physics."""
+        """Record the nail of a fired tick on the pre-physics state, then step the physics."""
         self.nailgun.record_fire()
         mujoco.mj_step(self.model, self.data, self._substeps)
 
     def run_block(self, sps: np.ndarray, relay: np.ndarray | None = None) -> None:
-        """Advance ``len(sps)`` ticks in compiled code (the GIL released): setpoint rows
-        ``sps`` (n, 10) of p_G, v_G, a_G (NED) and yaw, and per tick ``relay`` (n,) int: the
-        nail number with the relay closed, 0 open, -1 unchanged (None: unchanged).
+        """Advance ``len(sps)`` ticks in compiled code, with the GIL released.
 
         Gives exactly the result of :meth:`step_array` (and ``nailgun.set_relay``) tick by
         tick.
+
+        Parameters
+        ----------
+        sps : ndarray, shape (n, 10)
+            Setpoint rows: p_G (m), v_G (m/s), a_G (m/s^2) in G (NED), yaw (rad).
+        relay : ndarray of int, shape (n,), or None
+            Per tick: the nail number with the relay closed, 0 open, -1 unchanged (None:
+            unchanged throughout).
+
+        Raises
+        ------
+        ValueError
+            If ``sps`` is not (n, 10) or ``relay`` not (n,).
         """
         sps = np.ascontiguousarray(sps, dtype=float)
         n = sps.shape[0]
@@ -328,6 +341,7 @@ class SimWorld:
         self.gains = gains
 
     def __repr__(self) -> str:
+        """Summarise the world: sim time, armed and landed flags, seed."""
         return (
             f"SimWorld(t={self.t:.3f} s, armed={self.armed}, landed={self.landed}, "
             f"seed={self.seed})"
