@@ -105,9 +105,11 @@ def state_ned_from_mj_nb(
     q_V2G: np.ndarray,
     omega_V: np.ndarray,
 ) -> None:
-    """Free-joint state (qpos[0:7], qvel[0:6]) into p, v (G), q_V2G and omega (V), in place.
+    """Convert the free-joint state (qpos[0:7], qvel[0:6]) to NED/FRD, in place.
 
-    MuJoCo's free joint keeps the linear velocity in W and the angular velocity in B.
+    Writes ``p_G`` (3,) (m, G), ``v_G`` (3,) (m/s, G), ``q_V2G`` (4,) (w, x, y, z) and
+    ``omega_V`` (3,) (rad/s, V). MuJoCo's free joint keeps the linear velocity in W and the
+    angular velocity in B.
     """
     p_G[0] = qpos[0]
     p_G[1] = -qpos[1]
@@ -126,7 +128,10 @@ def state_ned_from_mj_nb(
 
 @njit(cache=True, nogil=True)
 def force_mj_from_ned_nb(f_G: np.ndarray, xfrc: np.ndarray) -> None:
-    """Write a force in G (N) as the force part of a MuJoCo ``xfrc_applied`` row, in place."""
+    """Write a force in G (N) as the force part of a MuJoCo ``xfrc_applied`` row, in place.
+
+    ``f_G`` is (3,) (N, G); ``xfrc`` (6,) gets the force in W and zero torque.
+    """
     xfrc[0] = f_G[0]
     xfrc[1] = -f_G[1]
     xfrc[2] = -f_G[2]

@@ -93,7 +93,7 @@ def quat_mul(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
 
 @njit(cache=True, nogil=True)
 def quat_conj(q: np.ndarray, out: np.ndarray) -> None:
-    """Conjugate (inverse of a unit quaternion), shape (4,)."""
+    """Write the conjugate of ``q`` (the inverse of a unit quaternion) to ``out``, each (4,)."""
     out[0], out[1], out[2], out[3] = q[0], -q[1], -q[2], -q[3]
 
 
@@ -111,7 +111,10 @@ def quat_rotate(q: np.ndarray, v: np.ndarray, out: np.ndarray) -> None:
 
 @njit(cache=True, nogil=True)
 def quat_from_rpy(roll: float, pitch: float, yaw: float, out: np.ndarray) -> None:
-    """Quaternion of ZYX Euler angles, ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (rad)."""
+    """Quaternion of ZYX Euler angles, ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (rad).
+
+    Written to ``out``, shape (4,), scalar-first (w, x, y, z).
+    """
     cr, sr = math.cos(roll / 2.0), math.sin(roll / 2.0)
     cp, sp = math.cos(pitch / 2.0), math.sin(pitch / 2.0)
     cy, sy = math.cos(yaw / 2.0), math.sin(yaw / 2.0)
@@ -123,7 +126,10 @@ def quat_from_rpy(roll: float, pitch: float, yaw: float, out: np.ndarray) -> Non
 
 @njit(cache=True, nogil=True)
 def rpy_from_quat(q: np.ndarray, out: np.ndarray) -> None:
-    """ZYX Euler angles as (roll, pitch, yaw) (rad) of a unit quaternion."""
+    """ZYX Euler angles as (roll, pitch, yaw) (rad) of a unit quaternion.
+
+    ``q`` (4,) is scalar-first (w, x, y, z); the angles are written to ``out``, shape (3,).
+    """
     w, x, y, z = q[0], q[1], q[2], q[3]
     out[0] = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
     sp = 2.0 * (w * y - z * x)
@@ -133,7 +139,10 @@ def rpy_from_quat(q: np.ndarray, out: np.ndarray) -> None:
 
 @njit(cache=True, nogil=True)
 def rotvec_from_quat(q: np.ndarray, out: np.ndarray) -> None:
-    """Rotation vector (axis * angle, rad) of a unit quaternion, the short way round."""
+    """Rotation vector (axis * angle, rad) of a unit quaternion, the short way round.
+
+    ``q`` (4,) is scalar-first (w, x, y, z); the vector is written to ``out``, shape (3,).
+    """
     w, x, y, z = q[0], q[1], q[2], q[3]
     if w < 0.0:
         w, x, y, z = -w, -x, -y, -z

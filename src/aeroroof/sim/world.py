@@ -262,7 +262,9 @@ class SimWorld:
             self._sp_obj = None
 
     def step_array(self, sp: np.ndarray) -> None:
-        """:meth:`step` with the setpoint as an array (10,): p_G, v_G, a_G (NED), yaw.
+        """Run :meth:`step` with the setpoint as an array.
+
+        ``sp`` (10,) holds p_G (m), v_G (m/s), a_G (m/s^2) in G (NED) and yaw (rad).
 
         The fast path for scripted flights; the array is copied.
         """
