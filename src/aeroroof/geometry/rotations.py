@@ -69,10 +69,11 @@ def rot_x(angle: ArrayLike) -> np.ndarray:
     ndarray, shape (3, 3) or (..., 3, 3)
         ``[[1, 0, 0], [0, c, -s], [0, s, c]]``.
     """
-    if np.ndim(angle) == 0:
-        c, s = math.cos(angle), math.sin(angle)  # type: ignore[arg-type]
-        return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
     a = np.asarray(angle, dtype=float)
+    if a.ndim == 0:
+        x = float(a)
+        c, s = math.cos(x), math.sin(x)
+        return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
     c, s = np.cos(a), np.sin(a)
     one, zero = np.ones_like(a), np.zeros_like(a)
     return _matrices(one, zero, zero, zero, c, -s, zero, s, c)
@@ -91,10 +92,11 @@ def rot_y(angle: ArrayLike) -> np.ndarray:
     ndarray, shape (3, 3) or (..., 3, 3)
         ``[[c, 0, s], [0, 1, 0], [-s, 0, c]]``.
     """
-    if np.ndim(angle) == 0:
-        c, s = math.cos(angle), math.sin(angle)  # type: ignore[arg-type]
-        return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
     a = np.asarray(angle, dtype=float)
+    if a.ndim == 0:
+        x = float(a)
+        c, s = math.cos(x), math.sin(x)
+        return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
     c, s = np.cos(a), np.sin(a)
     one, zero = np.ones_like(a), np.zeros_like(a)
     return _matrices(c, zero, s, zero, one, zero, -s, zero, c)
@@ -113,10 +115,11 @@ def rot_z(angle: ArrayLike) -> np.ndarray:
     ndarray, shape (3, 3) or (..., 3, 3)
         ``[[c, -s, 0], [s, c, 0], [0, 0, 1]]``.
     """
-    if np.ndim(angle) == 0:
-        c, s = math.cos(angle), math.sin(angle)  # type: ignore[arg-type]
-        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     a = np.asarray(angle, dtype=float)
+    if a.ndim == 0:
+        x = float(a)
+        c, s = math.cos(x), math.sin(x)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     c, s = np.cos(a), np.sin(a)
     one, zero = np.ones_like(a), np.zeros_like(a)
     return _matrices(c, -s, zero, s, c, zero, zero, zero, one)
