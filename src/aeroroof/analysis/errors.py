@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import NotRequired, TypedDict
 
 import numpy as np
@@ -97,14 +97,26 @@ class NailResult:
         return bool(self.fired and self.above_shingle_line and self.below_tar_line)
 
     def as_row(self) -> NailRow:
-        """This result as a nails.csv row.
+        """Return this result as a nails.csv row.
 
         Returns
         -------
         NailRow
             The fields as a mapping, in :data:`NAILS_COLUMNS` order.
         """
-        return NailRow(**asdict(self))
+        return NailRow(
+            nail=self.nail,
+            x_d=self.x_d,
+            y_d=self.y_d,
+            fired=self.fired,
+            t_fire=self.t_fire,
+            x_a=self.x_a,
+            y_a=self.y_a,
+            e_h=self.e_h,
+            e_v=self.e_v,
+            above_shingle_line=self.above_shingle_line,
+            below_tar_line=self.below_tar_line,
+        )
 
 
 def nail_results(
@@ -112,7 +124,7 @@ def nail_results(
     hits: Iterable[NailHitR],
     shingle: ShingleConfig,
 ) -> list[NailResult]:
-    """A row per planned nail (from 1); the first hit recorded for a nail counts.
+    """Match planned nails with the hits recorded for them; the first hit for a nail counts.
 
     Parameters
     ----------
@@ -122,6 +134,11 @@ def nail_results(
         Fired nails with their actual points in R.
     shingle
         For the shingle line and tar line.
+
+    Returns
+    -------
+    list of NailResult
+        One per planned nail, numbered from 1, in the order of ``planned_R``.
     """
     by_nail: dict[int, NailHitR] = {}
     for h in hits:

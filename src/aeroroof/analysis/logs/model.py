@@ -18,7 +18,7 @@ import io
 import os
 import sys
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Generator, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -190,7 +190,7 @@ def resample(base_t: np.ndarray, stream: Stream, how: Interp) -> dict[str, np.nd
 
 
 @contextlib.contextmanager
-def quiet() -> Iterator[io.StringIO]:
+def quiet() -> Generator[io.StringIO, None, None]:
     """Silence what a third-party parser prints (pymavlink and pyulog print on bad data).
 
     Both Python-level output and output written straight to file descriptors 1 and 2 (the

@@ -133,7 +133,8 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
     att = _dataset(ulog, "vehicle_attitude")
     if att is not None:
         q = np.column_stack([att[f"q[{i}]"] for i in range(4)]).astype(float)
-        yaw, pitch, roll = euler_zyx_from_quat(q)
+        # q is a stack (N, 4), so the angles are arrays of shape (N,); asarray says so to ty
+        yaw, pitch, roll = (np.asarray(a) for a in euler_zyx_from_quat(q))
         others.append((Stream(att["timestamp"] * S_PER_US,
                               {"est_roll": roll, "est_pitch": pitch, "est_yaw": yaw}),
                        Interp.LINEAR))  # fmt: skip
