@@ -98,7 +98,7 @@ def _simulate_and_write(
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from aeroroof.config.wind import parse_wind
-    from aeroroof.flight.record import summary_of, write_run
+    from aeroroof.flight.record import RunFile, summary_of, write_run
     from aeroroof.flight.simulated import simulate_mission
     from aeroroof.flight.summary_table import print_run_summary
     from aeroroof.guidance.plan import plan_mission
@@ -133,7 +133,11 @@ def _simulate_and_write(
     if plots:
         console.print(
             "plots: "
-            + ", ".join(str(paths[k]) for k in ("tracking", "nails_plot", "path3d") if k in paths)
+            + ", ".join(
+                str(paths[k])
+                for k in (RunFile.TRACKING, RunFile.NAILS_PLOT, RunFile.PATH3D)
+                if k in paths
+            )
         )
     return 0
 

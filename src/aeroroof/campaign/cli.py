@@ -99,11 +99,11 @@ def finish_campaign(
         Where the summary table goes; None prints nothing.
     """
     from aeroroof.campaign.analysis import group_stats
-    from aeroroof.campaign.store import tables_from_records, write_tables
+    from aeroroof.campaign.store import ResultTable, tables_from_records, write_tables
 
     tables = tables_from_records(records)
     paths = write_tables(tables, out)
-    stats = group_stats(tables["nails"])
+    stats = group_stats(tables[ResultTable.NAILS])
     stats.to_csv(out / "group_stats.csv", index=False)
     from aeroroof.campaign.report import write_campaign_report
 
@@ -116,7 +116,7 @@ def finish_campaign(
     for col in ("test", "flights", "deployed", "in band", "e_h med", "e_v med", "e_v bias",
                 "e_v IQR"):  # fmt: skip
         t.add_column(col, justify="right", no_wrap=True)
-    labels = tables["flights"].groupby("condition_key")["condition"].first()
+    labels = tables[ResultTable.FLIGHTS].groupby("condition_key")["condition"].first()
 
     def cm(x: float) -> str:
         return "" if not math.isfinite(x) else f"{x * CM_PER_M:+.1f}"

@@ -52,7 +52,9 @@ def plot_nails_per_test(
     nrow = int(np.ceil(len(groups) / ncol))
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 2.4 * nrow), squeeze=False)
     y0 = s.origin_R_m[1]
-    for ax, ((cond, stage), g) in zip(axes.flat, groups, strict=False):
+    for ax, (key, g) in zip(axes.flat, groups, strict=False):
+        assert isinstance(key, tuple)  # grouped by a list of columns, so the key is a tuple
+        cond, stage = key
         ax.axhspan(
             s.shingle_line_x_m * CM_PER_M, s.tar_line_x_m * CM_PER_M, color="tab:green", alpha=0.12
         )
@@ -84,7 +86,9 @@ def plot_rates(nails: pd.DataFrame, path: Path, title: str = "") -> None:
     st = group_stats(nails, ("gains", "wind", "stage", "slope_deg"))
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
     for key, g in st.groupby(["gains", "wind", "stage"], sort=True):
-        lab = f"{key[0]} {key[1]} test {key[2]}"
+        assert isinstance(key, tuple)  # grouped by a list of columns, so the key is a tuple
+        gains, wind, stage = key
+        lab = f"{gains} {wind} test {stage}"
         axes[0].plot(g["slope_deg"], g["deployment_rate"], marker="o", label=lab)
         axes[1].plot(g["slope_deg"], g["within_band_rate"], marker="o", label=lab)
     for ax, name in zip(axes, ("deployment rate", "within-band rate"), strict=True):

@@ -26,7 +26,7 @@ validates it (:func:`aeroroof.config.loader.mission_from_dict`)."""
 
 
 class ConditionData(TypedDict):
-    """One cell of the campaign matrix as JSON (``Condition.model_dump(mode="json")``)."""
+    """One cell of the campaign matrix as JSON (``Condition.as_data()``, its JSON dump)."""
 
     slope_deg: float
     """Roof slope (deg)."""

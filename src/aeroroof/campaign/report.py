@@ -13,7 +13,7 @@ from aeroroof.analysis.html import REPORT_FILE, html_image, html_page, html_sect
 from aeroroof.campaign.analysis import group_stats, stats_by_slope
 from aeroroof.campaign.plots import campaign_plots
 from aeroroof.campaign.runner import MISSION_FILE
-from aeroroof.campaign.store import read_tables
+from aeroroof.campaign.store import ResultTable, read_tables
 from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.units import CM_PER_M
 
@@ -25,7 +25,7 @@ _STAT_COLS = ("flights", "nails_planned", "nails_deployed", "deployment_rate",
 
 
 def is_campaign_dir(path: Path) -> bool:
-    """A folder written by ``aeroroof campaign``."""
+    """Tell whether ``path`` is a folder written by ``aeroroof campaign``."""
     return (path / "campaign.yaml").is_file() and (path / "results").is_dir()
 
 
@@ -57,7 +57,7 @@ def write_campaign_report(folder: Path, out_html: Path | None = None) -> Path:
     spec = yaml.safe_load((folder / "campaign.yaml").read_text())
     mission_file = folder / MISSION_FILE
     mission = load_mission(mission_file if mission_file.is_file() else None)
-    nails, flights = tables["nails"], tables["flights"]
+    nails, flights = tables[ResultTable.NAILS], tables[ResultTable.FLIGHTS]
     plots = campaign_plots(nails, mission, folder / "plots")
     stats = group_stats(nails)
     cond_cols = ["slope_deg", "gains", "wind", "mount_angle_deg", "guidance", "stage"]

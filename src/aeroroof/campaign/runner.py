@@ -146,7 +146,7 @@ def _task(
         "flight_id": fs.flight_id,
         "campaign": spec.name,
         "campaign_hash": fs.campaign_hash,
-        "condition": cond.model_dump(mode="json"),
+        "condition": cond.as_data(),
         "condition_key": cond.key,
         "condition_label": cond.label,
         "stage": fs.stage,

@@ -21,6 +21,7 @@ from typing import Any
 import yaml
 from pydantic import Field, ValidationError, model_validator
 
+from aeroroof.campaign.records import ConditionData
 from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError, format_validation_error
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
@@ -162,6 +163,22 @@ class Condition(Frozen):
         guid = "".join(f" {k}={v:g}" for k, v in self.guidance.items())
         return f"slope {self.slope_deg:g} {self.gains} {self.wind}{mount}{guid}"
 
+    def as_data(self) -> ConditionData:
+        """Return the condition as JSON, what ``model_dump(mode="json")`` gives, typed.
+
+        Returns
+        -------
+        ConditionData
+            The fields in declaration order; the gain set by its value, ``guidance`` a copy.
+        """
+        return ConditionData(
+            slope_deg=self.slope_deg,
+            gains=self.gains.value,
+            wind=self.wind,
+            mount_angle_deg=self.mount_angle_deg,
+            guidance=dict(self.guidance),
+        )
+
 
 class FlightSpec(Frozen):
     """One flight of a campaign (before any bias correction is known)."""
@@ -200,7 +217,7 @@ def load_campaign(path: Path) -> tuple[CampaignSpec, Path | None]:
 
 
 def builtin_campaign(name: BuiltinCampaign | str) -> CampaignSpec:
-    """A bundled campaign by name (a :class:`BuiltinCampaign` or its value)."""
+    """Load a bundled campaign by name (a :class:`BuiltinCampaign` or its value)."""
     if name not in BUILTIN_CAMPAIGNS:
         raise ConfigError(
             f"--builtin: got {name!r}: expected one of {', '.join(BUILTIN_CAMPAIGNS)}"

@@ -39,7 +39,18 @@ _COND = ("condition_key", "condition", "slope_deg", "gains", "wind", "mount_angl
 
 
 def tables_from_records(records: Mapping[str, FlightRecord]) -> dict[ResultTable, pd.DataFrame]:
-    """The three tables from flight records (see :func:`aeroroof.campaign.flight.fly_task`)."""
+    """Build the three tables from flight records.
+
+    Parameters
+    ----------
+    records : mapping of str to FlightRecord
+        Every flight's record by flight id (see :func:`aeroroof.campaign.flight.fly_task`).
+
+    Returns
+    -------
+    dict of ResultTable to DataFrame
+        The flights, nails and summaries tables, rows sorted by flight id (then nail).
+    """
     flights, nails, sums = [], [], []
     for fid in sorted(records):
         r = records[fid]
@@ -61,11 +72,13 @@ def tables_from_records(records: Mapping[str, FlightRecord]) -> dict[ResultTable
     return out
 
 
-def write_tables(tables: Mapping[str, pd.DataFrame], out: Path) -> dict[ResultTable, Path]:
+def write_tables(
+    tables: Mapping[ResultTable, pd.DataFrame], out: Path
+) -> dict[ResultTable, Path]:
     """Write ``out/results/<name>.parquet``; returns the paths."""
     folder = out / "results"
     folder.mkdir(parents=True, exist_ok=True)
-    paths = {}
+    paths: dict[ResultTable, Path] = {}
     for name in TABLES:
         p = folder / f"{name}.parquet"
         tables[name].to_parquet(p, index=False)
