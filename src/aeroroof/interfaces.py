@@ -122,7 +122,7 @@ class Autopilot(Protocol):
     """A flight controller the executive commands."""
 
     def time_s(self) -> float:
-        """The autopilot's clock (s)."""
+        """Return the autopilot's clock (s)."""
         ...
 
     def wait_until(self, t_s: float) -> None:

@@ -90,7 +90,19 @@ def plot_tracking(tel: Columns, path: Path, title: str = "") -> None:
 def plot_nails_on_shingle(
     mission: MissionConfig, nails: Sequence[NailResult], path: Path, title: str = ""
 ) -> None:
-    """The shingle in R with its cutouts, shingle and tar lines, commanded and actual nails."""
+    """Plot the shingle in R: cutouts, shingle and tar lines, commanded and actual nails.
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        For the shingle's geometry in R (m).
+    nails : sequence of NailResult
+        Commanded points and, for fired nails, where they went (R, m).
+    path : Path
+        The PNG file to write.
+    title : str, optional
+        Figure title (default: a description of the plot).
+    """
     s = mission.shingle
     x0, y0 = s.origin_R_m
     fig, ax = plt.subplots(figsize=(12, 5))

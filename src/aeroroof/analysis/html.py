@@ -1,5 +1,7 @@
-"""Self-contained HTML pieces: one file, images embedded as base64 data URIs, inline CSS,
-no scripts and no external references, so a page opens offline and can be mailed.
+"""Self-contained HTML pieces for the run and campaign reports.
+
+One file, images embedded as base64 data URIs, inline CSS, no scripts and no external
+references, so a page opens offline and can be mailed.
 
 :func:`html_table` (rows of mappings to an HTML table), :func:`html_image` (a PNG file or
 bytes to an ``<img>`` with a data URI), :func:`html_section` and :func:`html_page`; the run
@@ -72,7 +74,7 @@ def html_table(
     fmt: Callable[[str, Any], str] | None = None,
     row_class: Callable[[Mapping[str, Any]], str] | None = None,
 ) -> str:
-    """An HTML table of ``rows`` (one mapping per row).
+    """Render ``rows`` (one mapping per row) as an HTML table.
 
     Parameters
     ----------
@@ -116,7 +118,7 @@ def html_table(
 
 
 def html_image(image: Path | bytes, alt: str, caption: str = "") -> str:
-    """A ``<figure>`` with a PNG embedded as a base64 data URI.
+    """Embed a PNG in a ``<figure>`` as a base64 data URI.
 
     Parameters
     ----------
@@ -139,7 +141,7 @@ def html_image(image: Path | bytes, alt: str, caption: str = "") -> str:
 
 
 def html_section(title: str, body: str) -> str:
-    """A titled ``<section>``.
+    """Wrap ``body`` in a titled ``<section>``.
 
     Parameters
     ----------
@@ -157,7 +159,7 @@ def html_section(title: str, body: str) -> str:
 
 
 def html_page(title: str, sections: Sequence[str], subtitle: str = "") -> str:
-    """A whole self-contained page (inline CSS only, no scripts, no external references).
+    """Assemble a whole self-contained page (inline CSS only, no scripts, no external references).
 
     Parameters
     ----------

@@ -96,7 +96,7 @@ class RunData:
 
 
 def _text(x: Any) -> str:
-    """A telemetry cell as text: an Enum member by its value (state names), else str()."""
+    """Format a telemetry cell as text: an Enum member by its value (state names), else str()."""
     return str(x.value) if isinstance(x, Enum) else str(x)
 
 
@@ -155,8 +155,11 @@ def read_telemetry_parquet(path: Path) -> dict[str, np.ndarray]:
 
 
 def json_ready(x: Any) -> Any:
-    """``x`` with NaN/inf as None, numpy scalars and arrays as Python values, Enum members as
-    their values and mapping keys as strings, for ``json.dumps(..., allow_nan=False)``."""
+    """Convert ``x`` for ``json.dumps(..., allow_nan=False)``.
+
+    NaN/inf become None, numpy scalars and arrays Python values, Enum members their values
+    and mapping keys strings; nested containers are converted throughout.
+    """
     if isinstance(x, np.generic):
         x = x.item()
     if isinstance(x, float) and not math.isfinite(x):

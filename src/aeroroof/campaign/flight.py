@@ -24,7 +24,7 @@ __all__ = ["mission_for", "fly_task", "result_path"]
 
 
 def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.ndarray]:
-    """The mission flown by ``task`` and its target nail points.
+    """Build the mission flown by ``task`` and its target nail points.
 
     The condition sets the roof slope, the mount angle and guidance overrides; a bias
     correction shifts the commanded nail points by ``task['shift_R']`` (x_R, y_R) (m) while

@@ -72,9 +72,7 @@ def tables_from_records(records: Mapping[str, FlightRecord]) -> dict[ResultTable
     return out
 
 
-def write_tables(
-    tables: Mapping[ResultTable, pd.DataFrame], out: Path
-) -> dict[ResultTable, Path]:
+def write_tables(tables: Mapping[ResultTable, pd.DataFrame], out: Path) -> dict[ResultTable, Path]:
     """Write ``out/results/<name>.parquet``; returns the paths."""
     folder = out / "results"
     folder.mkdir(parents=True, exist_ok=True)

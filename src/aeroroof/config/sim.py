@@ -34,8 +34,11 @@ __all__ = [
 
 
 class GainSet(StrEnum):
-    """Gain sets shipped in ``aeroroof/sim/data`` (one ``<value>.yaml`` each, its header says
-    how it was made); the values are what ``--gains``, campaign files and summary.json spell."""
+    """Gain sets shipped in ``aeroroof/sim/data``.
+
+    One ``<value>.yaml`` each, its header says how it was made; the values are what
+    ``--gains``, campaign files and summary.json spell.
+    """
 
     SET1 = "set1"
     """ArduPilot Copter's defaults."""

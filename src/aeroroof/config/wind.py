@@ -41,7 +41,7 @@ _FROM_TO_DEG = 180.0
 
 
 def parse_wind(spec: str | None) -> WindConfig:
-    """The wind of a ``--wind`` spec.
+    """Parse a ``--wind`` spec into a wind.
 
     Parameters
     ----------

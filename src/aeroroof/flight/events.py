@@ -71,10 +71,11 @@ class RecordedLinkEvent:
     detail: str = ""
 
     def __post_init__(self) -> None:
+        """Convert ``kind`` to a :class:`LinkEventKind` (ValueError for an unknown one)."""
         object.__setattr__(self, "kind", LinkEventKind(self.kind))
 
     def row(self) -> LinkEventDict:
-        """The events.jsonl row of this event."""
+        """Return the events.jsonl row of this event."""
         return {
             "t": self.vehicle_s,
             "type": EventType.LINK,

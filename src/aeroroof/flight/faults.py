@@ -53,6 +53,7 @@ class Fault:
     value: float = 0.0
 
     def __post_init__(self) -> None:
+        """Convert ``kind`` to a :class:`FaultKind`; ConfigError naming the allowed kinds."""
         try:
             kind = FaultKind(self.kind)
         except ValueError:

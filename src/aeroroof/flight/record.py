@@ -265,7 +265,7 @@ def _time_per_nail_s(run: RunRecord) -> float:
 
 
 def summary_of(run: RunRecord) -> RunSummary:
-    """The run's summary (summary.json): counts, errors, times, final state, provenance.
+    """Summarise a run (summary.json): counts, errors, times, final state, provenance.
 
     Parameters
     ----------

@@ -29,7 +29,7 @@ def _num(x: float | None, scale: float) -> str:
 
 
 def run_tables(summary: RunSummary, nails: Sequence[NailResult]) -> tuple[Table, Table]:
-    """The tables of a run.
+    """Build the tables of a run.
 
     Parameters
     ----------

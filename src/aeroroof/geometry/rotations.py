@@ -239,7 +239,7 @@ def _quat_from_matrices(R: np.ndarray) -> np.ndarray:
 
 
 def quat_from_matrix(R: ArrayLike) -> np.ndarray:
-    """Unit quaternions ``(w, x, y, z)`` with ``w >= 0`` of rotation matrices.
+    """Convert rotation matrices to unit quaternions ``(w, x, y, z)`` with ``w >= 0``.
 
     Parameters
     ----------

@@ -26,9 +26,19 @@ def tooltip_in_vehicle(w: float, l: float, h: float, delta: float) -> np.ndarray
 
 
 def tool_axis_in_vehicle(delta: float) -> np.ndarray:
-    """Unit vector of the tool axis (pointing out of the tip) in V, shape (3,).
+    """Compute the unit vector of the tool axis (pointing out of the tip) in V.
 
     The axis is the direction of ``l`` in :func:`tooltip_in_vehicle`: ``[sin d, 0, cos d]``.
+
+    Parameters
+    ----------
+    delta : float
+        Mount angle of the tool about the vehicle y axis (rad).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The axis in V (FRD), unit length.
     """
     return np.array([math.sin(delta), 0.0, math.cos(delta)])
 

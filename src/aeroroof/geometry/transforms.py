@@ -29,6 +29,7 @@ class Transform:
     t: np.ndarray
 
     def __post_init__(self) -> None:
+        """Copy ``R`` and ``t`` into read-only float arrays; ValueError unless R is (3, 3)."""
         R = np.array(self.R, dtype=float)
         t = np.array(self.t, dtype=float).reshape(3)
         if R.shape != (3, 3):
@@ -40,7 +41,7 @@ class Transform:
 
     @classmethod
     def identity(cls) -> Transform:
-        """The identity transform."""
+        """Return the identity transform (A and B coincide)."""
         return cls(np.eye(3), np.zeros(3))
 
     def __matmul__(self, p: np.ndarray) -> np.ndarray:

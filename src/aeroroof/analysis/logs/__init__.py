@@ -1,5 +1,6 @@
-"""Real-flight logs: ArduPilot DataFlash ``.bin``, MAVLink ``.tlog``, PX4 ``.ulg`` and
-OptiTrack Motive CSV, read into the run directory's flat telemetry columns.
+"""Real-flight logs, read into the run directory's flat telemetry columns.
+
+ArduPilot DataFlash ``.bin``, MAVLink ``.tlog``, PX4 ``.ulg`` and OptiTrack Motive CSV.
 
 :func:`read_flight_log` picks the reader by file suffix and, with a motion-capture file,
 adds the flown-state columns ``x, y, z, vx, vy, vz, roll, pitch, yaw`` time-aligned to the

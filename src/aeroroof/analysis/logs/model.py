@@ -99,6 +99,7 @@ class Stream:
     columns: Mapping[str, np.ndarray]
 
     def __post_init__(self) -> None:
+        """Sort the samples by time (stably) and make every column a float array."""
         t = np.asarray(self.t, float)
         order = np.argsort(t, kind="stable")
         # Sort once here so that every consumer can rely on increasing time.
@@ -108,6 +109,7 @@ class Stream:
         )
 
     def __len__(self) -> int:
+        """Return the number of samples N."""
         return len(self.t)
 
 

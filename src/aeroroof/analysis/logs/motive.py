@@ -307,10 +307,24 @@ def align_mocap(
 
 
 def mocap_columns(t_log: np.ndarray, track: MocapTrack, offset: float) -> dict[str, np.ndarray]:
-    """The flown-state columns ``x, y, z, vx, vy, vz, roll, pitch, yaw`` on ``t_log`` (s).
+    """Resample the mocap track to the flown-state columns on the log's time base.
 
     Linear interpolation of the mocap track shifted by ``offset`` (``t_log = t_mocap +
     offset``); angles through unwrapping; NaN outside the mocap span.
+
+    Parameters
+    ----------
+    t_log : ndarray, shape (N,)
+        The log's sample times (s).
+    track : MocapTrack
+        The motion-capture track (G frame, NED).
+    offset : float
+        Clock offset ``t_log - t_mocap`` (s).
+
+    Returns
+    -------
+    dict of str to ndarray, shape (N,)
+        ``x, y, z`` (m), ``vx, vy, vz`` (m/s) in G and ``roll, pitch, yaw`` (rad).
     """
     from aeroroof.analysis.logs.model import Interp, Stream, resample
 

@@ -70,7 +70,7 @@ def _packet_len(data: bytes, pos: int) -> int | None:
 
 
 def _records(path: Path, data: bytes, strict: bool) -> tuple[list, list[str]]:
-    """Decoded ``(t_tlog_s, message)`` records and notes on what was skipped."""
+    """Decode the tlog's ``(t_tlog_s, message)`` records, with notes on what was skipped."""
     from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
     mav = mavlink.MAVLink(None)
@@ -222,10 +222,13 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
 
 
 class _LogToBoot:
-    """Map the tlog's wall-clock stamps (s) to the vehicle's boot clock (s): a least-squares
-    line through (stamp, time_boot_ms) of the vehicle's position messages, so a vehicle clock
-    running faster than the wall (a simulator at N x real time) or drifting is followed. With
-    one sample (or a constant stamp) the rate is 1 and only the offset is fitted."""
+    """Map the tlog's wall-clock stamps (s) to the vehicle's boot clock (s).
+
+    A least-squares line through (stamp, time_boot_ms) of the vehicle's position messages, so
+    a vehicle clock running faster than the wall (a simulator at N x real time) or drifting is
+    followed. With one sample (or a constant stamp) the rate is 1 and only the offset is
+    fitted.
+    """
 
     def __init__(self, pairs: np.ndarray) -> None:
         t_log, t_boot = pairs[:, 0], pairs[:, 1]
