@@ -18,7 +18,7 @@ import io
 import os
 import sys
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Generator, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -99,6 +99,7 @@ class Stream:
     columns: Mapping[str, np.ndarray]
 
     def __post_init__(self) -> None:
+        """Sort the samples by time (stably) and make every column a float array."""
         t = np.asarray(self.t, float)
         order = np.argsort(t, kind="stable")
         # Sort once here so that every consumer can rely on increasing time.
@@ -108,6 +109,7 @@ class Stream:
         )
 
     def __len__(self) -> int:
+        """Return the number of samples N."""
         return len(self.t)
 
 
@@ -190,7 +192,7 @@ def resample(base_t: np.ndarray, stream: Stream, how: Interp) -> dict[str, np.nd
 
 
 @contextlib.contextmanager
-def quiet() -> Iterator[io.StringIO]:
+def quiet() -> Generator[io.StringIO, None, None]:
     """Silence what a third-party parser prints (pymavlink and pyulog print on bad data).
 
     Both Python-level output and output written straight to file descriptors 1 and 2 (the
