@@ -7,12 +7,14 @@ give no simple way to write a whole log from arrays, so these writers exist to m
 ``sp_*`` NED, SI units, radians), and the files follow the formats as the autopilots write
 them:
 
-- DataFlash ``.bin`` (ArduPilot): ``FMT`` records (type 0x80) describing ``XKF1``, ``PSCN``,
-  ``PSCE``, ``PSCD`` and ``MODE`` with ArduPilot 4.2+ field layouts, packed with
-  :class:`pymavlink.DFReader.DFFormat`'s struct formats;
+- DataFlash ``.bin`` (ArduPilot): ``FMT`` records (type 0x80) describing ``MSG`` (the
+  firmware banner), ``ORGN``, ``XKF1``, ``PSCN``, ``PSCE``, ``PSCD`` and ``MODE`` with
+  ArduPilot 4.2+ field layouts, or (``old=True``) ``MSG``, ``EKF1`` and ``MODE`` with the
+  ``TimeMS`` layouts of ArduPilot 3.3, packed with :class:`pymavlink.DFReader.DFFormat`'s
+  struct formats;
 - MAVLink ``.tlog``: each packet prefixed by its 8-byte big-endian UNIX time in microseconds,
   packets encoded with pymavlink's ArduPilot dialect (HEARTBEAT, LOCAL_POSITION_NED, ATTITUDE,
-  POSITION_TARGET_LOCAL_NED);
+  POSITION_TARGET_LOCAL_NED, optionally EKF_STATUS_REPORT);
 - ULog ``.ulg`` (PX4), by the published format: header magic and version, flag bits,
   ``F`` format, ``A`` add-logged and ``D`` data messages for ``vehicle_local_position``,
   ``vehicle_attitude``, ``trajectory_setpoint`` and ``vehicle_status``;
@@ -75,7 +77,17 @@ _DF_DEFS = (
     (0x42, "PSCE", "Qffffffff", "TimeUS,TPE,PE,DVE,TVE,VE,DAE,TAE,AE"),
     (0x43, "PSCD", "Qffffffff", "TimeUS,TPD,PD,DVD,TVD,VD,DAD,TAD,AD"),
     (0x44, "MODE", "QMBB", "TimeUS,Mode,ModeNum,Rsn"),
+    (0x45, "MSG", "QZ", "TimeUS,Message"),
+    (0x46, "ORGN", "QBLLe", "TimeUS,Type,Lat,Lng,Alt"),
 )
+_DF_DEFS_OLD = (
+    # ArduCopter 3.3 layouts: time in ms since boot
+    (0x40, "EKF1", "IccCffffffccc", "TimeMS,Roll,Pitch,Yaw,VN,VE,VD,PN,PE,PD,GX,GY,GZ"),
+    (0x44, "MODE", "IMB", "TimeMS,Mode,ModeNum"),
+    (0x45, "MSG", "Z", "Message"),
+)
+COPTER_BANNER = "ArduCopter V4.5.7 (2a3dc4b7)"
+"""The firmware banner a DataFlash log starts with (MSG); Plane: ``ArduPlane V4.5.7 (...)``."""
 
 
 def _df_struct(fmt_chars: str) -> struct.Struct:
@@ -95,7 +107,14 @@ def _df_fmt_record(type_id: int, name: str, fmt_chars: str, columns: str) -> byt
     return DF_HEAD + bytes([DF_FMT_TYPE]) + body
 
 
-def write_dataflash_bin(path: Path, tel: Columns, modes: Sequence[tuple[float, int]] = ()) -> Path:
+def write_dataflash_bin(
+    path: Path,
+    tel: Columns,
+    modes: Sequence[tuple[float, int]] = (),
+    banner: str | None = COPTER_BANNER,
+    origin: bool = True,
+    old: bool = False,
+) -> Path:
     """Write an ArduPilot DataFlash log of the estimate, the setpoints and mode changes.
 
     Parameters
@@ -107,30 +126,58 @@ def write_dataflash_bin(path: Path, tel: Columns, modes: Sequence[tuple[float, i
         ``est_pitch``, ``est_yaw`` (rad); optional ``sp_*`` (NED m, m/s, m/s^2). One ``XKF1``
         (core 0) and, with setpoints, one ``PSCN/PSCE/PSCD`` record per sample.
     modes
-        ``(t, ArduCopter mode number)`` pairs written as ``MODE`` records.
+        ``(t, mode number)`` pairs written as ``MODE`` records.
+    banner
+        The firmware banner written as the first ``MSG`` (None: no banner).
+    origin
+        Write an ``ORGN`` record (the EKF origin was set).
+    old
+        ArduPilot 3.3 layouts: ``EKF1`` and ``MODE`` with ``TimeMS``, no setpoints.
     """
-    structs = {name: _df_struct(f) for _, name, f, _ in _df_defs()}
-    ids = {name: tid for tid, name, _, _ in _df_defs()}
+    defs = _DF_DEFS_OLD if old else _df_defs()
+    structs = {name: _df_struct(f) for _, name, f, _ in defs}
+    ids = {name: tid for tid, name, _, _ in defs}
     out = bytearray(_df_fmt_record(DF_FMT_TYPE, "FMT", "BBnNZ", "Type,Length,Name,Format,Columns"))
-    for d in _df_defs():
+    for d in defs:
         out += _df_fmt_record(*d)
 
-    def rec(name: str, *values: float) -> bytes:
+    def rec(name: str, *values: float | bytes) -> bytes:
         return DF_HEAD + bytes([ids[name]]) + structs[name].pack(*values)
+
+    t0_us = round(float(tel["t"][0]) * US_PER_S) if len(tel["t"]) else 0
+    if banner is not None:
+        text = banner.encode("ascii")
+        out += rec("MSG", text) if old else rec("MSG", t0_us, text)
+    if origin and not old:
+        out += rec("ORGN", t0_us, 0, -353632620, 1491652370, 58400)
 
     t = np.asarray(tel["t"], float)
     est = {k: _col(tel, f"est_{k}") for k in ("x", "y", "z", "vx", "vy", "vz")}
     roll, pitch, yaw = (np.degrees(_col(tel, f"est_{a}")) for a in ("roll", "pitch", "yaw"))
-    has_sp = "sp_x" in tel
+    has_sp = "sp_x" in tel and not old
     sp = {k: _col(tel, f"sp_{k}") for k in ("x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az")}
     mode_iter = sorted(modes)
     mi = 0
+
+    def mode(tm: float, num: int) -> bytes:
+        if old:
+            return rec("MODE", round(tm * MS_PER_S), num, num)
+        return rec("MODE", round(tm * US_PER_S), num, num, 0)
+
     for i, ti in enumerate(t):
         us = round(ti * US_PER_S)
         while mi < len(mode_iter) and mode_iter[mi][0] <= ti:
-            tm, num = mode_iter[mi]
-            out += rec("MODE", round(tm * US_PER_S), num, num, 0)
+            out += mode(*mode_iter[mi])
             mi += 1
+        if old:
+            out += rec(
+                "EKF1", round(ti * MS_PER_S),
+                round(roll[i] * CDEG_PER_DEG), round(pitch[i] * CDEG_PER_DEG),
+                round((yaw[i] % 360.0) * CDEG_PER_DEG),
+                est["vx"][i], est["vy"][i], est["vz"][i], est["x"][i], est["y"][i], est["z"][i],
+                0, 0, 0,
+            )  # fmt: skip
+            continue
         out += rec(
             "XKF1", us, 0,
             round(roll[i] * CDEG_PER_DEG), round(pitch[i] * CDEG_PER_DEG),
@@ -144,7 +191,7 @@ def write_dataflash_bin(path: Path, tel: Columns, modes: Sequence[tuple[float, i
                 out += rec(f"PSC{axis}", us, sp[p][i], est[p][i], sp[v][i], sp[v][i],
                            est[v][i], sp[a][i], sp[a][i], 0.0)  # fmt: skip
     for tm, num in mode_iter[mi:]:
-        out += rec("MODE", round(tm * US_PER_S), num, num, 0)
+        out += mode(tm, num)
     Path(path).write_bytes(bytes(out))
     return Path(path)
 
@@ -156,14 +203,22 @@ def _df_defs() -> tuple[tuple[int, str, str, str], ...]:
 # --------------------------------------------------------------------------- tlog
 
 
-def write_tlog(path: Path, tel: Columns, modes: Sequence[tuple[float, int]] = ()) -> Path:
+def write_tlog(
+    path: Path,
+    tel: Columns,
+    modes: Sequence[tuple[float, int]] = (),
+    mav_type: int = MAV_TYPE_OCTOROTOR,
+    ekf_flags: np.ndarray | None = None,
+) -> Path:
     """Write a MAVLink 2 telemetry log as a ground station records it.
 
     Per telemetry sample: LOCAL_POSITION_NED and ATTITUDE (``time_boot_ms`` from ``t``) and,
     with setpoints, POSITION_TARGET_LOCAL_NED in MAV_FRAME_LOCAL_NED; a HEARTBEAT from the
     vehicle every second carrying the ArduCopter mode in force (``modes``: ``(t, mode number)``
     pairs, the first one from the start). Each packet is prefixed by its UNIX time (us,
-    big-endian), the boot being at :data:`TLOG_EPOCH_US`.
+    big-endian), the boot being at :data:`TLOG_EPOCH_US`. ``mav_type`` is the HEARTBEAT's
+    MAV_TYPE (1 fixed wing, 10 ground rover, 12 submarine); ``ekf_flags`` (per sample) are
+    sent as EKF_STATUS_REPORT ``flags`` before each LOCAL_POSITION_NED.
     """
     from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
@@ -190,12 +245,14 @@ def write_tlog(path: Path, tel: Columns, modes: Sequence[tuple[float, int]] = ()
     for i, ti in enumerate(t):
         if ti >= next_hb:
             put(ti, mavlink.MAVLink_heartbeat_message(
-                MAV_TYPE_OCTOROTOR, MAV_AUTOPILOT_ARDUPILOTMEGA,
+                mav_type, MAV_AUTOPILOT_ARDUPILOTMEGA,
                 MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | MAV_MODE_FLAG_SAFETY_ARMED,
                 mode_at(ti), 4, 3))  # fmt: skip
             next_hb += HEARTBEAT_PERIOD_S
         ms = round(ti * MS_PER_S)
         pos = [est[k][i] for k in ("x", "y", "z", "vx", "vy", "vz")]
+        if ekf_flags is not None:
+            put(ti, mavlink.MAVLink_ekf_status_report_message(int(ekf_flags[i]), *[0.1] * 5, 0))
         put(ti, mavlink.MAVLink_local_position_ned_message(ms, *pos))
         put(ti, mavlink.MAVLink_attitude_message(
             ms, est["roll"][i], est["pitch"][i], est["yaw"][i], 0.0, 0.0, 0.0))  # fmt: skip
@@ -219,6 +276,7 @@ ULOG_VERSION = 1
 _ULOG_FORMATS = {
     "vehicle_local_position": (
         "uint64_t timestamp;float x;float y;float z;float vx;float vy;float vz;float heading;"
+        "bool xy_valid;bool z_valid;bool v_xy_valid;bool v_z_valid;"
     ),
     "vehicle_attitude": "uint64_t timestamp;float[4] q;",
     "trajectory_setpoint": (
@@ -228,7 +286,7 @@ _ULOG_FORMATS = {
     "vehicle_status": "uint64_t timestamp;uint8_t nav_state;uint8_t arming_state;",
 }
 _ULOG_STRUCTS = {
-    "vehicle_local_position": struct.Struct("<Q7f"),
+    "vehicle_local_position": struct.Struct("<Q7f4B"),
     "vehicle_attitude": struct.Struct("<Q4f"),
     "trajectory_setpoint": struct.Struct("<Q11f"),
     "vehicle_status": struct.Struct("<QBB"),
@@ -239,16 +297,26 @@ def _ulog_msg(kind: str, payload: bytes) -> bytes:
     return struct.pack("<HB", len(payload), ord(kind)) + payload
 
 
-def write_ulog(path: Path, tel: Columns, nav_states: Sequence[tuple[float, int]] = ()) -> Path:
+ULOG_VALID_FLAGS = ("xy_valid", "z_valid", "v_xy_valid", "v_z_valid")
+
+
+def write_ulog(
+    path: Path,
+    tel: Columns,
+    nav_states: Sequence[tuple[float, int]] = (),
+    valid: Mapping[str, np.ndarray] | None = None,
+) -> Path:
     """Write a PX4 ULog file by the ULog specification (version 1).
 
-    ``vehicle_local_position`` and ``vehicle_attitude`` (quaternion w, x, y, z, body FRD to
+    ``vehicle_local_position`` (with the validity flags of ``valid``, flag name -> bool per
+    sample, the others 1) and ``vehicle_attitude`` (quaternion w, x, y, z, body FRD to
     NED) per sample, ``trajectory_setpoint`` when ``sp_*`` are given, and ``vehicle_status``
     with ``nav_state`` at each ``(t, nav_state)`` change. Timestamps in us from ``t``.
     """
     t = np.asarray(tel["t"], float)
     est = {k: _col(tel, f"est_{k}") for k in EST_BASE}
     sp = {k: _col(tel, f"sp_{k}") for k in SP_BASE}
+    flags = {f: np.ones(len(t), bool) for f in ULOG_VALID_FLAGS} | dict(valid or {})
     out = bytearray(ULOG_MAGIC + bytes([ULOG_VERSION]) + struct.pack("<Q", 0))
     out += _ulog_msg("B", bytes(16) + struct.pack("<3Q", 0, 0, 0))
     out += _ulog_msg("I", _ulog_info("char[3] sys_name", b"PX4"))
@@ -274,7 +342,8 @@ def write_ulog(path: Path, tel: Columns, nav_states: Sequence[tuple[float, int]]
             data("vehicle_status", round(states[si][0] * US_PER_S), states[si][1], 2)
             si += 1
         data("vehicle_local_position", us, est["x"][i], est["y"][i], est["z"][i],
-             est["vx"][i], est["vy"][i], est["vz"][i], est["yaw"][i])  # fmt: skip
+             est["vx"][i], est["vy"][i], est["vz"][i], est["yaw"][i],
+             *(int(flags[f][i]) for f in ULOG_VALID_FLAGS))  # fmt: skip
         q = quat_from_euler_zyx(est["yaw"][i], est["pitch"][i], est["roll"][i])
         data("vehicle_attitude", us, *q)
         if "trajectory_setpoint" in msg_id:

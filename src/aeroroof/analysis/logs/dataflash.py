@@ -2,17 +2,25 @@
 
 Read:
 
-- the estimate from ``XKF1`` (EKF3, core ``C`` = 0), else ``NKF1`` (EKF2): ``PN, PE, PD``
-  (m), ``VN, VE, VD`` (m/s), ``Roll, Pitch, Yaw`` (deg -> rad, yaw wrapped to (-pi, pi]);
+- the estimate from ``XKF1`` (EKF3, core ``C`` = 0), else ``NKF1`` (EKF2), else ``EKF1``
+  (EKF of ArduPilot 3.3 and earlier): ``PN, PE, PD`` (m), ``VN, VE, VD`` (m/s), ``Roll,
+  Pitch, Yaw`` (deg -> rad, yaw wrapped to (-pi, pi]);
 - the position controller's targets from ``PSCN``, ``PSCE``, ``PSCD`` (ArduCopter 4.2+:
   ``TPx`` target position, ``TVx`` target velocity, ``TAx`` target acceleration, NED metres),
   or from the older ``PSC`` (``TPX, TPY, TVX, TVY, TAX, TAY``, NE metres) with ``PSCZ``
   (``TPZ, TVZ, TAZ`` positive up, negated here to NED down);
-- mode changes from ``MODE`` (``ModeNum`` named by ArduCopter's mode table).
+- mode changes from ``MODE`` (``ModeNum`` named by the mode table of the vehicle the log's
+  firmware banner ``MSG`` or ``VER.BU`` names, see :mod:`aeroroof.analysis.logs.modes`);
+- whether an EKF origin was set (``ORGN`` records), for the message when the position never
+  moves while the velocity does (:func:`aeroroof.analysis.logs.validity.frozen_position`).
 
-Time is ``TimeUS`` (us since boot) in seconds. Every message must follow the previous one
-byte for byte: bytes that are not DataFlash messages, or a last message cut short, are an
-error (``strict``) or a note.
+Time is ``TimeUS`` (us since boot) in seconds or, in logs of ArduPilot before 3.4 whose
+messages carry ``TimeMS`` (ms since boot) instead, ``TimeMS`` in seconds; a record with
+neither (``MODE`` of ArduCopter 3.2) takes the time of the record before it; in ``GPS``
+records of those releases ``TimeMS`` is the GPS time of week and ``T`` the boot time.
+
+Every message must follow the previous one byte for byte: bytes that are not DataFlash
+messages, or a last message cut short, are an error (``strict``) or a note.
 """
 
 from __future__ import annotations
@@ -32,22 +40,36 @@ from aeroroof.analysis.logs.model import (
     check_file,
     quiet,
 )
-from aeroroof.units import S_PER_US
+from aeroroof.analysis.logs.modes import (
+    Vehicle,
+    ardupilot_mode_name,
+    vehicle_from_banner,
+    vehicle_from_build_type,
+)
+from aeroroof.analysis.logs.validity import frozen_position
+from aeroroof.units import S_PER_MS, S_PER_US
 
 __all__ = ["read_dataflash"]
 
 DF_HEAD1, DF_HEAD2 = 0xA3, 0x95
 DF_HEADER_LEN = 3
-EKF_TYPES = ("XKF1", "NKF1")
+EKF_TYPES = ("XKF1", "NKF1", "EKF1")
 PRIMARY_CORE = 0
 _SP_NEW = {"PSCN": ("x", "TPN", "TVN", "TAN"), "PSCE": ("y", "TPE", "TVE", "TAE"),
            "PSCD": ("z", "TPD", "TVD", "TAD")}  # fmt: skip
 
 
-def _mode_name(num: int) -> str:
-    from pymavlink import mavutil
-
-    return mavutil.mode_mapping_acm.get(int(num), f"MODE_{int(num)}")
+def _time_s(m, last: float) -> float:
+    """Boot time of a record (s): ``TimeUS``, else ``TimeMS`` (before 3.4), else ``last``."""
+    us = getattr(m, "TimeUS", None)
+    if us is not None:
+        return float(us) * S_PER_US
+    if getattr(m, "Week", None) is not None:
+        # GPS of ArduPilot 3.2/3.3: TimeMS is the GPS time of week, T the boot time (ms)
+        boot = getattr(m, "T", None)
+        return float(boot) * S_PER_MS if boot is not None else last
+    ms = getattr(m, "TimeMS", None)
+    return float(ms) * S_PER_MS if ms is not None else last
 
 
 def _open(path: Path):
@@ -78,7 +100,10 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
     reader = _open(path)
     rows: dict[str, list[list[float]]] = {}
     cols: dict[str, list[str]] = {}
-    modes: list[ModeEvent] = []
+    modes: list[tuple[float, int]] = []
+    vehicle: Vehicle | None = None
+    n_origin = 0
+    t_last = 0.0
     skipped_at: list[tuple[int, int]] = []
     n_msgs = 0
     with quiet():
@@ -93,17 +118,22 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
                 if begin != start:
                     skipped_at.append((start, begin - start))
                 name = m.get_type()
+                t_last = _time_s(m, t_last)
                 if name == "MODE":
-                    num = int(m.ModeNum)
-                    t_mode = m.TimeUS * S_PER_US
-                    modes.append(
-                        {"t": t_mode, "kind": "mode", "mode": _mode_name(num), "mode_num": num}
-                    )
+                    modes.append((t_last, int(m.ModeNum)))
+                elif name == "MSG" and vehicle is None:
+                    vehicle = vehicle_from_banner(str(getattr(m, "Message", "")))
+                elif name == "VER" and vehicle is None:
+                    vehicle = vehicle_from_build_type(int(getattr(m, "BU", 0)))
+                elif name == "ORGN":
+                    n_origin += 1
                 elif name in EKF_TYPES or name in _SP_NEW or name in ("PSC", "PSCZ"):
                     if name in EKF_TYPES and getattr(m, "C", PRIMARY_CORE) != PRIMARY_CORE:
                         continue
-                    cols.setdefault(name, m.get_fieldnames())
-                    rows.setdefault(name, []).append([float(getattr(m, c)) for c in cols[name]])
+                    cols.setdefault(name, ["t", *m.get_fieldnames()])
+                    rows.setdefault(name, []).append(
+                        [t_last, *(float(getattr(m, c)) for c in cols[name][1:])]
+                    )
         except Exception as err:
             raise LogError(
                 f"{path}: DataFlash log corrupt near byte {reader.offset}: {err}"
@@ -130,9 +160,11 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
 
     est_type = next((k for k in EKF_TYPES if rows.get(k)), None)
     if est_type is None:
-        raise LogError(f"{path}: no EKF estimate (XKF1 or NKF1 messages) among {n_msgs} messages")
+        raise LogError(
+            f"{path}: no EKF estimate (XKF1, NKF1 or EKF1 messages) among {n_msgs} messages"
+        )
     est = _table(rows[est_type], cols[est_type])
-    est_stream = Stream(est["TimeUS"] * S_PER_US, {
+    est_stream = Stream(est["t"], {
         "est_x": est["PN"], "est_y": est["PE"], "est_z": est["PD"],
         "est_vx": est["VN"], "est_vy": est["VE"], "est_vz": est["VD"],
         "est_roll": np.radians(est["Roll"]), "est_pitch": np.radians(est["Pitch"]),
@@ -141,9 +173,18 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
     sp_streams = _setpoint_streams(rows, cols)
     if not sp_streams:
         notes.append("no position-controller targets (PSCN/PSCE/PSCD or PSC/PSCZ): no sp_*")
+    hint = f"{n_origin} ORGN records" if n_origin else "no ORGN (EKF origin) record in the log"
+    est_stream = frozen_position(path, est_stream, hint, notes)
     tel = assemble(path, est_stream, [(s, Interp.HOLD) for s in sp_streams], f"{est_type} samples")
-    return FlightLog(path, LogFormat.DATAFLASH, tel, tuple(modes), tuple(notes),
-                     {"estimate": est_type, "messages": n_msgs})  # fmt: skip
+    if modes and vehicle is None:
+        notes.append("no firmware banner (MSG) or VER record: vehicle unknown, modes by number")
+    events: list[ModeEvent] = [
+        {"t": tm, "kind": "mode", "mode": ardupilot_mode_name(vehicle, num), "mode_num": num}
+        for tm, num in modes
+    ]
+    meta: dict[str, float | str] = {"estimate": est_type, "messages": n_msgs}
+    meta["vehicle"] = vehicle.value if vehicle is not None else "unknown"
+    return FlightLog(path, LogFormat.DATAFLASH, tel, tuple(events), tuple(notes), meta)
 
 
 def _cut_message(reader, size: int) -> str | None:
@@ -175,14 +216,14 @@ def _setpoint_streams(
         for name, (axis, tp, tv, ta) in _SP_NEW.items():
             d = _table(rows[name], cols[name])
             sp = {f"sp_{axis}": d[tp], f"sp_v{axis}": d[tv], f"sp_a{axis}": d[ta]}
-            out.append(Stream(d["TimeUS"] * S_PER_US, sp))
+            out.append(Stream(d["t"], sp))
     elif rows.get("PSC") and rows.get("PSCZ"):
         d = _table(rows["PSC"], cols["PSC"])
-        out.append(Stream(d["TimeUS"] * S_PER_US, {
+        out.append(Stream(d["t"], {
             "sp_x": d["TPX"], "sp_y": d["TPY"], "sp_vx": d["TVX"], "sp_vy": d["TVY"],
             "sp_ax": d["TAX"], "sp_ay": d["TAY"]}))  # fmt: skip
         z = _table(rows["PSCZ"], cols["PSCZ"])
         # PSCZ is positive up (NEU) in the releases that log PSC.
-        out.append(Stream(z["TimeUS"] * S_PER_US,
+        out.append(Stream(z["t"],
                           {"sp_z": -z["TPZ"], "sp_vz": -z["TVZ"], "sp_az": -z["TAZ"]}))  # fmt: skip
     return out

@@ -14,7 +14,12 @@ Read (from the vehicle, the first system that sends LOCAL_POSITION_NED):
   ground station commanded); only MAV_FRAME_LOCAL_NED (1); fields the ``type_mask`` marks
   as ignored are NaN;
 - mode changes from the vehicle's HEARTBEAT ``custom_mode`` (named with pymavlink's mode
-  tables for the vehicle type).
+  tables for the vehicle type the HEARTBEAT gives: copter, plane, rover, sub; PX4 modes for
+  MAV_AUTOPILOT_PX4);
+- whether the position had a solution: EKF_STATUS_REPORT ``flags`` (ArduPilot) with neither
+  EKF_POS_HORIZ_REL nor EKF_POS_HORIZ_ABS, or with EKF_CONST_POS_MODE, mark the horizontal
+  position invalid until the next report; GPS_GLOBAL_ORIGIN tells whether an origin was set
+  (see :mod:`aeroroof.analysis.logs.validity`).
 
 Messages without ``time_boot_ms`` (HEARTBEAT, commands sent by the ground station) are put
 on the boot clock through the tlog timestamps: ``t_boot = t_tlog - median(t_tlog -
@@ -38,6 +43,7 @@ from aeroroof.analysis.logs.model import (
     assemble,
     check_file,
 )
+from aeroroof.analysis.logs.validity import apply_valid_flags, frozen_position
 from aeroroof.units import S_PER_MS, S_PER_US
 
 __all__ = ["read_tlog"]
@@ -51,6 +57,8 @@ IFLAG_SIGNED = 0x01
 MAV_FRAME_LOCAL_NED = 1
 MAV_AUTOPILOT_INVALID = 8
 MAV_TYPE_GCS = 6
+EKF_POS_HORIZ_REL, EKF_POS_HORIZ_ABS, EKF_CONST_POS_MODE = 8, 16, 128
+"""EKF_STATUS_FLAGS bits of EKF_STATUS_REPORT."""
 # POSITION_TARGET type_mask bits (set = ignore)
 _MASK_BITS = {"x": 0, "y": 1, "z": 2, "vx": 3, "vy": 4, "vz": 5, "ax": 6, "ay": 7, "az": 8,
               "yaw": 10}  # fmt: skip
@@ -159,7 +167,8 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
             f"{path}: no LOCAL_POSITION_NED (the vehicle's position estimate) among "
             f"{len(records)} packets ({', '.join(kinds[:8])}{', ...' if len(kinds) > 8 else ''})"
         )
-    pos_rows, att_rows, tgt_rows, set_rows, hb = [], [], [], [], []
+    pos_rows, att_rows, tgt_rows, set_rows, hb, ekf = [], [], [], [], [], []
+    n_origin = 0
     lag = []
     for t_log, m in records:
         kind = m.get_type()
@@ -176,6 +185,10 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
             att_rows.append([m.time_boot_ms * S_PER_MS, m.roll, m.pitch, m.yaw])
         elif kind == "POSITION_TARGET_LOCAL_NED":
             tgt_rows.append((m.time_boot_ms * S_PER_MS, m))
+        elif kind == "EKF_STATUS_REPORT":
+            ekf.append((t_log, int(m.flags)))
+        elif kind == "GPS_GLOBAL_ORIGIN":
+            n_origin += 1
         elif (
             kind == "HEARTBEAT" and m.autopilot != MAV_AUTOPILOT_INVALID and m.type != MAV_TYPE_GCS
         ):
@@ -184,6 +197,11 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
     p = np.asarray(pos_rows, float)
     est = Stream(p[:, 0], {f"est_{k}": p[:, i + 1]
                            for i, k in enumerate(("x", "y", "z", "vx", "vy", "vz"))})  # fmt: skip
+    if ekf:
+        flag = _horizontal_flag(est.t, ekf, to_boot)
+        est = Stream(est.t, apply_valid_flags(path, est.t, est.columns, [flag], notes))
+    hint = f"{n_origin} GPS_GLOBAL_ORIGIN" if n_origin else "no GPS_GLOBAL_ORIGIN in the tlog"
+    est = frozen_position(path, est, hint, notes)
     others: list[tuple[Stream, Interp]] = []
     if att_rows:
         a = np.asarray(att_rows, float)
@@ -219,6 +237,21 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
         "setpoints": source,
     }
     return FlightLog(path, LogFormat.TLOG, tel, tuple(events), tuple(notes), meta)
+
+
+def _horizontal_flag(t: np.ndarray, ekf: list[tuple[float, int]], to_boot) -> tuple:
+    """``(field, valid, columns)`` for :func:`apply_valid_flags` from EKF_STATUS_REPORTs.
+
+    Each report holds until the next one; positions before the first report are valid.
+    """
+    t_rep = np.array([to_boot(tl) for tl, _ in ekf])
+    flags = np.array([f for _, f in ekf])
+    ok = ((flags & (EKF_POS_HORIZ_REL | EKF_POS_HORIZ_ABS)) != 0) & (
+        (flags & EKF_CONST_POS_MODE) == 0
+    )
+    idx = np.searchsorted(t_rep, t, side="right") - 1
+    valid = np.where(idx >= 0, ok[np.clip(idx, 0, None)], True)
+    return ("EKF_STATUS_REPORT.flags (EKF_POS_HORIZ_REL/ABS)", valid, ("est_x", "est_y"))
 
 
 class _LogToBoot:

@@ -2,7 +2,9 @@
 
 Read:
 
-- the estimate from ``vehicle_local_position`` (``x, y, z`` NED m, ``vx, vy, vz`` m/s) and
+- the estimate from ``vehicle_local_position`` (``x, y, z`` NED m, ``vx, vy, vz`` m/s), with
+  the samples its ``xy_valid``, ``z_valid``, ``v_xy_valid``, ``v_z_valid`` flags mark invalid
+  set to NaN (all invalid: refused, see :mod:`aeroroof.analysis.logs.validity`), and
   ``vehicle_attitude`` (``q[0..3]`` = w, x, y, z, body FRD to NED) as ZYX Euler angles;
 - setpoints from ``trajectory_setpoint`` (PX4 1.14+: ``position[3]``, ``velocity[3]``,
   ``acceleration[3]``, ``yaw``) or the older ``vehicle_local_position_setpoint`` (``x, y, z,
@@ -31,6 +33,7 @@ from aeroroof.analysis.logs.model import (
     check_file,
     quiet,
 )
+from aeroroof.analysis.logs.validity import apply_valid_flags, frozen_position
 from aeroroof.geometry.rotations import euler_zyx_from_quat
 from aeroroof.units import S_PER_US
 
@@ -46,6 +49,9 @@ NAV_STATE_NAMES = {
     21: "ORBIT", 22: "AUTO_VTOL_TAKEOFF",
 }  # fmt: skip
 """PX4 ``vehicle_status.nav_state`` values (PX4 1.13+ numbering)."""
+VALID_FLAGS = {"xy_valid": ("est_x", "est_y"), "z_valid": ("est_z",),
+               "v_xy_valid": ("est_vx", "est_vy"), "v_z_valid": ("est_vz",)}  # fmt: skip
+"""``vehicle_local_position`` validity flags and the estimate columns each one covers."""
 
 
 def _check_framing(path: Path, data: bytes) -> None:
@@ -125,10 +131,13 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
         raise LogError(
             f"{path}: no vehicle_local_position data (topics: {', '.join(topics) or 'none'})"
         )
-    est = Stream(pos["timestamp"] * S_PER_US, {
-        "est_x": pos["x"], "est_y": pos["y"], "est_z": pos["z"],
-        "est_vx": pos["vx"], "est_vy": pos["vy"], "est_vz": pos["vz"],
-    })  # fmt: skip
+    t_pos = pos["timestamp"] * S_PER_US
+    cols = {"est_x": pos["x"], "est_y": pos["y"], "est_z": pos["z"],
+            "est_vx": pos["vx"], "est_vy": pos["vy"], "est_vz": pos["vz"]}  # fmt: skip
+    flags = [(f"vehicle_local_position.{flag}", pos[flag] != 0, names)
+             for flag, names in VALID_FLAGS.items() if flag in pos]  # fmt: skip
+    cols = apply_valid_flags(path, t_pos, cols, flags, notes)
+    est = frozen_position(path, Stream(t_pos, cols), "PX4 local position", notes)
     others: list[tuple[Stream, Interp]] = []
     att = _dataset(ulog, "vehicle_attitude")
     if att is not None:
