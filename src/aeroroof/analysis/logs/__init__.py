@@ -16,6 +16,8 @@ from aeroroof.analysis.logs.dataflash import read_dataflash
 from aeroroof.analysis.logs.model import FlightLog, LogError, LogFormat
 from aeroroof.analysis.logs.motive import (
     ALIGN_WARN_RMS_M,
+    MIN_ALIGN_SAMPLES,
+    MIN_ALIGN_SPAN_S,
     MocapTrack,
     align_mocap,
     mocap_columns,
@@ -49,7 +51,10 @@ def add_mocap(log: FlightLog, track: MocapTrack, offset_s: float | None = None) 
 
     ``offset_s`` (s) gives ``t_log = t_mocap + offset_s``; None estimates it from the paths
     (:func:`aeroroof.analysis.logs.motive.align_mocap`). The offset, the alignment residual
-    (m) and the mean estimate-minus-mocap translation (m) go to ``meta``.
+    (m) and the mean estimate-minus-mocap translation (m) go to ``meta``. The take must
+    overlap the log's valid estimate by at least
+    :data:`~aeroroof.analysis.logs.motive.MIN_ALIGN_SPAN_S` and
+    :data:`~aeroroof.analysis.logs.motive.MIN_ALIGN_SAMPLES` samples (:class:`LogError`).
     """
     import numpy as np
 
@@ -70,10 +75,18 @@ def add_mocap(log: FlightLog, track: MocapTrack, offset_s: float | None = None) 
         meta["mocap_align"] = "given"
         shift = None
     cols = mocap_columns(tel["t"], track, offset_s)
-    if not np.isfinite(cols["x"]).any():
+    both = np.isfinite(cols["x"]) & np.all(np.isfinite(p_est), axis=1)
+    if not both.any():
         raise LogError(
             f"{track.source}: no mocap frame overlaps the log {log.source} after shifting by "
             f"{offset_s:.3f} s"
+        )
+    span = float(np.ptp(tel["t"][both]))
+    if both.sum() < MIN_ALIGN_SAMPLES or span < MIN_ALIGN_SPAN_S:
+        raise LogError(
+            f"{track.source}: after shifting by {offset_s:.3f} s the take overlaps the log "
+            f"{log.source} for {span:.2f} s ({int(both.sum())} estimate samples): at least "
+            f"{MIN_ALIGN_SPAN_S:g} s and {MIN_ALIGN_SAMPLES} samples are needed"
         )
     meta["mocap_time_offset_s"] = float(offset_s)
     meta["mocap_body"] = track.body

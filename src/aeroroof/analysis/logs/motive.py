@@ -39,7 +39,21 @@ that best superposes the motion-capture path on the autopilot's estimated path u
 constant translation (least squares over a coarse then a fine grid of offsets, refined by a
 parabola through the best three). This works because on the paper's setup the estimate
 follows the motion capture (ExternalNav); the residual RMS is reported so that a poor fit
-(a hover-only flight, a different frame) is visible.
+is visible.
+
+An alignment is only accepted when it rests on enough data and the two paths match:
+
+- the overlap of the take and the log at the offset spans at least
+  :data:`MIN_ALIGN_SPAN_S` (5 s) with at least :data:`MIN_ALIGN_SAMPLES` (50) estimate
+  samples in it, so that a fit through a couple of samples (always near zero) is not taken;
+- the estimate moves: its RMS distance from its mean over the overlap is at least
+  :data:`MIN_ALIGN_MOTION_M` (0.1 m), else there is nothing to align on (a hover) and the
+  offset must be given;
+- the residual RMS is at most :data:`MAX_ALIGN_RESIDUAL_RATIO` (0.25) of that motion and the
+  correlation of the two centred paths is at least :data:`MIN_ALIGN_CORRELATION` (0.9); an
+  unrelated take, another rigid body or a take in other axes fails both.
+
+A given offset needs the same overlap (span and samples), not the match.
 """
 
 from __future__ import annotations
@@ -77,6 +91,16 @@ MIN_OVERLAP = 0.5
 """Smallest overlap of the two time spans, as a fraction of the shorter, for an offset."""
 ALIGN_WARN_RMS_M = 0.05
 """Residual RMS (m) above which the automatic time alignment is reported as poor."""
+MIN_ALIGN_SPAN_S = 5.0
+"""Shortest overlap (s) of the take and the log that an alignment may rest on."""
+MIN_ALIGN_SAMPLES = 50
+"""Fewest estimate samples in the overlap that an alignment may rest on."""
+MIN_ALIGN_MOTION_M = 0.1
+"""Smallest RMS motion (m) of the estimate about its mean over the overlap to align on."""
+MAX_ALIGN_RESIDUAL_RATIO = 0.25
+"""Largest residual RMS, as a fraction of the estimate's RMS motion, of a matching take."""
+MIN_ALIGN_CORRELATION = 0.9
+"""Smallest correlation of the centred estimate and mocap paths of a matching take."""
 
 
 def ned_from_motive_matrix(up_axis: str = "Y") -> np.ndarray:
@@ -248,7 +272,7 @@ def _misfit(t_est: np.ndarray, p_est: np.ndarray, track: MocapTrack, offset: flo
     """Translation-free RMS distance (m) between the estimate and the shifted mocap path."""
     tm = track.t + offset
     inside = (t_est >= tm[0]) & (t_est <= tm[-1])
-    if inside.sum() < MIN_FRAMES:
+    if inside.sum() < MIN_FRAMES or np.ptp(t_est[inside]) < MIN_ALIGN_SPAN_S:
         return np.inf
     te = t_est[inside]
     pm = np.column_stack([np.interp(te, tm, track.p_G[:, k]) for k in range(3)])
@@ -279,6 +303,14 @@ def align_mocap(
     if len(t_est) < MIN_FRAMES:
         raise LogError(f"{track.source}: the log has no estimated positions to align mocap to")
     span_e, span_m = t_est[-1] - t_est[0], track.t[-1] - track.t[0]
+    for what, span, n in (("mocap take", span_m, len(track.t)), ("log's estimate", span_e,
+                                                                   len(t_est))):  # fmt: skip
+        if span < MIN_ALIGN_SPAN_S:
+            raise LogError(
+                f"{track.source}: the {what} spans {span:.2f} s ({n} samples): a time "
+                f"alignment needs an overlap of at least {MIN_ALIGN_SPAN_S:g} s and "
+                f"{MIN_ALIGN_SAMPLES} samples"
+            )
     need = MIN_OVERLAP * min(span_e, span_m)
     lo = t_est[0] - track.t[-1] + need
     hi = t_est[-1] - track.t[0] - need
@@ -288,6 +320,11 @@ def align_mocap(
     te_c, pe_c = t_est[::step], p_est[::step]
     grid = np.arange(lo, hi + COARSE_STEP_S, COARSE_STEP_S)
     cost = np.array([_misfit(te_c, pe_c, track, o) for o in grid])
+    if not np.isfinite(cost).any():
+        raise LogError(
+            f"{track.source}: no time offset overlaps the take ({span_m:.1f} s) and the log "
+            f"({span_e:.1f} s) by {MIN_ALIGN_SPAN_S:g} s or more: cannot align"
+        )
     best = float(grid[int(np.argmin(cost))])
     fine = np.arange(best - COARSE_STEP_S, best + COARSE_STEP_S + FINE_STEP_S, FINE_STEP_S)
     cost = np.array([_misfit(t_est, p_est, track, o) for o in fine])
@@ -303,7 +340,41 @@ def align_mocap(
     inside = (t_est >= tm[0]) & (t_est <= tm[-1])
     pm = np.column_stack([np.interp(t_est[inside], tm, track.p_G[:, j]) for j in range(3)])
     translation = (p_est[inside] - pm).mean(axis=0)
+    _check_match(track, t_est[inside], p_est[inside], pm, offset, rms)
     return offset, rms, translation
+
+
+def _check_match(
+    track: MocapTrack, te: np.ndarray, pe: np.ndarray, pm: np.ndarray, offset: float, rms: float
+) -> None:
+    """:class:`LogError` unless the aligned paths overlap enough and match (module docstring)."""
+    found = (
+        f"after the best shift of {offset:.3f} s the take and the log overlap for "
+        f"{np.ptp(te) if len(te) else 0.0:.2f} s ({len(te)} estimate samples)"
+    )
+    if len(te) < MIN_ALIGN_SAMPLES or np.ptp(te) < MIN_ALIGN_SPAN_S:
+        raise LogError(
+            f"{track.source}: {found}; an alignment needs at least {MIN_ALIGN_SPAN_S:g} s and "
+            f"{MIN_ALIGN_SAMPLES} samples"
+        )
+    ce, cm = pe - pe.mean(axis=0), pm - pm.mean(axis=0)
+    motion = float(np.sqrt((ce**2).sum(axis=1).mean()))
+    if motion < MIN_ALIGN_MOTION_M:
+        raise LogError(
+            f"{track.source}: {found}, in which the estimate moves {motion:.3f} m RMS (less "
+            f"than {MIN_ALIGN_MOTION_M:g} m): too little motion to find the time offset; give "
+            "it with --mocap-offset"
+        )
+    den = float(np.sqrt((ce**2).sum() * (cm**2).sum()))
+    corr = float((ce * cm).sum() / den) if den > 0 else 0.0
+    ratio = rms / motion
+    if ratio > MAX_ALIGN_RESIDUAL_RATIO or corr < MIN_ALIGN_CORRELATION:
+        raise LogError(
+            f"{track.source}: rigid body {track.body!r} does not match the log: {found}, with "
+            f"a residual of {rms:.3f} m RMS against {motion:.3f} m RMS motion (ratio "
+            f"{ratio:.2f}, at most {MAX_ALIGN_RESIDUAL_RATIO:g}) and a correlation of "
+            f"{corr:.2f} (at least {MIN_ALIGN_CORRELATION:g}): another flight, body or axes?"
+        )
 
 
 def mocap_columns(t_log: np.ndarray, track: MocapTrack, offset: float) -> dict[str, np.ndarray]:
