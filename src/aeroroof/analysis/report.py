@@ -84,6 +84,9 @@ def run_sections(run: RunData) -> list[str]:
         fmt=_nail_fmt,
         row_class=lambda r: "" if not r["fired"] else ("good" if r["in_band"] else "bad"),
     )  # fmt: skip
+    if not run.nails:
+        table = '<p class="note">No nail results: the run directory has no nails.csv (a flight '
+        table += "analysed without measured nails, aeroroof analyze without --nails).</p>"
     out.append(html_section("Nails (roof frame R)", f'<p class="note">{lines}</p>\n{table}'))
     figs = [html_image(run.plots[k], k, cap) for k, cap in PLOT_ORDER if k in run.plots]
     figs += [html_image(p, k, k) for k, p in run.plots.items() if k not in dict(PLOT_ORDER)]

@@ -294,19 +294,25 @@ def _read_json(path: Path) -> Any:
 
 
 def read_run_dir(path: Path) -> RunData:
-    """Read a run directory; :class:`RunDirError` naming the file for any missing/bad piece."""
+    """Read a run directory; :class:`RunDirError` naming the file for any missing/bad piece.
+
+    nails.csv may be absent when summary.json's ``nails_attempted`` is null (a real flight
+    analysed without measured nails); the run then has no nails.
+    """
     path = Path(path)
     if not path.is_dir():
         raise RunDirError(f"{path}: not a run directory (no such folder)")
     telemetry = read_telemetry_parquet(path / TELEMETRY_FILE)
     events = read_events_jsonl(path / EVENTS_FILE)
-    nails = read_nails_csv(path / NAILS_FILE)
     summary = _read_json(path / SUMMARY_FILE)
     if not isinstance(summary, dict):
         raise RunDirError(f"{path / SUMMARY_FILE}: expected a JSON object")
     lacking = [k for k in REQUIRED_SUMMARY_KEYS if k not in summary]
     if lacking:
         raise RunDirError(f"{path / SUMMARY_FILE}: missing keys {', '.join(lacking)}")
+    # ``analyze`` without measured nails writes no nails.csv and nails_attempted null
+    no_nails = summary["nails_attempted"] is None and not (path / NAILS_FILE).exists()
+    nails = [] if no_nails else read_nails_csv(path / NAILS_FILE)
     _need(path / MISSION_FILE)
     try:
         mission = load_mission(path / MISSION_FILE)

@@ -201,7 +201,7 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
         flag = _horizontal_flag(est.t, ekf, to_boot)
         est = Stream(est.t, apply_valid_flags(path, est.t, est.columns, [flag], notes))
     hint = f"{n_origin} GPS_GLOBAL_ORIGIN" if n_origin else "no GPS_GLOBAL_ORIGIN in the tlog"
-    est = frozen_position(path, est, hint, notes)
+    est = frozen_position(path, est, "LOCAL_POSITION_NED.x, y", hint, notes)
     others: list[tuple[Stream, Interp]] = []
     if att_rows:
         a = np.asarray(att_rows, float)
@@ -242,7 +242,7 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
 def _horizontal_flag(t: np.ndarray, ekf: list[tuple[float, int]], to_boot) -> tuple:
     """``(field, valid, columns)`` for :func:`apply_valid_flags` from EKF_STATUS_REPORTs.
 
-    Each report holds until the next one; positions before the first report are valid.
+    Each report holds until the next one; the first also holds before it.
     """
     t_rep = np.array([to_boot(tl) for tl, _ in ekf])
     flags = np.array([f for _, f in ekf])
@@ -250,7 +250,7 @@ def _horizontal_flag(t: np.ndarray, ekf: list[tuple[float, int]], to_boot) -> tu
         (flags & EKF_CONST_POS_MODE) == 0
     )
     idx = np.searchsorted(t_rep, t, side="right") - 1
-    valid = np.where(idx >= 0, ok[np.clip(idx, 0, None)], True)
+    valid = ok[np.clip(idx, 0, None)]
     return ("EKF_STATUS_REPORT.flags (EKF_POS_HORIZ_REL/ABS)", valid, ("est_x", "est_y"))
 
 

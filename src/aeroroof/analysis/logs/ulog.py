@@ -137,7 +137,9 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
     flags = [(f"vehicle_local_position.{flag}", pos[flag] != 0, names)
              for flag, names in VALID_FLAGS.items() if flag in pos]  # fmt: skip
     cols = apply_valid_flags(path, t_pos, cols, flags, notes)
-    est = frozen_position(path, Stream(t_pos, cols), "PX4 local position", notes)
+    est = frozen_position(
+        path, Stream(t_pos, cols), "vehicle_local_position.x, y", "xy_valid set", notes
+    )
     others: list[tuple[Stream, Interp]] = []
     att = _dataset(ulog, "vehicle_attitude")
     if att is not None:

@@ -23,8 +23,16 @@ import numpy as np
 
 from aeroroof.analysis.logs.model import LogError, Stream
 
-__all__ = ["FROZEN_STEP_M", "NO_SOLUTION_TRAVEL_M", "apply_valid_flags", "frozen_position"]
+__all__ = [
+    "FROZEN_STEP_M",
+    "MIN_VALID_SAMPLES",
+    "NO_SOLUTION_TRAVEL_M",
+    "apply_valid_flags",
+    "frozen_position",
+]
 
+MIN_VALID_SAMPLES = 2
+"""Fewest valid samples of a quantity for a log to be analysed (a path needs two)."""
 FROZEN_STEP_M = 1e-4
 """Largest horizontal step between samples (m) of a position that is not being estimated."""
 NO_SOLUTION_TRAVEL_M = 1.0
@@ -70,15 +78,16 @@ def apply_valid_flags(
     Raises
     ------
     LogError
-        A field is invalid in every sample.
+        A field is valid in fewer than :data:`MIN_VALID_SAMPLES` samples.
     """
     out = {k: np.asarray(v, float).copy() for k, v in columns.items()}
     for field, valid, names in flags:
         valid = np.asarray(valid, bool)
-        if not valid.any():
+        if valid.sum() < MIN_VALID_SAMPLES:
+            many = "all" if not valid.any() else f"{int((~valid).sum())} of"
             raise LogError(
-                f"{source}: {field} is 0 (invalid) in all {len(valid)} samples: the autopilot "
-                f"had no solution for {', '.join(names)}; this is not a flown path"
+                f"{source}: {field} is 0 (invalid) in {many} {len(valid)} samples: the "
+                f"autopilot had no solution for {', '.join(names)}; this is not a flown path"
             )
         bad = ~valid
         if bad.any():
@@ -98,7 +107,9 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True))
 
 
-def frozen_position(source: object, base: Stream, origin_hint: str, notes: list[str]) -> Stream:
+def frozen_position(
+    source: object, base: Stream, fields: str, origin_hint: str, notes: list[str]
+) -> Stream:
     """``base`` with horizontal positions that were not estimated set to NaN.
 
     A span counts when the horizontal position moves at most :data:`FROZEN_STEP_M` per sample
@@ -110,6 +121,8 @@ def frozen_position(source: object, base: Stream, origin_hint: str, notes: list[
         The log, for messages.
     base : Stream
         The estimate (``est_x, est_y, est_vx, est_vy``).
+    fields : str
+        The log's fields of ``est_x, est_y`` (``"XKF1.PN, PE"``), for the message.
     origin_hint : str
         What the log says about its origin (e.g. "no ORGN message"), for the message.
     notes : list of str
@@ -147,7 +160,7 @@ def frozen_position(source: object, base: Stream, origin_hint: str, notes: list[
     a, b, dist = max(found, key=lambda f: f[2])
     peak = float(np.nanmax(speed[a : b + 1]))
     what = (
-        f"est_x, est_y (XKF1/NKF1 PN, PE or LOCAL_POSITION_NED x, y) stay at "
+        f"the horizontal position ({fields}) stays at "
         f"({x[a]:.3f}, {y[a]:.3f}) m from t = {t[a]:.2f} to {t[b]:.2f} s while the velocity "
         f"integrates to {dist:.1f} m (up to {peak:.1f} m/s)"
     )
