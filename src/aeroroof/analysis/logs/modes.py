@@ -2,9 +2,10 @@
 
 The mode number in a DataFlash ``MODE`` record (and in a HEARTBEAT's ``custom_mode``) means
 a different mode on each ArduPilot vehicle. The tables follow the firmware's mode enums
-(``Mode::Number`` in ArduCopter/mode.h, ArduPlane/mode.h, Rover/mode.h and ArduSub/mode.h);
-names are the enum names, with Plane's FLY_BY_WIRE_A/B shortened to FBWA/FBWB as the ground
-stations show them.
+(``Mode::Number`` in ArduCopter/mode.h, ArduPlane/mode.h, Rover/mode.h and ArduSub/mode.h,
+the same numbers as the COPTER_MODE, PLANE_MODE, ROVER_MODE and SUB_MODE enums of MAVLink's
+ardupilotmega.xml, plus modes of older releases); names are the enum names, with Plane's
+FLY_BY_WIRE_A/B shortened to FBWA/FBWB as the ground stations show them.
 
 The vehicle of a DataFlash log is read from the firmware banner the autopilot writes as a
 ``MSG`` text at the start of every log ("ArduCopter V4.5.7 (...)", "ArduPlane V4.4.0",
@@ -41,12 +42,13 @@ class Vehicle(str, Enum):
 
 COPTER_MODES = {
     0: "STABILIZE", 1: "ACRO", 2: "ALT_HOLD", 3: "AUTO", 4: "GUIDED", 5: "LOITER", 6: "RTL",
-    7: "CIRCLE", 9: "LAND", 11: "DRIFT", 13: "SPORT", 14: "FLIP", 15: "AUTOTUNE",
-    16: "POSHOLD", 17: "BRAKE", 18: "THROW", 19: "AVOID_ADSB", 20: "GUIDED_NOGPS",
-    21: "SMART_RTL", 22: "FLOWHOLD", 23: "FOLLOW", 24: "ZIGZAG", 25: "SYSTEMID",
+    7: "CIRCLE", 8: "POSITION", 9: "LAND", 10: "OF_LOITER", 11: "DRIFT", 13: "SPORT",
+    14: "FLIP", 15: "AUTOTUNE", 16: "POSHOLD", 17: "BRAKE", 18: "THROW", 19: "AVOID_ADSB",
+    20: "GUIDED_NOGPS", 21: "SMART_RTL", 22: "FLOWHOLD", 23: "FOLLOW", 24: "ZIGZAG", 25: "SYSTEMID",
     26: "AUTOROTATE", 27: "AUTO_RTL", 28: "TURTLE",
 }  # fmt: skip
-"""ArduCopter (and heli) mode numbers."""
+"""ArduCopter (and heli) mode numbers; 8 POSITION and 10 OF_LOITER only in Copter 3.2 and
+earlier."""
 PLANE_MODES = {
     0: "MANUAL", 1: "CIRCLE", 2: "STABILIZE", 3: "TRAINING", 4: "ACRO", 5: "FBWA",
     6: "FBWB", 7: "CRUISE", 8: "AUTOTUNE", 10: "AUTO", 11: "RTL", 12: "LOITER",
