@@ -8,12 +8,14 @@ traceback and leave no output directory.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from aeroroof.analysis.rundir import read_run_dir
 from aeroroof.cli import main
 from support.writers import write_dataflash_bin, write_motive_csv, write_tlog, write_ulog
 
@@ -219,3 +221,38 @@ def test_hostile_log_is_refused(
     for s in expect:
         assert s in err, (s, err)
     assert not out.exists()
+
+
+def test_partly_invalid_log_is_analysed_with_a_note(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The first 5 s without a horizontal solution: kept out of the path, said in
+    summary.json and on the console; report then reads the directory."""
+    valid = np.arange(N) >= 100
+    log = write_ulog(tmp_path / "px4.ulg", _flight(), [(T0_S, 14)], {"xy_valid": valid})
+    out = tmp_path / "out"
+    assert main(["analyze", str(log), "-o", str(out)]) == 0
+    shown = capsys.readouterr().out
+    assert "note: vehicle_local_position.xy_valid is 0 (invalid) in 100 of 600" in shown
+    summary = json.loads((out / "summary.json").read_text())
+    assert any("kept out of the path" in n for n in summary["notes"])
+    tel = read_run_dir(out).telemetry
+    assert np.isnan(tel["est_x"][:100]).all() and np.isfinite(tel["est_x"][100:]).all()
+    assert main(["report", str(out)]) == 0 and (out / "report.html").is_file()
+
+
+@pytest.mark.parametrize("mocap", [False, True])
+def test_report_reads_what_analyze_writes_without_nails(
+    tmp_path: Path, mocap: bool, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = write_dataflash_bin(tmp_path / "ap.bin", _flight(), [(T0_S, 4)])
+    argv = ["analyze", str(log), "-o", str(tmp_path / "out")]
+    if mocap:
+        argv += ["--mocap", str(_mocap_of_flight(tmp_path, T0_S, 0.0, 30.0))]
+    assert main(argv) == 0
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["vehicle"] == "copter" and summary["has_mocap"] is mocap
+    assert main(["report", str(tmp_path / "out"), "-o", str(tmp_path / "r.html")]) == 0
+    html = (tmp_path / "r.html").read_text()
+    assert "No nail results" in html and html.count("data:image/png;base64,") == 2
+    assert capsys.readouterr().err == ""

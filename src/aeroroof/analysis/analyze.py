@@ -182,6 +182,8 @@ def _summary(log: FlightLog, nails: list[NailResult] | None) -> dict[str, Any]:
         "has_setpoints": log.has_setpoints,
         "has_mocap": "x" in log.telemetry,
     }
+    if "vehicle" in log.meta:
+        out["vehicle"] = log.meta["vehicle"]
     out.update({k: v for k, v in log.meta.items() if k.startswith("mocap_")})
     if nails is not None:
         out.update(summarize_errors(nails))

@@ -297,6 +297,15 @@ def align_mocap(
     -------
     offset, rms, translation
         The offset (s), the residual RMS at it (m) and the mean ``p_est - p_mocap`` (m, (3,)).
+
+    Raises
+    ------
+    LogError
+        The take or the log spans less than :data:`MIN_ALIGN_SPAN_S`, no offset gives that
+        overlap with :data:`MIN_ALIGN_SAMPLES` samples, the estimate moves less than
+        :data:`MIN_ALIGN_MOTION_M`, or the paths do not match (residual above
+        :data:`MAX_ALIGN_RESIDUAL_RATIO` of the motion or correlation below
+        :data:`MIN_ALIGN_CORRELATION`); the message says what was found.
     """
     ok = np.all(np.isfinite(p_est), axis=1)
     t_est, p_est = np.asarray(t_est, float)[ok], np.asarray(p_est, float)[ok]
