@@ -143,7 +143,13 @@ CASES: dict[str, tuple[Case, list[str], list[str]]] = {
     ),
     "ardupilot_no_origin": (
         _bin(_no_origin, origin=False),
-        ["ap.bin", "XKF1.PN, PE", "stays at (0.000, 0.000)", "no ORGN", "integrates to 114.7 m"],
+        [
+            "ap.bin",
+            "XKF1.PN, PE",
+            "stays at (0.000, 0.000)",
+            "no ORGN",
+            "integrates to 10.0 m away",
+        ],
         [],
     ),
     "ardupilot_no_origin_lenient": (

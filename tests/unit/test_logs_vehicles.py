@@ -180,6 +180,19 @@ def test_standing_still_at_the_origin_is_a_flight(tmp_path: Path) -> None:
     assert not [n for n in log.notes if "position" in n and "targets" not in n]
 
 
+def test_ten_minutes_on_the_ground_is_not_a_missing_solution(tmp_path: Path) -> None:
+    """Position held to 0.1 mm, velocity noise 3 cm/s at 10 Hz for 10 min: 36 m of summed
+    speed, but the velocity takes the vehicle nowhere, so the position is believed."""
+    t = np.round(T0_S + np.arange(0.0, 600.0, 0.1), 3)
+    rng = np.random.default_rng(3)
+    tel = {k: np.zeros_like(t) for k in ("est_x", "est_y", "est_z", "est_vz", "est_roll",
+                                         "est_pitch", "est_yaw")}  # fmt: skip
+    tel["t"] = t
+    tel["est_vx"], tel["est_vy"] = rng.normal(0.0, 0.03, (2, len(t)))
+    log = read_flight_log(write_dataflash_bin(tmp_path / "g.bin", tel))
+    assert np.isfinite(log.telemetry["est_x"]).all()
+
+
 def test_tlog_ekf_status_without_position_is_kept_out(tmp_path: Path) -> None:
     tel = _flight()
     flags = np.where(np.arange(len(tel["t"])) < 60, 1 | 2 | 4, 1 | 2 | 4 | 8 | 16)

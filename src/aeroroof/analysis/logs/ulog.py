@@ -138,7 +138,7 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
              for flag, names in VALID_FLAGS.items() if flag in pos]  # fmt: skip
     cols = apply_valid_flags(path, t_pos, cols, flags, notes)
     est = frozen_position(
-        path, Stream(t_pos, cols), "vehicle_local_position.x, y", "xy_valid set", notes
+        path, Stream(t_pos, cols), "vehicle_local_position.x, y", "although xy_valid is set", notes
     )
     others: list[tuple[Stream, Interp]] = []
     att = _dataset(ulog, "vehicle_attitude")

@@ -36,10 +36,11 @@ MIN_VALID_SAMPLES = 2
 FROZEN_STEP_M = 1e-4
 """Largest horizontal step between samples (m) of a position that is not being estimated."""
 NO_SOLUTION_TRAVEL_M = 1.0
-"""Horizontal distance (m) the velocity must integrate to, over a span where the position
-stays within :data:`FROZEN_STEP_M` per sample, for the span to count as having no position
-solution. A vehicle standing on the ground integrates centimetres of velocity noise; 1 m is
-far above that and far below what the no-origin logs show (metres within seconds)."""
+"""Horizontal distance (m) the velocity must take the vehicle from where its position stuck,
+over a span where the position moves at most :data:`FROZEN_STEP_M` per sample, for the span
+to count as having no position solution. The velocity is integrated as a vector, so the
+noise of a vehicle standing still averages out (centimetres over minutes); 1 m is far above
+that and far below what the no-origin logs show (metres within seconds)."""
 
 
 def _span(t: np.ndarray, bad: np.ndarray) -> str:
@@ -113,7 +114,8 @@ def frozen_position(
     """``base`` with horizontal positions that were not estimated set to NaN.
 
     A span counts when the horizontal position moves at most :data:`FROZEN_STEP_M` per sample
-    while the horizontal velocity integrates to more than :data:`NO_SOLUTION_TRAVEL_M`.
+    while the horizontal velocity, integrated, takes the vehicle more than
+    :data:`NO_SOLUTION_TRAVEL_M` away.
 
     Parameters
     ----------
@@ -146,12 +148,13 @@ def frozen_position(
     step = np.hypot(np.diff(x), np.diff(y))
     still = np.isfinite(step) & (step <= FROZEN_STEP_M)
     speed = np.hypot(vx, vy)
-    travel = np.where(np.isfinite(speed[:-1] + speed[1:]), 0.5 * (speed[:-1] + speed[1:]), 0.0)
-    travel *= np.diff(t)
+    # displacement the velocity gives over each step (trapezoid); NaN velocity adds nothing
+    dn, de = (np.nan_to_num(0.5 * (v[:-1] + v[1:])) * np.diff(t) for v in (vx, vy))
     frozen = np.zeros(len(t), bool)
     found = []
     for a, b in _runs(still):
-        dist = float(travel[a:b].sum())
+        # farthest the velocity takes the vehicle from where the position stuck
+        dist = float(np.hypot(np.cumsum(dn[a:b]), np.cumsum(de[a:b])).max())
         if dist > NO_SOLUTION_TRAVEL_M:
             frozen[a : b + 1] = True
             found.append((a, b, dist))
@@ -162,7 +165,7 @@ def frozen_position(
     what = (
         f"the horizontal position ({fields}) stays at "
         f"({x[a]:.3f}, {y[a]:.3f}) m from t = {t[a]:.2f} to {t[b]:.2f} s while the velocity "
-        f"integrates to {dist:.1f} m (up to {peak:.1f} m/s)"
+        f"integrates to {dist:.1f} m away (up to {peak:.1f} m/s)"
     )
     left = np.isfinite(x) & np.isfinite(y) & ~frozen
     if left.sum() < 2:
