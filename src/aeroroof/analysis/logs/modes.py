@@ -78,7 +78,7 @@ _BUILD_TYPES = {1: Vehicle.ROVER, 2: Vehicle.COPTER, 3: Vehicle.PLANE, 7: Vehicl
 
 
 def vehicle_from_banner(text: str) -> Vehicle | None:
-    """The vehicle named by a firmware banner such as ``"ArduPlane V4.4.0 (a1b2c3d4)"``.
+    """Find the vehicle a firmware banner such as ``"ArduPlane V4.4.0 (a1b2c3d4)"`` names.
 
     Parameters
     ----------
@@ -95,12 +95,23 @@ def vehicle_from_banner(text: str) -> Vehicle | None:
 
 
 def vehicle_from_build_type(build_type: int) -> Vehicle | None:
-    """The vehicle of a DataFlash ``VER.BU`` build type (None for trackers, periphs, ...)."""
+    """Map a DataFlash ``VER.BU`` build type to its vehicle.
+
+    Parameters
+    ----------
+    build_type : int
+        ArduPilot's APM_BUILD type (1 Rover, 2 Copter, 3 Plane, 7 Sub, 13 Heli).
+
+    Returns
+    -------
+    Vehicle or None
+        None for builds without flight modes here (tracker, periph, blimp, ...).
+    """
     return _BUILD_TYPES.get(int(build_type))
 
 
 def ardupilot_mode_name(vehicle: Vehicle | None, num: int) -> str:
-    """Name of ArduPilot mode ``num`` on ``vehicle``.
+    """Name ArduPilot mode ``num`` of ``vehicle``.
 
     Parameters
     ----------

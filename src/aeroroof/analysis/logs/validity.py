@@ -55,7 +55,7 @@ def apply_valid_flags(
     flags: Sequence[tuple[str, np.ndarray, tuple[str, ...]]],
     notes: list[str],
 ) -> dict[str, np.ndarray]:
-    """``columns`` with the samples the autopilot flagged invalid set to NaN.
+    """Set the samples of ``columns`` that the autopilot flagged invalid to NaN.
 
     Parameters
     ----------
@@ -111,7 +111,7 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 def frozen_position(
     source: object, base: Stream, fields: str, origin_hint: str, notes: list[str]
 ) -> Stream:
-    """``base`` with horizontal positions that were not estimated set to NaN.
+    """Set the horizontal positions of ``base`` that were not estimated to NaN.
 
     A span counts when the horizontal position moves at most :data:`FROZEN_STEP_M` per sample
     while the horizontal velocity, integrated, takes the vehicle more than
