@@ -44,11 +44,14 @@ ULOG_HEADER_LEN = 16
 MSG_HEADER_LEN = 3
 NAV_STATE_NAMES = {
     0: "MANUAL", 1: "ALTCTL", 2: "POSCTL", 3: "AUTO_MISSION", 4: "AUTO_LOITER", 5: "AUTO_RTL",
-    10: "ACRO", 12: "DESCEND", 13: "TERMINATION", 14: "OFFBOARD", 15: "STAB",
+    6: "POSITION_SLOW", 8: "ALTITUDE_CRUISE", 10: "ACRO", 12: "DESCEND", 13: "TERMINATION",
+    14: "OFFBOARD", 15: "STAB",
     17: "AUTO_TAKEOFF", 18: "AUTO_LAND", 19: "AUTO_FOLLOW_TARGET", 20: "AUTO_PRECLAND",
     21: "ORBIT", 22: "AUTO_VTOL_TAKEOFF",
+    **{22 + k: f"EXTERNAL{k}" for k in range(1, 9)},
 }  # fmt: skip
-"""PX4 ``vehicle_status.nav_state`` values (PX4 1.13+ numbering)."""
+"""PX4 ``vehicle_status.nav_state`` values (PX4 1.13+ numbering; 6 POSITION_SLOW, 8
+ALTITUDE_CRUISE and 23-30 EXTERNAL1-8 in the releases that added them)."""
 VALID_FLAGS = {"xy_valid": ("est_x", "est_y"), "z_valid": ("est_z",),
                "v_xy_valid": ("est_vx", "est_vy"), "v_z_valid": ("est_vz",)}  # fmt: skip
 """``vehicle_local_position`` validity flags and the estimate columns each one covers."""
