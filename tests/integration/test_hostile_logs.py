@@ -164,7 +164,7 @@ CASES: dict[str, tuple[Case, list[str], list[str]]] = {
     ),
     "ardupilot_frozen_position": (
         _bin(_frozen_elsewhere),
-        ["ap.bin", "stays at (3.200, -1.000)", "1 ORGN"],
+        ["ap.bin", "stays at (3.200, -1.000)", "although the log has an ORGN"],
         [],
     ),
     "tlog_no_origin": (

@@ -173,7 +173,8 @@ def read_dataflash(path: Path, strict: bool = True) -> FlightLog:
     sp_streams = _setpoint_streams(rows, cols)
     if not sp_streams:
         notes.append("no position-controller targets (PSCN/PSCE/PSCD or PSC/PSCZ): no sp_*")
-    hint = f"{n_origin} ORGN records" if n_origin else "no ORGN (EKF origin) record in the log"
+    hint = ("although the log has an ORGN (EKF origin) record" if n_origin
+            else "no ORGN (EKF origin) record in the log")  # fmt: skip
     est_stream = frozen_position(path, est_stream, f"{est_type}.PN, PE", hint, notes)
     tel = assemble(path, est_stream, [(s, Interp.HOLD) for s in sp_streams], f"{est_type} samples")
     if modes and vehicle is None:

@@ -200,7 +200,8 @@ def read_tlog(path: Path, strict: bool = True) -> FlightLog:
     if ekf:
         flag = _horizontal_flag(est.t, ekf, to_boot)
         est = Stream(est.t, apply_valid_flags(path, est.t, est.columns, [flag], notes))
-    hint = f"{n_origin} GPS_GLOBAL_ORIGIN" if n_origin else "no GPS_GLOBAL_ORIGIN in the tlog"
+    hint = ("although the vehicle sent GPS_GLOBAL_ORIGIN" if n_origin
+            else "no GPS_GLOBAL_ORIGIN (EKF origin) in the tlog")  # fmt: skip
     est = frozen_position(path, est, "LOCAL_POSITION_NED.x, y", hint, notes)
     others: list[tuple[Stream, Interp]] = []
     if att_rows:
