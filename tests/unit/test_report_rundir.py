@@ -141,3 +141,15 @@ def test_nails_csv_bad_cell_names_line_and_column(tmp_path: Path) -> None:
     p.write_text(",".join(NAILS_COLUMNS) + "\n1,0.2,0.3,maybe,,,,,,,\n")
     with pytest.raises(RunDirError, match="line 2, column 'fired': got 'maybe', expected true"):
         read_nails_csv(p)
+
+
+def test_nails_csv_is_optional_only_without_nails_attempted(tmp_path: Path) -> None:
+    """``analyze`` without --nails writes no nails.csv and nails_attempted null."""
+    d = _minimal_run(tmp_path)
+    (d / "nails.csv").unlink()
+    with pytest.raises(RunDirError, match=r"nails\.csv: missing from the run directory"):
+        read_run_dir(d)
+    summary = json.loads((d / "summary.json").read_text())
+    summary.update(nails_attempted=None, nails_deployed=None)
+    (d / "summary.json").write_text(json.dumps(summary))
+    assert read_run_dir(d).nails == []
