@@ -382,7 +382,8 @@ def _check_match(
             f"{track.source}: rigid body {track.body!r} does not match the log: {found}, with "
             f"a residual of {rms:.3f} m RMS against {motion:.3f} m RMS motion (ratio "
             f"{ratio:.2f}, at most {MAX_ALIGN_RESIDUAL_RATIO:g}) and a correlation of "
-            f"{corr:.2f} (at least {MIN_ALIGN_CORRELATION:g}): another flight, body or axes?"
+            f"{corr:.2f} (at least {MIN_ALIGN_CORRELATION:g}): another flight, body or axes? "
+            "(if the take is right but in other axes than the estimate, give --mocap-offset)"
         )
 
 
