@@ -252,7 +252,8 @@ def _horizontal_flag(t: np.ndarray, ekf: list[tuple[float, int]], to_boot) -> tu
     )
     idx = np.searchsorted(t_rep, t, side="right") - 1
     valid = ok[np.clip(idx, 0, None)]
-    return ("EKF_STATUS_REPORT.flags (EKF_POS_HORIZ_REL/ABS)", valid, ("est_x", "est_y"))
+    what = "EKF_STATUS_REPORT.flags lack EKF_POS_HORIZ_REL/ABS or set EKF_CONST_POS_MODE"
+    return (what, valid, ("est_x", "est_y"))
 
 
 class _LogToBoot:

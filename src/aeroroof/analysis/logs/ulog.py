@@ -137,7 +137,7 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
     t_pos = pos["timestamp"] * S_PER_US
     cols = {"est_x": pos["x"], "est_y": pos["y"], "est_z": pos["z"],
             "est_vx": pos["vx"], "est_vy": pos["vy"], "est_vz": pos["vz"]}  # fmt: skip
-    flags = [(f"vehicle_local_position.{flag}", pos[flag] != 0, names)
+    flags = [(f"vehicle_local_position.{flag} is 0 (invalid)", pos[flag] != 0, names)
              for flag, names in VALID_FLAGS.items() if flag in pos]  # fmt: skip
     cols = apply_valid_flags(path, t_pos, cols, flags, notes)
     est = frozen_position(

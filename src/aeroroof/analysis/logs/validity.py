@@ -66,8 +66,9 @@ def apply_valid_flags(
     columns : Mapping[str, numpy.ndarray]
         Estimate columns, each shape (N,).
     flags : sequence of (str, numpy.ndarray, tuple of str)
-        ``(field, valid, names)``: the log's field (``"vehicle_local_position.xy_valid"``),
-        its per-sample validity (bool, shape (N,)) and the columns it covers.
+        ``(what, valid, names)``: what the log's field says where it is invalid
+        (``"vehicle_local_position.xy_valid is 0 (invalid)"``), its per-sample validity
+        (bool, shape (N,)) and the columns it covers.
     notes : list of str
         Where a note on partly invalid fields is appended.
 
@@ -82,12 +83,12 @@ def apply_valid_flags(
         A field is valid in fewer than :data:`MIN_VALID_SAMPLES` samples.
     """
     out = {k: np.asarray(v, float).copy() for k, v in columns.items()}
-    for field, valid, names in flags:
+    for what, valid, names in flags:
         valid = np.asarray(valid, bool)
         if valid.sum() < MIN_VALID_SAMPLES:
             many = "all" if not valid.any() else f"{int((~valid).sum())} of"
             raise LogError(
-                f"{source}: {field} is 0 (invalid) in {many} {len(valid)} samples: the "
+                f"{source}: {what} in {many} {len(valid)} samples: the "
                 f"autopilot had no solution for {', '.join(names)}; this is not a flown path"
             )
         bad = ~valid
@@ -95,7 +96,7 @@ def apply_valid_flags(
             for name in names:
                 out[name][bad] = np.nan
             notes.append(
-                f"{field} is 0 (invalid) in {int(bad.sum())} of {len(valid)} samples "
+                f"{what} in {int(bad.sum())} of {len(valid)} samples "
                 f"({_span(np.asarray(t, float), bad)}): {', '.join(names)} there are kept out "
                 "of the path"
             )
