@@ -208,3 +208,29 @@ def test_one_valid_sample_is_not_enough(tmp_path: Path) -> None:
     xy[5] = True
     with pytest.raises(LogError, match=r"p\.ulg: vehicle_local_position\.xy_valid is 0"):
         read_flight_log(write_ulog(tmp_path / "p.ulg", tel, [], {"xy_valid": xy}))
+
+
+def test_dataflash_records_without_time_take_the_boot_time_before_them(tmp_path: Path) -> None:
+    """ArduCopter 3.2: MODE carries no time, GPS carries the GPS time of week as TimeMS and
+    the boot time as T; a mode change is placed at the boot time of the record before it."""
+    fmt, head = writers._df_fmt_record, writers.DF_HEAD
+    out = bytearray(fmt(0x80, "FMT", "BBnNZ", "Type,Length,Name,Format,Columns"))
+    out += fmt(0x40, "EKF1", "IccCffffffccc", "TimeMS,Roll,Pitch,Yaw,VN,VE,VD,PN,PE,PD,GX,GY,GZ")
+    out += fmt(0x41, "GPS", "BIHBcLLeeEefI",
+               "Status,TimeMS,Week,NSats,HDop,Lat,Lng,RelAlt,Alt,Spd,GCrs,VZ,T")  # fmt: skip
+    out += fmt(0x42, "MODE", "MB", "Mode,ModeNum")
+    out += fmt(0x43, "MSG", "Z", "Message")
+    out += head + b"\x43" + struct.pack("<64s", b"APM:Copter V3.2.1 (36b405fb)")
+    for k in range(40):
+        ms = 5000 + 100 * k
+        out += head + b"\x40" + struct.pack("<IhhHffffffhhh", ms, 0, 0, 0, 0.1, 0, 0,
+                                            0.1 * k * 0.1, 0, -1, 0, 0, 0)  # fmt: skip
+        if k == 20:  # GPS time of week 345600 s, then the mode change: at boot time 7.05 s
+            out += head + b"\x41" + struct.pack("<BIHBhiiiiIifI", 3, 345_600_000, 2200, 9, 90,
+                                                0, 0, 0, 0, 0, 0, 0.0, 7050)  # fmt: skip
+            out += head + b"\x42" + struct.pack("<BB", 4, 4)
+    p = tmp_path / "ac32.bin"
+    p.write_bytes(bytes(out))
+    log = read_flight_log(p)
+    assert [(e["t"], e["mode"]) for e in log.events] == [(7.05, "GUIDED")]
+    assert log.telemetry["t"][0] == 5.0 and log.meta["estimate"] == "EKF1"
