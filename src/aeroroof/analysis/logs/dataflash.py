@@ -16,7 +16,7 @@ Read:
 
 Time is ``TimeUS`` (us since boot) in seconds or, in logs of ArduPilot before 3.4 whose
 messages carry ``TimeMS`` (ms since boot) instead, ``TimeMS`` in seconds; a record with
-neither takes the time of the record before it; in ``GPS``
+neither (``MODE`` of ArduCopter 3.2) takes the time of the record before it. In ``GPS``
 records of those releases ``TimeMS`` is the GPS time of week and ``T`` the boot time.
 
 Every message must follow the previous one byte for byte: bytes that are not DataFlash
