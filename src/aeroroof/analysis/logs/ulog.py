@@ -2,7 +2,9 @@
 
 Read:
 
-- the estimate from ``vehicle_local_position`` (``x, y, z`` NED m, ``vx, vy, vz`` m/s) and
+- the estimate from ``vehicle_local_position`` (``x, y, z`` NED m, ``vx, vy, vz`` m/s), with
+  the samples its ``xy_valid``, ``z_valid``, ``v_xy_valid``, ``v_z_valid`` flags mark invalid
+  set to NaN (all invalid: refused, see :mod:`aeroroof.analysis.logs.validity`), and
   ``vehicle_attitude`` (``q[0..3]`` = w, x, y, z, body FRD to NED) as ZYX Euler angles;
 - setpoints from ``trajectory_setpoint`` (PX4 1.14+: ``position[3]``, ``velocity[3]``,
   ``acceleration[3]``, ``yaw``) or the older ``vehicle_local_position_setpoint`` (``x, y, z,
@@ -31,6 +33,7 @@ from aeroroof.analysis.logs.model import (
     check_file,
     quiet,
 )
+from aeroroof.analysis.logs.validity import apply_valid_flags, frozen_position
 from aeroroof.geometry.rotations import euler_zyx_from_quat
 from aeroroof.units import S_PER_US
 
@@ -41,11 +44,17 @@ ULOG_HEADER_LEN = 16
 MSG_HEADER_LEN = 3
 NAV_STATE_NAMES = {
     0: "MANUAL", 1: "ALTCTL", 2: "POSCTL", 3: "AUTO_MISSION", 4: "AUTO_LOITER", 5: "AUTO_RTL",
-    10: "ACRO", 12: "DESCEND", 13: "TERMINATION", 14: "OFFBOARD", 15: "STAB",
+    6: "POSITION_SLOW", 8: "ALTITUDE_CRUISE", 10: "ACRO", 12: "DESCEND", 13: "TERMINATION",
+    14: "OFFBOARD", 15: "STAB",
     17: "AUTO_TAKEOFF", 18: "AUTO_LAND", 19: "AUTO_FOLLOW_TARGET", 20: "AUTO_PRECLAND",
     21: "ORBIT", 22: "AUTO_VTOL_TAKEOFF",
+    **{22 + k: f"EXTERNAL{k}" for k in range(1, 9)},
 }  # fmt: skip
-"""PX4 ``vehicle_status.nav_state`` values (PX4 1.13+ numbering)."""
+"""PX4 ``vehicle_status.nav_state`` values (PX4 1.13+ numbering; 6 POSITION_SLOW, 8
+ALTITUDE_CRUISE and 23-30 EXTERNAL1-8 in the releases that added them)."""
+VALID_FLAGS = {"xy_valid": ("est_x", "est_y"), "z_valid": ("est_z",),
+               "v_xy_valid": ("est_vx", "est_vy"), "v_z_valid": ("est_vz",)}  # fmt: skip
+"""``vehicle_local_position`` validity flags and the estimate columns each one covers."""
 
 
 def _check_framing(path: Path, data: bytes) -> None:
@@ -125,10 +134,15 @@ def read_ulog(path: Path, strict: bool = True) -> FlightLog:
         raise LogError(
             f"{path}: no vehicle_local_position data (topics: {', '.join(topics) or 'none'})"
         )
-    est = Stream(pos["timestamp"] * S_PER_US, {
-        "est_x": pos["x"], "est_y": pos["y"], "est_z": pos["z"],
-        "est_vx": pos["vx"], "est_vy": pos["vy"], "est_vz": pos["vz"],
-    })  # fmt: skip
+    t_pos = pos["timestamp"] * S_PER_US
+    cols = {"est_x": pos["x"], "est_y": pos["y"], "est_z": pos["z"],
+            "est_vx": pos["vx"], "est_vy": pos["vy"], "est_vz": pos["vz"]}  # fmt: skip
+    flags = [(f"vehicle_local_position.{flag} is 0 (invalid)", pos[flag] != 0, names)
+             for flag, names in VALID_FLAGS.items() if flag in pos]  # fmt: skip
+    cols = apply_valid_flags(path, t_pos, cols, flags, notes)
+    est = frozen_position(
+        path, Stream(t_pos, cols), "vehicle_local_position.x, y", "although xy_valid is set", notes
+    )
     others: list[tuple[Stream, Interp]] = []
     att = _dataset(ulog, "vehicle_attitude")
     if att is not None:
