@@ -4,20 +4,31 @@ from __future__ import annotations
 
 import argparse
 import sys
+import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from rich.console import Console
 
 from aeroroof import __version__
+from aeroroof.cliargs import add_overwrite_arg, finite_float, nonnegative_int, positive_float
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
 from aeroroof.extras import require_simulator
+from aeroroof.outdir import StagedDir
 
 __all__ = ["build_parser", "main"]
 
 EXIT_USAGE = 2
 """Exit code for bad input (argparse's convention)."""
+EXIT_BUG = 1
+"""Exit code of an internal error (a bug), which prints its traceback."""
+EXIT_INTERRUPTED = 130
+"""Exit code after Ctrl-C (128 + SIGINT)."""
+BUG_REPORT = (
+    "this is a bug in aeroroof {version}, not a problem with your input: please report it "
+    "with the command line and the traceback above to the aeroroof issue tracker"
+)
 PROGRESS_STEP_S = 0.5
 """Sim time between progress-bar updates (s)."""
 PIPE_WIDTH = 160
@@ -40,11 +51,12 @@ def _add_mission_args(p: argparse.ArgumentParser) -> None:
         "mission",
         nargs="?",
         type=Path,
-        help="mission YAML file (default: the bundled paper mission)",
+        help="mission YAML file (default: the bundled paper mission; an empty file is an "
+        "error, omit the argument to use the bundled mission)",
     )
     p.add_argument(
         "--slope",
-        type=float,
+        type=finite_float,
         metavar="DEG",
         help="override the roof slope alpha in degrees, [0, 90); the mount angle follows it "
         "unless the mission fixes tool.mount_angle_deg",
@@ -53,9 +65,13 @@ def _add_mission_args(p: argparse.ArgumentParser) -> None:
 
 def _cmd_init(args: argparse.Namespace, console: Console) -> int:
     path: Path = args.path
+    if path.is_dir():
+        raise ConfigError(f"{path}: is a directory; expected a mission file name")
     if path.exists() and not args.force:
         raise ConfigError(f"{path}: already exists (use --force to overwrite)")
-    path.write_text(default_mission_text())
+    tmp = path.with_name(f".{path.name}.partial")
+    tmp.write_text(default_mission_text())
+    tmp.replace(path)
     console.print(f"wrote the bundled paper mission to {path}; edit it and pass it to any command")
     return 0
 
@@ -71,11 +87,16 @@ def _cmd_plan(args: argparse.Namespace, console: Console) -> int:
     mission = load_mission(args.mission, args.slope)
     plan = plan_mission(mission)
     out: Path = args.output
-    out.mkdir(parents=True, exist_ok=True)
-    rows = write_trajectory_csv(plan, out / "trajectory.csv", args.rate_hz)
-    write_plan_json(plan, out / "plan.json")
-    if not args.no_plot:
-        plot_plan(plan, out / "plan.png")
+    staged = StagedDir(out, args.overwrite)
+    tmp = staged.check()
+    try:
+        rows = write_trajectory_csv(plan, tmp / "trajectory.csv", args.rate_hz)
+        write_plan_json(plan, tmp / "plan.json")
+        if not args.no_plot:
+            plot_plan(plan, tmp / "plan.png")
+        staged.commit()
+    finally:
+        staged.discard()
     print_plan_summary(plan, console)
     console.print(
         f"wrote {out / 'trajectory.csv'} ({rows} rows at {args.rate_hz:g} Hz), "
@@ -93,11 +114,13 @@ def _simulate_and_write(
     out: Path,
     plots: bool,
     console: Console,
+    overwrite: bool = False,
 ) -> int:
     """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from aeroroof.config.wind import parse_wind
+    from aeroroof.flight.limits import check_holdable_wind
     from aeroroof.flight.record import summary_of, write_run
     from aeroroof.flight.simulated import simulate_mission
     from aeroroof.flight.summary_table import print_run_summary
@@ -105,7 +128,10 @@ def _simulate_and_write(
 
     mission = load_mission(mission_path, slope)
     wind = parse_wind(wind_spec)
+    check_holdable_wind(mission, wind, gains, "--wind" if wind_spec else "the calm default")
     planned = plan_mission(mission).duration
+    staged = StagedDir(out, overwrite)
+    tmp = staged.check()  # before flying: a path that cannot be written fails now
     with Progress(
         TextColumn("[bold]simulating[/bold] {task.description}"),
         BarColumn(),
@@ -125,9 +151,18 @@ def _simulate_and_write(
                 last[0] = t
                 bar.update(task, completed=min(t, planned))
 
-        run = simulate_mission(mission, seed=seed, gains=gains, wind=wind, progress=progress)
+        try:
+            run = simulate_mission(mission, seed=seed, gains=gains, wind=wind, progress=progress)
+        except BaseException:
+            staged.discard()
+            raise
         bar.update(task, completed=planned)
-    paths = write_run(run, out, plots=plots)
+    try:
+        written = write_run(run, tmp, plots=plots)
+        staged.commit()
+    finally:
+        staged.discard()
+    paths = {k: out / v.relative_to(tmp) for k, v in written.items()}
     print_run_summary(summary_of(run), run.nails, console)
     console.print(f"run directory: {out}")
     if plots:
@@ -141,13 +176,13 @@ def _simulate_and_write(
 def _cmd_simulate(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
         args.mission, args.slope, args.seed, GainSet(args.gains), args.wind, args.output,
-        not args.no_plots, console,
+        not args.no_plots, console, args.overwrite,
     )  # fmt: skip
 
 
 def _cmd_demo(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
-        None, args.slope, args.seed, GainSet.SET2, None, args.output, True, console
+        None, args.slope, args.seed, GainSet.SET2, None, args.output, True, console, args.overwrite
     )
 
 
@@ -185,9 +220,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_mission_args(p)
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="output folder")
     p.add_argument(
-        "--rate-hz", type=float, default=100.0, help="trajectory.csv sample rate (Hz, >= 100)"
-    )
+        "--rate-hz", type=positive_float, default=100.0,
+        help="trajectory.csv sample rate (Hz, >= 100)",
+    )  # fmt: skip
     p.add_argument("--no-plot", action="store_true", help="skip plan.png")
+    add_overwrite_arg(p)
     p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser(
@@ -202,7 +239,9 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     _add_mission_args(p)
-    p.add_argument("--seed", type=int, default=0, help="seed of sensor noise and turbulence")
+    p.add_argument(
+        "--seed", type=nonnegative_int, default=0, help="seed of sensor noise and turbulence (>= 0)"
+    )
     p.add_argument(
         "--gains", choices=BUNDLED_GAIN_SETS, default=GainSet.SET2.value,
         help="controller gains: set1 = ArduPilot defaults, set2 = tuned for this vehicle "
@@ -216,6 +255,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_overwrite_arg(p)
     p.set_defaults(func=_cmd_simulate)
 
     p = sub.add_parser(
@@ -227,12 +267,15 @@ def build_parser() -> argparse.ArgumentParser:
             "total time) and writes the run directory with its plots."
         ),
     )
-    p.add_argument("--slope", type=float, default=30.0, metavar="DEG", help="roof slope (deg)")
-    p.add_argument("--seed", type=int, default=0, help="seed of sensor noise")
+    p.add_argument(
+        "--slope", type=finite_float, default=30.0, metavar="DEG", help="roof slope (deg)"
+    )
+    p.add_argument("--seed", type=nonnegative_int, default=0, help="seed of sensor noise (>= 0)")
     p.add_argument(
         "-o", "--output", type=Path, default=Path("runs/demo"), metavar="DIR",
         help="run directory (default: runs/demo)",
     )  # fmt: skip
+    add_overwrite_arg(p)
     p.set_defaults(func=_cmd_demo)
 
     from aeroroof.analysis.analyze import add_analyze_parser
@@ -255,7 +298,22 @@ def _needs_simulator(args: argparse.Namespace) -> bool:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code (2 for bad input, with one message, no traceback)."""
+    """Entry point; returns the exit code.
+
+    Anything caused by the input (files, paths, permissions, values, logs, links) ends with
+    exit code 2 and one message naming it; only an internal error (a bug) prints a traceback,
+    with exit code 1 and a line saying how to report it.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0, 1 (a bug), 2 (bad input) or 130 (interrupted).
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     # Tables are wide; when the output is a file or a pipe (logs, CI) do not squeeze them to
@@ -272,6 +330,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ConfigError as err:
         print(f"aeroroof {args.command}: error: {err}", file=sys.stderr)
         return EXIT_USAGE
+    except OSError as err:  # a path, a permission, a port: the input, not the program
+        what = f"{err.filename}: " if err.filename else ""
+        print(f"aeroroof {args.command}: error: {what}{err.strerror or err}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"aeroroof {args.command}: interrupted; nothing finished written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception:
+        traceback.print_exc()
+        bug = BUG_REPORT.format(version=__version__)
+        print(f"aeroroof {args.command}: {bug}", file=sys.stderr)
+        return EXIT_BUG
 
 
 if __name__ == "__main__":

@@ -11,10 +11,11 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import ValidationError
 
-from aeroroof.config.models import MissionConfig
+from aeroroof.config.errors import ConfigError
+from aeroroof.config.models import MissionConfig, RoofConfig
+from aeroroof.config.yamlsafe import parse_yaml, read_yaml_file, shorten
 
 __all__ = [
     "DEFAULT_MISSION_NAME",
@@ -26,10 +27,8 @@ __all__ = [
 ]
 
 DEFAULT_MISSION_NAME = "paper_default.yaml"
-
-
-class ConfigError(ValueError):
-    """A mission or campaign file that cannot be used; the message is for the user."""
+EMPTY_MISSION_MESSAGE = "empty mission file; omit the argument to use the bundled mission"
+"""An empty file is refused rather than read as "all defaults" (the bundled mission)."""
 
 
 def default_mission_text() -> str:
@@ -49,7 +48,7 @@ def format_validation_error(err: ValidationError, source: str) -> str:
         if e["type"] == "extra_forbidden":
             msg = "unknown field (check the spelling; see `aeroroof init` for all fields)"
         value = e.get("input")
-        shown = repr(value) if not isinstance(value, dict) else "{...}"
+        shown = shorten(repr(value)) if not isinstance(value, dict) else "{...}"
         lines.append(f"{source}: field '{loc}': got {shown}: {msg}")
     return "\n".join(lines)
 
@@ -65,6 +64,14 @@ def _apply_overrides(data: dict[str, Any], slope_deg: float | None) -> dict[str,
     return data
 
 
+def _check_slope_option(slope_deg: float) -> None:
+    try:
+        RoofConfig(slope_deg=slope_deg)
+    except ValidationError as err:
+        msg = err.errors()[0]["msg"].removeprefix("Value error, ")
+        raise ConfigError(f"--slope: got {slope_deg!r}: {msg} (degrees)") from None
+
+
 def mission_from_dict(
     data: dict[str, Any], source: str = "<mission>", slope_deg: float | None = None
 ) -> MissionConfig:
@@ -73,6 +80,9 @@ def mission_from_dict(
         raise ConfigError(
             f"{source}: expected a mapping of sections at the top level, got {type(data).__name__}"
         )
+    if slope_deg is not None:
+        _check_slope_option(slope_deg)
+        source = f"{source} with --slope {slope_deg:g}"
     try:
         return MissionConfig.model_validate(_apply_overrides(data, slope_deg))
     except ValidationError as err:
@@ -91,23 +101,11 @@ def load_mission(path: str | Path | None = None, slope_deg: float | None = None)
         mission leaves ``tool.mount_angle_deg`` unset.
     """
     if path is None:
-        source, text = f"<bundled {DEFAULT_MISSION_NAME}>", default_mission_text()
+        source = f"<bundled {DEFAULT_MISSION_NAME}>"
+        data = parse_yaml(default_mission_text(), source)
     else:
-        p = Path(path)
-        source = str(p)
-        if not p.is_file():
-            raise ConfigError(f"{source}: mission file not found")
-        try:
-            text = p.read_text()
-        except (OSError, UnicodeDecodeError) as err:
-            raise ConfigError(f"{source}: cannot read mission file: {err}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
-        raise ConfigError(f"{source}: malformed YAML{where}: {problem}") from None
-    if data is None:
-        data = {}
+        source = str(path)
+        _, data = read_yaml_file(Path(path), "mission")
+        if data is None:
+            raise ConfigError(f"{source}: {EMPTY_MISSION_MESSAGE}")
     return mission_from_dict(data, source, slope_deg)

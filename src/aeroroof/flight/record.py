@@ -48,6 +48,7 @@ from aeroroof.guidance.export import plan_to_dict
 from aeroroof.guidance.plan import MissionPlan
 
 __all__ = [
+    "RUN_STATUS_COMPLETE",
     "TLOG_NAME",
     "Backend",
     "LinkInfo",
@@ -210,15 +211,21 @@ class RunRecord:
     link: LinkInfo | None = None
 
 
+RUN_STATUS_COMPLETE = "complete"
+"""summary.json's ``status`` of a finished run directory."""
+
+
 class RunSummary(TypedDict):
     """summary.json, key by key in file order; enum fields hold their values (str).
 
     The simulator's fields (``seed`` to ``faults``, ``min_prop_clearance_m``,
     ``prop_strike``) are null for a real flight, which adds the link fields at the end.
     Errors are in m over fired nails (NaN, written null, when none fired; the medians are
-    then absent).
+    then absent). ``status`` is ``complete`` in a finished run directory (the directory is
+    written under a temporary name and renamed only when every file is there).
     """
 
+    status: str
     aeroroof_version: str
     mission: str
     slope_deg: float
@@ -279,6 +286,7 @@ def summary_of(run: RunRecord) -> RunSummary:
     """
     res, sim, link = run.result, run.sim, run.link
     summary: RunSummary = {
+        "status": RUN_STATUS_COMPLETE,
         "aeroroof_version": __version__,
         "mission": run.mission.name,
         "slope_deg": run.mission.roof.slope_deg,

@@ -1,0 +1,140 @@
+"""Checked ``type=`` converters for command-line options, and the output-directory option.
+
+argparse reports a converter's ``ArgumentTypeError`` as ``argument --name: <message>`` with
+exit code 2, so every option's error names the option, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+__all__ = [
+    "add_overwrite_arg",
+    "finite_float",
+    "nonnegative_float",
+    "nonnegative_int",
+    "positive_float",
+]
+
+
+def _number(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"got {text[:200]!r}: expected a number") from None
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(f"got {text!r}: expected a finite number")
+    return x
+
+
+def finite_float(text: str) -> float:
+    """A finite number (no NaN, no infinity).
+
+    Parameters
+    ----------
+    text : str
+        The option's value.
+
+    Returns
+    -------
+    float
+        The number.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a number, or not finite.
+    """
+    return _number(text)
+
+
+def positive_float(text: str) -> float:
+    """A finite number > 0 (rates, speed-ups, time-outs).
+
+    Parameters
+    ----------
+    text : str
+        The option's value.
+
+    Returns
+    -------
+    float
+        The number.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a finite number, or not positive.
+    """
+    x = _number(text)
+    if x <= 0.0:
+        raise argparse.ArgumentTypeError(f"got {text!r}: must be positive")
+    return x
+
+
+def nonnegative_float(text: str) -> float:
+    """A finite number >= 0 (altitudes, durations).
+
+    Parameters
+    ----------
+    text : str
+        The option's value.
+
+    Returns
+    -------
+    float
+        The number.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a finite number, or negative.
+    """
+    x = _number(text)
+    if x < 0.0:
+        raise argparse.ArgumentTypeError(f"got {text!r}: must be >= 0")
+    return x
+
+
+def nonnegative_int(text: str) -> int:
+    """A whole number >= 0 (seeds).
+
+    Parameters
+    ----------
+    text : str
+        The option's value.
+
+    Returns
+    -------
+    int
+        The number.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a whole number, or negative.
+    """
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"got {text[:200]!r}: expected a whole number") from None
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"got {text!r}: must be >= 0")
+    return n
+
+
+def add_overwrite_arg(p: argparse.ArgumentParser) -> None:
+    """Add ``--overwrite``: replace an existing non-empty output directory whole.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        A command that writes an output directory.
+    """
+    p.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace an existing non-empty output directory (default: refuse it); the new "
+        "one is written beside it and swapped in only when complete",
+    )
