@@ -43,8 +43,11 @@ from aeroroof.analysis.rundir import (
     write_nails_csv,
     write_telemetry_parquet,
 )
+from aeroroof.cliargs import add_overwrite_arg, finite_float
 from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.config.models import MissionConfig
+from aeroroof.flight.record import RUN_STATUS_COMPLETE
+from aeroroof.outdir import StagedDir
 
 __all__ = [
     "MEASURED_REQUIRED",
@@ -171,6 +174,7 @@ def _summary(log: FlightLog, nails: list[NailResult] | None) -> dict[str, Any]:
     flight = log.duration_s
     deployed = sum(n.fired for n in nails) if nails is not None else None
     out: dict[str, Any] = {
+        "status": RUN_STATUS_COMPLETE,  # the directory is renamed into place only when complete
         "source": "real flight",
         "log": str(log.source),
         "log_format": log.format.value,
@@ -263,11 +267,17 @@ def _print_summary(summary: dict[str, Any], out: Path, console: Console) -> None
 
 def _cmd_analyze(args: argparse.Namespace, console: Console) -> int:
     mission = load_mission(args.mission, args.slope)
-    summary = analyze_flight(
-        args.log, args.output, args.mocap, args.nails, mission,
-        mocap_body=args.mocap_body, mocap_offset_s=args.mocap_offset,
-        mocap_up_axis=args.mocap_up, strict=not args.lenient,
-    )  # fmt: skip
+    staged = StagedDir(args.output, args.overwrite)
+    tmp = staged.check()
+    try:
+        summary = analyze_flight(
+            args.log, tmp, args.mocap, args.nails, mission,
+            mocap_body=args.mocap_body, mocap_offset_s=args.mocap_offset,
+            mocap_up_axis=args.mocap_up, strict=not args.lenient,
+        )  # fmt: skip
+        staged.commit()
+    finally:
+        staged.discard()
     _print_summary(summary, args.output, console)
     return 0
 
@@ -304,7 +314,7 @@ def add_analyze_parser(subparsers: argparse._SubParsersAction) -> argparse.Argum
         "--mocap-body", metavar="NAME", help="rigid body in the Motive CSV (default: the only one)"
     )
     p.add_argument(
-        "--mocap-offset", type=float, metavar="S",
+        "--mocap-offset", type=finite_float, metavar="S",
         help="time offset in seconds with t_log = t_mocap + S (default: estimated from the paths)",
     )  # fmt: skip
     p.add_argument(
@@ -316,7 +326,7 @@ def add_analyze_parser(subparsers: argparse._SubParsersAction) -> argparse.Argum
     p.add_argument("--mission", type=Path, metavar="FILE",
                    help="mission YAML flown (default: the bundled paper mission)")  # fmt: skip
     p.add_argument(
-        "--slope", type=float, metavar="DEG",
+        "--slope", type=finite_float, metavar="DEG",
         help="override the roof slope alpha in degrees; the mount angle follows it unless the "
         "mission fixes tool.mount_angle_deg",
     )  # fmt: skip
@@ -325,5 +335,6 @@ def add_analyze_parser(subparsers: argparse._SubParsersAction) -> argparse.Argum
         help="read a damaged or cut-off log as far as it goes (default: refuse it)",
     )  # fmt: skip
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="output folder")
+    add_overwrite_arg(p)
     p.set_defaults(func=_cmd_analyze)
     return p

@@ -12,6 +12,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
+from aeroroof.cliargs import nonnegative_int
 from aeroroof.config.loader import ConfigError
 from aeroroof.units import CM_PER_M
 
@@ -32,8 +33,10 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
             "paper's bias correction (first test, then the nail setpoints shifted by the mean "
             "vertical error, then a second test; more iterations make it run-to-run). Flights "
             "run in a local process pool on all cores, or on Ray with --ray. Rerunning with the "
-            "same DIR continues a campaign that was stopped. Writes DIR/results/{flights,nails,"
-            "summaries}.parquet, DIR/group_stats.csv and plots in DIR/plots/."
+            "same DIR continues a campaign that was stopped (only the same campaign: its hash "
+            "must match); a campaign with a condition that cannot be flown writes nothing. "
+            "Writes DIR/results/{flights,nails,summaries}.parquet, DIR/group_stats.csv and plots "
+            "in DIR/plots/."
         ),
     )
     p.add_argument("campaign", nargs="?", type=Path, help="campaign YAML file")
@@ -41,7 +44,7 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
         "--builtin", metavar="NAME", help="a bundled campaign: smoke (8 flights) or paper-test-sets"
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="campaign dir")
-    p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    p.add_argument("--workers", type=nonnegative_int, help="worker processes (default: all cores)")
     p.add_argument(
         "--ray",
         metavar="ADDRESS",

@@ -18,11 +18,13 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from pydantic import ValidationError
 
-from aeroroof.campaign.flight import fly_task, result_path
+from aeroroof.campaign.flight import fly_task, mission_for, result_path
 from aeroroof.campaign.records import FlightRecord, FlightTask, MissionData
 from aeroroof.campaign.spec import CampaignSpec, Condition, FlightSpec
 from aeroroof.config.loader import ConfigError, load_mission
+from aeroroof.config.yamlsafe import parse_yaml
 
 __all__ = ["plan_stage", "run_campaign", "load_records", "stage_shift", "default_workers"]
 
@@ -202,6 +204,41 @@ def _run_ray(tasks: list[FlightTask], address: str, workers: int, tick: Callable
             ray.shutdown()
 
 
+def _stored_hash(spec_file: Path) -> str:
+    try:
+        old = CampaignSpec.model_validate(parse_yaml(spec_file.read_text(), str(spec_file)))
+    except (ConfigError, ValidationError, OSError, UnicodeDecodeError):
+        return "unreadable"
+    return old.content_hash()
+
+
+def check_conditions(spec: CampaignSpec, base: MissionData) -> None:
+    """Refuse a campaign with a condition that cannot be flown, before anything is written.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign.
+    base : MissionData
+        Its base mission as JSON.
+
+    Raises
+    ------
+    ConfigError
+        A condition's mission is invalid or cannot be flown, or its wind is beyond what the
+        vehicle can hold; the message names the condition.
+    """
+    from aeroroof.config.wind import parse_wind
+    from aeroroof.flight.limits import check_holdable_wind
+
+    for cond in spec.conditions():
+        task = {"condition": cond.model_dump(mode="json"), "shift_R": [0.0, 0.0],
+                "flight_id": f"condition '{cond.label}'"}  # fmt: skip
+        mission, _ = mission_for(base, task)  # type: ignore[arg-type]
+        wind = parse_wind(cond.wind, "matrix.wind")
+        check_holdable_wind(mission, wind, cond.gains, f"matrix.wind {cond.wind!r}")
+
+
 def run_campaign(
     spec: CampaignSpec,
     out: Path,
@@ -235,18 +272,26 @@ def run_campaign(
     workers = workers or default_workers()
     if workers < 1:
         raise ConfigError(f"--workers: got {workers}: must be at least 1")
-    out.mkdir(parents=True, exist_ok=True)
+    base = load_mission(mission_path).model_dump(mode="json")
+    check_conditions(spec, base)  # a campaign that cannot be flown writes nothing
     spec_file = out / SPEC_FILE
     dump = spec.model_dump(mode="json")
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"-o {out}: exists and is not a directory")
     if spec_file.exists():
-        old = yaml.safe_load(spec_file.read_text())
-        if old != dump:
+        old_hash = _stored_hash(spec_file)
+        if old_hash != spec.content_hash():
             raise ConfigError(
-                f"{out}: holds a different campaign ({old.get('name')!r}); use a new folder"
+                f"-o {out}: holds campaign hash {old_hash}, this campaign's hash is "
+                f"{spec.content_hash()}: a folder resumes only the same campaign; use a new folder"
             )
+    elif out.is_dir() and any(out.iterdir()):
+        raise ConfigError(f"-o {out}: exists, is not empty and holds no {SPEC_FILE}; use a new one")
     else:
-        spec_file.write_text(yaml.safe_dump(dump, sort_keys=False))
-    base = load_mission(mission_path).model_dump(mode="json")
+        out.mkdir(parents=True, exist_ok=True)
+        tmp = spec_file.with_name(f".{SPEC_FILE}.partial")
+        tmp.write_text(yaml.safe_dump(dump, sort_keys=False))
+        tmp.replace(spec_file)
     # The base mission travels with the results, so the folder is self-describing.
     (out / MISSION_FILE).write_text(yaml.safe_dump(base, sort_keys=False))
     records = load_records(out)

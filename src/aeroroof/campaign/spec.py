@@ -24,6 +24,8 @@ from pydantic import Field, ValidationError, model_validator
 from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError, format_validation_error
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
+from aeroroof.config.wind import parse_wind
+from aeroroof.config.yamlsafe import read_yaml_file
 
 __all__ = [
     "BUILTIN_CAMPAIGNS",
@@ -77,6 +79,11 @@ class Matrix(Frozen):
         for s in self.slope_deg:
             if not 0.0 <= s < 90.0:
                 raise ValueError(f"matrix.slope_deg: got {s}: must be in [0, 90) deg")
+        for w in self.wind:
+            try:
+                parse_wind(w, "matrix.wind")
+            except ConfigError as err:
+                raise ValueError(str(err)) from None
         return self
 
 
@@ -188,12 +195,9 @@ def _parse(data: Any, source: str) -> CampaignSpec:
 
 def load_campaign(path: Path) -> tuple[CampaignSpec, Path | None]:
     """Load a campaign file; returns the spec and the resolved mission path (or None)."""
-    if not path.is_file():
-        raise ConfigError(f"{path}: campaign file not found")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        raise ConfigError(f"{path}: malformed YAML: {err}") from None
+    _, data = read_yaml_file(path, "campaign")
+    if data is None:
+        raise ConfigError(f"{path}: empty campaign file")
     spec = _parse(data, str(path))
     mission = None if spec.mission is None else (path.parent / spec.mission).resolve()
     return spec, mission

@@ -69,7 +69,7 @@ def _check_slope_option(slope_deg: float) -> None:
         RoofConfig(slope_deg=slope_deg)
     except ValidationError as err:
         msg = err.errors()[0]["msg"].removeprefix("Value error, ")
-        raise ConfigError(f"--slope: got {slope_deg!r}: {msg} (degrees)") from None
+        raise ConfigError(f"--slope (roof.slope_deg): got {slope_deg!r}: {msg} (deg)") from None
 
 
 def mission_from_dict(

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import signal
 import sys
 import threading
@@ -18,16 +19,31 @@ from typing import Any
 
 from rich.console import Console
 
+from aeroroof.cliargs import (
+    add_overwrite_arg,
+    finite_float,
+    nonnegative_float,
+    nonnegative_int,
+    positive_float,
+)
 from aeroroof.config.loader import ConfigError, load_mission
+from aeroroof.outdir import StagedDir
 
 __all__ = ["add_fly_parser", "add_physics_server_parser", "add_sitl_parser", "main"]
 
 EXIT_USAGE = 2
+MAX_PORT = 65535
+"""Largest UDP/TCP port number."""
 
 
 def _mission_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("mission", nargs="?", type=Path, help="mission YAML (default: bundled)")
-    p.add_argument("--slope", type=float, metavar="DEG", help="override the roof slope (deg)")
+    p.add_argument(
+        "mission", nargs="?", type=Path,
+        help="mission YAML (default: bundled; an empty file is an error)",
+    )  # fmt: skip
+    p.add_argument(
+        "--slope", type=finite_float, metavar="DEG", help="override the roof slope (deg)"
+    )
 
 
 def _key(path: Path | None) -> Any:
@@ -54,8 +70,8 @@ def _parse_params(items: Sequence[str]) -> dict[str, float]:
             out[name.strip()] = float(value)
         except ValueError:
             sep = ""
-        if not sep or not name.strip():
-            raise ConfigError(f"--param: got {item!r}: expected NAME=NUMBER")
+        if not sep or not name.strip() or not math.isfinite(out.get(name.strip(), 0.0)):
+            raise ConfigError(f"--param: got {item[:200]!r}: expected NAME=NUMBER (finite)")
     return out
 
 
@@ -80,10 +96,12 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
         gains = None
         on_gains = None
     else:
+        from aeroroof.flight.limits import check_holdable_wind
         from aeroroof.mavlink.vehicle.sim_vehicle import apply_gains
         from aeroroof.sim.backend import SimAutopilot, SimNailer
         from aeroroof.sim.world import SimWorld
 
+        check_holdable_wind(mission, mission.sim.wind, args.gains, "sim.wind")
         world = SimWorld(mission, seed=args.seed, gains=args.gains)
         ap = SimAutopilot(world)
         nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
@@ -143,12 +161,14 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--speedup",
-        type=float,
+        type=positive_float,
         default=1.0,
         metavar="N",
         help="vehicle clock / wall clock (default 1)",
     )
-    p.add_argument("--seed", type=int, default=0, help="sensor noise and turbulence seed")
+    p.add_argument(
+        "--seed", type=nonnegative_int, default=0, help="sensor noise and turbulence seed (>= 0)"
+    )
     p.add_argument("--gains", default="set2", help="gain set (set1, set2, steep) or a YAML path")
     p.add_argument(
         "--vehicle",
@@ -171,7 +191,7 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--duration",
-        type=float,
+        type=positive_float,
         metavar="S",
         help="stop after S seconds of vehicle time (default: until SIGINT/SIGTERM)",
     )
@@ -213,7 +233,8 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
         raise ConfigError(format_validation_error(err, "fly options")) from None
     relay = RelayKind(args.relay)
     out: Path = args.output
-    out.mkdir(parents=True, exist_ok=True)
+    staged = StagedDir(out, args.overwrite)
+    tmp = staged.check()
     gpio = None
     if relay is RelayKind.GPIO:
         from aeroroof.hw.gpio_nailer import GpioNailer, GpioNailerConfig
@@ -224,14 +245,26 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
             )
         )
     try:
-        run = fly_mission(mission, url, gcs, key, relay, gpio, None, out / TLOG_NAME, args.max_time)
+        run = fly_mission(mission, url, gcs, key, relay, gpio, None, tmp / TLOG_NAME, args.max_time)
+        written = write_run(run, tmp, plots=not args.no_plot)
+        summary = json.loads(written["summary"].read_text())
+        staged.commit()
+    except BaseException as err:
+        # The .tlog of a failed flight is evidence: keep it where no one takes it for a run.
+        if not any(staged.path.iterdir()):
+            staged.discard()
+            raise
+        failed = staged.keep_failed()
+        if isinstance(err, ConfigError | OSError):
+            raise ConfigError(f"{err}; the link's log is kept in {failed} (not a run)") from None
+        console.print(f"aeroroof fly: failed; the link's log is kept in {failed} (not a run)")
+        raise
     finally:
         if gpio is not None:
             gpio.close()
-    paths = write_run(run, out, plots=not args.no_plot)
     from aeroroof.flight.summary_table import print_run_summary
 
-    print_run_summary(json.loads(paths["summary"].read_text()), run.nails, console)
+    print_run_summary(summary, run.nails, console)
     fired = sum(n.fired for n in run.nails)
     console.print(
         f"aeroroof fly: {fired}/{len(run.nails)} nails, final state "
@@ -259,6 +292,7 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="vehicle link: udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT, serial:DEVICE[:BAUD]",
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
+    add_overwrite_arg(p)
     p.add_argument("--signing-key", type=Path, metavar="FILE", help="MAVLink2 signing key file")
     p.add_argument("--require-signed", action="store_true", help="drop unsigned telemetry")
     p.add_argument(
@@ -268,13 +302,17 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="who drives the trigger relay (default: the autopilot)",
     )
     p.add_argument("--gpio-chip", default="/dev/gpiochip0", help="GPIO chip (--relay gpio)")
-    p.add_argument("--relay-line", type=int, default=17, help="relay line offset")
-    p.add_argument("--switch-line", type=int, default=27, help="limit-switch line offset")
+    p.add_argument("--relay-line", type=nonnegative_int, default=17, help="relay line offset")
+    p.add_argument(
+        "--switch-line", type=nonnegative_int, default=27, help="limit-switch line offset"
+    )
     p.add_argument("--system-id", type=int, default=255, help="our GCS system id")
-    p.add_argument("--setpoint-hz", type=float, default=20.0, help="setpoint rate (Hz, <= 50)")
+    p.add_argument(
+        "--setpoint-hz", type=positive_float, default=20.0, help="setpoint rate (Hz, <= 50)"
+    )
     p.add_argument(
         "--link-timeout",
-        type=float,
+        type=positive_float,
         default=1.5,
         metavar="S",
         help="no heartbeat/position for S s (wall) is a link loss",
@@ -282,8 +320,10 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--link-loss", choices=("rtl", "land"), default="rtl", help="after BRAKE on link loss"
     )
-    p.add_argument("--connect-timeout", type=float, default=30.0, metavar="S")
-    p.add_argument("--max-time", type=float, metavar="S", help="executive limit (vehicle s)")
+    p.add_argument("--connect-timeout", type=positive_float, default=30.0, metavar="S")
+    p.add_argument(
+        "--max-time", type=positive_float, metavar="S", help="executive limit (vehicle s)"
+    )
     p.add_argument("--no-plot", action="store_true", help="skip the plots")
     p.set_defaults(func=_cmd_fly)
     return p
@@ -298,7 +338,9 @@ def _cmd_physics_server(args: argparse.Namespace, console: Console) -> int:
     try:
         port_n = int(port)
     except ValueError:
-        raise ConfigError(f"--bind: got {args.bind!r}: expected HOST:PORT") from None
+        port_n = -1
+    if not 0 <= port_n <= MAX_PORT:
+        raise ConfigError(f"--bind: got {args.bind!r}: expected HOST:PORT, PORT in 0..{MAX_PORT}")
     server = PhysicsServer(mission, host or "127.0.0.1", port_n, args.start_altitude)
     _stop_on_signals(server._stop.set)
     console.print(
@@ -325,12 +367,12 @@ def add_physics_server_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--bind", default="127.0.0.1:9002", metavar="HOST:PORT")
     p.add_argument(
         "--start-altitude",
-        type=float,
+        type=nonnegative_float,
         default=0.0,
         metavar="M",
         help="start this far above the landed pose (m)",
     )
-    p.add_argument("--duration", type=float, metavar="S", help="stop after S s (wall)")
+    p.add_argument("--duration", type=positive_float, metavar="S", help="stop after S s (wall)")
     p.set_defaults(func=_cmd_physics_server)
     return p
 

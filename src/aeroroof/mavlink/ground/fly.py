@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from aeroroof.analysis.errors import NailHitR, nail_results
+from aeroroof.config.errors import ConfigError
 from aeroroof.config.models import MissionConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
@@ -63,6 +64,21 @@ def link_fire_margin(ap: MavlinkAutopilot) -> float:
         time.sleep(RATE_POLL_S)
         rate, known = ap.clock_rate()
     return max(LINK_FIRE_HOLD_MARGIN_S, rate * LINK_LATENCY_BUDGET_WALL_S)
+
+
+def _checked_margin(ap: MavlinkAutopilot) -> float:
+    margin = link_fire_margin(ap)
+    most = ExecutiveConfig.model_fields["fire_hold_margin_s"].metadata
+    limit = next(m.le for m in most if getattr(m, "le", None) is not None)
+    if margin > limit:
+        rate, _ = ap.clock_rate()
+        raise ConfigError(
+            f"--connect {ap.url}: the vehicle's clock runs {rate:.3g} x real time, so the relay "
+            f"hold margin for the link's latency would be {margin:.3g} s (vehicle time), more "
+            f"than the {limit:g} s allowed; run the vehicle at most "
+            f"{limit / LINK_LATENCY_BUDGET_WALL_S:.3g} x real time (sitl --speedup)"
+        )
+    return margin
 
 
 def nail_hits_from_estimate(result: ExecutiveResult, plan: MissionPlan) -> list[NailHitR]:
@@ -132,7 +148,7 @@ def fly_mission(
             ap.on_link_lost(lambda: gpio_nailer.set_relay(False))
         else:
             nailer = MavlinkNailer(ap)
-        cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=link_fire_margin(ap))
+        cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=_checked_margin(ap))
         result = run_executive(plan, ap, nailer, cfg, max_time_s)
     finally:
         ap.close()
