@@ -15,7 +15,7 @@ from aeroroof.cliargs import add_overwrite_arg, finite_float, nonnegative_int, p
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
 from aeroroof.extras import require_simulator
-from aeroroof.outdir import StagedDir
+from aeroroof.outdir import StagedDir, check_output_file
 
 __all__ = ["build_parser", "main"]
 
@@ -65,8 +65,7 @@ def _add_mission_args(p: argparse.ArgumentParser) -> None:
 
 def _cmd_init(args: argparse.Namespace, console: Console) -> int:
     path: Path = args.path
-    if path.is_dir():
-        raise ConfigError(f"{path}: is a directory; expected a mission file name")
+    check_output_file(path, "PATH")
     if path.exists() and not args.force:
         raise ConfigError(f"{path}: already exists (use --force to overwrite)")
     tmp = path.with_name(f".{path.name}.partial")

@@ -67,6 +67,9 @@ class StagedDir:
             parent cannot be created or written.
         """
         _in_the_way(self.target, self.overwrite, self.option)
+        for up in self.target.parents:
+            if up.exists() and not up.is_dir():
+                raise ConfigError(f"{self.option} {self.target}: {up} is a file, not a folder")
         try:
             self.target.parent.mkdir(parents=True, exist_ok=True)
             if self.path.exists():

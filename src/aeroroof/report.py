@@ -8,6 +8,7 @@ neither report imports the other.
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 from rich.console import Console
@@ -64,8 +65,22 @@ def write_report(folder: Path, out_html: Path | None = None) -> Path:
 
 
 def _cmd_report(args: argparse.Namespace, console: Console) -> int:
-    out = write_report(args.run_dir, args.output)
-    console.print(f"wrote {out}")
+    from aeroroof.config.errors import ConfigError
+    from aeroroof.outdir import check_output_file
+
+    folder: Path = args.run_dir
+    if not folder.is_dir():
+        raise ConfigError(f"{folder}: not a directory (expected a run directory or campaign)")
+    target: Path = args.output or folder / "report.html"
+    check_output_file(target)
+    # Written beside the target and renamed: a failed report leaves no half-written file.
+    tmp = target.with_name(f".{target.name}.partial-{os.getpid()}")
+    try:
+        write_report(folder, tmp)
+        tmp.replace(target)
+    finally:
+        tmp.unlink(missing_ok=True)
+    console.print(f"wrote {target}")
     return 0
 
 

@@ -130,9 +130,10 @@ def read_yaml_file(path: Path, what: str) -> tuple[str, Any]:
         Missing, unreadable, too large, not UTF-8, or refused by :func:`parse_yaml`.
     """
     source = str(path)
+    if path.is_dir():
+        raise ConfigError(f"{source}: is a directory, not a {what} file")
     if not path.is_file():
-        kind = "a directory, not a file" if path.is_dir() else "not found"
-        raise ConfigError(f"{source}: {what} file {kind}")
+        raise ConfigError(f"{source}: {what} file not found")
     try:
         size = path.stat().st_size
         if size > MAX_YAML_BYTES:

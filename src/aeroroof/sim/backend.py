@@ -56,6 +56,7 @@ class SimAutopilot:
         w = self.world
         while w.t < t_s - TIME_EPS_S:
             self._tick()
+        w.check_stable()  # once per executive tick: a diverged world ends the run
 
     def _tick(self) -> None:
         w = self.world

@@ -30,6 +30,7 @@ from aeroroof.sim.records import (
     make_params,
     make_state,
 )
+from aeroroof.sim.stability import SimulationUnstableError, instability
 from aeroroof.sim.stepper import advance, tick_and_step
 
 __all__ = ["SimWorld", "NOISE_BLOCK_TICKS"]
@@ -182,6 +183,24 @@ class SimWorld:
             self._record_fire()
         self._tick_count += 1
         self._core.t = self._tick_count / self.ctrl_hz
+
+    def check_stable(self) -> None:
+        """Raise :class:`~aeroroof.sim.stability.SimulationUnstableError` if the state diverged.
+
+        Cheap (reads the state, changes nothing); called once per executive tick.
+
+        Raises
+        ------
+        SimulationUnstableError
+            Non-finite or exploding state; the message gives the reason and the sim time.
+        """
+        reason = instability(self.data, self._qvel, self._qpos)
+        if reason is not None:
+            raise SimulationUnstableError(
+                f"the simulation became unstable at t = {self.t:.3f} s: {reason}; no run was "
+                "recorded (the inputs, e.g. wind, stiffness or gains, are beyond what it can "
+                "integrate)"
+            )
 
     def _refill_noise(self) -> None:
         if self._row == NOISE_BLOCK_TICKS:
