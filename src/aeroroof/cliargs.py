@@ -29,7 +29,7 @@ def _number(text: str) -> float:
 
 
 def finite_float(text: str) -> float:
-    """A finite number (no NaN, no infinity).
+    """Parse a finite number (no NaN, no infinity).
 
     Parameters
     ----------
@@ -50,7 +50,7 @@ def finite_float(text: str) -> float:
 
 
 def positive_float(text: str) -> float:
-    """A finite number > 0 (rates, speed-ups, time-outs).
+    """Parse a finite number > 0 (rates, speed-ups, time-outs).
 
     Parameters
     ----------
@@ -74,7 +74,7 @@ def positive_float(text: str) -> float:
 
 
 def nonnegative_float(text: str) -> float:
-    """A finite number >= 0 (altitudes, durations).
+    """Parse a finite number >= 0 (altitudes, durations).
 
     Parameters
     ----------
@@ -98,7 +98,7 @@ def nonnegative_float(text: str) -> float:
 
 
 def nonnegative_int(text: str) -> int:
-    """A whole number >= 0 (seeds).
+    """Parse a whole number >= 0 (seeds).
 
     Parameters
     ----------

@@ -229,7 +229,7 @@ CASES: dict[str, Case] = {
     ),
     "camp-slope-steep": c(
         "campaign {d}/c.yaml -o {d}/out",
-        "slope 80",
+        "condition 'slope 80",
         "propellers",
         files={"c.yaml": "name: x\nmatrix:\n  slope_deg: [30, 80]\n"},
     ),
@@ -399,7 +399,6 @@ def _looks_finished(path: Path) -> bool:
 @pytest.mark.parametrize("name", list(CASES))
 def test_hostile_input(name: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     case = CASES[name]
-    before = {p: p.stat().st_mtime_ns for p in tmp_path.rglob("*")}
     argv = _setup(tmp_path, case)
     before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
     t0 = time.monotonic()
@@ -464,6 +463,11 @@ def test_bug_prints_traceback_and_how_to_report(monkeypatch, capsys) -> None:
     assert code == 1 and "Traceback" in err and "report it" in err
 
 
-def test_help_says_empty_file_is_an_error(capsys) -> None:
-    code, _ = run_cli(["plan", "--help"], capsys)
-    assert code == 0
+@pytest.mark.parametrize("command", ["plan", "simulate", "sitl", "fly", "physics-server"])
+def test_help_says_empty_file_is_an_error(command, capsys) -> None:
+    try:
+        main([command, "--help"])
+    except SystemExit as exc:
+        assert exc.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "an empty file is an error" in text

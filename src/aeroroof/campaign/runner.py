@@ -231,10 +231,13 @@ def check_conditions(spec: CampaignSpec, base: MissionData) -> None:
     from aeroroof.config.wind import parse_wind
     from aeroroof.flight.limits import check_holdable_wind
 
+    h = spec.content_hash()
     for cond in spec.conditions():
-        task = {"condition": cond.model_dump(mode="json"), "shift_R": [0.0, 0.0],
-                "flight_id": f"condition '{cond.label}'"}  # fmt: skip
-        mission, _ = mission_for(base, task)  # type: ignore[arg-type]
+        fs = FlightSpec(campaign_hash=h, condition=cond, stage=1, seed=spec.seed_list[0])
+        try:
+            mission, _ = mission_for(base, _task(spec, base, Path(), fs, cond, (0.0, 0.0)))
+        except ConfigError as err:
+            raise ConfigError(f"condition '{cond.label}': {err}") from None
         wind = parse_wind(cond.wind, "matrix.wind")
         check_holdable_wind(mission, wind, cond.gains, f"matrix.wind {cond.wind!r}")
 

@@ -98,7 +98,7 @@ GUST_SIGMAS = 3.0
 
 
 def peak_wind_m_s(wind: WindConfig) -> float:
-    """The wind speed a flight in ``wind`` must be able to hold (m/s).
+    """Return the wind speed a flight in ``wind`` must be able to hold (m/s).
 
     Parameters
     ----------
@@ -121,7 +121,7 @@ def peak_wind_m_s(wind: WindConfig) -> float:
 def holdable_wind_m_s(
     mass_kg: float, airframe: AirframeConfig, angle_max_deg: float, rotor_count: int, rho: float
 ) -> float:
-    """The strongest steady wind the vehicle can hold its position against (m/s).
+    """Return the strongest steady wind the vehicle can hold its position against (m/s).
 
     Holding station in a wind v takes a horizontal force equal to the airframe's drag,
     ``0.5 rho C_dA v^2 + c_lin v``; the vehicle can lean its thrust by at most ANGLE_MAX

@@ -210,7 +210,7 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from pydantic import ValidationError
 
     from aeroroof.config.loader import format_validation_error
-    from aeroroof.flight.record import TLOG_NAME, RelayKind, write_run
+    from aeroroof.flight.record import TLOG_NAME, RelayKind, RunFile, write_run
     from aeroroof.mavlink.ground.config import GcsConfig, LinkLossAction
     from aeroroof.mavlink.ground.fly import fly_mission
     from aeroroof.mavlink.link.url import parse_url
@@ -247,7 +247,7 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     try:
         run = fly_mission(mission, url, gcs, key, relay, gpio, None, tmp / TLOG_NAME, args.max_time)
         written = write_run(run, tmp, plots=not args.no_plot)
-        summary = json.loads(written["summary"].read_text())
+        summary = json.loads(written[RunFile.SUMMARY].read_text())
         staged.commit()
     except BaseException as err:
         # The .tlog of a failed flight is evidence: keep it where no one takes it for a run.
