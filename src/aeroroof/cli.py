@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 from rich.console import Console
@@ -14,27 +13,15 @@ from aeroroof import __version__
 from aeroroof.cliargs import add_overwrite_arg, finite_float, nonnegative_int, positive_float
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
-from aeroroof.extras import require_simulator
 from aeroroof.outdir import StagedDir, check_output_file
+from aeroroof.runcmd import EXIT_USAGE, run_command
 
 __all__ = ["build_parser", "main"]
 
-EXIT_USAGE = 2
-"""Exit code for bad input (argparse's convention)."""
-EXIT_BUG = 1
-"""Exit code of an internal error (a bug), which prints its traceback."""
-EXIT_INTERRUPTED = 130
-"""Exit code after Ctrl-C (128 + SIGINT)."""
-BUG_REPORT = (
-    "this is a bug in aeroroof {version}, not a problem with your input: please report it "
-    "with the command line and the traceback above to the aeroroof issue tracker"
-)
 PROGRESS_STEP_S = 0.5
 """Sim time between progress-bar updates (s)."""
 PIPE_WIDTH = 160
 """Console width when stdout is not a terminal (characters)."""
-SIMULATOR_COMMANDS = frozenset({"simulate", "demo", "campaign", "sitl", "physics-server"})
-"""Subcommands that fly the simulator (the ``sim`` extra); the rest run on the core."""
 
 DESCRIPTION = """\
 aeroroof: plan, simulate and fly autonomous roof-nailing missions for a nailgun-equipped
@@ -291,11 +278,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _needs_simulator(args: argparse.Namespace) -> bool:
-    # ``sitl --vehicle kinematic`` serves a point-mass stand-in, which the core can run.
-    return args.command in SIMULATOR_COMMANDS and getattr(args, "vehicle", "sim") != "kinematic"
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code.
 
@@ -321,26 +303,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return EXIT_USAGE
-    func: Callable[[argparse.Namespace, Console], int] = args.func
-    try:
-        if _needs_simulator(args):
-            require_simulator()
-        return func(args, console)
-    except ConfigError as err:
-        print(f"aeroroof {args.command}: error: {err}", file=sys.stderr)
-        return EXIT_USAGE
-    except OSError as err:  # a path, a permission, a port: the input, not the program
-        what = f"{err.filename}: " if err.filename else ""
-        print(f"aeroroof {args.command}: error: {what}{err.strerror or err}", file=sys.stderr)
-        return EXIT_USAGE
-    except KeyboardInterrupt:
-        print(f"aeroroof {args.command}: interrupted; nothing finished written", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except Exception:
-        traceback.print_exc()
-        bug = BUG_REPORT.format(version=__version__)
-        print(f"aeroroof {args.command}: {bug}", file=sys.stderr)
-        return EXIT_BUG
+    return run_command(args, console)
 
 
 if __name__ == "__main__":

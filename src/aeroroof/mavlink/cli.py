@@ -385,11 +385,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_fly_parser(sub)
     add_physics_server_parser(sub)
     args = parser.parse_args(argv)
-    try:
-        return int(args.func(args, Console(stderr=True)))
-    except ConfigError as err:
-        print(f"aeroroof {args.command}: error: {err}", file=sys.stderr)
-        return EXIT_USAGE
+    from aeroroof.runcmd import run_command
+
+    return run_command(args, Console(stderr=True))
 
 
 if __name__ == "__main__":
