@@ -8,6 +8,10 @@ flight is flown), so the module runs in seconds.
 from __future__ import annotations
 
 import json
+import signal
+import socket
+import subprocess
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -471,3 +475,39 @@ def test_help_says_empty_file_is_an_error(command, capsys) -> None:
         assert exc.code == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "an empty file is an error" in text
+
+
+def _free_udp_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_fly_against_too_fast_a_vehicle_clock(tmp_path, capsys) -> None:
+    """A vehicle at 40 x real time: the relay margin would pass its maximum (was a traceback)."""
+    port = _free_udp_port()
+    sitl = subprocess.Popen(
+        [sys.executable, "-m", "aeroroof.mavlink.cli", "sitl", "--vehicle", "kinematic",
+         "--mavlink", f"udpin:127.0.0.1:{port}", "--speedup", "40", "--duration", "600"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    try:
+        out = tmp_path / "fly"
+        argv = ["fly", "--connect", f"udpout:127.0.0.1:{port}", "--connect-timeout", "20"]
+        code, err = run_cli([*argv, "-o", str(out)], capsys)
+    finally:
+        sitl.send_signal(signal.SIGTERM)
+        sitl.wait(timeout=20)
+    assert code == 2 and "Traceback" not in err, err
+    assert "x real time" in err and "sitl --speedup" in err
+    assert not out.exists() and (tmp_path / "fly.failed" / "link.tlog").is_file()
+
+
+def test_real_process_has_no_traceback(tmp_path) -> None:
+    """The installed entry point, as a user runs it: exit 2, one line, no traceback."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "aeroroof.cli", "plan", "--slope", "90", "-o", str(tmp_path / "o")],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "--slope" in proc.stderr and not (tmp_path / "o").exists()
