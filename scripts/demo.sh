@@ -5,4 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export MPLBACKEND=${MPLBACKEND:-Agg}
-exec .venv/bin/aeroroof demo "$@"
+# The script is rerun to refresh the demo: it replaces the previous runs/demo (the command
+# itself refuses a non-empty output directory without --overwrite).
+exec .venv/bin/aeroroof demo --overwrite "$@"
