@@ -274,6 +274,19 @@ CASES: dict[str, Case] = {
         "roof.corner_G_m",
         files={"c.yaml": "name: x\nmission: m.yaml\n", M: "roof:\n  corner_G_m: [.inf, 0, 0]\n"},
     ),
+    "camp-seed-neg": c(
+        "campaign {d}/c.yaml -o {d}/out",
+        "seeds.0",
+        "-1",
+        files={"c.yaml": "name: x\nseeds: [-1]\n"},
+    ),
+    "sitl-gains-file-bomb": c(
+        "sitl --mavlink udpin:127.0.0.1:0 --gains {d}/g.yaml",
+        "g.yaml",
+        "alias",
+        files={"g.yaml": ALIAS_BOMB},
+        out=None,
+    ),
     # ----------------------------------------------------------------- analyze
     "analyze-missing-log": c("analyze {d}/nope.bin -o {d}/out", "nope.bin"),
     "analyze-suffix": c("analyze {d}/log.txt -o {d}/out", "log.txt", files={"log.txt": "hello"}),

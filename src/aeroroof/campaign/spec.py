@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, NonNegativeInt, ValidationError, model_validator
 
 from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError, format_validation_error
@@ -96,7 +96,9 @@ class CampaignSpec(Frozen):
         None, description="mission file (relative to the campaign file); null: bundled"
     )
     matrix: Matrix = Matrix()
-    seeds: list[int] | None = Field(None, description="explicit seeds; else 0..repetitions-1")
+    seeds: list[NonNegativeInt] | None = Field(
+        None, description="explicit seeds (>= 0); else 0..repetitions-1"
+    )
     repetitions: int = Field(1, ge=1, le=10000, description="flights per condition and test")
     procedure: Procedure = Procedure.SINGLE
     iterations: int = Field(

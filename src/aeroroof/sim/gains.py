@@ -16,6 +16,7 @@ from pydantic import ValidationError
 
 from aeroroof.config.loader import ConfigError, format_validation_error
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainsConfig
+from aeroroof.config.yamlsafe import read_yaml_file
 from aeroroof.units import CDEG_PER_DEG, CM_PER_M
 
 __all__ = ["BUNDLED_GAIN_SETS", "load_gains", "si_gains"]
@@ -35,14 +36,15 @@ def load_gains(name_or_path: str) -> GainsConfig:
     if name_or_path in BUNDLED_GAIN_SETS:
         source = f"<bundled {name_or_path}.yaml>"
         text = resources.files("aeroroof.sim.data").joinpath(f"{name_or_path}.yaml").read_text()
+        data = yaml.safe_load(text) or {}
     else:
         p = Path(name_or_path)
         if not p.is_file():
             raise ConfigError(
                 f"gain set {name_or_path!r}: expected one of {BUNDLED_GAIN_SETS} or a YAML file"
             )
-        source, text = str(p), p.read_text()
-    data = yaml.safe_load(text) or {}
+        source = str(p)
+        data = read_yaml_file(p, "gain set")[1] or {}
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: expected a mapping of ArduPilot parameter names")
     try:
