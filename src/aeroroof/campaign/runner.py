@@ -285,8 +285,9 @@ def run_campaign(
         old_hash = _stored_hash(spec_file)
         if old_hash != spec.content_hash():
             raise ConfigError(
-                f"-o {out}: holds campaign hash {old_hash}, this campaign's hash is "
-                f"{spec.content_hash()}: a folder resumes only the same campaign; use a new folder"
+                f"-o {out}: holds a different campaign (campaign hash {old_hash}; this "
+                f"campaign's hash is {spec.content_hash()}): a folder resumes only the same "
+                "campaign; use a new folder"
             )
     elif out.is_dir() and any(out.iterdir()):
         raise ConfigError(f"-o {out}: exists, is not empty and holds no {SPEC_FILE}; use a new one")
