@@ -8,6 +8,7 @@ flight is flown), so the module runs in seconds.
 from __future__ import annotations
 
 import json
+import os
 import signal
 import socket
 import subprocess
@@ -524,3 +525,15 @@ def test_real_process_has_no_traceback(tmp_path) -> None:
     )  # fmt: skip
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert "--slope" in proc.stderr and not (tmp_path / "o").exists()
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes anywhere")
+def test_unwritable_output_is_refused_before_flying(tmp_path, capsys) -> None:
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        code, err = run_cli(["simulate", "-o", str(locked / "run")], capsys)
+    finally:
+        locked.chmod(0o700)
+    assert code == 2 and "cannot write there" in err and "Traceback" not in err
