@@ -47,9 +47,13 @@ class StagedDir:
     """
 
     def __init__(self, target: Path, overwrite: bool = False, option: str = "-o") -> None:
-        self.target = Path(target)
-        self.overwrite = overwrite
         self.option = option
+        self.overwrite = overwrite
+        self.target = Path(target)
+        if not self.target.resolve().name:
+            raise ConfigError(f"{option} {target}: the file-system root cannot be an output")
+        if not self.target.name or self.target.name in (".", ".."):
+            self.target = self.target.resolve()  # ".", "..": a sibling needs a real name
         self.path = self.target.with_name(f".{self.target.name}.partial-{os.getpid()}")
 
     def check(self) -> Path:

@@ -75,6 +75,8 @@ CASES: dict[str, Case] = {
     "plan-out-under-file": c(
         "plan -o {d}/f/out", "is a file, not a folder", files={"f": "x"}, out=None
     ),
+    "plan-out-root": c("plan -o /", "-o /", "root", out=None),
+    "plan-out-dot": c("plan -o {d}/o2/.", "not empty", files={"o2/x": "x"}, out=None),
     # ----------------------------------------------------------------- mission files
     "mission-empty": c(
         "plan {d}/m.yaml -o {d}/out", "m.yaml", "empty mission file", "omit", files={M: ""}
