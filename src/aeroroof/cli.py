@@ -221,7 +221,9 @@ def build_parser() -> argparse.ArgumentParser:
             "nailing executive and interlock flying an ArduPilot-style controlled octocopter in "
             "MuJoCo, and write the run directory DIR: telemetry.parquet, events.jsonl, nails.csv, "
             "summary.json, mission.yaml, plan.json and the plots tracking.png, nails.png, "
-            "path3d.png."
+            "path3d.png. DIR is written as a temporary sibling and renamed into place when "
+            "complete (summary.json status: complete); a non-empty DIR is refused unless "
+            "--overwrite. Bad input ends with exit code 2 and one message, before flying."
         ),
     )
     _add_mission_args(p)

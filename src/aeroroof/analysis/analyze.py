@@ -324,7 +324,8 @@ def add_analyze_parser(subparsers: argparse._SubParsersAction) -> argparse.Argum
     p.add_argument("--nails", type=Path, metavar="MEASURED.csv",
                    help="nail positions measured on the shingle (format above)")  # fmt: skip
     p.add_argument("--mission", type=Path, metavar="FILE",
-                   help="mission YAML flown (default: the bundled paper mission)")  # fmt: skip
+                   help="mission YAML flown (default: the bundled paper mission; an empty "
+                   "file is an error)")  # fmt: skip
     p.add_argument(
         "--slope", type=finite_float, metavar="DEG",
         help="override the roof slope alpha in degrees; the mount angle follows it unless the "
