@@ -539,3 +539,34 @@ def test_unwritable_output_is_refused_before_flying(tmp_path, capsys) -> None:
     finally:
         locked.chmod(0o700)
     assert code == 2 and "cannot write there" in err and "Traceback" not in err
+
+
+def test_analyze_overwrite_leaves_no_stale_files(tmp_path, capsys) -> None:
+    """A second analysis replaces the first whole: no nails.csv/png or report.html of the old."""
+    import numpy as np
+
+    from aeroroof.config.loader import load_mission
+    from aeroroof.guidance.plan import plan_mission
+    from support.writers import write_ulog
+
+    plan = plan_mission(load_mission())
+    t = np.arange(0.0, plan.duration, 0.1)
+    s = plan.sample(t)
+    tel = {"t": t, "est_roll": 0 * t, "est_pitch": 0 * t, "est_yaw": s.yaw, "sp_yaw": s.yaw}
+    for k, ax in enumerate("xyz"):
+        tel[f"est_{ax}"], tel[f"est_v{ax}"] = s.p[:, k], s.v[:, k]
+        tel[f"sp_{ax}"], tel[f"sp_v{ax}"], tel[f"sp_a{ax}"] = s.p[:, k], s.v[:, k], s.a[:, k]
+    log = write_ulog(tmp_path / "f.ulg", tel, [(0.0, 14), (plan.duration - 5, 18)])
+    p = load_mission().shingle.nail_points_R()
+    nails = tmp_path / "m.csv"
+    nails.write_text("nail,x_a,y_a\n" + "".join(f"{i},{x},{y}\n" for i, (x, y, _) in
+                                                 enumerate(p, 1)))  # fmt: skip
+    out = tmp_path / "a"
+    assert run_cli(["analyze", str(log), "--nails", str(nails), "-o", str(out)], capsys)[0] == 0
+    assert (out / "nails.csv").is_file() and (out / "report.html").is_file()
+    code, err = run_cli(["analyze", str(log), "-o", str(out)], capsys)
+    assert code == 2 and "--overwrite" in err and (out / "nails.csv").is_file()
+    assert run_cli(["analyze", str(log), "-o", str(out), "--overwrite"], capsys)[0] == 0
+    left = {f.name for f in out.iterdir()}
+    assert not left & {"nails.csv", "nails.png", "report.html"}, left
+    assert json.loads((out / "summary.json").read_text())["status"] == "complete"
