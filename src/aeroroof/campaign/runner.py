@@ -23,7 +23,7 @@ from pydantic import ValidationError
 from aeroroof.campaign.flight import fly_task, mission_for, result_path
 from aeroroof.campaign.records import FlightRecord, FlightTask, MissionData
 from aeroroof.campaign.spec import CampaignSpec, Condition, FlightSpec
-from aeroroof.config.loader import ConfigError, load_mission
+from aeroroof.config.loader import ConfigError, check_flyable, load_mission
 from aeroroof.config.yamlsafe import parse_yaml
 
 __all__ = ["plan_stage", "run_campaign", "load_records", "stage_shift", "default_workers"]
@@ -236,6 +236,7 @@ def check_conditions(spec: CampaignSpec, base: MissionData) -> None:
         fs = FlightSpec(campaign_hash=h, condition=cond, stage=1, seed=spec.seed_list[0])
         try:
             mission, _ = mission_for(base, _task(spec, base, Path(), fs, cond, (0.0, 0.0)))
+            check_flyable(mission, "the mission")
         except ConfigError as err:
             raise ConfigError(f"condition '{cond.label}': {err}") from None
         wind = parse_wind(cond.wind, "matrix.wind")

@@ -15,11 +15,13 @@ from pydantic import ValidationError
 
 from aeroroof.config.errors import ConfigError
 from aeroroof.config.models import MissionConfig, RoofConfig
+from aeroroof.config.reach import flyability_problem
 from aeroroof.config.yamlsafe import parse_yaml, read_yaml_file, shorten
 
 __all__ = [
     "DEFAULT_MISSION_NAME",
     "ConfigError",
+    "check_flyable",
     "default_mission_text",
     "format_validation_error",
     "load_mission",
@@ -92,6 +94,8 @@ def mission_from_dict(
 def load_mission(path: str | Path | None = None, slope_deg: float | None = None) -> MissionConfig:
     """Load and validate a mission file; the bundled default when ``path`` is None.
 
+    Besides the schema, the mission must be flyable (:func:`check_flyable`).
+
     Parameters
     ----------
     path
@@ -108,4 +112,30 @@ def load_mission(path: str | Path | None = None, slope_deg: float | None = None)
         _, data = read_yaml_file(Path(path), "mission")
         if data is None:
             raise ConfigError(f"{source}: {EMPTY_MISSION_MESSAGE}")
-    return mission_from_dict(data, source, slope_deg)
+    mission = mission_from_dict(data, source, slope_deg)
+    check_flyable(mission, source if slope_deg is None else f"{source} with --slope {slope_deg:g}")
+    return mission
+
+
+def check_flyable(mission: MissionConfig, source: str = "<mission>") -> None:
+    """Refuse a valid mission that cannot be flown (:mod:`aeroroof.config.reach`).
+
+    :func:`load_mission` runs it; :func:`mission_from_dict` checks the schema only, so that
+    the planner's geometry can be studied on any valid mission.
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        A validated mission.
+    source : str
+        Where it came from, for the message.
+
+    Raises
+    ------
+    ConfigError
+        Out of range of the take-off point, propellers into the deck at a nail, or a tooltip
+        spring too stiff to integrate; the message names the fields and the limit.
+    """
+    problem = flyability_problem(mission)
+    if problem is not None:
+        raise ConfigError(f"{source}: {problem}")

@@ -15,7 +15,6 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from aeroroof.config.base import Frozen, Vec2, Vec3
-from aeroroof.config.reach import flyability_problem
 from aeroroof.config.sim import SimConfig
 from aeroroof.geometry import roof as roof_geometry
 from aeroroof.geometry.transforms import Transform
@@ -341,9 +340,6 @@ class MissionConfig(Frozen):
                 f"vehicle.mass_kg: got {self.vehicle.mass_kg} (total mass): must exceed "
                 f"tool.mass_kg ({self.tool.mass_kg})"
             )
-        problem = flyability_problem(self)
-        if problem is not None:
-            raise ValueError(problem)
         return self
 
     @property

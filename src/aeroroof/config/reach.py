@@ -1,8 +1,8 @@
 """Whether a mission can be flown at all: range, propeller clearance, tool stiffness.
 
-These are checks of the whole mission (:class:`~aeroroof.config.models.MissionConfig` runs
-them after its fields are valid), so that a mission the vehicle cannot fly is refused at load
-with the reason, not by the planner, a propeller strike or a physics instability:
+These are checks of a whole, schema-valid mission (:func:`aeroroof.config.loader.load_mission`
+and a campaign's conditions run them), so that a mission the vehicle cannot fly is refused at
+load with the reason, not by the planner, a propeller strike or a physics instability:
 
 - **Range (the geofence).** Every point of the mission (the deck's corners, the hold
   waypoint) lies within :data:`MAX_RANGE_M` horizontally and :data:`MAX_HEIGHT_M` vertically
