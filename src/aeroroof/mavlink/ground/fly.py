@@ -66,19 +66,24 @@ def link_fire_margin(ap: MavlinkAutopilot) -> float:
     return max(LINK_FIRE_HOLD_MARGIN_S, rate * LINK_LATENCY_BUDGET_WALL_S)
 
 
+CLOCK_RATE_TOLERANCE = 0.05
+"""A measured vehicle clock rate this much (fraction) above the fastest allowed one is taken
+as the fastest: the rate is estimated from a few seconds of telemetry and jitters."""
+
+
 def _checked_margin(ap: MavlinkAutopilot) -> float:
     margin = link_fire_margin(ap)
     most = ExecutiveConfig.model_fields["fire_hold_margin_s"].metadata
     limit = next(m.le for m in most if getattr(m, "le", None) is not None)
-    if margin > limit:
-        rate, _ = ap.clock_rate()
-        raise ConfigError(
-            f"--connect {ap.url}: the vehicle's clock runs {rate:.3g} x real time, so the relay "
-            f"hold margin for the link's latency would be {margin:.3g} s (vehicle time), more "
-            f"than the {limit:g} s allowed; run the vehicle at most "
-            f"{limit / LINK_LATENCY_BUDGET_WALL_S:.3g} x real time (sitl --speedup)"
-        )
-    return margin
+    if margin <= limit * (1.0 + CLOCK_RATE_TOLERANCE):
+        return min(margin, limit)  # the measured rate jitters around the vehicle's setting
+    rate, _ = ap.clock_rate()
+    raise ConfigError(
+        f"--connect {ap.url}: the vehicle's clock runs {rate:.3g} x real time, so the relay "
+        f"hold margin for the link's latency would be {margin:.3g} s (vehicle time), more "
+        f"than the {limit:g} s allowed; run the vehicle at most "
+        f"{limit / LINK_LATENCY_BUDGET_WALL_S:.3g} x real time (sitl --speedup)"
+    )
 
 
 def nail_hits_from_estimate(result: ExecutiveResult, plan: MissionPlan) -> list[NailHitR]:
