@@ -4,26 +4,24 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 from rich.console import Console
 
 from aeroroof import __version__
+from aeroroof.cliargs import add_overwrite_arg, finite_float, nonnegative_int, positive_float
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
-from aeroroof.extras import require_simulator
+from aeroroof.outdir import StagedDir, check_output_file
+from aeroroof.runcmd import EXIT_USAGE, run_command
 
 __all__ = ["build_parser", "main"]
 
-EXIT_USAGE = 2
-"""Exit code for bad input (argparse's convention)."""
 PROGRESS_STEP_S = 0.5
 """Sim time between progress-bar updates (s)."""
 PIPE_WIDTH = 160
 """Console width when stdout is not a terminal (characters)."""
-SIMULATOR_COMMANDS = frozenset({"simulate", "demo", "campaign", "sitl", "physics-server"})
-"""Subcommands that fly the simulator (the ``sim`` extra); the rest run on the core."""
 
 DESCRIPTION = """\
 aeroroof: plan, simulate and fly autonomous roof-nailing missions for a nailgun-equipped
@@ -40,11 +38,12 @@ def _add_mission_args(p: argparse.ArgumentParser) -> None:
         "mission",
         nargs="?",
         type=Path,
-        help="mission YAML file (default: the bundled paper mission)",
+        help="mission YAML file (default: the bundled paper mission; an empty file is an "
+        "error, omit the argument to use the bundled mission)",
     )
     p.add_argument(
         "--slope",
-        type=float,
+        type=finite_float,
         metavar="DEG",
         help="override the roof slope alpha in degrees, [0, 90); the mount angle follows it "
         "unless the mission fixes tool.mount_angle_deg",
@@ -53,9 +52,12 @@ def _add_mission_args(p: argparse.ArgumentParser) -> None:
 
 def _cmd_init(args: argparse.Namespace, console: Console) -> int:
     path: Path = args.path
+    check_output_file(path, "PATH")
     if path.exists() and not args.force:
         raise ConfigError(f"{path}: already exists (use --force to overwrite)")
-    path.write_text(default_mission_text())
+    tmp = path.with_name(f".{path.name}.partial")
+    tmp.write_text(default_mission_text())
+    tmp.replace(path)
     console.print(f"wrote the bundled paper mission to {path}; edit it and pass it to any command")
     return 0
 
@@ -71,11 +73,16 @@ def _cmd_plan(args: argparse.Namespace, console: Console) -> int:
     mission = load_mission(args.mission, args.slope)
     plan = plan_mission(mission)
     out: Path = args.output
-    out.mkdir(parents=True, exist_ok=True)
-    rows = write_trajectory_csv(plan, out / "trajectory.csv", args.rate_hz)
-    write_plan_json(plan, out / "plan.json")
-    if not args.no_plot:
-        plot_plan(plan, out / "plan.png")
+    staged = StagedDir(out, args.overwrite)
+    tmp = staged.check()
+    try:
+        rows = write_trajectory_csv(plan, tmp / "trajectory.csv", args.rate_hz)
+        write_plan_json(plan, tmp / "plan.json")
+        if not args.no_plot:
+            plot_plan(plan, tmp / "plan.png")
+        staged.commit()
+    finally:
+        staged.discard()
     print_plan_summary(plan, console)
     console.print(
         f"wrote {out / 'trajectory.csv'} ({rows} rows at {args.rate_hz:g} Hz), "
@@ -93,11 +100,13 @@ def _simulate_and_write(
     out: Path,
     plots: bool,
     console: Console,
+    overwrite: bool = False,
 ) -> int:
     """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from aeroroof.config.wind import parse_wind
+    from aeroroof.flight.limits import check_holdable_wind
     from aeroroof.flight.record import RunFile, summary_of, write_run
     from aeroroof.flight.simulated import simulate_mission
     from aeroroof.flight.summary_table import print_run_summary
@@ -105,7 +114,10 @@ def _simulate_and_write(
 
     mission = load_mission(mission_path, slope)
     wind = parse_wind(wind_spec)
+    check_holdable_wind(mission, wind, gains, "--wind" if wind_spec else "the calm default")
     planned = plan_mission(mission).duration
+    staged = StagedDir(out, overwrite)
+    tmp = staged.check()  # before flying: a path that cannot be written fails now
     with Progress(
         TextColumn("[bold]simulating[/bold] {task.description}"),
         BarColumn(),
@@ -125,9 +137,18 @@ def _simulate_and_write(
                 last[0] = t
                 bar.update(task, completed=min(t, planned))
 
-        run = simulate_mission(mission, seed=seed, gains=gains, wind=wind, progress=progress)
+        try:
+            run = simulate_mission(mission, seed=seed, gains=gains, wind=wind, progress=progress)
+        except BaseException:
+            staged.discard()
+            raise
         bar.update(task, completed=planned)
-    paths = write_run(run, out, plots=plots)
+    try:
+        written = write_run(run, tmp, plots=plots)
+        staged.commit()
+    finally:
+        staged.discard()
+    paths = {k: out / v.relative_to(tmp) for k, v in written.items()}
     print_run_summary(summary_of(run), run.nails, console)
     console.print(f"run directory: {out}")
     if plots:
@@ -145,13 +166,13 @@ def _simulate_and_write(
 def _cmd_simulate(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
         args.mission, args.slope, args.seed, GainSet(args.gains), args.wind, args.output,
-        not args.no_plots, console,
+        not args.no_plots, console, args.overwrite,
     )  # fmt: skip
 
 
 def _cmd_demo(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
-        None, args.slope, args.seed, GainSet.SET2, None, args.output, True, console
+        None, args.slope, args.seed, GainSet.SET2, None, args.output, True, console, args.overwrite
     )
 
 
@@ -189,9 +210,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_mission_args(p)
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="output folder")
     p.add_argument(
-        "--rate-hz", type=float, default=100.0, help="trajectory.csv sample rate (Hz, >= 100)"
-    )
+        "--rate-hz", type=positive_float, default=100.0,
+        help="trajectory.csv sample rate (Hz, >= 100)",
+    )  # fmt: skip
     p.add_argument("--no-plot", action="store_true", help="skip plan.png")
+    add_overwrite_arg(p)
     p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser(
@@ -202,11 +225,15 @@ def build_parser() -> argparse.ArgumentParser:
             "nailing executive and interlock flying an ArduPilot-style controlled octocopter in "
             "MuJoCo, and write the run directory DIR: telemetry.parquet, events.jsonl, nails.csv, "
             "summary.json, mission.yaml, plan.json and the plots tracking.png, nails.png, "
-            "path3d.png."
+            "path3d.png. DIR is written as a temporary sibling and renamed into place when "
+            "complete (summary.json status: complete); a non-empty DIR is refused unless "
+            "--overwrite. Bad input ends with exit code 2 and one message, before flying."
         ),
     )
     _add_mission_args(p)
-    p.add_argument("--seed", type=int, default=0, help="seed of sensor noise and turbulence")
+    p.add_argument(
+        "--seed", type=nonnegative_int, default=0, help="seed of sensor noise and turbulence (>= 0)"
+    )
     p.add_argument(
         "--gains", choices=BUNDLED_GAIN_SETS, default=GainSet.SET2.value,
         help="controller gains: set1 = ArduPilot defaults, set2 = tuned for this vehicle "
@@ -220,6 +247,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_overwrite_arg(p)
     p.set_defaults(func=_cmd_simulate)
 
     p = sub.add_parser(
@@ -231,12 +259,15 @@ def build_parser() -> argparse.ArgumentParser:
             "total time) and writes the run directory with its plots."
         ),
     )
-    p.add_argument("--slope", type=float, default=30.0, metavar="DEG", help="roof slope (deg)")
-    p.add_argument("--seed", type=int, default=0, help="seed of sensor noise")
+    p.add_argument(
+        "--slope", type=finite_float, default=30.0, metavar="DEG", help="roof slope (deg)"
+    )
+    p.add_argument("--seed", type=nonnegative_int, default=0, help="seed of sensor noise (>= 0)")
     p.add_argument(
         "-o", "--output", type=Path, default=Path("runs/demo"), metavar="DIR",
         help="run directory (default: runs/demo)",
     )  # fmt: skip
+    add_overwrite_arg(p)
     p.set_defaults(func=_cmd_demo)
 
     from aeroroof.analysis.analyze import add_analyze_parser
@@ -253,13 +284,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _needs_simulator(args: argparse.Namespace) -> bool:
-    # ``sitl --vehicle kinematic`` serves a point-mass stand-in, which the core can run.
-    return args.command in SIMULATOR_COMMANDS and getattr(args, "vehicle", "sim") != "kinematic"
-
-
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code (2 for bad input, with one message, no traceback)."""
+    """Entry point; returns the exit code.
+
+    Anything caused by the input (files, paths, permissions, values, logs, links) ends with
+    exit code 2 and one message naming it; only an internal error (a bug) prints a traceback,
+    with exit code 1 and a line saying how to report it.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0, 1 (a bug), 2 (bad input) or 130 (interrupted).
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     # Tables are wide; when the output is a file or a pipe (logs, CI) do not squeeze them to
@@ -268,14 +309,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return EXIT_USAGE
-    func: Callable[[argparse.Namespace, Console], int] = args.func
-    try:
-        if _needs_simulator(args):
-            require_simulator()
-        return func(args, console)
-    except ConfigError as err:
-        print(f"aeroroof {args.command}: error: {err}", file=sys.stderr)
-        return EXIT_USAGE
+    return run_command(args, console)
 
 
 if __name__ == "__main__":
