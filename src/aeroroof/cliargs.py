@@ -18,13 +18,21 @@ __all__ = [
 ]
 
 
+ECHO_CHARS = 200
+"""An option's value is echoed in an error message up to this many characters."""
+
+
+def _echo(text: str) -> str:
+    return repr(text if len(text) <= ECHO_CHARS else text[:ECHO_CHARS] + "...")
+
+
 def _number(text: str) -> float:
     try:
         x = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"got {text[:200]!r}: expected a number") from None
+        raise argparse.ArgumentTypeError(f"got {_echo(text)}: expected a number") from None
     if not math.isfinite(x):
-        raise argparse.ArgumentTypeError(f"got {text!r}: expected a finite number")
+        raise argparse.ArgumentTypeError(f"got {_echo(text)}: expected a finite number")
     return x
 
 
@@ -69,7 +77,7 @@ def positive_float(text: str) -> float:
     """
     x = _number(text)
     if x <= 0.0:
-        raise argparse.ArgumentTypeError(f"got {text!r}: must be positive")
+        raise argparse.ArgumentTypeError(f"got {_echo(text)}: must be positive")
     return x
 
 
@@ -93,7 +101,7 @@ def nonnegative_float(text: str) -> float:
     """
     x = _number(text)
     if x < 0.0:
-        raise argparse.ArgumentTypeError(f"got {text!r}: must be >= 0")
+        raise argparse.ArgumentTypeError(f"got {_echo(text)}: must be >= 0")
     return x
 
 
@@ -118,9 +126,9 @@ def nonnegative_int(text: str) -> int:
     try:
         n = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"got {text[:200]!r}: expected a whole number") from None
+        raise argparse.ArgumentTypeError(f"got {_echo(text)}: expected a whole number") from None
     if n < 0:
-        raise argparse.ArgumentTypeError(f"got {text!r}: must be >= 0")
+        raise argparse.ArgumentTypeError(f"got {_echo(text)}: must be >= 0")
     return n
 
 
