@@ -351,6 +351,21 @@ CASES: dict[str, Case] = {
         "sitl --mavlink udpin:127.0.0.1:0 --duration nan", "--duration", "nan", out=None
     ),
     "sitl-slope-90": c("sitl --mavlink udpin:127.0.0.1:0 --slope 90", "--slope", "90", out=None),
+    "sitl-record-not-empty": c(
+        "sitl --mavlink udpin:127.0.0.1:0 --vehicle kinematic --record {d}/rec",
+        "--record",
+        "not empty",
+        "--overwrite",
+        files={"rec/old.txt": "x"},
+        out=None,
+    ),
+    "sitl-record-is-file": c(
+        "sitl --mavlink udpin:127.0.0.1:0 --vehicle kinematic --record {d}/rec",
+        "--record",
+        "not a directory",
+        files={"rec": "x"},
+        out=None,
+    ),
     # ----------------------------------------------------------------- fly
     "fly-setpoint-nan": c(
         "fly --connect udpout:127.0.0.1:9 --setpoint-hz nan -o {d}/out", "--setpoint-hz", "nan"

@@ -121,7 +121,10 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     for k, v in gain_names.items():
         if params.set(k, v) is None:
             raise ConfigError(f"--param {k}={v}: outside the allowed range")
-    tlog_dir = args.tlog_dir or (args.record if args.record else None)
+    # The record (and the tlogs it holds) is written under a temporary name and renamed when
+    # the vehicle stops, so an interrupted or failed serve leaves no finished-looking record.
+    record = StagedDir(args.record, args.overwrite, "--record") if args.record else None
+    tlog_dir = args.tlog_dir or (record.check() if record is not None else None)
     server = SitlServer(
         ap, nailer, url, params, SitlConfig(speedup=args.speedup), _key(args.signing_key), tlog_dir
     )
@@ -130,11 +133,16 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
         f"aeroroof sitl: {args.vehicle} vehicle on {url} at {args.speedup:g} x real time"
         + (", signing required" if args.signing_key else "")
     )
-    server.serve(args.duration)
-    if args.record:
-        from aeroroof.mavlink.vehicle.sim_vehicle import write_vehicle_record
+    try:
+        server.serve(args.duration)
+        if record is not None:
+            from aeroroof.mavlink.vehicle.sim_vehicle import write_vehicle_record
 
-        write_vehicle_record(server, world, args.record)
+            write_vehicle_record(server, world, record.path)
+            record.commit()
+    finally:
+        if record is not None and record.path.exists():
+            record.discard()
     console.print(f"aeroroof sitl: stopped at t = {ap.time_s():.3f} s, {server.fires} fires")
     return 0
 
@@ -187,8 +195,11 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--record",
         type=Path,
         metavar="DIR",
-        help="on exit write vehicle_events.jsonl and vehicle_nails.csv (and tlogs)",
+        help="on exit write vehicle_events.jsonl and vehicle_nails.csv (and tlogs) into DIR "
+        "(written under a temporary name and renamed when the vehicle stops; a non-empty DIR is "
+        "refused unless --overwrite)",
     )
+    add_overwrite_arg(p)
     p.add_argument(
         "--duration",
         type=positive_float,
