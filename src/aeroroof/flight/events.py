@@ -15,7 +15,7 @@ from typing import Any, TypedDict
 
 from aeroroof.executive.record import EventType, ExecutiveResult
 
-__all__ = ["LinkEventDict", "LinkEventKind", "RecordedLinkEvent", "RunEventRow", "run_events"]
+__all__ = ["LinkEventDict", "LinkEventKind", "LinkEvent", "RunEventRow", "run_events"]
 
 RunEventRow = Mapping[str, Any]
 """One row of events.jsonl: an :class:`~aeroroof.executive.record.ExecutiveEvent` with ``kind``
@@ -50,15 +50,15 @@ class LinkEventDict(TypedDict):
 
 
 @dataclass(frozen=True)
-class RecordedLinkEvent:
-    """Something that happened on the link of a real flight.
+class LinkEvent:
+    """Something that happened on the link of a real flight (the GCS records them).
 
     Attributes
     ----------
     wall_s : float
         ``time.monotonic()`` of the ground station at the event (s).
     vehicle_s : float
-        Vehicle clock at the event (s), the row's ``t``.
+        Vehicle clock at the event (s, extrapolated while the link is down), the row's ``t``.
     kind : LinkEventKind
         What happened (a value such as ``"command"`` is converted).
     detail : str
@@ -87,9 +87,7 @@ class RecordedLinkEvent:
         }
 
 
-def run_events(
-    result: ExecutiveResult, link_events: Sequence[RecordedLinkEvent] = ()
-) -> list[RunEventRow]:
+def run_events(result: ExecutiveResult, link_events: Sequence[LinkEvent] = ()) -> list[RunEventRow]:
     """All rows of events.jsonl of a run, ordered by ``t`` (stable).
 
     Parameters

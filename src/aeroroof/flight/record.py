@@ -42,7 +42,7 @@ from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import GainSet, WindConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.executive.states import MissionState
-from aeroroof.flight.events import RecordedLinkEvent, run_events
+from aeroroof.flight.events import LinkEvent, run_events
 from aeroroof.flight.faults import Fault
 from aeroroof.guidance.export import plan_to_dict
 from aeroroof.guidance.plan import MissionPlan
@@ -164,7 +164,7 @@ class LinkInfo:
         Whether MAVLink2 signing was used.
     tlog_path : Path or None
         Where the link's ``.tlog`` was written (None when none was).
-    events : tuple[RecordedLinkEvent, ...]
+    events : tuple[LinkEvent, ...]
         What happened on the link, merged into events.jsonl.
     """
 
@@ -172,7 +172,7 @@ class LinkInfo:
     relay: RelayKind
     signed: bool
     tlog_path: Path | None
-    events: tuple[RecordedLinkEvent, ...] = ()
+    events: tuple[LinkEvent, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -33,7 +33,7 @@ from types import TracebackType
 import numpy as np
 
 from aeroroof.config.loader import ConfigError
-from aeroroof.flight.events import LinkEventKind
+from aeroroof.flight.events import LinkEvent, LinkEventKind
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 from aeroroof.mavlink.ground.clock import VehicleClock
 from aeroroof.mavlink.ground.commands import (
@@ -44,7 +44,7 @@ from aeroroof.mavlink.ground.commands import (
     setpoint_message,
 )
 from aeroroof.mavlink.ground.config import GcsConfig
-from aeroroof.mavlink.ground.connection import GcsLink, LinkEvent, LinkLoss
+from aeroroof.mavlink.ground.connection import GcsLink, LinkLoss
 from aeroroof.mavlink.ground.telemetry import (
     Telemetry,
     decode_telemetry,
@@ -58,7 +58,7 @@ from aeroroof.mavlink.link.tlog import TlogWriter
 from aeroroof.mavlink.link.url import LinkUrl, parse_url
 from aeroroof.units import MS_PER_S, US_PER_S
 
-# LinkEvent lives in .connection; it is re-exported here, where fly.py and callers import it.
+# LinkEvent (flight.events, the one link-event type of the run record) is re-exported here.
 __all__ = ["LinkEvent", "MavlinkAutopilot"]
 
 

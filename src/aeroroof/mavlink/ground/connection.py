@@ -20,7 +20,6 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from aeroroof.flight.events import LinkEventKind
 from aeroroof.interfaces import FlightMode
 from aeroroof.mavlink.ground.config import GcsConfig, LinkLossAction
 from aeroroof.mavlink.link.ardupilot import mavlink2
@@ -30,34 +29,12 @@ from aeroroof.mavlink.link.tlog import TlogWriter
 from aeroroof.mavlink.link.transport import PeerKey, Transport, UdpTransport, open_transport
 from aeroroof.mavlink.link.url import LinkKind, LinkUrl
 
-__all__ = ["GcsLink", "LinkEvent", "LinkLoss", "heartbeat_message"]
+__all__ = ["GcsLink", "LinkLoss", "heartbeat_message"]
 
 _RECV_POLL_S = 0.005
 """How long one receive poll waits (s): bounds the heartbeat and link-watch latency."""
 _MAVLINK_VERSION = 3
 """HEARTBEAT.mavlink_version (the protocol revision every MAVLink 1/2 sender reports)."""
-
-
-@dataclass(frozen=True)
-class LinkEvent:
-    """Something that happened on the link (for events.jsonl).
-
-    Attributes
-    ----------
-    wall_s : float
-        ``time.monotonic()`` at the event (s).
-    vehicle_s : float
-        Vehicle clock at the event (s, extrapolated while the link is down).
-    kind : LinkEventKind
-        What happened; the same closed set as a ``link`` row of events.jsonl.
-    detail : str
-        Human-readable detail.
-    """
-
-    wall_s: float
-    vehicle_s: float
-    kind: LinkEventKind
-    detail: str = ""
 
 
 def heartbeat_message() -> mavlink2.MAVLink_message:

@@ -27,7 +27,6 @@ from aeroroof.config.errors import ConfigError
 from aeroroof.config.models import MissionConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
-from aeroroof.flight.events import RecordedLinkEvent
 from aeroroof.flight.execute import run_executive
 from aeroroof.flight.record import Backend, LinkInfo, RelayKind, RunRecord
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
@@ -168,7 +167,7 @@ def fly_mission(
         relay=relay,
         signed=signing_key is not None,
         tlog_path=ap.tlog.path if ap.tlog is not None else None,
-        events=tuple(RecordedLinkEvent(e.wall_s, e.vehicle_s, e.kind, e.detail) for e in ap.events),
+        events=tuple(ap.events),
     )
     return RunRecord(
         mission=mission,
