@@ -292,6 +292,7 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.campaign.cli import add_campaign_parser
     from aeroroof.mavlink.cli import add_fly_parser, add_physics_server_parser, add_sitl_parser
     from aeroroof.report import add_report_parser
+    from aeroroof.vehicle_script.cli import add_vehicle_script_parser
 
     add_campaign_parser(sub)
     add_budget_parser(sub)
@@ -300,6 +301,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_sitl_parser(sub)
     add_fly_parser(sub)
     add_physics_server_parser(sub)
+    add_vehicle_script_parser(sub)
     return parser
 
 

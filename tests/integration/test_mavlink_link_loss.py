@@ -183,7 +183,7 @@ def test_link_cut_during_approach(tmp_path: Path) -> None:
     events = _events(rec / "vehicle_events.jsonl")
     t_cut = proxy.last_vehicle_t
     fs = [e for e in events if e["kind"] == "gcs_failsafe"]
-    assert len(fs) == 1 and "relay open" in fs[0]["detail"]
+    assert len(fs) == 1  # the failsafe is stock (RTL/LAND); the relay is the script's
     assert fs[0]["t"] - t_cut <= FS_GCS_TIMEOUT_S + 1.0
     assert not any(e["kind"] == "relay" and e["detail"] == "closed" and e["t"] > t_cut
                    for e in events)  # fmt: skip

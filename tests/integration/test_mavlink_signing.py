@@ -84,6 +84,8 @@ class Attacker:
         self.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 0.0, 21196)
         self.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1.0)
         self.command(M.MAV_CMD_DO_SET_RELAY, 0, 1)
+        # A far-ahead sequence number would make the real ground's messages stale.
+        self.command(M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 20033, 2.0**23, 1, 1)
         self.ch.send(M.MAVLink_set_mode_message(1, 1, FlightMode.RTL.ardupilot_number))
         self.ch.send(M.MAVLink_set_position_target_local_ned_message(
             0, 1, 1, M.MAV_FRAME_LOCAL_NED, POS_VEL_ACC_YAW_MASK,
@@ -113,7 +115,8 @@ def test_unsigned_and_wrong_key_clients_are_ignored(
         if attacker_key is None:
             assert bad.heard > 0  # signed telemetry is still readable without the key
 
-        # The signed GCS can fly and close the relay.
+        # The signed GCS can fly, and its relay messages reach the vehicle script (which
+        # keeps the relay open here: the tip touches nothing, so the switch is released).
         cfg = GcsConfig(connect_timeout_s=5.0, require_signed=True)
         with MavlinkAutopilot(f"udpout:127.0.0.1:{port}", cfg, load_signing_key(key_file)) as ap:
             nl = MavlinkNailer(ap)
@@ -125,10 +128,13 @@ def test_unsigned_and_wrong_key_clients_are_ignored(
             ap.send_setpoint(Setpoint(hover))
             nl.set_relay(True)
             ap.wait_until(ap.time_s() + 0.5)
-            assert nailer.relay_closed()
+            assert not nailer.relay_closed()
+            seq = ap.named_value("NAILSEQ")
+            assert seq is not None and seq[1] == nl.last_sequence >= 1
             nl.set_relay(False)
             ap.wait_until(ap.time_s() + 0.5)
             assert not nailer.relay_closed()
+            accepted = nl.last_sequence
 
             # In the air: the attacker can neither land it, disarm it, move it nor fire.
             bad.attack()
@@ -136,6 +142,8 @@ def test_unsigned_and_wrong_key_clients_are_ignored(
             assert bad.acks == []
             assert veh.armed and veh.mode is FlightMode.GUIDED
             assert not nailer.relay_closed()
+            seq = ap.named_value("NAILSEQ")
+            assert seq is not None and seq[1] == accepted  # nothing of the attacker's accepted
             assert np.linalg.norm(veh.p - hover) < 0.05
             assert ap.state().mode is FlightMode.GUIDED
             assert ap.set_mode(FlightMode.LAND)

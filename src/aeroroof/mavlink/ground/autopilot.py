@@ -57,6 +57,13 @@ from aeroroof.mavlink.link.signing import SigningKey
 from aeroroof.mavlink.link.tlog import TlogWriter
 from aeroroof.mavlink.link.url import LinkUrl, parse_url
 from aeroroof.units import MS_PER_S, US_PER_S
+from aeroroof.vehicle_script.protocol import NAIL_MSG_ID
+
+NAMED_VALUE_TYPES = (
+    mavlink2.MAVLink_named_value_int_message,
+    mavlink2.MAVLink_named_value_float_message,
+)
+"""The nailer's reports arrive as NAMED_VALUE_FLOAT (``gcs:send_named_float``); INT is read too."""
 
 # LinkEvent (flight.events, the one link-event type of the run record) is re-exported here.
 __all__ = ["LinkEvent", "MavlinkAutopilot"]
@@ -104,8 +111,8 @@ class MavlinkAutopilot:
         self._tel = Telemetry()
         self._clock = VehicleClock()
         self._acks = CommandAcks(self._lock)
-        self._named: dict[str, tuple[float, int]] = {}
-        self._named_listeners: list[Callable[[str, float, int], None]] = []
+        self._named: dict[str, tuple[float, float]] = {}
+        self._named_listeners: list[Callable[[str, float, float], None]] = []
         self._loss_handlers: list[Callable[[], None]] = []
         self.events: list[LinkEvent] = []
         self.target_system = self.config.target_system
@@ -175,12 +182,15 @@ class MavlinkAutopilot:
         """Run ``handler()`` (from the receive thread) the moment a link loss is detected."""
         self._loss_handlers.append(handler)
 
-    def on_named_value(self, listener: Callable[[str, float, int], None]) -> None:
-        """Call ``listener(name, vehicle_t_s, value)`` for every NAMED_VALUE_INT received."""
+    def on_named_value(self, listener: Callable[[str, float, float], None]) -> None:
+        """Call ``listener(name, vehicle_t_s, value)`` for every NAMED_VALUE_INT or _FLOAT."""
         self._named_listeners.append(listener)
 
-    def named_value(self, name: str) -> tuple[float, int] | None:
-        """Latest (vehicle time (s), value) of a NAMED_VALUE_INT, None if never received."""
+    def named_value(self, name: str) -> tuple[float, float] | None:
+        """Latest (vehicle time (s), value) of a NAMED_VALUE_INT or _FLOAT (None: never seen).
+
+        What ``gcs:send_named_float`` sends is a NAMED_VALUE_FLOAT.
+        """
         with self._lock:
             return self._named.get(name)
 
@@ -207,13 +217,13 @@ class MavlinkAutopilot:
             decode_telemetry(t, msg, now)
             if isinstance(msg, mavlink2.MAVLink_command_ack_message):
                 self._acks.record(int(msg.command), int(msg.result))
-            elif isinstance(msg, mavlink2.MAVLink_named_value_int_message):
-                self._named[named_value_name(msg)] = (msg.time_boot_ms / MS_PER_S, int(msg.value))
+            elif isinstance(msg, NAMED_VALUE_TYPES):
+                self._named[named_value_name(msg)] = (msg.time_boot_ms / MS_PER_S, float(msg.value))
             self._lock.notify_all()
-        if isinstance(msg, mavlink2.MAVLink_named_value_int_message):
+        if isinstance(msg, NAMED_VALUE_TYPES):
             name = named_value_name(msg)
             for listener in self._named_listeners:
-                listener(name, msg.time_boot_ms / MS_PER_S, int(msg.value))
+                listener(name, msg.time_boot_ms / MS_PER_S, float(msg.value))
         elif isinstance(msg, mavlink2.MAVLink_statustext_message):
             self._event(LinkEventKind.STATUSTEXT, str(msg.text).rstrip("\x00"))
 
@@ -281,8 +291,27 @@ class MavlinkAutopilot:
         return None
 
     def set_relay(self, instance: int, closed: bool) -> None:
-        """MAV_CMD_DO_SET_RELAY without waiting for the ACK (the executive must not block)."""
+        """MAV_CMD_DO_SET_RELAY without waiting for the ACK (the executive must not block).
+
+        Not for the nailgun: its relay belongs to the vehicle script (:meth:`send_script_message`).
+        """
         self._command_nowait(mavlink2.MAV_CMD_DO_SET_RELAY, instance, 1.0 if closed else 0.0)
+
+    def send_script_message(self, seq: int, request: int, nail: int) -> None:
+        """MAV_CMD_DO_SEND_SCRIPT_MESSAGE to the nail interlock script, without waiting.
+
+        Parameters
+        ----------
+        seq : int
+            Sequence number (param2; the script ignores one not above the last it accepted).
+        request : int
+            :class:`~aeroroof.vehicle_script.protocol.NailRequest` (param3).
+        nail : int
+            Nail number (param4).
+        """
+        self._command_nowait(
+            mavlink2.MAV_CMD_DO_SEND_SCRIPT_MESSAGE, NAIL_MSG_ID, float(seq), request, nail
+        )
 
     def send_mocap_pose(
         self,

@@ -160,8 +160,10 @@ def vehicle_state_from_telemetry(
     )
 
 
-def named_value_name(msg: mavlink2.MAVLink_named_value_int_message) -> str:
-    """Return the name of a NAMED_VALUE_INT as text, without its NUL padding."""
+def named_value_name(
+    msg: mavlink2.MAVLink_named_value_int_message | mavlink2.MAVLink_named_value_float_message,
+) -> str:
+    """Return the name of a NAMED_VALUE_INT or _FLOAT as text, without its NUL padding."""
     name = msg.name
     if isinstance(name, bytes):
         name = name.decode("ascii", "replace")

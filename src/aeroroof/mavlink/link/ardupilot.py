@@ -2,9 +2,9 @@
 
 Everything that talks MAVLink imports the dialect from here, so the choice of
 ``ardupilotmega`` (MAVLink 2) is made once. The nailer's limit switch, relay state and fire
-counter travel as NAMED_VALUE_INT messages (:class:`NailerValue`): on a real ArduPilot a Lua
-script reads the switch with ``gpio:read`` and sends ``gcs:send_named_float``; our simulated
-vehicle sends them itself. The relay is driven with MAV_CMD_DO_SET_RELAY.
+counter come from the vehicle script ``nail_interlock.lua`` as NAMED_VALUE_FLOAT
+(:class:`~aeroroof.vehicle_script.protocol.NailReport`; :class:`NailerValue` names the first
+three); the relay is the script's, commanded with MAV_CMD_DO_SEND_SCRIPT_MESSAGE.
 """
 
 from __future__ import annotations

@@ -3,9 +3,14 @@
 :class:`SitlCopter` holds the vehicle-side state the MAVLink endpoint keeps between ticks (the
 latest :class:`VehicleState`, the GUIDED target, the GCS failsafe latch, the fire count, the
 event record) and applies Copter's rules to commands: arming checks, mode changes (GUIDED only
-with a healthy position), takeoff only armed in GUIDED, and the nailer relay closed only armed
-in GUIDED outside the failsafe. The vehicle opens the relay itself when it is disarmed, leaves
-GUIDED or enters the GCS failsafe (heartbeats from SYSID_MYGCS missing for FS_GCS_TIMEOUT).
+with a healthy position), takeoff only armed in GUIDED, and the GCS failsafe (heartbeats from
+SYSID_MYGCS missing for FS_GCS_TIMEOUT: RTL or LAND).
+
+The nailer's relay is stock: MAV_CMD_DO_SET_RELAY latches it, and the vehicle itself never
+opens it. What owns it is the same ``nail_interlock.lua`` a real ArduPilot runs, through
+``lupa`` (:class:`~aeroroof.vehicle_script.host.NailScriptHost`): it closes the relay only
+armed, in GUIDED, with the switch pressed and a fresh ENABLE, opens any relay it did not close,
+and reports the switch, relay and fires as NAMED_VALUE_FLOAT.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
 from aeroroof.mavlink.vehicle.guided import guided_target_from_message
 from aeroroof.mavlink.vehicle.messages import NailerReport
 from aeroroof.mavlink.vehicle.params import FsGcsAction, ParamStore
+from aeroroof.vehicle_script.host import NailScriptHost
 
 __all__ = ["FORCE_MAGIC", "SitlCopter"]
 
@@ -85,6 +91,14 @@ class SitlCopter:
         self.st: VehicleState = autopilot.state()
         self._last_mode = self.st.mode
         self._crash_told = False
+        self.script = NailScriptHost(
+            nailer,
+            self.relay_pin(),
+            self._named_float,
+            self._script_text,
+            t0_s=self.st.t,
+        )
+        params.attach(self.script.params)
 
     # ------------------------------------------------------------------ records
     def event(self, kind: str, detail: str = "") -> None:
@@ -96,8 +110,15 @@ class SitlCopter:
         self.event("statustext", text)
         self._broadcast(M.MAVLink_statustext_message(severity, text.encode()[:_STATUSTEXT_LEN]))
 
+    def _named_float(self, name: str, value: float) -> None:
+        ms = int(self.ap.time_s() * 1000.0)
+        self._broadcast(M.MAVLink_named_value_float_message(ms, name.encode(), value))
+
+    def _script_text(self, severity: int, text: str) -> None:
+        self.statustext(severity, text)
+
     def report(self) -> NailerReport:
-        """Return the nailer's state for NAMED_VALUE_INT and RELAY_STATUS."""
+        """Return the nailer's state for RELAY_STATUS."""
         return NailerReport(self.nailer.switch_pressed(), self.nailer.relay_closed(), self.fires)
 
     def relay_pin(self) -> int:
@@ -115,7 +136,9 @@ class SitlCopter:
 
     def after_tick(self, t: float) -> VehicleState:
         """After a tick ending at vehicle time ``t`` (s): new state, failsafe, relay interlock."""
-        self.fires += len(self.nailer.poll_fired())
+        for fire in self.nailer.poll_fired():
+            self.fires += 1
+            self.event("fire", f"nail {fire.nail}" if fire.nail is not None else "")
         self.st = st = self.ap.state()
         if st.mode is not self._last_mode:
             self.event("mode", f"{self._last_mode.value} -> {st.mode.value}")
@@ -126,10 +149,14 @@ class SitlCopter:
         if st.crashed and not self._crash_told:  # as ArduCopter's crash check says it
             self._crash_told = True
             self.statustext(M.MAV_SEVERITY_EMERGENCY, CRASH_STATUSTEXT)
-        if self.nailer.relay_closed() and (not st.armed or st.mode is not FlightMode.GUIDED):
-            self.nailer.set_relay(False)
-            self.event("relay", "open: not armed in GUIDED")
+        was = self.nailer.relay_closed()
+        self.script.step(t, st.armed, self._mode_number(), self._last_gcs_hb_t)
+        if self.nailer.relay_closed() != was:
+            self.event("relay", "closed" if not was else "open")
         return st
+
+    def _mode_number(self) -> int:
+        return self.st.mode.ardupilot_number
 
     def gcs_heartbeat(self, src_system: int) -> None:
         """Note a HEARTBEAT from ``src_system``: it feeds the failsafe when it is SYSID_MYGCS."""
@@ -145,8 +172,7 @@ class SitlCopter:
         if t - last <= timeout:
             return
         self.failsafe = True
-        self.nailer.set_relay(False)
-        self.event("gcs_failsafe", f"no GCS heartbeat for {t - last:.3f} s; relay open")
+        self.event("gcs_failsafe", f"no GCS heartbeat for {t - last:.3f} s")
         mode = FlightMode.LAND if action == FsGcsAction.LAND or st.landed else FlightMode.RTL
         if self.ap.set_mode(mode):
             self.event("mode_command", f"failsafe {mode.value}")
@@ -206,7 +232,6 @@ class SitlCopter:
         if not self.st.landed and not forced:
             self.statustext(M.MAV_SEVERITY_WARNING, "Disarm: vehicle in the air")
             return M.MAV_RESULT_FAILED
-        self.nailer.set_relay(False)
         self.ap.disarm()
         self.event("disarmed")
         self.st = self.ap.state()
@@ -222,13 +247,23 @@ class SitlCopter:
         return M.MAV_RESULT_ACCEPTED if ok else M.MAV_RESULT_FAILED
 
     def relay(self, instance: int, closed: bool) -> int:
-        """MAV_CMD_DO_SET_RELAY: only RELAY_PIN_NAIL, closed only armed in GUIDED, no failsafe."""
-        if instance != self.relay_pin():
+        """MAV_CMD_DO_SET_RELAY as stock Copter: latch the relay (the script may open it)."""
+        was = self.nailer.relay_closed()
+        if not self.script.set_relay_command(instance, closed):
             return M.MAV_RESULT_DENIED
-        st = self.st
-        if closed and (not st.armed or st.mode is not FlightMode.GUIDED or self.failsafe):
-            return M.MAV_RESULT_TEMPORARILY_REJECTED
-        if closed != self.nailer.relay_closed():
-            self.event("relay", "closed" if closed else "open")
-        self.nailer.set_relay(closed)
+        if self.nailer.relay_closed() != was:
+            self.event("relay", "closed (DO_SET_RELAY)" if closed else "open (DO_SET_RELAY)")
         return M.MAV_RESULT_ACCEPTED
+
+    def command_long_to_script(self, msg: mavlink2.MAVLink_command_long_message) -> bool:
+        """Hand a COMMAND_LONG to the script when it took the command over; True if it did."""
+        if not self.script.takes_command(int(msg.command)):
+            return False
+        p = (msg.param1, msg.param2, msg.param3, msg.param4, msg.param5, msg.param6, msg.param7)
+        self.script.command_long(
+            tuple(float(x) for x in p),
+            int(msg.command),
+            msg.get_srcSystem(),
+            msg.get_srcComponent(),
+        )
+        return True

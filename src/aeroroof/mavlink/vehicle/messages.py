@@ -12,7 +12,7 @@ import time
 from dataclasses import dataclass
 
 from aeroroof.interfaces import FlightMode, VehicleState
-from aeroroof.mavlink.link.ardupilot import NailerValue, mavlink2
+from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.units import CM_PER_M, MM_PER_M, MS_PER_S, PERCENT, US_PER_S
 
 __all__ = ["DATA_STREAM_GROUPS", "DEFAULT_INTERVALS_S", "STREAM_IDS", "Home", "TelemetryBuilder"]
@@ -63,7 +63,6 @@ DEFAULT_INTERVALS_S: dict[int, float] = {
     M.MAVLINK_MSG_ID_LOCAL_POSITION_NED: 0.25,
     M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 0.25,
     M.MAVLINK_MSG_ID_ATTITUDE: 0.25,
-    M.MAVLINK_MSG_ID_NAMED_VALUE_INT: 0.1,
 }
 """Streams a new peer gets before it asks for any (vehicle clock, s)."""
 
@@ -81,7 +80,6 @@ DATA_STREAM_GROUPS: dict[int, tuple[int, ...]] = {
     M.MAV_DATA_STREAM_EXTRA3: (
         M.MAVLINK_MSG_ID_EKF_STATUS_REPORT,
         M.MAVLINK_MSG_ID_SYSTEM_TIME,
-        M.MAVLINK_MSG_ID_NAMED_VALUE_INT,
     ),
 }
 """REQUEST_DATA_STREAM groups (MAV_DATA_STREAM_ALL is their union)."""
@@ -97,7 +95,6 @@ STREAM_IDS: frozenset[int] = frozenset(
         M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE,
         M.MAVLINK_MSG_ID_EKF_STATUS_REPORT,
         M.MAVLINK_MSG_ID_SYSTEM_TIME,
-        M.MAVLINK_MSG_ID_NAMED_VALUE_INT,
         M.MAVLINK_MSG_ID_RELAY_STATUS,
         M.MAVLINK_MSG_ID_AUTOPILOT_VERSION,
     }
@@ -239,17 +236,6 @@ class TelemetryBuilder:
         """Build SYSTEM_TIME: wall-clock Unix time (us) and the vehicle's time_boot_ms."""
         return M.MAVLink_system_time_message(int(time.time() * US_PER_S), self.boot_ms(st.t))
 
-    def nailer_values(self, t_s: float, rep: NailerReport) -> list[mavlink2.MAVLink_message]:
-        """Build the NAMED_VALUE_INTs of :class:`NailerValue` at vehicle time ``t_s`` (s)."""
-        ms = self.boot_ms(t_s)
-        return [
-            M.MAVLink_named_value_int_message(
-                ms, NailerValue.SWITCH.value.encode(), int(rep.switch)
-            ),
-            M.MAVLink_named_value_int_message(ms, NailerValue.RELAY.value.encode(), int(rep.relay)),
-            M.MAVLink_named_value_int_message(ms, NailerValue.FIRES.value.encode(), rep.fires),
-        ]
-
     def relay_status(
         self, t_s: float, rep: NailerReport, instance: int
     ) -> mavlink2.MAVLink_message:
@@ -280,7 +266,6 @@ class TelemetryBuilder:
             M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: lambda: [self.extended_sys_state(st)],
             M.MAVLINK_MSG_ID_EKF_STATUS_REPORT: lambda: [self.ekf_status(st)],
             M.MAVLINK_MSG_ID_SYSTEM_TIME: lambda: [self.system_time(st)],
-            M.MAVLINK_MSG_ID_NAMED_VALUE_INT: lambda: self.nailer_values(st.t, rep),
             M.MAVLINK_MSG_ID_RELAY_STATUS: lambda: [self.relay_status(st.t, rep, relay)],
             M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: lambda: [self.autopilot_version()],
         }

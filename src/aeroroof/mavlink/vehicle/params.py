@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Protocol
 
 from pydantic import ValidationError
 
@@ -49,6 +50,14 @@ VEHICLE_PARAMS: dict[str, ParamSpec] = {
 """The vehicle's own parameters (ArduPilot names; RELAY_PIN_NAIL is ours)."""
 
 
+class ExtraParams(Protocol):
+    """Parameters another part adds (a vehicle script's ``param:add_param`` table)."""
+
+    def names(self) -> list[str]: ...
+    def get(self, name: str) -> float | None: ...
+    def set(self, name: str, value: float) -> float | None: ...
+
+
 class ParamStore:
     """Name -> value store in a fixed order (PARAM_VALUE's param_index).
 
@@ -73,11 +82,20 @@ class ParamStore:
         self._vehicle = {k: float(s.default) for k, s in VEHICLE_PARAMS.items()}
         gain_names = list(GainsConfig.model_fields) if gains is not None else []
         self._names = list(self._vehicle) + gain_names
+        self._extra: list[ExtraParams] = []
         for k, v in (overrides or {}).items():
             if self.set(k, v) is None:
                 spec = VEHICLE_PARAMS.get(k)
                 allowed = f"[{spec.lo:g}, {spec.hi:g}]" if spec else "a known parameter"
                 raise ValueError(f"parameter {k}: got {v!r}: expected {allowed}")
+
+    def attach(self, extra: ExtraParams) -> None:
+        """Append ``extra``'s parameters (e.g. a vehicle script's) to the list (REAL32)."""
+        self._extra.append(extra)
+        self._names += [n for n in extra.names() if n not in self._names]
+
+    def _extra_of(self, name: str) -> ExtraParams | None:
+        return next((e for e in self._extra if e.get(name) is not None), None)
 
     def names(self) -> list[str]:
         """All parameter names in index order."""
@@ -95,6 +113,9 @@ class ParamStore:
         """Value of ``name`` (None when unknown)."""
         if name in self._vehicle:
             return self._vehicle[name]
+        extra = self._extra_of(name)
+        if extra is not None:
+            return extra.get(name)
         if self._gains is not None and name in GainsConfig.model_fields:
             return float(getattr(self._gains, name))
         return None
@@ -104,6 +125,8 @@ class ParamStore:
         spec = VEHICLE_PARAMS.get(name)
         if spec is not None:
             return spec.integer
+        if self._extra_of(name) is not None:
+            return False
         return GainsConfig.model_fields[name].annotation is int
 
     def set(self, name: str, value: float) -> float | None:
@@ -115,6 +138,9 @@ class ParamStore:
                 return None
             self._vehicle[name] = float(round(v)) if spec.integer else v
             return self._vehicle[name]
+        extra = self._extra_of(name)
+        if extra is not None:
+            return extra.set(name, float(value))
         if self._gains is None or name not in GainsConfig.model_fields:
             return None
         v = round(value) if GainsConfig.model_fields[name].annotation is int else float(value)

@@ -316,6 +316,8 @@ class SitlServer:
         if isinstance(msg, M.MAVLink_heartbeat_message):
             self.copter.gcs_heartbeat(msg.get_srcSystem())
         elif isinstance(msg, M.MAVLink_command_long_message):
+            if self.copter.command_long_to_script(msg):
+                return  # the script blocked it from ArduPilot: no COMMAND_ACK
             self._command(peer, int(msg.command), [msg.param1, msg.param2, msg.param3,
                           msg.param4, msg.param5, msg.param6, msg.param7])  # fmt: skip
         elif isinstance(msg, M.MAVLink_command_int_message):

@@ -1,0 +1,272 @@
+--[[
+nail_interlock.lua: aeroroof's vehicle-side nailgun interlock for stock ArduPilot 4.5+.
+
+Copy to the SD card's APM/scripts (see INSTALL.md). The script owns the nailgun's trigger
+relay (relay instance NAIL_RELAY, 0 = RELAY1 as relay:on/off number them). It closes the relay
+ONLY while all hold:
+  armed (arming:is_armed()), GUIDED (vehicle:get_mode() == 4), tooltip switch pressed
+  (gpio:read(NAIL_SW_PIN)), a fresh ENABLE from the ground station (accepted less than
+  NAIL_EN_TMO ago, for a nail number that has not fired yet), the GCS seen within NAIL_GCS_TMO
+  (gcs:last_seen(): heartbeats from SYSID_MYGCS) and the relay closed for less than NAIL_HOLD
+  in this press.
+It opens the relay at the first update after any of them stops holding, and on a ground OPEN.
+
+Ground -> vehicle: COMMAND_LONG MAV_CMD_DO_SEND_SCRIPT_MESSAGE (217), param1 = NAIL_MSG_ID,
+param2 = sequence number (strictly increasing; a message whose number is not greater than the
+last accepted one is ignored), param3 = request (1 ENABLE, 0 OPEN, 2 TEST), param4 = nail number
+(>= 1 for ENABLE). A ground station's COMMAND_LONG is read with mavlink:receive_chan (ArduPilot
+does not hand a GCS command to mission_receive, which carries DO_SEND_SCRIPT_MESSAGE items of a
+running AUTO mission); mission_receive is read too, so the same message in a mission works.
+TEST: a relay pulse of at most TEST_PULSE_MS, only while disarmed (pre-flight function test
+with the nailer unloaded); refused while armed.
+
+Vehicle -> ground: NAMED_VALUE_FLOAT NAILSW, NAILRLY, NAILFIRE, NAILSEQ, NAILNAIL on change
+and at REPORT_HZ; STATUSTEXT for every refusal and every reason the relay opens.
+]]
+
+local PARAM_TABLE_KEY = 87
+local PARAM_PREFIX = "NAIL_"
+local MODE_GUIDED = 4
+local REQ_OPEN = 0
+local REQ_ENABLE = 1
+local REQ_TEST = 2
+local MAV_CMD_DO_SEND_SCRIPT_MESSAGE = 217
+local COMMAND_LONG_ID = 76
+local UPDATE_MS = 10
+local REPORT_MS = 200
+local TEST_PULSE_MS = 150
+local MAX_MSGS_PER_UPDATE = 20
+local SEV_CRITICAL = 2
+local SEV_WARNING = 4
+local SEV_INFO = 6
+
+assert(param:add_table(PARAM_TABLE_KEY, PARAM_PREFIX, 8), "NAIL: cannot add param table")
+local function add_param(index, name, default)
+  assert(param:add_param(PARAM_TABLE_KEY, index, name, default), "NAIL: cannot add " .. name)
+end
+add_param(1, "ENABLE", 1)      -- 0: relay always open
+add_param(2, "RELAY", 0)       -- relay instance (0 = RELAY1)
+add_param(3, "SW_PIN", 50)     -- gpio pin of the tooltip switch (50 = AUX1 on a Pixhawk)
+add_param(4, "EN_TMO", 0.3)    -- s, an ENABLE lets the relay close this long
+add_param(5, "HOLD", 0.7)      -- s, most the relay stays closed in one press
+add_param(6, "GCS_TMO", 2.0)   -- s, GCS heartbeat age that counts as link loss (1 Hz beats)
+add_param(7, "MSG_ID", 20033)  -- param1 of our DO_SEND_SCRIPT_MESSAGE
+add_param(8, "FIRE_T", 0.5)    -- s, relay and switch together before the tool fires
+
+local function p(name)
+  return param:get(PARAM_PREFIX .. name)
+end
+
+local have_mavlink = mavlink ~= nil
+if have_mavlink then
+  mavlink:init(1, 10)
+  mavlink:register_rx_msgid(COMMAND_LONG_ID)
+  mavlink:block_command(MAV_CMD_DO_SEND_SCRIPT_MESSAGE)
+end
+
+local last_seq = -1
+local enable_until_ms = -1
+local enable_nail = 0
+local fired = {}
+local fires = 0
+local last_fire_nail = 0
+local test_until_ms = -1
+local relay_closed = false
+local sw_was = false
+local close_start_ms = -1
+local together_ms = -1
+local held_out = false
+local fire_this_press = false
+local refused_told = 0
+local next_report_ms = 0
+local last_sent = {}
+
+local function text(severity, msg)
+  gcs:send_text(severity, "NAIL: " .. msg)
+end
+
+local function handle(now, msg_id, seq, req, nail)
+  if msg_id ~= p("MSG_ID") then
+    return
+  end
+  if seq <= last_seq then
+    text(SEV_WARNING, string.format("stale seq %.0f <= %.0f ignored", seq, last_seq))
+    return
+  end
+  last_seq = seq
+  if req == REQ_OPEN then
+    enable_until_ms = -1
+    test_until_ms = -1
+  elseif req == REQ_ENABLE then
+    if nail < 1 then
+      text(SEV_WARNING, "enable refused: nail number < 1")
+    elseif fired[nail] then
+      -- Not renewed (the enable it had runs out); said once per nail, not at the resend rate.
+      if refused_told ~= nail then
+        refused_told = nail
+        text(SEV_WARNING, string.format("enable refused: nail %.0f already fired", nail))
+      end
+    else
+      enable_nail = nail
+      enable_until_ms = now + p("EN_TMO") * 1000
+    end
+  elseif req == REQ_TEST then
+    if arming:is_armed() then
+      text(SEV_CRITICAL, "test refused: armed")
+    else
+      test_until_ms = now + TEST_PULSE_MS
+      text(SEV_INFO, "test pulse")
+    end
+  else
+    text(SEV_WARNING, string.format("unknown request %.0f", req))
+  end
+end
+
+local function receive(now)
+  for _ = 1, MAX_MSGS_PER_UPDATE do
+    local t_ms, id, seq, req, nail = mission_receive()
+    if t_ms == nil then
+      break
+    end
+    handle(now, id, seq, req, nail)
+  end
+  if not have_mavlink then
+    return
+  end
+  for _ = 1, MAX_MSGS_PER_UPDATE do
+    local raw = mavlink:receive_chan()
+    if raw == nil then
+      break
+    end
+    -- mavlink_message_t: checksum (2), magic, len, flags x2, seq, sysid, compid (7), msgid (3),
+    -- then COMMAND_LONG's payload: param1..param7 (float), command (uint16), ...
+    local p1, p2, p3, p4, _, _, _, command = string.unpack("<fffffffI2", raw, 13)
+    if command == MAV_CMD_DO_SEND_SCRIPT_MESSAGE then
+      handle(now, math.floor(p1 + 0.5), p2, p3, p4)
+    end
+  end
+end
+
+local function set_relay(closed, why)
+  local instance = math.floor(p("RELAY"))
+  if closed then
+    relay:on(instance)
+  else
+    relay:off(instance)
+  end
+  if closed ~= relay_closed and not closed and why ~= nil then
+    text(SEV_INFO, "relay open: " .. why)
+  end
+  relay_closed = closed
+end
+
+local function report(now)
+  local values = {
+    NAILSW = sw_was and 1 or 0,
+    NAILRLY = relay:get(math.floor(p("RELAY"))),
+    NAILFIRE = fires,
+    NAILSEQ = math.max(last_seq, 0),
+    NAILNAIL = last_fire_nail,
+  }
+  local periodic = now >= next_report_ms
+  if periodic then
+    next_report_ms = now + REPORT_MS
+  end
+  -- NAILNAIL before NAILFIRE: a ground station that sees the count rise knows the nail.
+  for _, name in ipairs({ "NAILSW", "NAILRLY", "NAILNAIL", "NAILSEQ", "NAILFIRE" }) do
+    local v = values[name]
+    if periodic or last_sent[name] ~= v then
+      gcs:send_named_float(name, v)
+      last_sent[name] = v
+    end
+  end
+end
+
+-- Why the relay must be open now (nil: it may close).
+local function open_reason(now, armed, sw)
+  if p("ENABLE") < 1 then
+    return "NAIL_ENABLE 0"
+  elseif not armed then
+    return "disarmed"
+  elseif vehicle:get_mode() ~= MODE_GUIDED then
+    return "not GUIDED"
+  elseif now - gcs:last_seen():tofloat() > p("GCS_TMO") * 1000 then
+    return "GCS link lost"
+  elseif not sw then
+    return "switch released"
+  elseif now >= enable_until_ms then
+    return "enable timed out"
+  elseif fired[enable_nail] and not fire_this_press then
+    return "nail already fired"
+  elseif held_out then
+    return "hold time"
+  end
+  return nil
+end
+
+local function update()
+  local now = millis():tofloat()
+  receive(now)
+  local armed = arming:is_armed()
+  local sw = gpio:read(math.floor(p("SW_PIN")))
+  if not sw then
+    held_out = false
+    fire_this_press = false
+    together_ms = -1
+  end
+  sw_was = sw
+  if relay_closed and close_start_ms >= 0 and now - close_start_ms >= p("HOLD") * 1000 then
+    held_out = true
+  end
+  if test_until_ms >= 0 then
+    if armed or now >= test_until_ms then
+      test_until_ms = -1
+      set_relay(false, armed and "armed during test" or "test done")
+    else
+      set_relay(true, nil)
+    end
+  else
+    local why = open_reason(now, armed, sw)
+    if why == nil then
+      if not relay_closed then
+        close_start_ms = now
+      end
+      set_relay(true, nil)
+      if together_ms < 0 then
+        together_ms = now
+      end
+      if now - together_ms >= p("FIRE_T") * 1000 and not fired[enable_nail] then
+        fired[enable_nail] = true
+        fire_this_press = true
+        fires = fires + 1
+        last_fire_nail = enable_nail
+      end
+    else
+      if relay_closed then
+        close_start_ms = -1
+        together_ms = -1
+      end
+      set_relay(false, why)
+    end
+  end
+  report(now)
+  return update, UPDATE_MS
+end
+
+-- A Lua error would stop the script with the relay where it was: catch it, open the relay, say
+-- so, and keep running (the error repeats at 1 Hz in STATUSTEXT until fixed).
+local function protected()
+  local ok, err = pcall(update)
+  if ok then
+    return protected, UPDATE_MS
+  end
+  relay:off(math.floor(p("RELAY")))
+  relay_closed = false
+  text(SEV_CRITICAL, "error, relay open: " .. tostring(err))
+  return protected, 1000
+end
+
+gpio:pinMode(math.floor(p("SW_PIN")), 0)
+relay:off(math.floor(p("RELAY")))
+text(SEV_INFO, string.format("interlock loaded, relay %d, switch pin %d", math.floor(p("RELAY")), math.floor(p("SW_PIN"))))
+return protected, UPDATE_MS
