@@ -101,7 +101,8 @@ class NailScriptHost:
         v = self.vehicle
         v.armed = bool(armed)
         v.mode = int(mode)
-        v.gcs_last_seen_ms = 0 if gcs_last_seen_s is None else self.ms(gcs_last_seen_s)
+        # 0 means "never" to the script: a heartbeat at boot counts as 1 ms.
+        v.gcs_last_seen_ms = 0 if gcs_last_seen_s is None else max(self.ms(gcs_last_seen_s), 1)
         pin = v.params.get("NAIL_SW_PIN")
         v.pins = {int(pin): self.nailer.switch_pressed()} if pin is not None else {}
         ran = self.runtime.run_due(now)

@@ -188,10 +188,12 @@ local function open_reason(now, armed, sw)
     return "NAIL_ENABLE 0"
   elseif not armed then
     return "disarmed"
+  end
+  local seen = gcs:last_seen():tofloat()
+  if seen == 0 or now - seen > p("GCS_TMO") * 1000 then
+    return "GCS link lost" -- 0: no heartbeat from SYSID_MYGCS since boot
   elseif vehicle:get_mode() ~= MODE_GUIDED then
     return "not GUIDED"
-  elseif now - gcs:last_seen():tofloat() > p("GCS_TMO") * 1000 then
-    return "GCS link lost"
   elseif not sw then
     return "switch released"
   elseif now >= enable_until_ms then

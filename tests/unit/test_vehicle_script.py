@@ -1,0 +1,265 @@
+"""The vehicle-side interlock nail_interlock.lua in real Lua (lupa) against the stand-in.
+
+Invariants over random input sequences (hypothesis), checked after every update against an
+independent reference of the protocol (what a message with a greater sequence number enables,
+when), not against the script's own state:
+
+- the relay is closed only armed, in GUIDED, with the switch pressed, an ENABLE accepted less
+  than NAIL_EN_TMO ago and the GCS seen within NAIL_GCS_TMO, or during an accepted TEST pulse
+  while disarmed; since the check follows the update that saw the inputs, every open condition
+  opens the relay within that one update;
+- a stale sequence number (not above the greatest accepted) never enables anything;
+- the relay is never closed for longer than NAIL_HOLD (plus one update) within one press;
+- at most one fire per nail number.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from aeroroof.vehicle_script.bindings import ScriptVehicle, command_long_bytes
+from aeroroof.vehicle_script.host import MAV_CMD_DO_SEND_SCRIPT_MESSAGE
+from aeroroof.vehicle_script.protocol import NAIL_MSG_ID, NailRequest
+from aeroroof.vehicle_script.runtime import ScriptError, ScriptRuntime, script_source
+from support.profiles import examples
+
+GUIDED = 4
+SW_PIN = 50
+EN_TMO_MS = 300
+GCS_TMO_MS = 2000
+HOLD_MS = 700
+TEST_MS = 150
+UPDATE_MS = 10
+BOOT_MS = 60_000
+"""The script is loaded a minute after boot (a GCS seen at 0 ms would mean never)."""
+
+
+class Rig:
+    """The script on a stand-in vehicle, with a message helper."""
+
+    def __init__(self) -> None:
+        self.texts: list[str] = []
+        self.floats: dict[str, float] = {}
+        self.v = ScriptVehicle(
+            now_ms=BOOT_MS,
+            on_text=lambda sev, text: self.texts.append(text),
+            on_named_float=lambda name, value: self.floats.__setitem__(name, value),
+        )
+        self.rt = ScriptRuntime(self.v)
+
+    def send(self, seq: float, req: int, nail: int, msg_id: int = NAIL_MSG_ID) -> None:
+        p = (float(msg_id), float(seq), float(req), float(nail), 0.0, 0.0, 0.0)
+        self.v.command_longs.append(
+            (command_long_bytes(p, MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 255, 190), 0)
+        )
+
+    def step(self, *, armed: bool, mode: int, switch: bool, gcs_age_ms: int | None = 0) -> int:
+        now = self.rt.next_ms
+        v = self.v
+        v.armed, v.mode, v.pins = armed, mode, {SW_PIN: switch}
+        v.gcs_last_seen_ms = 0 if gcs_age_ms is None else now - gcs_age_ms
+        assert self.rt.run_due(now)
+        return now
+
+    @property
+    def closed(self) -> bool:
+        return self.v.relays[0]
+
+
+def test_closes_only_with_everything_and_opens_on_each_condition() -> None:
+    r = Rig()
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    r.step(**ok)
+    assert not r.closed  # no ENABLE yet
+    r.send(1, NailRequest.ENABLE, 1)
+    r.step(**ok)
+    assert r.closed
+    for bad in ({"armed": False}, {"mode": 5}, {"switch": False}, {"gcs_age_ms": GCS_TMO_MS + 50}):
+        r2 = Rig()
+        r2.send(1, NailRequest.ENABLE, 1)
+        r2.step(**ok)
+        assert r2.closed
+        r2.send(2, NailRequest.ENABLE, 1)
+        r2.step(**{**ok, **bad})
+        assert not r2.closed, bad
+        assert any("relay open" in t for t in r2.texts)
+    # The enable runs out NAIL_EN_TMO after it was accepted.
+    t_en = r.rt.next_ms - UPDATE_MS
+    while r.rt.next_ms < t_en + EN_TMO_MS:
+        r.step(**ok)
+        assert r.closed
+    r.step(**ok)
+    assert not r.closed and "NAIL: relay open: enable timed out" in r.texts
+
+
+def test_stale_close_after_open_cannot_close_the_relay() -> None:
+    """The race of the issue: a re-sent ENABLE reaches the vehicle after the OPEN."""
+    r = Rig()
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    r.send(7, NailRequest.ENABLE, 1)
+    r.step(**ok)
+    assert r.closed
+    r.send(9, NailRequest.OPEN, 0)
+    r.send(8, NailRequest.ENABLE, 1)  # decided before the OPEN, on the wire after it
+    r.step(**ok)
+    assert not r.closed
+    for _ in range(40):
+        r.send(8, NailRequest.ENABLE, 1)
+        r.step(**ok)
+        assert not r.closed
+    assert r.floats["NAILSEQ"] == 9.0
+    assert any("stale seq 8 <= 9" in t for t in r.texts)
+
+
+def test_hold_limits_one_press_and_one_fire_per_nail() -> None:
+    r = Rig()
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    seq = 0
+    closed_ms = 0
+    for _ in range(200):  # 2 s of 10 Hz ENABLEs for nail 1, tip held down all along
+        seq += 1
+        r.send(seq, NailRequest.ENABLE, 1)
+        r.step(**ok)
+        closed_ms += UPDATE_MS if r.closed else 0
+    assert HOLD_MS - UPDATE_MS <= closed_ms <= HOLD_MS + UPDATE_MS
+    assert r.floats["NAILFIRE"] == 1.0 and r.floats["NAILNAIL"] == 1.0
+    # A new press for the same (fired) nail does not close it again; a new nail does.
+    r.step(armed=True, mode=GUIDED, switch=False)
+    for _ in range(5):
+        seq += 1
+        r.send(seq, NailRequest.ENABLE, 1)
+        r.step(**ok)
+        assert not r.closed
+    seq += 1
+    r.send(seq, NailRequest.ENABLE, 2)
+    r.step(**ok)
+    assert r.closed
+
+
+def test_test_pulse_only_disarmed() -> None:
+    r = Rig()
+    r.send(1, NailRequest.TEST, 0)
+    closed = []
+    for _ in range(30):
+        r.step(armed=False, mode=0, switch=False)
+        closed.append(r.closed)
+    assert 0 < sum(closed) * UPDATE_MS <= 200 and not closed[-1]
+    r.send(2, NailRequest.TEST, 0)
+    for _ in range(30):
+        r.step(armed=True, mode=GUIDED, switch=True)
+        assert not r.closed
+    assert "NAIL: test refused: armed" in r.texts
+
+
+def test_unknown_binding_and_sandbox_raise() -> None:
+    for src in (
+        "relay:set(0, 1)\nreturn function() end, 10",
+        "os.exit(1)",
+        "io.open('x')",
+        "local t = millis(); t:wrap()\nreturn function() end, 10",
+        "return 5",
+    ):
+        with pytest.raises(ScriptError):
+            ScriptRuntime(ScriptVehicle(), src, "bad.lua")
+    v = ScriptVehicle()
+    with pytest.raises(ScriptError):  # float where docs.lua has an integer
+        ScriptRuntime(v, "relay:on(0.5)\nreturn function() end, 10", "bad.lua")
+
+
+def test_script_params_and_mission_receive_path() -> None:
+    r = Rig()
+    assert r.v.params.names()[:7] == [
+        "NAIL_ENABLE", "NAIL_RELAY", "NAIL_SW_PIN", "NAIL_EN_TMO", "NAIL_HOLD", "NAIL_GCS_TMO",
+        "NAIL_MSG_ID",
+    ]  # fmt: skip
+    assert r.v.params.get("NAIL_MSG_ID") == NAIL_MSG_ID
+    assert 76 in r.v.registered_msgids and 217 in r.v.blocked_commands
+    # A mission DO_SEND_SCRIPT_MESSAGE (mission_receive) speaks the same protocol.
+    r.v.mission_items.append((0, NAIL_MSG_ID, 3.0, float(NailRequest.ENABLE), 1.0))
+    r.step(armed=True, mode=GUIDED, switch=True)
+    assert r.closed
+    assert "nail_interlock" not in script_source()[:0]  # the shipped file reads
+
+
+# --------------------------------------------------------------------------- properties
+@dataclass(frozen=True)
+class Step:
+    armed: bool
+    mode: int
+    switch: bool
+    gcs_age_ms: int
+    msg: str  # none, enable, stale, open, test
+    nail: int
+    repeat: int
+
+
+STEPS = st.builds(
+    Step,
+    armed=st.booleans(),
+    mode=st.sampled_from([GUIDED, GUIDED, GUIDED, 0, 5, 6]),
+    switch=st.booleans(),
+    gcs_age_ms=st.sampled_from([0, 0, 0, 500, GCS_TMO_MS + 10, 5000]),
+    msg=st.sampled_from(["none", "none", "enable", "enable", "stale", "open", "test"]),
+    nail=st.integers(1, 3),
+    repeat=st.integers(1, 40),
+)
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(st.lists(STEPS, min_size=1, max_size=25))
+def test_relay_invariants_over_random_inputs(steps: list[Step]) -> None:
+    r = Rig()
+    seq = 0
+    max_acc = -1
+    enable_at: int | None = None  # reference: time the last ENABLE was accepted
+    test_at: int | None = None
+    pressed_closed_ms = 0
+    fires_before = 0.0
+    fired_nails: set[int] = set()
+    for s in steps:
+        for k in range(s.repeat):
+            delivered: tuple[int, int] | None = None
+            if k == 0 and s.msg != "none":
+                if s.msg == "stale":
+                    r.send(max(seq - 1, 0), NailRequest.ENABLE, s.nail)
+                    delivered = (max(seq - 1, 0), NailRequest.ENABLE)
+                else:
+                    seq += 1
+                    req = {"enable": NailRequest.ENABLE, "open": NailRequest.OPEN,
+                           "test": NailRequest.TEST}[s.msg]  # fmt: skip
+                    r.send(seq, req, s.nail if req is NailRequest.ENABLE else 0)
+                    delivered = (seq, req)
+            now = r.step(armed=s.armed, mode=s.mode, switch=s.switch, gcs_age_ms=s.gcs_age_ms)
+            if delivered is not None and delivered[0] > max_acc:
+                max_acc = delivered[0]
+                if delivered[1] == NailRequest.ENABLE:
+                    enable_at = now
+                elif delivered[1] == NailRequest.OPEN:
+                    enable_at = test_at = None
+                elif delivered[1] == NailRequest.TEST and not s.armed:
+                    test_at = now
+            in_test = test_at is not None and not s.armed and now - test_at < TEST_MS
+            allowed = (
+                s.armed
+                and s.mode == GUIDED
+                and s.switch
+                and enable_at is not None
+                and now - enable_at < EN_TMO_MS
+                and s.gcs_age_ms <= GCS_TMO_MS
+            )
+            if r.closed:
+                assert allowed or in_test, (s, now, enable_at, test_at)
+            pressed_closed_ms = pressed_closed_ms + UPDATE_MS if r.closed and s.switch else 0
+            assert pressed_closed_ms <= HOLD_MS + UPDATE_MS
+            fires = r.floats.get("NAILFIRE", 0.0)
+            if fires > fires_before:
+                nail = int(r.floats["NAILNAIL"])
+                assert nail not in fired_nails
+                fired_nails.add(nail)
+                fires_before = fires
+            if not s.switch:
+                pressed_closed_ms = 0
