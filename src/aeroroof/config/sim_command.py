@@ -42,6 +42,13 @@ class CommandConfig(Frozen):
         False,
         description="model the link; false: setpoints and state pass in-process at once (today)",
     )
+    vehicle_script: bool = Field(
+        False,
+        description="run the vehicle-side interlock nail_interlock.lua (lupa) in simulated "
+        "flights: the executive's relay commands travel as the script protocol (sequence "
+        "numbers, 10 Hz ENABLE) and the script owns the relay, as on a real ArduPilot 4.5+; "
+        "false: the executive drives the simulated relay directly (the ideal world)",
+    )
     stream_hz: float = Field(
         20.0,
         gt=0.0,

@@ -37,9 +37,11 @@ from aeroroof.flight.execute import run_executive
 from aeroroof.flight.faults import Fault, FaultKind
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
-from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
+from aeroroof.interfaces import Autopilot, FlightMode, Nailer, Setpoint, VehicleState
 from aeroroof.sim.backend import SimAutopilot, SimNailer
+from aeroroof.sim.ground_link import GroundLinkAutopilot, LinkFaults
 from aeroroof.sim.records import NailHit
+from aeroroof.sim.script_nailer import ScriptLinkNailer
 from aeroroof.sim.truth import believed_from_true_R
 from aeroroof.sim.world import SimWorld
 
@@ -61,7 +63,7 @@ class _RecordingAutopilot:
 
     def __init__(
         self,
-        inner: SimAutopilot,
+        inner: Autopilot,
         world: SimWorld,
         faults: Sequence[Fault],
         progress: Callable[[float], None] | None,
@@ -220,6 +222,7 @@ def simulate_mission(
     progress: Callable[[float], None] | None = None,
     max_time_s: float | None = None,
     targets_R: np.ndarray | None = None,
+    link_faults: LinkFaults | None = None,
 ) -> RunRecord:
     """Fly ``mission`` in simulation with the nailing executive.
 
@@ -246,6 +249,9 @@ def simulate_mission(
         Where the nails should go, shape (N, 2) in R (m), when the commanded nail points of
         the mission differ from them (a bias-corrected test); errors are measured against
         these. Default: the mission's nail points.
+    link_faults
+        Link outages, a time the ground process dies and the vehicle's GCS failsafe
+        (:class:`~aeroroof.sim.ground_link.LinkFaults`); None: a perfect link, no failsafe.
 
     Returns
     -------
@@ -257,8 +263,14 @@ def simulate_mission(
     wind = mission.sim.wind if wind is None else wind
     world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)
     _inject(world, faults)
-    ap = _RecordingAutopilot(SimAutopilot(world), world, faults, progress)
-    nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
+    vehicle = SimAutopilot(world)
+    link = GroundLinkAutopilot(vehicle, link_faults) if link_faults is not None else None
+    ap = _RecordingAutopilot(link or vehicle, world, faults, progress)
+    physical = SimNailer(world, hold_s=mission.tool.fire_hold_s)
+    nailer: Nailer = physical
+    if mission.sim.command.vehicle_script or link is not None:
+        # The relay is the script's (a faulty link needs the protocol to mean anything).
+        nailer = ScriptLinkNailer(vehicle, physical, link, mission.tool.fire_hold_s)
     result = run_executive(plan, ap, nailer, exec_config, max_time_s)
     cols = result.telemetry_columns()
     _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))

@@ -80,6 +80,9 @@ class SimAutopilot:
         self._rtl_phase = 0
         self._rtl_ramp: LineRamp | None = None
         self._land: _Target | None = None
+        self.tick_hooks: list[Callable[[float], None]] = []
+        """Called with the sim time after every controller tick (the vehicle script, the GCS
+        failsafe of :mod:`aeroroof.sim.ground_link`); empty by default."""
 
     # ------------------------------------------------------------------ clock
     def time_s(self) -> float:
@@ -109,6 +112,8 @@ class SimAutopilot:
         if self._mode in (FlightMode.LAND, FlightMode.RTL) and w.armed and w.landed:
             if self._mode is FlightMode.LAND or self._rtl_phase == 2:
                 w.disarm()
+        for hook in self.tick_hooks:
+            hook(w.t)
 
     def _step_linked(self, link: CommandLink) -> None:
         """One tick with the link: take the arrivals, advance the GUIDED target, step."""

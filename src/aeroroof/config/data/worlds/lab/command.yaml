@@ -8,6 +8,8 @@
 sim:
   command:
     enabled: true            # setpoints and state travel over the modelled link
+    vehicle_script: true     # the relay belongs to nail_interlock.lua (lupa), as on the
+                             # real vehicle: every flight exercises the shipped script
     stream_hz: 20.0          # aeroroof fly's default setpoint_hz; 10-50 Hz is typical and a
                              # 10 Hz companion loop is a public example (sec. 2)
     send_jitter_s: 0.001     # mean lateness of a send after its slot: a Python loop on a

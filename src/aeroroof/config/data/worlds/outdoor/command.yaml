@@ -6,6 +6,8 @@
 sim:
   command:
     enabled: true            # setpoints and state travel over the modelled link
+    vehicle_script: true     # the relay belongs to nail_interlock.lua (lupa), as on the
+                             # real vehicle: every flight exercises the shipped script
     stream_hz: 10.0          # the low end of the typical 10-50 Hz, as the public 10 Hz
                              # companion offboard loop (sec. 2): a world meant to be hard
     send_jitter_s: 0.001     # the same laptop and loop as the lab (assumption, ~1 ms)
