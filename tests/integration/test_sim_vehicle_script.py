@@ -63,7 +63,7 @@ def _check_relay_invariants(ticks: list[tuple[float, bool, bool, bool, FlightMod
 
 
 def test_script_owns_the_relay_in_a_simulated_flight() -> None:
-    world, vehicle, _, nailer, ticks, result = _fly("ideal", None)
+    world, _, _, nailer, ticks, result = _fly("ideal", None)
     assert nailer.host.runtime.runs > 1000
     assert _check_relay_invariants(ticks) > 0
     shots = world.nailgun.nails
