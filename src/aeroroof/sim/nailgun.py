@@ -72,6 +72,13 @@ class Nailgun:
         return bool(self._S["relay"])
 
     @property
+    def switch_at_last_tick(self) -> bool:
+        """The seen switch as the last tick's nailer step left it (what a GPIO sampled then
+        reads, including a stuck fault); cheap, unlike :attr:`switch_pressed`.
+        """
+        return bool(self._S["switch"])
+
+    @property
     def switch_pressed(self) -> bool:
         """Limit switch as the trigger sees it now, or an injected stuck fault.
 

@@ -69,6 +69,7 @@ class ScriptLinkNailer:
             lambda severity, text: None,
             {"NAIL_FIRE_T": hold_s, "NAIL_HOLD": hold_s + 0.2},
             t0_s=autopilot.time_s(),
+            switch=lambda: autopilot.world.nailgun.switch_at_last_tick,
         )
         autopilot.tick_hooks.append(self._on_tick)
 

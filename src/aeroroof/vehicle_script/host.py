@@ -39,6 +39,8 @@ class NailScriptHost:
         Values of the script's parameters (``NAIL_*``) as a parameter file would set them.
     t0_s
         Vehicle time the script is loaded at (s).
+    switch
+        How the switch pin reads (default: ``nailer.switch_pressed``).
     """
 
     def __init__(
@@ -49,8 +51,10 @@ class NailScriptHost:
         on_text: Callable[[int, str], None] = lambda severity, text: None,
         params: dict[str, float] | None = None,
         t0_s: float = 0.0,
+        switch: Callable[[], bool] | None = None,
     ) -> None:
         self.nailer = nailer
+        self._switch = switch or nailer.switch_pressed
         self.relay_instance = int(relay_instance)
         self.vehicle = ScriptVehicle(
             now_ms=self.ms(t0_s),
@@ -104,7 +108,7 @@ class NailScriptHost:
         # 0 means "never" to the script: a heartbeat at boot counts as 1 ms.
         v.gcs_last_seen_ms = 0 if gcs_last_seen_s is None else max(self.ms(gcs_last_seen_s), 1)
         pin = v.params.get("NAIL_SW_PIN")
-        v.pins = {int(pin): self.nailer.switch_pressed()} if pin is not None else {}
+        v.pins = {int(pin): self._switch()} if pin is not None else {}
         ran = self.runtime.run_due(now)
         self._apply_relay()
         return ran
