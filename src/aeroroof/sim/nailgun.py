@@ -73,8 +73,9 @@ class Nailgun:
 
     @property
     def switch_at_last_tick(self) -> bool:
-        """The seen switch as the last tick's nailer step left it (what a GPIO sampled then
-        reads, including a stuck fault); cheap, unlike :attr:`switch_pressed`.
+        """Seen switch as the last tick's nailer step left it (a stuck fault included).
+
+        What a GPIO sampled then reads; cheap, unlike :attr:`switch_pressed`.
         """
         return bool(self._S["switch"])
 
