@@ -116,7 +116,11 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     gain_names = {
         k: v for k, v in overrides.items() if gains is not None and k in type(gains).model_fields
     }
-    vehicle_params = {k: v for k, v in overrides.items() if k not in gain_names}
+    # NAIL_*: the vehicle script's parameters, set once the server has loaded the script.
+    script_params = {k: v for k, v in overrides.items() if k.startswith("NAIL_")}
+    vehicle_params = {
+        k: v for k, v in overrides.items() if k not in gain_names and k not in script_params
+    }
     try:
         params = ParamStore(gains, on_gains, vehicle_params)
     except ValueError as err:
@@ -131,6 +135,9 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     server = SitlServer(
         ap, nailer, url, params, SitlConfig(speedup=args.speedup), _key(args.signing_key), tlog_dir
     )
+    for k, v in script_params.items():
+        if server.params.set(k, v) is None:
+            raise ConfigError(f"--param {k}={v}: not a parameter of the vehicle script (NAIL_*)")
     _stop_on_signals(server.stop)
     console.print(
         f"aeroroof sitl: {args.vehicle} vehicle on {url} at {args.speedup:g} x real time"
