@@ -9,11 +9,15 @@ descent or, when the estimate is lost or touchdown does not come, the autopilot'
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor
 from aeroroof.executive.faults import FaultOutcome, detect_fault
+from aeroroof.executive.guards import BelievedDeck
+from aeroroof.executive.hazards import detect_hazard
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import tracking_error
@@ -83,6 +87,7 @@ class AbortHandler:
         self.land_by_mode = False
         self._land_mode_sent = False
         self.last_good_p: np.ndarray | None = None
+        self.deck: BelievedDeck | None = None
 
     # ----------------------------------------------------------------------------- faults
     def check(self, t: float, st: VehicleState, switch: bool) -> None:
@@ -93,6 +98,12 @@ class AbortHandler:
         fault, self._gust_since = detect_fault(
             s, t, st, switch, self.cursor.last_sp, self.config, self.roof_n_G, self._gust_since
         )
+        lost = fault is not None and fault.outcome is FaultOutcome.HOLD_THEN_LAND_MODE
+        if self.deck is not None and not lost:
+            hazard = detect_hazard(s, st, self.deck, self.config)
+            if hazard is not None:
+                self.abort_away(hazard.reason, hazard.detail, st)
+                return
         if fault is None:
             return
         outcome = fault.outcome
@@ -132,6 +143,26 @@ class AbortHandler:
             target = stop_point(st.p_G, st.v_G, cur.a_max)
             detail += "; stop"
         cur.start_local(SegmentKind.RETRACT, st, target, S.ABORT_RETRACT, reason, detail, nxt)
+
+    def abort_away(self, reason: Reason, detail: str, st: VehicleState) -> None:
+        """Predicted strike or geofence entry: relay open, nailing disabled, retract away.
+
+        The retract goes to rest ``path_backoff_m`` from where the vehicle would stop, along
+        the roof normal away from the roof (a path the guard checks), then a timed hover,
+        the return and the landing, as after excessive tilt.
+        """
+        m, cur = self.machine, self.cursor
+        m.nailing_enabled = False
+        m.note_abort(reason)
+        away = -self.roof_n_G * self.config.path_backoff_m
+        # A step of the setpoint away from the roof, not a path from the state: a path from the
+        # state leaves the position error at zero, and the integrators wound up by the press
+        # carry the vehicle on into the roof (lab survey, set1 at 39 deg).
+        target = np.asarray(st.p_G, float) + away
+        step = replace(st, p_G=target, v_G=np.zeros(3))
+        nxt = Next(S.ABORT_HOLD, None, HoldPurpose.TILT)
+        detail += f"; setpoint stepped {self.config.path_backoff_m} m away from the roof"
+        cur.start_local(SegmentKind.RETRACT, step, target, S.ABORT_RETRACT, reason, detail, nxt)
 
     def start_return(self, st: VehicleState, reason: Reason, detail: str) -> Setpoint:
         """ABORT_RETURN from the estimated state to the hold waypoint, then ABORT_LAND."""

@@ -145,6 +145,117 @@ class ExecutiveConfig(Frozen):
         le=600.0,
         description="after the planned descent, wait this long for touchdown, then LAND mode (s)",
     )
+    # --- exec (issue 12): monitors that prevent strikes, window deadline, pilot override ---
+    window_grace_s: float = Field(
+        0.6,
+        ge=0.0,
+        le=10.0,
+        description=(
+            "the interlock's window is a deadline on the autopilot clock fixed when the window "
+            "opens: its nominal length plus this grace for a press under way (s); whatever the "
+            "plan clock does, the relay is never closed later. 0.6 = press_grace_s's default, "
+            "so the nominal flights are unchanged; a press cut by it is logged"
+        ),
+    )
+    prop_clearance_margin_m: float | None = Field(
+        0.02,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "abort (retract away from the roof) when a rotor disc's predicted clearance to the "
+            "believed deck falls below this (m); null: off. 2 cm: under the 6.4 cm a 45 deg "
+            "nail leaves at the planned attitude (config.reach), above the estimate's noise"
+        ),
+    )
+    clearance_horizon_s: float = Field(
+        0.25,
+        ge=0.0,
+        le=2.0,
+        description=(
+            "the clearance and geofence are predicted this far ahead at constant velocity (s); "
+            "0.25 s is about the time a position loop at 1 Hz bandwidth needs to stop"
+        ),
+    )
+    geofence: bool = Field(
+        True,
+        description=(
+            "abort when the vehicle's origin or a rotor hub is predicted inside the no-go "
+            "volume behind the deck's plane and below the eave"
+        ),
+    )
+    geofence_depth_m: float = Field(
+        0.0,
+        ge=-0.5,
+        le=1.0,
+        description="the no-go volume starts this far behind the deck's top face along z_R (m)",
+    )
+    geofence_margin_m: float = Field(
+        0.5,
+        ge=0.0,
+        le=10.0,
+        description=(
+            "the no-go volume reaches this far beyond the deck's outline on every side (m); "
+            "about one arm (0.52 m) of the octocopter: a hub that far out is over the deck"
+        ),
+    )
+    approach_slip_limit_m: float | None = Field(
+        None,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "during the approach, a drift of the estimated tip in the roof plane above this since "
+            "it came within approach_slip_range_m of the deck is a slip (m); null (the default): "
+            "off, because set1 (ArduPilot's defaults) at 15 deg in the ideal world slides its "
+            "resting tip more than 6 cm there before its switch closes and would change a "
+            "nominal flight; 0.03 (the nail band) is the value to fly with steep/set2"
+        ),
+    )
+    approach_slip_range_m: float = Field(
+        0.01,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "the approach slip check applies with the estimated tip this close to the deck "
+            "(m): 1 cm, a little more than the tip's 7 mm travel, so it watches a tip touching "
+            "or about to; further out a sideways move is tracking, the gust check's"
+        ),
+    )
+    path_backoff_m: float = Field(
+        0.3,
+        gt=0.0,
+        le=5.0,
+        description=(
+            "a re-planned path that would bring a rotor disc closer to the deck or into the "
+            "no-go volume first backs off this far along the roof normal (m)"
+        ),
+    )
+    path_clearance_floor_m: float = Field(
+        0.08,
+        ge=0.0,
+        le=5.0,
+        description=(
+            "a re-planned path may bring a rotor disc no closer to the deck than this, or than "
+            "it starts if it starts closer (m); 8 cm: below the 9.8 cm that set1's abort from a "
+            "slip at 15 deg passes in the ideal world (kept identical), above the 6.4 cm a "
+            "45 deg nail leaves (config.reach), so a retract from a press never heads back in"
+        ),
+    )
+    pilot_override: bool = Field(
+        True,
+        description=(
+            "a flight mode the executive did not command (a pilot on the radio) opens the "
+            "relay, disables nailing and stops every setpoint and mode command"
+        ),
+    )
+    pilot_timeout_s: float = Field(
+        120.0,
+        gt=0.0,
+        le=3600.0,
+        description=(
+            "after a pilot override the run ends when landed and disarmed, or after this (s): "
+            "two minutes, longer than a pilot needs to land from the roof"
+        ),
+    )
     use_takeoff_command: bool = Field(
         True, description="send the autopilot's take-off command before streaming setpoints"
     )

@@ -16,6 +16,7 @@ import numpy as np
 
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.paths import path_from_state
+from aeroroof.executive.safe_paths import PathGuard, constrained_path
 from aeroroof.executive.states import MissionState, Reason
 from aeroroof.guidance.plan import MissionPlan
 from aeroroof.guidance.segments import Segment, SegmentKind
@@ -106,6 +107,7 @@ class PlanCursor:
         self.settle_since: float | None = None
         self.land_end_t: float | None = None
         self.last_sp: Setpoint | None = None
+        self.guard: PathGuard | None = None
 
     def setpoint(self, seg: Segment, t: float) -> Setpoint:
         """``seg`` at time ``t`` (clamped to the segment) with the plan's yaw."""
@@ -162,17 +164,24 @@ class PlanCursor:
             The path's first setpoint.
         """
         m = self.machine
-        self.local = path_from_state(
-            kind,
-            m.t,
-            st.p_G,
-            st.v_G,
-            target_G,
-            self.v_max,
-            self.a_max,
-            self.t_min,
-            m.nail,
-        )
+        if self.guard is None:
+            self.local = path_from_state(
+                kind, m.t, st.p_G, st.v_G, target_G, self.v_max, self.a_max, self.t_min, m.nail
+            )
+        else:
+            self.local, why = constrained_path(
+                kind,
+                m.t,
+                st.p_G,
+                st.v_G,
+                st.euler,
+                target_G,
+                (self.v_max, self.a_max, self.t_min),
+                self.guard,
+                m.nail,
+            )
+            if why:
+                detail = f"{detail}; {why}" if detail else why
         self.next = nxt
         m.transition(state, reason, detail)
         return self.setpoint(self.local, m.t)

@@ -43,14 +43,18 @@ from aeroroof.executive.aborts import AbortHandler
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
 from aeroroof.executive.ground import GroundSteps
+from aeroroof.executive.guards import BelievedDeck
 from aeroroof.executive.interlock import Interlock
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
+from aeroroof.executive.override import ModeRecorder
 from aeroroof.executive.paths import index_plan
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
+from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
+    ABORT_STATES,
     FLYING_STATES,
     NAILING_STATES,
     TERMINAL_STATES,
@@ -113,7 +117,8 @@ class NailingExecutive:
         roof_n_G = np.asarray(plan.T_R2G.R[:, 2], float)
         self._machine = MissionMachine()
         self._cursor = PlanCursor(plan, self._machine)
-        self._ground = GroundSteps(plan, self.config, autopilot, self._machine)
+        self._modes = ModeRecorder(autopilot)
+        self._ground = GroundSteps(plan, self.config, self._modes, self._machine)
         self._ledger = NailLedger(self.index.nails)
         self._nailing = NailSteps(
             self.index,
@@ -125,16 +130,22 @@ class NailingExecutive:
             self._machine,
             self._cursor,
             self._ledger,
+            plan.T_R2G,
         )
         self._aborts = AbortHandler(
             self.index,
             self.config,
             roof_n_G,
-            autopilot,
+            self._modes,
             self._machine,
             self._cursor,
             self._ledger,
         )
+        c = self.config
+        if c.prop_clearance_margin_m is not None or c.geofence:
+            deck = BelievedDeck.from_plan(plan)
+            self._aborts.deck = deck
+            self._cursor.guard = PathGuard(deck, c)
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
@@ -187,6 +198,13 @@ class NailingExecutive:
         self._ledger.collect_reports(self.nailer)
         if st.crashed:
             return self._crashed(t, st, switch)
+        if m.state is S.PILOT:
+            return self._pilot(t, st, switch)
+        if self.config.pilot_override and m.state in FLYING_STATES:
+            aborts = self._aborts
+            land_expected = aborts.land_by_mode or aborts.hold_purpose is HoldPurpose.ESTIMATE
+            if self._modes.overridden(st.mode, land_expected and m.state in ABORT_STATES):
+                return self._take_over(t, st, switch)
         if m.state in FLYING_STATES:
             self._aborts.check(t, st, switch)
         sp = self._step(t, st, switch)
@@ -223,6 +241,32 @@ class NailingExecutive:
         self._recorder.add(t, self._cursor.tau, m.state, m.nail, None, st, False, switch, inhibit)
         return m.state
 
+    def _take_over(self, t: float, st: VehicleState, switch: bool) -> MissionState:
+        """Give way to a mode the executive did not command: relay open, no commands."""
+        m = self._machine
+        m.note_abort(Reason.PILOT_OVERRIDE)
+        m.nailing_enabled = False
+        self.nailer.set_relay(False)
+        self._cursor.drop_local()
+        detail = f"mode {st.mode.value} not commanded; setpoints and mode commands stop"
+        m.transition(S.PILOT, Reason.PILOT_OVERRIDE, detail)
+        return self._pilot(t, st, switch)
+
+    def _pilot(self, t: float, st: VehicleState, switch: bool) -> MissionState:
+        """PILOT: relay open, no commands; end once landed and disarmed or out of time."""
+        m = self._machine
+        self.nailer.set_relay(False)
+        assert m.t_enter is not None
+        if st.landed and not st.armed:
+            m.transition(S.OVERRIDDEN, Reason.PILOT_DONE, "landed and disarmed")
+        elif t - m.t_enter >= self.config.pilot_timeout_s:
+            detail = f"the pilot's {self.config.pilot_timeout_s} s ran out"
+            m.transition(S.OVERRIDDEN, Reason.PILOT_DONE, detail)
+        self._last_st = st
+        inhibit = self.interlock.last.inhibit.value
+        self._recorder.add(t, self._cursor.tau, m.state, m.nail, None, st, False, switch, inhibit)
+        return m.state
+
     def result(self) -> ExecutiveResult:
         """Return the run so far as an :class:`ExecutiveResult`."""
         m = self._machine
@@ -233,6 +277,8 @@ class NailingExecutive:
             exit_reason = ExitReason.ABORTED_LANDED
         elif m.state is S.CRASHED:
             exit_reason = ExitReason.CRASHED
+        elif m.state is S.OVERRIDDEN:
+            exit_reason = ExitReason.PILOT_OVERRIDE
         elif m.state is S.FAILED and m.failure_exit is not None:
             exit_reason = m.failure_exit
         else:

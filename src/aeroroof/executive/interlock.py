@@ -98,6 +98,10 @@ class InterlockInputs:
         Position estimate valid.
     in_window : bool
         Plan time inside ``nail``'s window ``[t_open, t_close]``.
+    window_deadline_t : float
+        Autopilot clock (s) after which the window is closed whatever ``in_window`` says: the
+        deadline fixed when the window opened (nominal length plus an explicit grace); +inf
+        when none was fixed.
     nail_fired : bool
         The nail is known to have fired by other means (the nailer reported it).
     nailing_enabled : bool
@@ -112,6 +116,7 @@ class InterlockInputs:
     estimate_healthy: bool
     in_window: bool
     nail_fired: bool = False
+    window_deadline_t: float = float("inf")
     nailing_enabled: bool = True
 
 
@@ -171,7 +176,8 @@ def _inhibit(limits: InterlockLimits, memory: InterlockMemory, u: InterlockInput
         return RelayInhibit.NOT_NAILING_STATE
     if u.nail is None:
         return RelayInhibit.NO_NAIL
-    if not u.in_window:
+    # Written so that a NaN deadline inhibits.
+    if not u.in_window or not u.t <= u.window_deadline_t:
         return RelayInhibit.OUTSIDE_WINDOW
     if u.nail_fired or u.nail in memory.fired:
         return RelayInhibit.ALREADY_FIRED

@@ -25,6 +25,11 @@ class Attempt:
     tip0_G: np.ndarray | None = None
     pressed: bool = False
     grace_start: float | None = None
+    near_tip0_G: np.ndarray | None = None
+    """Estimated tip (G, m) when it last came within ``approach_slip_range_m`` of the deck."""
+    window_deadline_t: float | None = None
+    """Autopilot clock after which the relay may not close for this approach (s), fixed when
+    its window opens: the window's nominal length plus ``window_grace_s``."""
 
 
 class NailLedger:

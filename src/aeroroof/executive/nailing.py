@@ -19,6 +19,7 @@ from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import in_plane, tip_estimate_G
 from aeroroof.executive.paths import PlanIndex
 from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
+from aeroroof.geometry.transforms import Transform
 from aeroroof.guidance.segments import Segment, SegmentKind
 from aeroroof.interfaces import Setpoint, VehicleState
 
@@ -46,6 +47,8 @@ class NailSteps:
         Unit roof normal z_R in G; tip slip is measured in the roof plane.
     machine, cursor, ledger
         The executive's mission state, setpoint source and nail bookkeeping.
+    T_R2G
+        The believed roof pose (the approach slip check's safety point is in R).
     """
 
     def __init__(
@@ -59,7 +62,9 @@ class NailSteps:
         machine: MissionMachine,
         cursor: PlanCursor,
         ledger: NailLedger,
+        T_R2G: Transform,
     ) -> None:
+        self.T_R2G = T_R2G
         self.index = index
         self.config = config
         self.hold_s = hold_s
@@ -101,6 +106,9 @@ class NailSteps:
             attempt.tip0_G = tip_estimate_G(st, self.p_tip_V)
             self.machine.transition(S.CONTACT, Reason.SWITCH_PRESSED, f"plan time {tau:.3f} s")
             return self._contact(t, st, switch, seg, tau)
+        slip = self._approach_slip(st, w.p_nail_G)
+        if slip is not None:
+            return self._failed_attempt(st, Reason.APPROACH_SLIP, slip, self.config.on_slip)
         if tau >= seg.t_end:
             if attempt.pressed:
                 reason, detail = Reason.PRESS_TOO_SHORT, f"press under {self.hold_s:.3f} s"
@@ -111,6 +119,38 @@ class NailSteps:
                 )
             return self._failed_attempt(st, reason, detail, self.config.on_no_contact)
         return self.cursor.plan_setpoint(seg, tau)
+
+    def _approach_slip(self, st: VehicleState, p_nail_G: np.ndarray) -> str | None:
+        """Describe an approach slip, if any (None otherwise).
+
+        Near the deck in the approach: the estimated tip's drift in the roof plane since it
+        came within ``approach_slip_range_m`` of the deck, if beyond ``approach_slip_limit_m``.
+
+        The approach flies the tip along the roof normal onto the nail point, so near the deck
+        a move in the roof plane is the tip sliding on the shingle before the switch closes
+        (or the vehicle pushed sideways): the slip check of CONTACT, started earlier. Measured
+        from where the tip came near, not from the planned line, so the tip's offset from the
+        line that the tool geometry and the contact attitude leave does not count.
+        """
+        c = self.config
+        if c.approach_slip_limit_m is None:
+            return None
+        tip = tip_estimate_G(st, self.p_tip_V)
+        depth = float((tip - p_nail_G) @ self.roof_n_G)  # along z_R: 0 on the deck, < 0 off it
+        attempt = self.ledger.attempt
+        if depth < -c.approach_slip_range_m:
+            attempt.near_tip0_G = None
+            return None
+        if attempt.near_tip0_G is None:
+            attempt.near_tip0_G = tip
+            return None
+        slip = float(np.linalg.norm(in_plane(tip - attempt.near_tip0_G, self.roof_n_G)))
+        if slip <= c.approach_slip_limit_m:
+            return None
+        return (
+            f"tip drift {slip:.4f} m in the roof plane > {c.approach_slip_limit_m} m, "
+            f"{-depth:.3f} m off the deck"
+        )
 
     def _contact(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
@@ -199,6 +239,15 @@ class NailSteps:
         w = self.index.windows.get(nail) if nail is not None else None
         tau = self.cursor.tau
         in_window = w is not None and m.state in NAILING_STATES and w.t_open <= tau <= w.t_close
+        attempt = book.attempt
+        if in_window and w is not None and attempt.window_deadline_t is None:
+            # Fixed on the autopilot clock at the window's opening; the plan clock may stop.
+            t_opened = t - (tau - w.t_open)
+            attempt.window_deadline_t = (
+                t_opened + (w.t_close - w.t_open) + self.config.window_grace_s
+            )
+        deadline = attempt.window_deadline_t if attempt.window_deadline_t is not None else np.inf
+        was_closed = self.pressing(nail)
         relay = self.interlock.update(
             InterlockInputs(
                 t=t,
@@ -213,8 +262,12 @@ class NailSteps:
                 nail_fired=nail in book.blocked
                 or (nail in book.reported and not self.pressing(nail)),
                 nailing_enabled=m.nailing_enabled,
+                window_deadline_t=float(deadline),
             )
         )
+        if was_closed and not relay and in_window and t > deadline:
+            detail = f"relay opened at the window's deadline {deadline:.3f} s (autopilot clock)"
+            m.transition(m.state, Reason.WINDOW_DEADLINE, detail)
         if relay:
             book.armed_nail = nail
         d = self.interlock.last

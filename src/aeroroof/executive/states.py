@@ -57,13 +57,24 @@ class MissionState(str, Enum):
     ABORTED = "aborted"
     FAILED = "failed"
     CRASHED = "crashed"
+    PILOT = "pilot"
+    """A pilot (or the autopilot itself) took over with a mode the executive did not command:
+    relay open, nailing disabled, no setpoints or mode commands until landed and disarmed."""
+    OVERRIDDEN = "overridden"
+    """Terminal after PILOT: landed and disarmed, or the pilot's time ran out."""
 
 
 NAILING_STATES = frozenset({MissionState.APPROACH, MissionState.CONTACT})
 """The only states in which the interlock may close the relay."""
 
 TERMINAL_STATES = frozenset(
-    {MissionState.DONE, MissionState.ABORTED, MissionState.FAILED, MissionState.CRASHED}
+    {
+        MissionState.DONE,
+        MissionState.ABORTED,
+        MissionState.FAILED,
+        MissionState.CRASHED,
+        MissionState.OVERRIDDEN,
+    }
 )
 """States the executive never leaves."""
 
@@ -125,6 +136,18 @@ class Reason(str, Enum):
     LAND_TIMEOUT = "land_timeout"
     LANDED_DISARMED = "landed_disarmed"
     CRASHED = "crashed"
+    PROP_CLEARANCE = "prop_clearance"
+    """A rotor disc's predicted clearance to the believed deck is below the margin."""
+    GEOFENCE = "geofence"
+    """The vehicle or a rotor hub is predicted inside the no-go volume behind the deck."""
+    APPROACH_SLIP = "approach_slip"
+    """Near the deck in the approach, the estimated tip left the line to the nail point."""
+    PILOT_OVERRIDE = "pilot_override"
+    """The autopilot reports a mode the executive did not command."""
+    WINDOW_DEADLINE = "window_deadline"
+    """The window's deadline on the autopilot clock passed with the press under way."""
+    PILOT_DONE = "pilot_done"
+    """After an override: landed and disarmed, or the pilot's time ran out."""
 
 
 class ExitReason(str, Enum):
@@ -145,6 +168,9 @@ class ExitReason(str, Enum):
     """The autopilot reported a crash (a propeller or arm touched something) and stopped the
     motors; the run ended there."""
     """``run(max_time_s)`` ran out before a terminal state (the vehicle may still fly)."""
+    PILOT_OVERRIDE = "pilot_override"
+    """A pilot took over (a mode the executive did not command); the executive stopped
+    commanding and ended when the vehicle was landed and disarmed or the pilot's time ran out."""
 
 
 class FireSource(str, Enum):

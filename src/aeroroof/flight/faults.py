@@ -25,6 +25,11 @@ class FaultKind(StrEnum):
     """A gust of ``v_G`` (m/s, G, NED) from ``t_s`` for ``duration_s``."""
     LOW_BATTERY = "low_battery"
     """The charge is set to ``value`` (0..1) at ``t_s``."""
+    # --- exec --- (pilot override; injected by aeroroof.flight.simulated)
+    PILOT_MODE_CHANGE = "pilot_mode_change"
+    """At ``t_s`` a pilot on the radio switches the autopilot to ``mode`` (a
+    :class:`~aeroroof.interfaces.FlightMode` value: LOITER, BRAKE, LAND, RTL); with
+    ``duration_s`` > 0 the pilot then switches to LAND that much later (and lands)."""
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,8 @@ class Fault:
         Gust wind velocity in G, NED (m/s), for ``gust``.
     value : float
         Battery charge (0..1) for ``low_battery``.
+    mode : str
+        The flight mode the pilot selects for ``pilot_mode_change`` ("" otherwise).
     """
 
     kind: FaultKind
@@ -51,6 +58,7 @@ class Fault:
     duration_s: float = 0.0
     v_G: tuple[float, float, float] = (0.0, 0.0, 0.0)
     value: float = 0.0
+    mode: str = ""
 
     def __post_init__(self) -> None:
         """Convert ``kind`` to a :class:`FaultKind`; ConfigError naming the allowed kinds."""

@@ -72,6 +72,7 @@ class _RecordingAutopilot:
             key=lambda f: f.t_s,
             reverse=True,
         )
+        self._pilot = sorted(_pilot_switches(faults), reverse=True)
         self.rows: list[tuple[float, ...]] = []
         self.times: list[float] = []
         self._record()
@@ -104,6 +105,9 @@ class _RecordingAutopilot:
     def wait_until(self, t_s: float) -> None:
         while self._pending and self._pending[-1].t_s <= t_s:
             self._world.faults.set_battery_fraction(self._pending.pop().value)
+        while self._pilot and self._pilot[-1][0] <= t_s:
+            # As from the radio: the autopilot takes the mode, nobody asked the executive.
+            self._inner.set_mode(self._pilot.pop()[1])
         self._inner.wait_until(t_s)
         self._record()
         if self._progress is not None:
@@ -126,6 +130,31 @@ class _RecordingAutopilot:
 
     def send_setpoint(self, sp: Setpoint) -> None:
         self._inner.send_setpoint(sp)
+
+
+PILOT_MODES = (FlightMode.LOITER, FlightMode.BRAKE, FlightMode.LAND, FlightMode.RTL)
+"""Modes a simulated pilot may select: those the in-process autopilot flies by itself (it
+has no stick input, so STABILIZE cannot be flown)."""
+
+
+def _pilot_switches(faults: Sequence[Fault]) -> list[tuple[float, FlightMode]]:
+    """(sim time (s), mode) of every radio mode switch the pilot faults make."""
+    out: list[tuple[float, FlightMode]] = []
+    for f in faults:
+        if f.kind is not FaultKind.PILOT_MODE_CHANGE:
+            continue
+        try:
+            mode = FlightMode(f.mode)
+        except ValueError:
+            mode = None
+        if mode not in PILOT_MODES:
+            allowed = ", ".join(m.value for m in PILOT_MODES)
+            raise ConfigError(f"pilot_mode_change mode: got {f.mode!r}: expected one of {allowed}")
+        assert mode is not None
+        out.append((f.t_s, mode))
+        if f.duration_s > 0.0:
+            out.append((f.t_s + f.duration_s, FlightMode.LAND))
+    return out
 
 
 def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.ndarray) -> None:
