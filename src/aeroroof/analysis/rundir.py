@@ -205,6 +205,10 @@ def read_events_jsonl(path: Path) -> list[dict[str, Any]]:
 # --------------------------------------------------------------------------- nails
 
 
+FIRE_CONFIRMED_COLUMN = "fire_confirmed"
+"""nails.csv's last column when the run's nailer reports fires (issue 12)."""
+
+
 def _cell(name: str, v: Any) -> str:
     if v is None:
         return ""
@@ -215,15 +219,25 @@ def _cell(name: str, v: Any) -> str:
     return repr(float(v))
 
 
-def write_nails_csv(results: Sequence[NailResult], path: Path) -> Path:
-    """Write nails.csv: columns :data:`NAILS_COLUMNS` then ``air_shot``, a row per planned nail."""
+def write_nails_csv(
+    results: Sequence[NailResult], path: Path, fire_confirmed: Mapping[int, bool] | None = None
+) -> Path:
+    """Write nails.csv: columns :data:`NAILS_COLUMNS` then ``air_shot``, a row per planned nail.
+
+    With ``fire_confirmed`` (nail -> the vehicle's report confirmed the fire) a last column
+    ``fire_confirmed`` follows: true/false, empty for a nail not in it.
+    """
     cols = NAILS_COLUMNS + NAILS_EXTRA_COLUMNS
     with Path(path).open("w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
-        w.writerow(cols)
+        w.writerow(cols if fire_confirmed is None else (*cols, FIRE_CONFIRMED_COLUMN))
         for r in results:
             row = r.as_row()
-            w.writerow([_cell(c, row[c]) for c in cols])
+            cells = [_cell(c, row[c]) for c in cols]
+            if fire_confirmed is not None:
+                ok = fire_confirmed.get(r.nail)
+                cells.append("" if ok is None else (_TRUE if ok else _FALSE))
+            w.writerow(cells)
     return Path(path)
 
 

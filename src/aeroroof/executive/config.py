@@ -240,6 +240,17 @@ class ExecutiveConfig(Frozen):
             "45 deg nail leaves (config.reach), so a retract from a press never heads back in"
         ),
     )
+    fire_confirm_timeout_s: float = Field(
+        0.5,
+        gt=0.0,
+        le=10.0,
+        description=(
+            "with a nailer that reports fires, a fire the interlock counted is confirmed when "
+            "the report for its nail has come or comes within this (s), else unconfirmed "
+            "(logged); 0.5 s: the vehicle script reports on change and at 5 Hz (0.2 s) over a "
+            "link of a few tens of ms"
+        ),
+    )
     pilot_override: bool = Field(
         True,
         description=(

@@ -141,6 +141,10 @@ class NailingExecutive:
             self._cursor,
             self._ledger,
         )
+        # SimNailer reports fires; a remote nailer says so (the MAVLink nailer's attribute).
+        self._nailing.reports_fires = bool(
+            getattr(nailer, "reports_fires", type(nailer).__name__ == "SimNailer")
+        )
         c = self.config
         if c.prop_clearance_margin_m is not None or c.geofence:
             deck = BelievedDeck.from_plan(plan)
@@ -196,6 +200,10 @@ class NailingExecutive:
             self._t_first = t
             m.t_enter = t
         self._ledger.collect_reports(self.nailer)
+        for nail in self._ledger.unconfirmed_now(t):
+            timeout = self.config.fire_confirm_timeout_s
+            detail = f"no fire report for nail {nail} {timeout} s after the count"
+            m.transition(m.state, Reason.FIRE_UNCONFIRMED, detail)
         if st.crashed:
             return self._crashed(t, st, switch)
         if m.state is S.PILOT:
@@ -299,6 +307,7 @@ class NailingExecutive:
             t_end=m.t,
             landed=bool(st.landed) if st is not None else True,
             armed=bool(st.armed) if st is not None else False,
+            fire_confirmed=dict(self._ledger.confirmed),
             _columns=self._recorder.columns(),
         )
 

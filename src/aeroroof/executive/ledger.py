@@ -70,6 +70,8 @@ class NailLedger:
         self.skipped: list[int] = []
         self.blocked: set[int] = set()
         self.reported: set[int] = set()
+        self.confirmed: dict[int, bool] = {}
+        self._pending: dict[int, float] = {}
         self.armed_nail: int | None = None
         self.attempt = Attempt()
 
@@ -99,6 +101,26 @@ class NailLedger:
         """
         p = np.array(p_G, float)
         self.fires.append(NailFire(nail, t, press_s, self.attempts.get(nail, 0), source, p))
+
+    def await_confirmation(self, nail: int, t_give_up: float) -> None:
+        """Let a counted fire of ``nail`` wait for the nailer's report until ``t_give_up`` (s)."""
+        if nail in self.reported:
+            self.confirmed[nail] = True
+        else:
+            self._pending[nail] = t_give_up
+
+    def unconfirmed_now(self, t: float) -> list[int]:
+        """Settle the waiting fires at clock ``t`` (s); returns the nails that just timed out."""
+        late: list[int] = []
+        for nail, t_give_up in list(self._pending.items()):
+            if nail in self.reported:
+                self.confirmed[nail] = True
+                del self._pending[nail]
+            elif t > t_give_up:
+                self.confirmed[nail] = False
+                del self._pending[nail]
+                late.append(nail)
+        return late
 
     def fired_or_given_up(self) -> set[int]:
         """Nails that are done: fired or skipped."""

@@ -65,6 +65,7 @@ class NailSteps:
         T_R2G: Transform,
     ) -> None:
         self.T_R2G = T_R2G
+        self.reports_fires = False
         self.index = index
         self.config = config
         self.hold_s = hold_s
@@ -211,6 +212,7 @@ class NailSteps:
         i = self.machine.nail
         assert i is not None
         self.ledger.blocked.add(i)
+        self.ledger.confirmed[i] = True  # the report is the confirmation
         self.ledger.record_fire(
             i, self.machine.t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT, st.p_G
         )
@@ -273,6 +275,8 @@ class NailSteps:
         d = self.interlock.last
         if d.fired_nail is not None:
             book.record_fire(d.fired_nail, t, d.press_held_s, FireSource.INTERLOCK_COUNT, st.p_G)
+            if self.reports_fires:
+                book.await_confirmation(d.fired_nail, t + self.config.fire_confirm_timeout_s)
             if m.state in NAILING_STATES:
                 detail = f"press {d.press_held_s:.3f} s >= {self.hold_s:.3f} s"
                 m.transition(S.FIRED, Reason.NAIL_FIRED, detail)

@@ -291,6 +291,9 @@ class ExecutiveResult:
     landed: bool
     armed: bool
     _columns: dict[str, np.ndarray] = field(repr=False, default_factory=dict)
+    fire_confirmed: dict[int, bool] = field(default_factory=dict)
+    """Nail -> whether the nailer's report confirmed its fire (only with a nailer that
+    reports fires; a nail still waiting at the end is absent)."""
 
     @property
     def nails_fired(self) -> tuple[int, ...]:

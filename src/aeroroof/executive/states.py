@@ -146,6 +146,8 @@ class Reason(str, Enum):
     """The autopilot reports a mode the executive did not command."""
     WINDOW_DEADLINE = "window_deadline"
     """The window's deadline on the autopilot clock passed with the press under way."""
+    FIRE_UNCONFIRMED = "fire_unconfirmed"
+    """The interlock counted a fire and the nailer, which reports fires, sent no report in time."""
     PILOT_DONE = "pilot_done"
     """After an override: landed and disarmed, or the pilot's time ran out."""
 

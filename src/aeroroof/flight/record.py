@@ -274,6 +274,7 @@ class RunSummary(TypedDict):
     truth: dict[str, Any] | None
     crash: CrashDict | None
     air_shots: int
+    fires_unconfirmed: int
     safety_violations: int
     backend: str
     e_h_mean: float
@@ -357,6 +358,7 @@ def summary_of(run: RunRecord) -> RunSummary:
         "truth": None if sim is None else sim.truth,
         "crash": None if sim is None or sim.crash is None else sim.crash.as_dict(),
         "air_shots": air_shots,
+        "fires_unconfirmed": sum(1 for ok in res.fire_confirmed.values() if not ok),
         "safety_violations": safety_violations(run),
         "backend": run.backend,
         **summarize_errors(run.nails),  # type: ignore[typeddict-item]
@@ -395,7 +397,7 @@ def write_run(run: RunRecord, out: Path, plots: bool = True) -> dict[RunFile, Pa
     link_events = () if run.link is None else run.link.events
     crash = None if run.sim is None else run.sim.crash
     write_events_jsonl(run_events(run.result, link_events, crash), paths[RunFile.EVENTS])
-    write_nails_csv(run.nails, paths[RunFile.NAILS])
+    write_nails_csv(run.nails, paths[RunFile.NAILS], run.result.fire_confirmed)
     summary = json.dumps(json_ready(summary_of(run)), indent=2) + "\n"
     paths[RunFile.SUMMARY].write_text(summary)
     mission = yaml.safe_dump(run.mission.model_dump(mode="json"), sort_keys=False)
