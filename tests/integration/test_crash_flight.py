@@ -130,8 +130,12 @@ def test_a_disc_touching_anything_ends_the_run_crashed(when, obstacle, place) ->
 
 def test_issue_flight_set1_30deg_seed0_now_crashes() -> None:
     """The flight issue 10 names: set1 at 30 deg, seed 0; before, aborted_landed with a -24 cm
-    propeller clearance. With collisions on, a disc meets the deck and the run ends there."""
-    run = simulate_mission(_crash_mission(30.0), seed=0, gains="set1")
+    propeller clearance. With collisions on, a disc meets the deck and the run ends there.
+
+    Flown with issue 12's strike-preventing monitors off (they prevent this strike: see
+    :func:`test_issue_flight_set1_30deg_seed0_prevented_by_the_monitors`)."""
+    off = ExecutiveConfig(prop_clearance_margin_m=None, geofence=False)
+    run = simulate_mission(_crash_mission(30.0), seed=0, gains="set1", exec_config=off)
     s = summary_of(run)
     assert s["exit_reason"] == "crashed" and s["final_state"] == "crashed"
     crash = s["crash"]
@@ -146,3 +150,14 @@ def test_issue_flight_set1_30deg_seed0_now_crashes() -> None:
     kinds = [e["kind"] for e in rows]
     assert "crash" in kinds and kinds[-1] == "transition"
     assert rows[-1]["to_state"] == "crashed"
+
+
+def test_issue_flight_set1_30deg_seed0_prevented_by_the_monitors() -> None:
+    """The same flight with the default monitors (issue 12): no disc meets the deck, the
+    vehicle lands, and the abort says it was a predicted strike or geofence entry."""
+    run = simulate_mission(_crash_mission(30.0), seed=0, gains="set1")
+    s = summary_of(run)
+    assert s["crash"] is None and s["exit_reason"] != "crashed"
+    assert float(np.min(run.telemetry["prop_clearance"])) > 0.0
+    reasons = {tr.reason.value for tr in run.result.transitions}
+    assert reasons & {"prop_clearance", "geofence"}
