@@ -74,7 +74,9 @@ def test_air_shot_in_the_run_directory_and_its_report(run, tmp_path: Path) -> No
     out = tmp_path / "run"
     write_run(run, out, plots=False)
     header, row1 = (out / "nails.csv").read_text().splitlines()[:2]
-    assert header.split(",")[-1] == "air_shot" and row1.split(",")[-1] == "true"
+    # air_shot, then issue 12's fire_confirmed (the simulated nailer reports fires)
+    cols, cells = header.split(","), row1.split(",")
+    assert cols[-2:] == ["air_shot", "fire_confirmed"] and cells[cols.index("air_shot")] == "true"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["air_shots"] == 1 and summary["safety_violations"] == 1
     back = read_run_dir(out)
