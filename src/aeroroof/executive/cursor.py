@@ -88,6 +88,9 @@ class PlanCursor:
         Clock at which the landing segment's descent ended, waiting for touchdown (s).
     last_sp : Setpoint | None
         Setpoint sent on the last tick that sent one.
+    guard : PathGuard | None
+        With it every re-planned path is checked against the believed deck and backs off
+        along the roof normal first when it would close on it (set by the executive).
     """
 
     def __init__(self, plan: MissionPlan, machine: MissionMachine) -> None:

@@ -32,7 +32,15 @@ low battery            nailing disabled; ABORT_RETRACT if near the roof; ABORT_R
 gust (tracking error   relay opens; ABORT_RETRACT (or stop), ABORT_HOLD until calm for
 beyond limits)         ``calm_s``, then continue with the first unfinished nail; if not calm
                        within ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN
+predicted strike or    relay opens, nailing disabled; setpoint stepped ``path_backoff_m``
+geofence entry         away from the roof; ABORT_HOLD, ABORT_RETURN, ABORT_LAND
+pilot override (a      relay opens, nailing disabled, no setpoints or mode commands; PILOT
+mode not commanded)    until landed and disarmed (or ``pilot_timeout_s``), OVERRIDDEN
 =====================  ===================================================================
+
+Every re-planned path is checked against the believed deck
+(:mod:`aeroroof.executive.safe_paths`); the interlock's window is a deadline on the autopilot
+clock (``window_grace_s``); counted fires are confirmed by the nailer's reports.
 """
 
 from __future__ import annotations
