@@ -134,7 +134,9 @@ def test_issue_flight_set1_30deg_seed0_now_crashes() -> None:
 
     Flown with issue 12's strike-preventing monitors off (they prevent this strike: see
     :func:`test_issue_flight_set1_30deg_seed0_prevented_by_the_monitors`)."""
-    off = ExecutiveConfig(prop_clearance_margin_m=None, geofence=False)
+    off = ExecutiveConfig(
+        prop_clearance_margin_m=None, geofence=False, approach_slip_limit_m=None
+    )
     run = simulate_mission(_crash_mission(30.0), seed=0, gains="set1", exec_config=off)
     s = summary_of(run)
     assert s["exit_reason"] == "crashed" and s["final_state"] == "crashed"
@@ -154,10 +156,11 @@ def test_issue_flight_set1_30deg_seed0_now_crashes() -> None:
 
 def test_issue_flight_set1_30deg_seed0_prevented_by_the_monitors() -> None:
     """The same flight with the default monitors (issue 12): no disc meets the deck, the
-    vehicle lands, and the abort says it was a predicted strike or geofence entry."""
+    vehicle lands, and the abort says it was a predicted strike, a geofence entry or the tip
+    sliding on the deck in the approach (set1 slides before its switch closes here)."""
     run = simulate_mission(_crash_mission(30.0), seed=0, gains="set1")
     s = summary_of(run)
     assert s["crash"] is None and s["exit_reason"] != "crashed"
     assert float(np.min(run.telemetry["prop_clearance"])) > 0.0
     reasons = {tr.reason.value for tr in run.result.transitions}
-    assert reasons & {"prop_clearance", "geofence"}
+    assert reasons & {"prop_clearance", "geofence", "approach_slip"}

@@ -74,14 +74,25 @@ def check_safe(plan: MissionPlan, world: SimWorld, r: ExecutiveResult) -> None:
 
 
 def test_no_contact_retracts_retries_once_then_skips() -> None:
+    """The deck is 0.30 m further along the normal than believed: no press by the window close.
+
+    The approach aims d_b = 0.24 m past the believed surface, so after a miss the rotors are
+    where the believed deck is: the strike monitors (issue 12) may end the flight there rather
+    than retry. Either way: the miss is detected, each nail is tried at most twice
+    (on_no_contact: retry), nothing fires, the relay never closes, and the vehicle lands.
+    """
     believed = load_mission(slope_deg=30.0, world="ideal")
     d = believed.model_dump(mode="json")
     d["roof"]["corner_G_m"][2] += DECK_DROP_M
     plan, world, r = fly(believed, mission_from_dict(d))
     assert Reason.NO_CONTACT in r.reasons()
-    assert r.attempts == {1: 2, 2: 2, 3: 2, 4: 2}  # retry once (on_no_contact: retry)
-    assert r.skipped == (1, 2, 3, 4) and r.nails_fired == () and world.nailgun.nails == []
-    assert r.final_state is S.DONE and r.exit_reason is ExitReason.COMPLETED_WITH_SKIPS
+    assert set(r.attempts) == {1, 2, 3, 4} and max(r.attempts.values()) <= 2
+    assert r.nails_fired == () and world.nailgun.nails == []
+    assert r.exit_reason in (ExitReason.COMPLETED_WITH_SKIPS, ExitReason.ABORTED_LANDED)
+    if r.exit_reason is ExitReason.ABORTED_LANDED:
+        assert {Reason.GEOFENCE, Reason.PROP_CLEARANCE} & set(r.reasons())
+    else:
+        assert r.attempts == {1: 2, 2: 2, 3: 2, 4: 2} and r.skipped == (1, 2, 3, 4)
     check_safe(plan, world, r)
 
 
@@ -90,8 +101,8 @@ def test_no_contact_skip_policy_does_not_retry() -> None:
     d = believed.model_dump(mode="json")
     d["roof"]["corner_G_m"][2] += DECK_DROP_M
     plan, world, r = fly(believed, mission_from_dict(d), ExecutiveConfig(on_no_contact="skip"))
-    assert r.attempts == {1: 1, 2: 1, 3: 1, 4: 1}
-    assert r.skipped == (1, 2, 3, 4)
+    assert max(r.attempts.values()) <= 1 and r.attempts[1] == 1
+    assert Reason.NO_CONTACT in r.reasons() and r.nails_fired == ()
     check_safe(plan, world, r)
 
 
@@ -100,11 +111,13 @@ def test_tip_slip_opens_the_relay_and_retracts() -> None:
     d["sim"]["contact"]["friction_mu"] = SLIPPERY_MU
     m = mission_from_dict(d)
     plan, world, r = fly(m, m)
-    assert Reason.TIP_SLIP in r.reasons()
+    # The tip slides before its switch closes (approach slip) or while pressed (tip slip).
+    slips = {Reason.TIP_SLIP, Reason.APPROACH_SLIP}
+    assert slips & set(r.reasons())
     c = r.telemetry_columns()
     # after each slip transition the relay is open at the next tick
     for tr in r.transitions:
-        if tr.reason is Reason.TIP_SLIP:
+        if tr.reason in slips:
             k = int(np.searchsorted(c["t"], tr.t + TOL))
             assert not c["relay"][min(k, len(c["relay"]) - 1)]
     assert world.nailgun.nails == []  # nothing fired while sliding

@@ -199,15 +199,15 @@ class ExecutiveConfig(Frozen):
         ),
     )
     approach_slip_limit_m: float | None = Field(
-        None,
+        0.03,
         gt=0.0,
         le=1.0,
         description=(
             "during the approach, a drift of the estimated tip in the roof plane above this since "
-            "it came within approach_slip_range_m of the deck is a slip (m); null (the default): "
-            "off, because set1 (ArduPilot's defaults) at 15 deg in the ideal world slides its "
-            "resting tip more than 6 cm there before its switch closes and would change a "
-            "nominal flight; 0.03 (the nail band) is the value to fly with steep/set2"
+            "it came within approach_slip_range_m of the deck is a slip (m): 0.03, the nail band "
+            "(a tip that slid further before its switch closed cannot nail in the band); null: "
+            "off. set1 (ArduPilot's defaults) at 15 deg slides its resting tip more than 6 cm "
+            "there before its switch closes: the check retries or skips that nail"
         ),
     )
     approach_slip_range_m: float = Field(

@@ -139,7 +139,9 @@ class NailSteps:
         tip = tip_estimate_G(st, self.p_tip_V)
         depth = float((tip - p_nail_G) @ self.roof_n_G)  # along z_R: 0 on the deck, < 0 off it
         attempt = self.ledger.attempt
-        if depth < -c.approach_slip_range_m:
+        if abs(depth) > c.approach_slip_range_m:
+            # Off the deck, or past the believed deck with no switch closed (the deck is not
+            # where it was believed: no contact, nothing to slide on).
             attempt.near_tip0_G = None
             return None
         if attempt.near_tip0_G is None:
