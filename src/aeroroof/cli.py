@@ -291,6 +291,8 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.budget.cli import add_budget_parser
     from aeroroof.campaign.cli import add_campaign_parser
     from aeroroof.mavlink.cli import add_fly_parser, add_physics_server_parser, add_sitl_parser
+    from aeroroof.mavlink.setup_cli import add_params_parser, add_preflight_parser
+    from aeroroof.mocap.cli import add_mocap_parser, add_register_parser
     from aeroroof.report import add_report_parser
 
     add_campaign_parser(sub)
@@ -300,6 +302,10 @@ def build_parser() -> argparse.ArgumentParser:
     add_sitl_parser(sub)
     add_fly_parser(sub)
     add_physics_server_parser(sub)
+    add_params_parser(sub)
+    add_preflight_parser(sub)
+    add_mocap_parser(sub)
+    add_register_parser(sub)
     return parser
 
 

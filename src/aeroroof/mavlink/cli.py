@@ -78,6 +78,7 @@ def _parse_params(items: Sequence[str]) -> dict[str, float]:
 
 def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.guidance.plan import plan_mission
+    from aeroroof.mavlink.link.param_names import ParamFamily, vehicle_name
     from aeroroof.mavlink.link.url import parse_url
     from aeroroof.mavlink.vehicle.params import ParamStore
     from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
@@ -113,12 +114,12 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
         def on_gains(g: Any) -> None:
             apply_gains(world, g)
 
-    gain_names = {
-        k: v for k, v in overrides.items() if gains is not None and k in type(gains).model_fields
-    }
+    family = ParamFamily(args.param_names)
+    gain_params = {vehicle_name(g, family) for g in type(gains).model_fields} if gains else set()
+    gain_names = {k: v for k, v in overrides.items() if k in gain_params}
     vehicle_params = {k: v for k, v in overrides.items() if k not in gain_names}
     try:
-        params = ParamStore(gains, on_gains, vehicle_params)
+        params = ParamStore(gains, on_gains, vehicle_params, family)
     except ValueError as err:
         raise ConfigError(f"--param: {err}") from None
     for k, v in gain_names.items():
@@ -216,11 +217,24 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         metavar="NAME=VALUE",
         help="set a parameter at start (repeatable), e.g. FS_GCS_TIMEOUT=2",
     )
+    p.add_argument(
+        "--param-names",
+        choices=("legacy", "metric"),
+        default="legacy",
+        help="spell the gain parameters as ArduPilot up to 4.6 (legacy: PSC_POSXY_P, cm units) "
+        "or 4.7+ (metric: PSC_NE_POS_P, PSC_D_ACC_P, WP_SPD, m units); default legacy",
+    )
     p.set_defaults(func=_cmd_sitl)
     return p
 
 
 # ---------------------------------------------------------------------------------- fly
+def _gain_file(name: str) -> Any:
+    from aeroroof.sim.gains import load_gains
+
+    return load_gains(name)
+
+
 def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from pydantic import ValidationError
 
@@ -259,11 +273,35 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
                 chip=args.gpio_chip, relay_line=args.relay_line, switch_line=args.switch_line
             )
         )
+    from aeroroof.executive.config import ExecutiveConfig
+    from aeroroof.mavlink.ground.preflight import PreflightFailedError, PreflightOptions
+    from aeroroof.mavlink.setup_cli import EXIT_FAILED, print_checks
+
+    preflight = PreflightOptions(
+        gains=_gain_file(args.gains) if args.gains else None,
+        min_battery_fraction=ExecutiveConfig().takeoff_battery_fraction,
+        mocap_stats=args.mocap_stats,
+        require_script=False,
+        operator=args.operator,
+        prompt=lambda line: print(line, file=sys.stderr, flush=True),
+    )
     try:
-        run = fly_mission(mission, url, gcs, key, relay, gpio, None, tmp / TLOG_NAME, args.max_time)
+        run = fly_mission(
+            mission, url, gcs, key, relay, gpio, None, tmp / TLOG_NAME, args.max_time, preflight
+        )
         written = write_run(run, tmp, plots=not args.no_plot)
         summary = json.loads(written[RunFile.SUMMARY].read_text())
         staged.commit()
+    except PreflightFailedError as err:
+        failed = staged.keep_failed() if any(staged.path.iterdir()) else None
+        if failed is None:
+            staged.discard()
+        print_checks(err.checks, console, "aeroroof fly: pre-flight")
+        console.print(
+            f"aeroroof fly: {err}; not armed"
+            + (f"; the link's log is kept in {failed} (not a run)" if failed else "")
+        )
+        return EXIT_FAILED
     except BaseException as err:
         # The .tlog of a failed flight is evidence: keep it where no one takes it for a run.
         if not any(staged.path.iterdir()):
@@ -295,7 +333,9 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="fly the nailing mission over MAVLink (ArduPilot GUIDED or aeroroof sitl)",
         description=(
             "Run the nailing executive against a vehicle over MAVLink and write the same run "
-            "directory as `aeroroof simulate` (plus link.tlog). Link loss opens the relay, "
+            "directory as `aeroroof simulate` (plus link.tlog). Before arming it runs the "
+            "pre-flight checks of `aeroroof preflight` and refuses to arm on a failure (exit 1, "
+            "preflight_failed, the failed check named). Link loss opens the relay, "
             "stops nailing, commands BRAKE and then RTL or LAND."
         ),
     )
@@ -340,6 +380,18 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--max-time", type=positive_float, metavar="S", help="executive limit (vehicle s)"
     )
     p.add_argument("--no-plot", action="store_true", help="skip the plots")
+    p.add_argument(
+        "--gains", metavar="NAME",
+        help="pre-flight: verify the parameters against this gain set (as `params verify`)",
+    )  # fmt: skip
+    p.add_argument(
+        "--mocap-stats", type=Path, metavar="FILE",
+        help="pre-flight: the stats file of the running `aeroroof mocap --stats FILE`",
+    )  # fmt: skip
+    p.add_argument(
+        "--operator", action="store_true",
+        help="pre-flight: ask the operator to press and release the tip; NAILSW must follow",
+    )  # fmt: skip
     p.set_defaults(func=_cmd_fly)
     return p
 

@@ -106,6 +106,7 @@ class MavlinkAutopilot:
         self._acks = CommandAcks(self._lock)
         self._named: dict[str, tuple[float, int]] = {}
         self._named_listeners: list[Callable[[str, float, int], None]] = []
+        self._message_listeners: list[Callable[[mavlink2.MAVLink_message], None]] = []
         self._loss_handlers: list[Callable[[], None]] = []
         self.events: list[LinkEvent] = []
         self.target_system = self.config.target_system
@@ -179,6 +180,17 @@ class MavlinkAutopilot:
         """Call ``listener(name, vehicle_t_s, value)`` for every NAMED_VALUE_INT received."""
         self._named_listeners.append(listener)
 
+    def on_message(self, listener: Callable[[mavlink2.MAVLink_message], None]) -> None:
+        """Call ``listener(msg)`` (from the receive thread) for every message of the vehicle.
+
+        For clients of messages the autopilot does not decode itself (PARAM_VALUE, TIMESYNC).
+        """
+        self._message_listeners.append(listener)
+
+    def send(self, msg: mavlink2.MAVLink_message) -> None:
+        """Send any message to the vehicle (dropped while no peer is bound)."""
+        self._send(msg)
+
     def named_value(self, name: str) -> tuple[float, int] | None:
         """Latest (vehicle time (s), value) of a NAMED_VALUE_INT, None if never received."""
         with self._lock:
@@ -210,6 +222,8 @@ class MavlinkAutopilot:
             elif isinstance(msg, mavlink2.MAVLink_named_value_int_message):
                 self._named[named_value_name(msg)] = (msg.time_boot_ms / MS_PER_S, int(msg.value))
             self._lock.notify_all()
+        for message_listener in self._message_listeners:
+            message_listener(msg)
         if isinstance(msg, mavlink2.MAVLink_named_value_int_message):
             name = named_value_name(msg)
             for listener in self._named_listeners:

@@ -35,6 +35,7 @@ from aeroroof.interfaces import Nailer
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
 from aeroroof.mavlink.ground.nailer import MavlinkNailer
+from aeroroof.mavlink.ground.preflight import PreflightFailedError, PreflightOptions, run_preflight
 from aeroroof.mavlink.link.signing import SigningKey
 from aeroroof.mavlink.link.url import LinkUrl
 
@@ -114,6 +115,7 @@ def fly_mission(
     exec_config: ExecutiveConfig | None = None,
     tlog_path: Path | None = None,
     max_time_s: float | None = None,
+    preflight: PreflightOptions | None = None,
 ) -> RunRecord:
     """Fly ``mission`` with the executive against the vehicle at ``url``.
 
@@ -139,12 +141,22 @@ def fly_mission(
     max_time_s
         Executive time limit on the vehicle clock (s); default
         :data:`~aeroroof.flight.execute.MAX_TIME_FACTOR` x the planned duration.
+    preflight
+        The pre-flight checks run after connecting and before the executive may arm
+        (:func:`~aeroroof.mavlink.ground.preflight.run_preflight`); default: no gain file, the
+        executive's take-off battery, the function test skipped only when the vehicle runs no
+        script.
 
     Returns
     -------
     RunRecord
         With ``backend`` mavlink, no simulator section and the link's section; its telemetry
         is the executive's.
+
+    Raises
+    ------
+    PreflightFailedError
+        A pre-flight check failed; the vehicle was not armed.
     """
     plan = plan_mission(mission)
     ap = MavlinkAutopilot(url, gcs, signing_key, tlog_path).connect()
@@ -157,6 +169,12 @@ def fly_mission(
         else:
             nailer = MavlinkNailer(ap)
         cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=_checked_margin(ap))
+        opts = preflight or PreflightOptions(
+            min_battery_fraction=cfg.takeoff_battery_fraction, require_script=False
+        )
+        checks = run_preflight(ap, opts)
+        if not all(c.passed for c in checks):
+            raise PreflightFailedError(checks)
         result = run_executive(plan, ap, nailer, cfg, max_time_s)
     finally:
         ap.close()

@@ -37,7 +37,14 @@ _SENSORS = (
     | mavlink2.MAV_SYS_STATUS_AHRS
     | mavlink2.MAV_SYS_STATUS_SENSOR_BATTERY
     | mavlink2.MAV_SYS_STATUS_SENSOR_VISION_POSITION
+    | mavlink2.MAV_SYS_STATUS_PREARM_CHECK
 )
+"""SYS_STATUS sensors we report present and enabled; ArduPilot always reports PREARM_CHECK so,
+with its health bit set while the pre-arm checks pass (GCS_Common.cpp)."""
+_POSITION_SENSORS = (
+    mavlink2.MAV_SYS_STATUS_SENSOR_VISION_POSITION | mavlink2.MAV_SYS_STATUS_PREARM_CHECK
+)
+"""Health bits that drop with the position estimate (vision data, and so the pre-arm check)."""
 _EKF_GOOD = (
     mavlink2.EKF_ATTITUDE
     | mavlink2.EKF_VELOCITY_HORIZ
@@ -166,11 +173,7 @@ class TelemetryBuilder:
 
     def sys_status(self, st: VehicleState) -> mavlink2.MAVLink_message:
         """Build SYS_STATUS: sensor health, pack voltage (mV) and battery remaining (%)."""
-        health = (
-            _SENSORS
-            if st.position_healthy
-            else _SENSORS & ~(M.MAV_SYS_STATUS_SENSOR_VISION_POSITION)
-        )
+        health = _SENSORS if st.position_healthy else _SENSORS & ~_POSITION_SENSORS
         return M.MAVLink_sys_status_message(
             _SENSORS, _SENSORS, health, 0, self._voltage_mv(st), -1,
             round(st.battery_fraction * PERCENT), 0, 0, 0, 0, 0, 0,

@@ -3,7 +3,10 @@
 The gains are :class:`~aeroroof.config.sim_gains.GainsConfig` (ArduPilot names and units); a
 PARAM_SET is validated by that model (the field's range) and handed to ``on_gains`` so the
 simulator uses it from its next tick. The vehicle's own parameters (GCS failsafe, guided
-timeout, ids) have ArduPilot's names, defaults and ranges.
+timeout, ids) have ArduPilot's names, defaults and ranges. The gains are presented in one of
+ArduPilot's two spellings (:class:`~aeroroof.mavlink.link.param_names.ParamFamily`: the legacy
+cm names, or the metric names of ArduPilot 4.7+, converted on the way in and out), so a ground
+station's detection of the family and its unit conversion are tested against both.
 """
 
 from __future__ import annotations
@@ -14,6 +17,12 @@ from dataclasses import dataclass
 from pydantic import ValidationError
 
 from aeroroof.config.sim_gains import GainsConfig
+from aeroroof.mavlink.link.param_names import (
+    ParamFamily,
+    legacy_from_vehicle,
+    vehicle_from_legacy,
+    vehicle_name,
+)
 
 __all__ = ["FsGcsAction", "ParamSpec", "ParamStore", "VEHICLE_PARAMS"]
 
@@ -60,6 +69,8 @@ class ParamStore:
         Called with the new :class:`GainsConfig` after a gain is set.
     overrides
         Initial values of vehicle parameters (validated like a PARAM_SET).
+    family
+        The spelling of the gain parameters (legacy cm names or ArduPilot 4.7's metric ones).
     """
 
     def __init__(
@@ -67,11 +78,15 @@ class ParamStore:
         gains: GainsConfig | None = None,
         on_gains: Callable[[GainsConfig], None] | None = None,
         overrides: dict[str, float] | None = None,
+        family: ParamFamily = ParamFamily.LEGACY,
     ) -> None:
+        self.family = family
         self._gains = gains
         self._on_gains = on_gains
         self._vehicle = {k: float(s.default) for k, s in VEHICLE_PARAMS.items()}
-        gain_names = list(GainsConfig.model_fields) if gains is not None else []
+        gain_names = (
+            [vehicle_name(g, family) for g in GainsConfig.model_fields] if gains is not None else []
+        )
         self._names = list(self._vehicle) + gain_names
         for k, v in (overrides or {}).items():
             if self.set(k, v) is None:
@@ -95,16 +110,17 @@ class ParamStore:
         """Value of ``name`` (None when unknown)."""
         if name in self._vehicle:
             return self._vehicle[name]
-        if self._gains is not None and name in GainsConfig.model_fields:
-            return float(getattr(self._gains, name))
-        return None
+        if self._gains is None or name not in self._names:
+            return None
+        legacy, _ = legacy_from_vehicle(name, 1.0)
+        return vehicle_from_legacy(legacy, float(getattr(self._gains, legacy)), self.family)[1]
 
     def is_integer(self, name: str) -> bool:
         """Tell whether ``name`` is integer-valued (sent as INT32, else REAL32)."""
         spec = VEHICLE_PARAMS.get(name)
         if spec is not None:
             return spec.integer
-        return GainsConfig.model_fields[name].annotation is int
+        return GainsConfig.model_fields[legacy_from_vehicle(name, 1.0)[0]].annotation is int
 
     def set(self, name: str, value: float) -> float | None:
         """Set ``name``; the stored value, or None when unknown or out of range (unchanged)."""
@@ -115,8 +131,9 @@ class ParamStore:
                 return None
             self._vehicle[name] = float(round(v)) if spec.integer else v
             return self._vehicle[name]
-        if self._gains is None or name not in GainsConfig.model_fields:
+        if self._gains is None or name not in self._names:
             return None
+        name, value = legacy_from_vehicle(name, float(value))
         v = round(value) if GainsConfig.model_fields[name].annotation is int else float(value)
         try:
             new = GainsConfig.model_validate({**self._gains.model_dump(), name: v})
@@ -125,7 +142,7 @@ class ParamStore:
         self._gains = new
         if self._on_gains is not None:
             self._on_gains(new)
-        return float(getattr(new, name))
+        return vehicle_from_legacy(name, float(getattr(new, name)), self.family)[1]
 
     @property
     def gains(self) -> GainsConfig | None:

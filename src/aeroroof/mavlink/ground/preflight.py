@@ -1,0 +1,350 @@
+"""Pre-flight checks over MAVLink: estimate, pre-arm, gains, battery, mocap, nailer function test.
+
+Each check gives a :class:`Check` (name, passed, detail); :func:`run_preflight` runs them all
+on a connected, disarmed vehicle and returns the list in a fixed order. What each reads (what a
+stock ArduPilot Copter sends):
+
+- ``ekf``: EKF_STATUS_REPORT.flags has attitude, horizontal velocity, relative horizontal and
+  absolute vertical position (:data:`EKF_REQUIRED`) and not ``EKF_UNINITIALIZED``.
+- ``prearm``: SYS_STATUS. ArduPilot always marks MAV_SYS_STATUS_PREARM_CHECK present and
+  enabled and sets its health bit while its pre-arm checks pass (GCS_Common.cpp); every
+  enabled sensor must also be healthy.
+- ``params``: the gain file read back (:func:`~aeroroof.mavlink.ground.params.verify_gains`).
+- ``battery``: SYS_STATUS/BATTERY_STATUS remaining against ``min_battery_fraction``.
+- ``mocap``: a stock vehicle does not echo the vision messages it receives, nor their rate;
+  what it does expose is the health of the VISION_POSITION sensor bit in SYS_STATUS
+  (AP_VisualOdom is unhealthy after 300 ms without data, realism.md sec. 1). So the vehicle's
+  bit says "vision arrives", and the rate comes from the ground's own bridge: ``aeroroof mocap
+  --stats FILE`` writes its measured rate once a second (:mod:`aeroroof.mocap.bridge`), which
+  this check reads when given (rate >= ``min_mocap_hz``, file fresher than its own age limit).
+- ``function_test``: the vehicle script's TEST request (DO_SEND_SCRIPT_MESSAGE, NAIL_MSG_ID
+  20033, request 2) while disarmed, with the nailer unloaded: NAILRLY must report 1 then 0,
+  NAILFIRE must not change and NAILSW must stay released; with ``operator`` the operator
+  presses and releases the tip by hand and NAILSW must follow (1 then 0).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from aeroroof.config.sim_gains import GainsConfig
+from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
+from aeroroof.mavlink.ground.params import ParamClient, detect_family, verify_gains
+from aeroroof.mavlink.link.ardupilot import mavlink2
+
+__all__ = [
+    "Check",
+    "EKF_REQUIRED",
+    "NAIL_MSG_ID",
+    "NAIL_TEST_REQUEST",
+    "NamedValues",
+    "PreflightFailedError",
+    "PreflightOptions",
+    "run_preflight",
+]
+
+M = mavlink2
+EKF_REQUIRED = M.EKF_ATTITUDE | M.EKF_VELOCITY_HORIZ | M.EKF_POS_HORIZ_REL | M.EKF_POS_VERT_ABS
+"""EKF_STATUS_REPORT flags a flight needs (attitude, velocity, position)."""
+NAIL_MSG_ID = 20033
+"""The vehicle script's message id (param1 of DO_SEND_SCRIPT_MESSAGE; the NAIL_MSG_ID default)."""
+NAIL_TEST_REQUEST = 2
+"""Request code of the disarmed-only relay function-test pulse."""
+NAIL_SCRIPT_PARAM = "NAIL_ENABLE"
+"""A parameter the vehicle script adds: absent means no script is running."""
+MOCAP_STATS_MAX_AGE_S = 3.0
+"""A bridge stats file older than this (s, wall) is stale: the bridge writes it every second."""
+
+
+@dataclass(frozen=True)
+class Check:
+    """One pre-flight check's outcome.
+
+    Attributes
+    ----------
+    name : str
+        ``ekf``, ``prearm``, ``params``, ``battery``, ``mocap`` or ``function_test``.
+    passed : bool
+        It passed (a skipped check passes and says so in ``detail``).
+    detail : str
+        What was measured and what was expected.
+    """
+
+    name: str
+    passed: bool
+    detail: str
+
+
+class PreflightFailedError(RuntimeError):
+    """A pre-flight check failed, so the vehicle was not armed (ExitReason.PREFLIGHT_FAILED).
+
+    Parameters
+    ----------
+    checks
+        Every check's outcome (the failed ones have ``passed`` False).
+    """
+
+    def __init__(self, checks: list[Check]) -> None:
+        self.checks = checks
+        failed = [c for c in checks if not c.passed]
+        super().__init__("preflight_failed: " + "; ".join(f"{c.name}: {c.detail}" for c in failed))
+
+
+PROBE_TIMEOUT_S = 1.0
+"""Wait for the answer to a parameter that may be absent (s, wall); ArduPilot does not answer a
+PARAM_REQUEST_READ of an unknown name, so absence costs this long per attempt."""
+PROBE_ATTEMPTS = 2
+"""Attempts before a parameter counts as absent (one lost packet does not make it absent)."""
+
+
+@dataclass(frozen=True)
+class PreflightOptions:
+    """What :func:`run_preflight` checks against.
+
+    Attributes
+    ----------
+    gains : GainsConfig or None
+        Gain file to verify (None: the params check is skipped).
+    min_battery_fraction : float
+        Least battery remaining (0..1).
+    mocap_stats : Path or None
+        The bridge's stats file (``aeroroof mocap --stats``); None: only the vehicle's bit.
+    min_mocap_hz : float
+        Least mocap rate the bridge must measure (Hz).
+    require_script : bool
+        A vehicle without the script (no NAIL_ENABLE) fails the function test; False skips it.
+    operator : bool
+        Ask the operator to press and release the tip (``prompt``) and check NAILSW follows.
+    prompt : callable
+        Shows the operator a line (and, in a terminal, waits for Enter).
+    timeout_s : float
+        Wall time to wait for telemetry and for each step of the function test (s).
+    """
+
+    gains: GainsConfig | None = None
+    min_battery_fraction: float = 0.7
+    mocap_stats: Path | None = None
+    min_mocap_hz: float = 50.0
+    require_script: bool = True
+    operator: bool = False
+    prompt: Callable[[str], None] = print
+    timeout_s: float = 5.0
+
+
+@dataclass
+class NamedValues:
+    """NAMED_VALUE_INT and NAMED_VALUE_FLOAT of the vehicle, as (name, value) in arrival order."""
+
+    cond: threading.Condition = field(default_factory=threading.Condition)
+    seen: list[tuple[str, float]] = field(default_factory=list)
+    sys_status: M.MAVLink_sys_status_message | None = None
+
+    def on_message(self, msg: M.MAVLink_message) -> None:
+        """Receive-thread hook (:meth:`MavlinkAutopilot.on_message`)."""
+        if isinstance(msg, M.MAVLink_named_value_float_message | M.MAVLink_named_value_int_message):
+            name = msg.name.decode("ascii", "replace") if isinstance(msg.name, bytes) else msg.name
+            with self.cond:
+                self.seen.append((name.rstrip("\x00"), float(msg.value)))
+                self.cond.notify_all()
+        elif isinstance(msg, M.MAVLink_sys_status_message):
+            with self.cond:
+                self.sys_status = msg
+                self.cond.notify_all()
+
+    def latest(self, name: str) -> float | None:
+        """Last value of ``name`` (None: never received)."""
+        with self.cond:
+            return next((v for n, v in reversed(self.seen) if n == name), None)
+
+    def wait_for(self, pred: Callable[[], bool], timeout_s: float) -> bool:
+        """Wait until ``pred()`` (called with the lock held) is true; False on timeout."""
+        with self.cond:
+            return self.cond.wait_for(pred, timeout_s)
+
+
+def _ekf(ap: MavlinkAutopilot) -> Check:
+    flags = ap._tel.ekf_flags
+    if flags is None:
+        return Check("ekf", False, "no EKF_STATUS_REPORT received")
+    missing = EKF_REQUIRED & ~flags
+    if missing or flags & M.EKF_UNINITIALIZED:
+        return Check("ekf", False, f"flags 0x{flags:x}: need 0x{EKF_REQUIRED:x} set, uninit clear")
+    return Check("ekf", True, f"flags 0x{flags:x}")
+
+
+def _prearm(st: M.MAVLink_sys_status_message | None) -> Check:
+    if st is None:
+        return Check("prearm", False, "no SYS_STATUS received")
+    enabled = int(st.onboard_control_sensors_enabled)
+    health = int(st.onboard_control_sensors_health)
+    present = int(st.onboard_control_sensors_present)
+    unhealthy = enabled & ~health & ~M.MAV_SYS_STATUS_PREARM_CHECK
+    if not present & M.MAV_SYS_STATUS_PREARM_CHECK:
+        return Check("prearm", False, "the vehicle does not report its pre-arm state")
+    if not health & M.MAV_SYS_STATUS_PREARM_CHECK:
+        return Check("prearm", False, "pre-arm checks failing (see the vehicle's PreArm text)")
+    if unhealthy:
+        return Check("prearm", False, f"enabled sensors unhealthy: 0x{unhealthy:x}")
+    return Check("prearm", True, "pre-arm checks pass, all enabled sensors healthy")
+
+
+def _params(ap: MavlinkAutopilot, gains: GainsConfig | None) -> Check:
+    if gains is None:
+        return Check("params", True, "skipped: no --gains")
+    client = ParamClient(ap, PROBE_TIMEOUT_S, PROBE_ATTEMPTS)
+    family = detect_family(client)
+    rows = verify_gains(client, gains, family)
+    bad = [r for r in rows if not r.ok]
+    if bad:
+        first = bad[0]
+        return Check(
+            "params",
+            False,
+            f"{len(bad)}/{len(rows)} differ ({family.value}); first {first.name}: file "
+            f"{first.file_value:g}, vehicle {first.vehicle_value}",
+        )
+    return Check("params", True, f"{len(rows)} {family.value} parameters match")
+
+
+def _battery(ap: MavlinkAutopilot, least: float) -> Check:
+    frac = ap.state().battery_fraction
+    return Check("battery", frac >= least, f"{frac:.0%} remaining (need {least:.0%})")
+
+
+def _mocap(st: M.MAVLink_sys_status_message | None, opts: PreflightOptions) -> Check:
+    bit = M.MAV_SYS_STATUS_SENSOR_VISION_POSITION
+    if st is None or not int(st.onboard_control_sensors_enabled) & bit:
+        return Check("mocap", False, "the vehicle has no enabled vision position sensor")
+    if not int(st.onboard_control_sensors_health) & bit:
+        return Check("mocap", False, "the vehicle's vision position is unhealthy (no data)")
+    if opts.mocap_stats is None:
+        return Check("mocap", True, "vehicle receives vision (rate not given: no --mocap-stats)")
+    try:
+        stats = json.loads(opts.mocap_stats.read_text())
+        rate, wall = float(stats["rate_hz"]), float(stats["wall_time_s"])
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        return Check("mocap", False, f"{opts.mocap_stats}: unreadable bridge stats ({err})")
+    age = time.time() - wall
+    if not math.isfinite(age) or age > MOCAP_STATS_MAX_AGE_S:
+        return Check("mocap", False, f"bridge stats {age:.1f} s old (> {MOCAP_STATS_MAX_AGE_S} s)")
+    ok = rate >= opts.min_mocap_hz
+    return Check("mocap", ok, f"bridge {rate:.1f} Hz (need {opts.min_mocap_hz:g} Hz)")
+
+
+def _function_test(
+    ap: MavlinkAutopilot, nv: NamedValues, opts: PreflightOptions, next_seq: Callable[[], int]
+) -> Check:
+    if ap.state().armed:
+        return Check("function_test", False, "vehicle armed: the function test runs disarmed")
+    if ParamClient(ap, PROBE_TIMEOUT_S, PROBE_ATTEMPTS).read(NAIL_SCRIPT_PARAM) is None:
+        if opts.require_script:
+            return Check("function_test", False, f"no vehicle script ({NAIL_SCRIPT_PARAM} absent)")
+        return Check("function_test", True, f"skipped: no vehicle script ({NAIL_SCRIPT_PARAM})")
+    wait = opts.timeout_s
+    if not nv.wait_for(lambda: any(n == "NAILFIRE" for n, _ in nv.seen), wait):
+        return Check("function_test", False, "no NAILFIRE report from the script")
+    fires0 = nv.latest("NAILFIRE")
+    with nv.cond:
+        start = len(nv.seen)
+    ap.send(
+        M.MAVLink_command_long_message(
+            ap.target_system or 0, ap.target_component, M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 0,
+            NAIL_MSG_ID, float(next_seq()), NAIL_TEST_REQUEST, 0, 0, 0, 0,
+        )
+    )  # fmt: skip
+
+    def after(name: str, value: float, since: int) -> int | None:
+        return next(
+            (i for i, (n, v) in enumerate(nv.seen) if i >= since and n == name and v == value),
+            None,
+        )
+
+    if not nv.wait_for(lambda: after("NAILRLY", 1.0, start) is not None, wait):
+        return Check("function_test", False, "NAILRLY did not report 1 after TEST")
+    closed_at = after("NAILRLY", 1.0, start) or start
+    if not nv.wait_for(lambda: after("NAILRLY", 0.0, closed_at) is not None, wait):
+        return Check("function_test", False, "NAILRLY stayed 1 after the TEST pulse")
+    with nv.cond:
+        during = nv.seen[start:]
+    fires = [v for n, v in during if n == "NAILFIRE"]
+    if any(v != fires0 for v in fires):
+        return Check("function_test", False, f"NAILFIRE changed from {fires0:g}: loaded nailer?")
+    if any(n == "NAILSW" and v != 0.0 for n, v in during):
+        return Check("function_test", False, "NAILSW pressed during the relay test")
+    detail = "NAILRLY 1 then 0, NAILFIRE unchanged, NAILSW released"
+    if opts.operator:
+        with nv.cond:
+            mark = len(nv.seen)
+        opts.prompt("function test: press the tooltip by hand, then release it")
+        if not nv.wait_for(lambda: after("NAILSW", 1.0, mark) is not None, 6 * wait):
+            return Check("function_test", False, detail + "; NAILSW did not follow the press")
+        pressed = after("NAILSW", 1.0, mark) or mark
+        if not nv.wait_for(lambda: after("NAILSW", 0.0, pressed) is not None, 6 * wait):
+            return Check("function_test", False, detail + "; NAILSW did not follow the release")
+        detail += "; NAILSW followed the operator's press and release"
+    return Check("function_test", True, detail)
+
+
+def run_preflight(
+    ap: MavlinkAutopilot,
+    opts: PreflightOptions,
+    next_seq: Callable[[], int] | None = None,
+) -> list[Check]:
+    """Run every check on the connected vehicle ``ap`` (disarmed, on the ground).
+
+    Parameters
+    ----------
+    ap
+        The connected link.
+    opts
+        Thresholds, gain file and function-test options.
+    next_seq
+        The nailer protocol's sequence numbers (strictly increasing per ground session); share
+        the executive's nailer counter so its later ENABLEs are above the TEST's. Default: a
+        counter from the wall clock in 10 ms steps, which later sessions keep above.
+
+    Returns
+    -------
+    list of Check
+        ekf, prearm, params, battery, mocap, function_test.
+    """
+    nv = NamedValues()
+    ap.on_message(nv.on_message)
+    seq = next_seq or _wall_seq()
+    deadline = time.monotonic() + opts.timeout_s
+    while time.monotonic() < deadline and (ap._tel.ekf_flags is None or nv.sys_status is None):
+        nv.wait_for(lambda: nv.sys_status is not None, 0.1)
+    st = nv.sys_status
+    return [
+        _ekf(ap),
+        _prearm(st),
+        _params(ap, opts.gains),
+        _battery(ap, opts.min_battery_fraction),
+        _mocap(st, opts),
+        _function_test(ap, nv, opts, seq),
+    ]
+
+
+_SEQ_LIMIT = 2**24
+"""The protocol's sequence numbers stay below this (exact in a float32 param)."""
+_SEQ_PER_S = 100.0
+"""Wall-clock sequence numbers advance 100 per second (so 46 h fit below 2**24)."""
+
+
+def _wall_seq() -> Callable[[], int]:
+    last = [0]
+
+    def nxt() -> int:
+        # Seconds since the start of the current 46-hour block, so a later session's numbers
+        # are larger than an earlier one's on the same vehicle boot.
+        v = int((time.time() * _SEQ_PER_S) % _SEQ_LIMIT)
+        last[0] = max(last[0] + 1, v)
+        return last[0]
+
+    return nxt
