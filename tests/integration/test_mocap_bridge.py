@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 import pytest
+from tests.support.fake_vehicle import FakeVehicle
 
 from aeroroof.cli import main
 from aeroroof.mavlink.ground.config import GcsConfig, MocapMessage
@@ -22,7 +23,6 @@ from aeroroof.mavlink.link.url import parse_url
 from aeroroof.mocap.bridge import BridgeConfig, MocapBridge, TimeSync
 from aeroroof.mocap.frames import MocapAxes
 from aeroroof.mocap.source import MOCK_BODY, UdpStandInSource, standin_packet
-from tests.support.fake_vehicle import FakeVehicle
 
 RATE_HZ = 200.0
 """The stand-in's frame rate (Vicon with ArduPilot, realism.md sec. 1)."""

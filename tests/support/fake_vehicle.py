@@ -16,7 +16,9 @@ from typing import Any
 
 from pymavlink import mavutil
 
-from aeroroof.mavlink.link.ardupilot import mavlink2 as M
+from aeroroof.mavlink.link.ardupilot import mavlink2
+
+M = mavlink2
 
 NS_PER_S = 1_000_000_000
 

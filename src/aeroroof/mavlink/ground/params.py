@@ -28,6 +28,7 @@ from aeroroof.mavlink.link.param_names import (
 
 __all__ = [
     "ABS_TOL",
+    "PROBE_ATTEMPTS",
     "REL_TOL",
     "ParamClient",
     "ParamRow",
@@ -41,6 +42,10 @@ REL_TOL = 1e-5
 value that differs by more than 1e-5 was not the one pushed."""
 ABS_TOL = 1e-7
 """Absolute tolerance (for values that are zero in the file)."""
+PROBE_ATTEMPTS = 2
+"""Attempts before a parameter that may be absent counts as absent: ArduPilot does not answer a
+PARAM_REQUEST_READ of an unknown name, so absence costs this many timeouts (one lost packet
+does not make a parameter absent)."""
 _NAME_LEN = 16
 """PARAM_* param_id length (characters)."""
 
@@ -78,8 +83,10 @@ class ParamClient:
                 self._values[_name(msg.param_id)] = float(msg.param_value)
                 self._cond.notify_all()
 
-    def _exchange(self, name: str, msg: mavlink2.MAVLink_message) -> float | None:
-        for _ in range(self._retries):
+    def _exchange(
+        self, name: str, msg: mavlink2.MAVLink_message, attempts: int | None = None
+    ) -> float | None:
+        for _ in range(attempts or self._retries):
             with self._cond:
                 self._values.pop(name, None)
             self._ap.send(msg)
@@ -94,13 +101,16 @@ class ParamClient:
                     return self._values[name]
         return None
 
-    def read(self, name: str) -> float | None:
-        """Read ``name`` from the vehicle (None: no answer, so it has no such parameter)."""
+    def read(self, name: str, attempts: int | None = None) -> float | None:
+        """Read ``name`` from the vehicle (None: no answer, so it has no such parameter).
+
+        ``attempts`` overrides the client's retries (a probe of a name that may be absent).
+        """
         target = self._ap.target_system or 0
         msg = mavlink2.MAVLink_param_request_read_message(
             target, self._ap.target_component, name.encode()[:_NAME_LEN], -1
         )
-        return self._exchange(name, msg)
+        return self._exchange(name, msg, attempts)
 
     def write(self, name: str, value: float) -> float | None:
         """PARAM_SET ``name`` = ``value``; the value the vehicle answers with (None: no answer)."""
@@ -123,7 +133,7 @@ def detect_family(client: ParamClient) -> ParamFamily:
     ConfigError
         The vehicle has both probes or neither (not an ArduPilot Copter we know).
     """
-    has = {f: client.read(name) is not None for f, name in FAMILY_PROBE.items()}
+    has = {f: client.read(name, PROBE_ATTEMPTS) is not None for f, name in FAMILY_PROBE.items()}
     found = [f for f, ok in has.items() if ok]
     if len(found) != 1:
         names = ", ".join(FAMILY_PROBE.values())

@@ -35,7 +35,12 @@ from pathlib import Path
 
 from aeroroof.config.sim_gains import GainsConfig
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
-from aeroroof.mavlink.ground.params import ParamClient, detect_family, verify_gains
+from aeroroof.mavlink.ground.params import (
+    PROBE_ATTEMPTS,
+    ParamClient,
+    detect_family,
+    verify_gains,
+)
 from aeroroof.mavlink.link.ardupilot import mavlink2
 
 __all__ = [
@@ -94,13 +99,6 @@ class PreflightFailedError(RuntimeError):
         self.checks = checks
         failed = [c for c in checks if not c.passed]
         super().__init__("preflight_failed: " + "; ".join(f"{c.name}: {c.detail}" for c in failed))
-
-
-PROBE_TIMEOUT_S = 1.0
-"""Wait for the answer to a parameter that may be absent (s, wall); ArduPilot does not answer a
-PARAM_REQUEST_READ of an unknown name, so absence costs this long per attempt."""
-PROBE_ATTEMPTS = 2
-"""Attempts before a parameter counts as absent (one lost packet does not make it absent)."""
 
 
 @dataclass(frozen=True)
@@ -197,7 +195,7 @@ def _prearm(st: M.MAVLink_sys_status_message | None) -> Check:
 def _params(ap: MavlinkAutopilot, gains: GainsConfig | None) -> Check:
     if gains is None:
         return Check("params", True, "skipped: no --gains")
-    client = ParamClient(ap, PROBE_TIMEOUT_S, PROBE_ATTEMPTS)
+    client = ParamClient(ap)
     family = detect_family(client)
     rows = verify_gains(client, gains, family)
     bad = [r for r in rows if not r.ok]
@@ -242,7 +240,7 @@ def _function_test(
 ) -> Check:
     if ap.state().armed:
         return Check("function_test", False, "vehicle armed: the function test runs disarmed")
-    if ParamClient(ap, PROBE_TIMEOUT_S, PROBE_ATTEMPTS).read(NAIL_SCRIPT_PARAM) is None:
+    if ParamClient(ap).read(NAIL_SCRIPT_PARAM, PROBE_ATTEMPTS) is None:
         if opts.require_script:
             return Check("function_test", False, f"no vehicle script ({NAIL_SCRIPT_PARAM} absent)")
         return Check("function_test", True, f"skipped: no vehicle script ({NAIL_SCRIPT_PARAM})")

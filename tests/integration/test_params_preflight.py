@@ -1,0 +1,141 @@
+"""`aeroroof params push|verify` and `aeroroof preflight` over real UDP.
+
+Parameters: against `aeroroof sitl`'s vehicle presenting either spelling (legacy cm names, or
+ArduPilot 4.7's metric ones); the values the vehicle reports are checked against the gain file
+through the migration table's factors (closed form), not through the code under test.
+Pre-flight: against the sitl vehicle (no script yet: the function test is skipped only when
+allowed) and against a pymavlink fake vehicle that implements the script's TEST request.
+"""
+
+from __future__ import annotations
+
+import pytest
+from tests.support.fake_vehicle import FakeVehicle
+
+from aeroroof.cli import main
+from aeroroof.config import load_mission
+from aeroroof.config.sim_gains import GainsConfig
+from aeroroof.guidance.plan import plan_mission
+from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
+from aeroroof.mavlink.ground.config import GcsConfig
+from aeroroof.mavlink.ground.preflight import PreflightOptions, run_preflight
+from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.param_names import ParamFamily
+from aeroroof.mavlink.link.url import parse_url
+from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
+from aeroroof.mavlink.vehicle.params import ParamStore
+from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
+from aeroroof.sim.gains import load_gains
+
+M = mavlink2
+SPEEDUP = 2.0
+
+
+def _sitl(family: ParamFamily, gains: GainsConfig | None = None) -> SitlServer:
+    plan = plan_mission(load_mission(None, 30.0, "ideal"))
+    veh = KinematicVehicle(plan)
+    params = ParamStore(gains or GainsConfig(), None, None, family)
+    return SitlServer(
+        veh, KinematicNailer(veh, plan), parse_url("udpin:127.0.0.1:0"), params,
+        SitlConfig(speedup=SPEEDUP),
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("family", list(ParamFamily))
+def test_push_then_verify_both_families(family: ParamFamily, capsys) -> None:
+    set2 = load_gains("set2")
+    with _sitl(family) as srv:
+        url = f"udpout:127.0.0.1:{srv.local_address[1]}"
+        assert main(["params", "verify", "--connect", url, "--gains", "set2"]) == 1  # defaults
+        assert main(["params", "push", "--connect", url, "--gains", "set2"]) == 0
+        assert main(["params", "verify", "--connect", url, "--gains", "set2"]) == 0
+        store = srv.params
+        # What the vehicle holds, in its own names and units, against the file by hand:
+        if family is ParamFamily.METRIC:
+            assert store.get("PSC_POSXY_P") is None
+            assert store.get("PSC_NE_POS_P") == pytest.approx(set2.PSC_POSXY_P)
+            assert store.get("PSC_D_ACC_P") == pytest.approx(0.1 * set2.PSC_ACCZ_P)
+            assert store.get("PSC_D_ACC_IMAX") == pytest.approx(0.001 * set2.PSC_ACCZ_IMAX)
+            assert store.get("PSC_NE_VEL_IMAX") == pytest.approx(0.01 * set2.PSC_VELXY_IMAX)
+            assert store.get("WP_SPD") == pytest.approx(0.01 * set2.WPNAV_SPEED)
+        else:
+            assert store.get("PSC_NE_POS_P") is None
+            assert store.get("PSC_ACCZ_P") == pytest.approx(set2.PSC_ACCZ_P)
+            assert store.get("WPNAV_SPEED") == pytest.approx(set2.WPNAV_SPEED)
+        # The simulator's gains are the file's whatever the names (to float32: PARAM_SET's type).
+        got = store.gains.model_dump()
+        assert got == pytest.approx(set2.model_dump(), rel=1e-6)
+    text = capsys.readouterr().out
+    probe = "PSC_NE_POS_P" if family is ParamFamily.METRIC else "PSC_POSXY_P"
+    assert probe in text and "MISMATCH" in text  # the first verify's table
+
+
+def test_sitl_param_names_option_presents_metric_names() -> None:
+    from aeroroof.cli import build_parser
+    from aeroroof.mavlink.cli import _parse_params  # noqa: F401  (the option's parser exists)
+
+    args = build_parser().parse_args(
+        ["sitl", "--mavlink", "udpin:127.0.0.1:0", "--param-names", "metric"]
+    )
+    assert args.param_names == "metric"
+
+
+def _autopilot(port: int) -> MavlinkAutopilot:
+    return MavlinkAutopilot(f"udpout:127.0.0.1:{port}", GcsConfig(connect_timeout_s=10.0)).connect()
+
+
+def test_preflight_against_sitl_vehicle_without_script() -> None:
+    with _sitl(ParamFamily.METRIC, load_gains("set2")) as srv:
+        ap = _autopilot(srv.local_address[1])
+        try:
+            checks = run_preflight(
+                ap, PreflightOptions(gains=load_gains("set2"), require_script=False)
+            )
+            strict = run_preflight(ap, PreflightOptions(gains=load_gains("set1")))
+        finally:
+            ap.close()
+    by = {c.name: c for c in checks}
+    assert list(by) == ["ekf", "prearm", "params", "battery", "mocap", "function_test"]
+    assert all(c.passed for c in checks), checks
+    assert "skipped" in by["function_test"].detail
+    failed = {c.name for c in strict if not c.passed}
+    assert failed == {"params", "function_test"}  # set1 differs; no script where one is required
+
+
+@pytest.mark.parametrize(
+    ("mode", "passes", "needle"),
+    [
+        ("ok", True, "NAILRLY 1 then 0"),
+        ("stuck", False, "stayed 1"),
+        ("fires", False, "NAILFIRE changed"),
+    ],
+)
+def test_function_test_against_a_fake_script(mode: str, passes: bool, needle: str) -> None:
+    with FakeVehicle(params={"NAIL_ENABLE": 1.0}, telemetry=True, test_mode=mode) as veh:
+        ap = _autopilot(veh.port)
+        try:
+            checks = run_preflight(ap, PreflightOptions(timeout_s=2.0))
+        finally:
+            ap.close()
+        tests = [
+            m for m in veh.of_type("COMMAND_LONG")
+            if m.command == M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE
+        ]  # fmt: skip
+    ft = {c.name: c for c in checks}["function_test"]
+    assert ft.passed is passes and needle in ft.detail
+    assert len(tests) == 1
+    t = tests[0]
+    assert (t.param1, t.param3, t.param4) == (20033, 2, 0)
+    assert 0 < t.param2 < 2**24 and t.param2 == int(t.param2)
+
+
+def test_preflight_cli_fails_on_unhealthy_prearm_and_names_it(capsys) -> None:
+    with FakeVehicle(
+        params={"NAIL_ENABLE": 1.0},
+        telemetry=True,
+        sensors_health_mask=M.MAV_SYS_STATUS_PREARM_CHECK,
+    ) as veh:
+        rc = main(["preflight", "--connect", f"udpout:127.0.0.1:{veh.port}"])
+    text = capsys.readouterr().out
+    assert rc == 1
+    assert "prearm" in text and "FAIL" in text and "FAILED: prearm" in text
