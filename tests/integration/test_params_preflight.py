@@ -139,3 +139,34 @@ def test_preflight_cli_fails_on_unhealthy_prearm_and_names_it(capsys) -> None:
     text = capsys.readouterr().out
     assert rc == 1
     assert "prearm" in text and "FAIL" in text and "FAILED: prearm" in text
+
+
+def test_gain_files_load_without_the_simulator() -> None:
+    """`params`/`preflight`/`fly --gains` run on the core: reading a set imports no simulator."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from aeroroof.config.gain_files import read_gain_set; "
+        "g = read_gain_set('set2'); "
+        "print(g.PSC_ACCZ_P, 'aeroroof.sim' in sys.modules, 'mujoco' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    value, sim, mujoco = out.stdout.split()
+    assert (sim, mujoco) == ("False", "False"), out.stderr
+    assert float(value) == pytest.approx(load_gains("set2").PSC_ACCZ_P)
+
+
+def test_fly_refuses_to_arm_on_a_failed_preflight(tmp_path, capsys) -> None:
+    """`aeroroof fly` runs the pre-flight first: pre-arm failing -> exit 1, never an arm."""
+    out = tmp_path / "fly"
+    with FakeVehicle(telemetry=True, sensors_health_mask=M.MAV_SYS_STATUS_PREARM_CHECK) as veh:
+        rc = main(["fly", "--connect", f"udpout:127.0.0.1:{veh.port}", "-o", str(out)])
+        arms = [
+            m for m in veh.of_type("COMMAND_LONG")
+            if m.command == M.MAV_CMD_COMPONENT_ARM_DISARM and m.param1 == 1
+        ]  # fmt: skip
+    text = capsys.readouterr().out
+    assert rc == 1 and arms == []
+    assert "preflight_failed: prearm" in text and "not armed" in text
+    assert not out.exists() and (tmp_path / "fly.failed" / "link.tlog").is_file()

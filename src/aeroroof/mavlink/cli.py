@@ -230,9 +230,9 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 # ---------------------------------------------------------------------------------- fly
 def _gain_file(name: str) -> Any:
-    from aeroroof.sim.gains import load_gains
+    from aeroroof.config.gain_files import read_gain_set
 
-    return load_gains(name)
+    return read_gain_set(name)
 
 
 def _cmd_fly(args: argparse.Namespace, console: Console) -> int:

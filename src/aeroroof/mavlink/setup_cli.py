@@ -34,9 +34,9 @@ def _connect(url_text: str, timeout_s: float) -> Any:
 
 
 def _gains(name: str) -> Any:
-    from aeroroof.sim.gains import load_gains
+    from aeroroof.config.gain_files import read_gain_set
 
-    return load_gains(name)
+    return read_gain_set(name)
 
 
 def _connect_args(p: argparse.ArgumentParser) -> None:
