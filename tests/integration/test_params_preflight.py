@@ -170,3 +170,24 @@ def test_fly_refuses_to_arm_on_a_failed_preflight(tmp_path, capsys) -> None:
     assert rc == 1 and arms == []
     assert "preflight_failed: prearm" in text and "not armed" in text
     assert not out.exists() and (tmp_path / "fly.failed" / "link.tlog").is_file()
+
+
+@pytest.mark.parametrize("operator_presses", [True, False])
+def test_operator_press_and_release_is_followed(operator_presses: bool) -> None:
+    with FakeVehicle(params={"NAIL_ENABLE": 1.0}, telemetry=True) as veh:
+        prompts: list[str] = []
+
+        def prompt(line: str) -> None:
+            prompts.append(line)
+            if operator_presses:
+                veh.press_by_hand()
+
+        ap = _autopilot(veh.port)
+        try:
+            opts = PreflightOptions(operator=True, prompt=prompt, timeout_s=0.5)
+            ft = {c.name: c for c in run_preflight(ap, opts)}["function_test"]
+        finally:
+            ap.close()
+    assert len(prompts) == 1 and "press" in prompts[0]
+    assert ft.passed is operator_presses
+    assert ("followed the operator" in ft.detail) is operator_presses

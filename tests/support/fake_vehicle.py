@@ -46,6 +46,7 @@ class FakeVehicle:
         self.received: list[Any] = []
         self.fires = 0.0
         self.relay = 0.0
+        self.switch = 0.0
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._thread = threading.Thread(target=self._run, daemon=True)
@@ -63,6 +64,16 @@ class FakeVehicle:
     def of_type(self, name: str) -> list[Any]:
         with self._lock:
             return [m for m in self.received if m.get_type() == name]
+
+    def press_by_hand(self, hold_s: float = 0.3) -> None:
+        """The operator presses the tip now and releases it ``hold_s`` later (NAILSW 1, 0)."""
+        self.switch = 1.0
+
+        def release() -> None:
+            time.sleep(hold_s)
+            self.switch = 0.0
+
+        threading.Thread(target=release, daemon=True).start()
 
     def _boot_ms(self) -> int:
         return int((time.monotonic() - self._t0) * 1000)
@@ -87,7 +98,7 @@ class FakeVehicle:
         mav.ekf_status_report_send(flags, 0, 0, 0, 0, 0)
         if "NAIL_ENABLE" in self.params:
             self._named("NAILFIRE", self.fires)
-            self._named("NAILSW", 0.0)
+            self._named("NAILSW", self.switch)
             self._named("NAILRLY", self.relay)
 
     def _handle(self, msg: Any) -> None:
