@@ -28,6 +28,7 @@ from aeroroof.cliargs import (
     positive_float,
 )
 from aeroroof.config.loader import ConfigError, load_mission
+from aeroroof.mavlink.setup_cli import add_fly_preflight_args
 from aeroroof.outdir import StagedDir
 
 __all__ = ["add_fly_parser", "add_physics_server_parser", "add_sitl_parser", "main"]
@@ -229,12 +230,6 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 # ---------------------------------------------------------------------------------- fly
-def _gain_file(name: str) -> Any:
-    from aeroroof.config.gain_files import read_gain_set
-
-    return read_gain_set(name)
-
-
 def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from pydantic import ValidationError
 
@@ -273,18 +268,10 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
                 chip=args.gpio_chip, relay_line=args.relay_line, switch_line=args.switch_line
             )
         )
-    from aeroroof.executive.config import ExecutiveConfig
-    from aeroroof.mavlink.ground.preflight import PreflightFailedError, PreflightOptions
-    from aeroroof.mavlink.setup_cli import EXIT_FAILED, print_checks
+    from aeroroof.mavlink.ground.preflight import PreflightFailedError
+    from aeroroof.mavlink.setup_cli import EXIT_FAILED, fly_preflight_options, print_checks
 
-    preflight = PreflightOptions(
-        gains=_gain_file(args.gains) if args.gains else None,
-        min_battery_fraction=ExecutiveConfig().takeoff_battery_fraction,
-        mocap_stats=args.mocap_stats,
-        require_script=False,
-        operator=args.operator,
-        prompt=lambda line: print(line, file=sys.stderr, flush=True),
-    )
+    preflight = fly_preflight_options(args)
     try:
         run = fly_mission(
             mission, url, gcs, key, relay, gpio, None, tmp / TLOG_NAME, args.max_time, preflight
@@ -380,18 +367,7 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--max-time", type=positive_float, metavar="S", help="executive limit (vehicle s)"
     )
     p.add_argument("--no-plot", action="store_true", help="skip the plots")
-    p.add_argument(
-        "--gains", metavar="NAME",
-        help="pre-flight: verify the parameters against this gain set (as `params verify`)",
-    )  # fmt: skip
-    p.add_argument(
-        "--mocap-stats", type=Path, metavar="FILE",
-        help="pre-flight: the stats file of the running `aeroroof mocap --stats FILE`",
-    )  # fmt: skip
-    p.add_argument(
-        "--operator", action="store_true",
-        help="pre-flight: ask the operator to press and release the tip; NAILSW must follow",
-    )  # fmt: skip
+    add_fly_preflight_args(p)
     p.set_defaults(func=_cmd_fly)
     return p
 

@@ -17,7 +17,14 @@ from rich.table import Table
 
 from aeroroof.cliargs import positive_float
 
-__all__ = ["EXIT_FAILED", "add_params_parser", "add_preflight_parser", "print_checks"]
+__all__ = [
+    "EXIT_FAILED",
+    "add_fly_preflight_args",
+    "add_params_parser",
+    "add_preflight_parser",
+    "fly_preflight_options",
+    "print_checks",
+]
 
 EXIT_FAILED = 1
 """Exit code of a parameter mismatch or a failed pre-flight check."""
@@ -191,3 +198,39 @@ def add_preflight_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_preflight)
     return p
+
+
+# ---------------------------------------------------------------------------------- fly
+def add_fly_preflight_args(p: argparse.ArgumentParser) -> None:
+    """Add ``fly``'s pre-flight options (the checks of ``preflight`` run before arming)."""
+    p.add_argument(
+        "--gains", metavar="NAME",
+        help="pre-flight: verify the parameters against this gain set (as `params verify`)",
+    )  # fmt: skip
+    p.add_argument(
+        "--mocap-stats", type=Path, metavar="FILE",
+        help="pre-flight: the stats file of the running `aeroroof mocap --stats FILE`",
+    )  # fmt: skip
+    p.add_argument(
+        "--operator", action="store_true",
+        help="pre-flight: ask the operator to press and release the tip; NAILSW must follow",
+    )  # fmt: skip
+
+
+def fly_preflight_options(args: argparse.Namespace) -> Any:
+    """Build the :class:`~aeroroof.mavlink.ground.preflight.PreflightOptions` of ``fly``.
+
+    The battery threshold is the executive's take-off one; the function test is skipped only
+    when the vehicle runs no script (its NAIL_* parameters absent).
+    """
+    from aeroroof.executive.config import ExecutiveConfig
+    from aeroroof.mavlink.ground.preflight import PreflightOptions
+
+    return PreflightOptions(
+        gains=_gains(args.gains) if args.gains else None,
+        min_battery_fraction=ExecutiveConfig().takeoff_battery_fraction,
+        mocap_stats=args.mocap_stats,
+        require_script=False,
+        operator=args.operator,
+        prompt=_operator_prompt,
+    )
