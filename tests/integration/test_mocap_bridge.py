@@ -171,3 +171,33 @@ def test_bad_system_host_body_url_exit_2(option: str, value: str, capsys) -> Non
     assert rc == 2
     assert option in out.out + out.err
     assert "Traceback" not in out.out + out.err
+
+
+def test_without_timesync_the_ground_clock_is_stamped() -> None:
+    """A vehicle that ignores TIMESYNC: usec is the capture time on the ground's clock."""
+    with FakeVehicle(timesync=False) as veh:
+        source = UdpStandInSource()
+        ts = TimeSync()
+        link = GcsLink(
+            parse_url(f"udpout:127.0.0.1:{veh.port}"), GcsConfig(component_id=197), None, None,
+            ts.on_message, lambda _now: None, lambda: 0.0,
+        )  # fmt: skip
+        link.open()
+        try:
+            ts.measure(link.send, samples=2, timeout_s=0.2)
+            bridge = MocapBridge(source, link.send, 1, BridgeConfig(latency_s=LATENCY_S), ts)
+            tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            t = 100.0
+            tx.sendto(standin_packet(t, np.zeros(3), np.array([1.0, 0, 0, 0])), source.address)
+            tx.close()
+            bridge.run(max_frames=1, duration_s=5.0)
+            deadline = time.monotonic() + 5.0
+            while not veh.of_type("VISION_POSITION_ESTIMATE"):
+                assert time.monotonic() < deadline
+                time.sleep(0.01)
+        finally:
+            link.close()
+            source.close()
+    assert ts.offset_s is None and "no TIMESYNC" in bridge.summary()
+    usec = veh.of_type("VISION_POSITION_ESTIMATE")[0].usec
+    assert abs(usec - (t - LATENCY_S) * 1e6) <= 1.0  # whole microseconds

@@ -33,6 +33,7 @@ class FakeVehicle:
         telemetry: bool = False,
         test_mode: str = "ok",
         sensors_health_mask: int = 0,
+        timesync: bool = True,
     ) -> None:
         self.conn: Any = mavutil.mavlink_connection(
             "udpin:127.0.0.1:0", source_system=1, source_component=1, dialect="ardupilotmega"
@@ -43,6 +44,7 @@ class FakeVehicle:
         self.telemetry = telemetry
         self.test_mode = test_mode
         self.unhealthy = sensors_health_mask
+        self.timesync = timesync
         self.received: list[Any] = []
         self.fires = 0.0
         self.relay = 0.0
@@ -104,7 +106,7 @@ class FakeVehicle:
     def _handle(self, msg: Any) -> None:
         mav = self.conn.mav
         kind = msg.get_type()
-        if kind == "TIMESYNC" and msg.tc1 == 0:
+        if kind == "TIMESYNC" and msg.tc1 == 0 and self.timesync:
             mav.timesync_send(time.monotonic_ns() + self.offset_ns, msg.ts1)
         elif kind == "PARAM_REQUEST_READ":
             name = msg.param_id.rstrip("\x00")
