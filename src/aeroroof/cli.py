@@ -294,6 +294,7 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.mavlink.setup_cli import add_params_parser, add_preflight_parser
     from aeroroof.mocap.cli import add_mocap_parser, add_register_parser
     from aeroroof.report import add_report_parser
+    from aeroroof.vehicle_script.cli import add_vehicle_script_parser
 
     add_campaign_parser(sub)
     add_budget_parser(sub)
@@ -306,6 +307,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_preflight_parser(sub)
     add_mocap_parser(sub)
     add_register_parser(sub)
+    add_vehicle_script_parser(sub)
     return parser
 
 
