@@ -18,6 +18,7 @@ from aeroroof.config.sim_gains import GainsConfig
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
+from aeroroof.mavlink.ground.nailer import MavlinkNailer
 from aeroroof.mavlink.ground.preflight import PreflightOptions, run_preflight
 from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.mavlink.link.param_names import ParamFamily
@@ -84,42 +85,43 @@ def _autopilot(port: int) -> MavlinkAutopilot:
     return MavlinkAutopilot(f"udpout:127.0.0.1:{port}", GcsConfig(connect_timeout_s=10.0)).connect()
 
 
-def test_preflight_against_sitl_vehicle_without_script() -> None:
+def test_preflight_against_sitl_vehicle_with_the_real_script() -> None:
+    """The sitl vehicle runs nail_interlock.lua (lupa): every check passes with set2; the
+    function test is the script's own TEST pulse; set1 fails only the parameters."""
     with _sitl(ParamFamily.METRIC, load_gains("set2")) as srv:
         ap = _autopilot(srv.local_address[1])
         try:
-            checks = run_preflight(
-                ap, PreflightOptions(gains=load_gains("set2"), require_script=False)
-            )
-            strict = run_preflight(ap, PreflightOptions(gains=load_gains("set1")))
+            nailer = MavlinkNailer(ap)
+            checks = run_preflight(ap, PreflightOptions(gains=load_gains("set2")), nailer)
+            strict = run_preflight(ap, PreflightOptions(gains=load_gains("set1")), nailer)
         finally:
             ap.close()
     by = {c.name: c for c in checks}
     assert list(by) == ["ekf", "prearm", "params", "battery", "mocap", "function_test"]
     assert all(c.passed for c in checks), checks
-    assert "skipped" in by["function_test"].detail
+    assert "NAILRLY 1 then 0" in by["function_test"].detail
     failed = {c.name for c in strict if not c.passed}
-    assert failed == {"params", "function_test"}  # set1 differs; no script where one is required
+    assert failed == {"params"}  # set1 differs from the vehicle's set2; the second TEST passes
 
 
 @pytest.mark.parametrize(
     ("mode", "passes", "needle"),
     [
         ("ok", True, "NAILRLY 1 then 0"),
-        ("stuck", False, "stayed 1"),
-        ("fires", False, "NAILFIRE changed"),
+        ("stuck", False, "not reported open again"),
+        ("fires", False, "fire(s) counted"),
     ],
 )
 def test_function_test_against_a_fake_script(mode: str, passes: bool, needle: str) -> None:
     with FakeVehicle(params={"NAIL_ENABLE": 1.0}, telemetry=True, test_mode=mode) as veh:
         ap = _autopilot(veh.port)
         try:
-            checks = run_preflight(ap, PreflightOptions(timeout_s=2.0))
+            checks = run_preflight(ap, PreflightOptions(timeout_s=2.0), MavlinkNailer(ap))
         finally:
             ap.close()
         tests = [
             m for m in veh.of_type("COMMAND_LONG")
-            if m.command == M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE
+            if m.command == M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE and m.param3 == 2
         ]  # fmt: skip
     ft = {c.name: c for c in checks}["function_test"]
     assert ft.passed is passes and needle in ft.detail
@@ -185,7 +187,7 @@ def test_operator_press_and_release_is_followed(operator_presses: bool) -> None:
         ap = _autopilot(veh.port)
         try:
             opts = PreflightOptions(operator=True, prompt=prompt, timeout_s=0.5)
-            ft = {c.name: c for c in run_preflight(ap, opts)}["function_test"]
+            ft = {c.name: c for c in run_preflight(ap, opts, MavlinkNailer(ap))}["function_test"]
         finally:
             ap.close()
     assert len(prompts) == 1 and "press" in prompts[0]

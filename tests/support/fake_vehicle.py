@@ -3,7 +3,8 @@
 It sends HEARTBEAT (and, when asked, the telemetry a pre-flight reads), answers TIMESYNC with
 its own clock (the ground's monotonic clock plus ``clock_offset_s``), PARAM_REQUEST_READ of the
 names in ``params``, and the vehicle script's TEST request (DO_SEND_SCRIPT_MESSAGE 20033,
-request 2) with NAILRLY 1 then 0 as NAMED_VALUE_FLOAT, like the Lua interlock does; ``test_mode``
+request 2, a sequence number above the last) with NAILRLY 1 then 0 as NAMED_VALUE_FLOAT and
+reports NAILSEQ, like the Lua interlock does; ``test_mode``
 makes it misbehave (``stuck``: the relay stays 1; ``fires``: NAILFIRE counts up). Everything it
 receives is kept in ``received``.
 """
@@ -49,6 +50,7 @@ class FakeVehicle:
         self.fires = 0.0
         self.relay = 0.0
         self.switch = 0.0
+        self.last_seq = 0.0
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._thread = threading.Thread(target=self._run, daemon=True)
@@ -102,6 +104,7 @@ class FakeVehicle:
             self._named("NAILFIRE", self.fires)
             self._named("NAILSW", self.switch)
             self._named("NAILRLY", self.relay)
+            self._named("NAILSEQ", self.last_seq)
 
     def _handle(self, msg: Any) -> None:
         mav = self.conn.mav
@@ -126,7 +129,9 @@ class FakeVehicle:
             and msg.command == M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE
             and msg.param1 == 20033
             and msg.param3 == 2
+            and msg.param2 > self.last_seq  # the script ignores a stale sequence number
         ):
+            self.last_seq = float(msg.param2)
             self.relay = 1.0
             self._named("NAILRLY", self.relay)
             if self.test_mode == "fires":

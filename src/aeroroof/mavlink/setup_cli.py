@@ -131,6 +131,7 @@ def _operator_prompt(line: str) -> None:
 
 
 def _cmd_preflight(args: argparse.Namespace, console: Console) -> int:
+    from aeroroof.mavlink.ground.nailer import MavlinkNailer
     from aeroroof.mavlink.ground.preflight import PreflightOptions, run_preflight
 
     if args.mission is not None:
@@ -149,7 +150,7 @@ def _cmd_preflight(args: argparse.Namespace, console: Console) -> int:
     )
     ap = _connect(args.connect, args.connect_timeout)
     try:
-        checks = run_preflight(ap, opts)
+        checks = run_preflight(ap, opts, MavlinkNailer(ap))
     finally:
         ap.close()
     print_checks(checks, console, "aeroroof preflight")

@@ -172,7 +172,8 @@ def fly_mission(
         opts = preflight or PreflightOptions(
             min_battery_fraction=cfg.takeoff_battery_fraction, require_script=False
         )
-        checks = run_preflight(ap, opts)
+        script = nailer if isinstance(nailer, MavlinkNailer) else None
+        checks = run_preflight(ap, opts, script)
         if not all(c.passed for c in checks):
             raise PreflightFailedError(checks)
         result = run_executive(plan, ap, nailer, cfg, max_time_s)

@@ -125,7 +125,10 @@ class MavlinkNailer:
 
     # ------------------------------------------------------------------ sending (lock held)
     def _send_locked(self, request: NailRequest, nail: int) -> None:
-        self._seq += 1
+        # Above the script's last accepted number too (NAILSEQ): the script keeps it for its
+        # whole boot, so a second ground session (a pre-flight, then the flight) starting again
+        # at 1 would have every message ignored as stale.
+        self._seq = max(self._seq, self._reported_seq or 0) + 1
         if self._seq >= SEQ_LIMIT:
             raise RuntimeError(f"script message sequence number reached {SEQ_LIMIT}")
         now = time.monotonic()

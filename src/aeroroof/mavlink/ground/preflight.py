@@ -18,9 +18,11 @@ stock ArduPilot Copter sends):
   --stats FILE`` writes its measured rate once a second (:mod:`aeroroof.mocap.bridge`), which
   this check reads when given (rate >= ``min_mocap_hz``, file fresher than its own age limit).
 - ``function_test``: the vehicle script's TEST request (DO_SEND_SCRIPT_MESSAGE, NAIL_MSG_ID
-  20033, request 2) while disarmed, with the nailer unloaded: NAILRLY must report 1 then 0,
-  NAILFIRE must not change and NAILSW must stay released; with ``operator`` the operator
-  presses and releases the tip by hand and NAILSW must follow (1 then 0).
+  20033, request 2) while disarmed, with the nailer unloaded, sent by the executive's own
+  :class:`~aeroroof.mavlink.ground.nailer.MavlinkNailer` (one sequence for the TEST and the
+  flight's ENABLEs): NAILRLY must report 1 then 0, NAILFIRE must not change and NAILSW must
+  stay released; with ``operator`` the operator presses and releases the tip by hand and
+  NAILSW must follow (1 then 0).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from pathlib import Path
 
 from aeroroof.config.sim_gains import GainsConfig
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
+from aeroroof.mavlink.ground.nailer import MavlinkNailer
 from aeroroof.mavlink.ground.params import (
     PROBE_ATTEMPTS,
     ParamClient,
@@ -42,12 +45,12 @@ from aeroroof.mavlink.ground.params import (
     verify_gains,
 )
 from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.vehicle_script.protocol import NAIL_MSG_ID, NailReport
 
 __all__ = [
     "Check",
     "EKF_REQUIRED",
     "NAIL_MSG_ID",
-    "NAIL_TEST_REQUEST",
     "NamedValues",
     "PreflightFailedError",
     "PreflightOptions",
@@ -57,10 +60,8 @@ __all__ = [
 M = mavlink2
 EKF_REQUIRED = M.EKF_ATTITUDE | M.EKF_VELOCITY_HORIZ | M.EKF_POS_HORIZ_REL | M.EKF_POS_VERT_ABS
 """EKF_STATUS_REPORT flags a flight needs (attitude, velocity, position)."""
-NAIL_MSG_ID = 20033
-"""The vehicle script's message id (param1 of DO_SEND_SCRIPT_MESSAGE; the NAIL_MSG_ID default)."""
-NAIL_TEST_REQUEST = 2
-"""Request code of the disarmed-only relay function-test pulse."""
+OPERATOR_WAIT_FACTOR = 6
+"""The operator gets this many ``timeout_s`` for each of the press and the release."""
 NAIL_SCRIPT_PARAM = "NAIL_ENABLE"
 """A parameter the vehicle script adds: absent means no script is running."""
 MOCAP_STATS_MAX_AGE_S = 3.0
@@ -236,63 +237,60 @@ def _mocap(st: M.MAVLink_sys_status_message | None, opts: PreflightOptions) -> C
 
 
 def _function_test(
-    ap: MavlinkAutopilot, nv: NamedValues, opts: PreflightOptions, next_seq: Callable[[], int]
+    ap: MavlinkAutopilot, nv: NamedValues, opts: PreflightOptions, nailer: MavlinkNailer | None
 ) -> Check:
+    if nailer is None:
+        return Check("function_test", True, "skipped: the relay is not the vehicle script's")
     if ap.state().armed:
         return Check("function_test", False, "vehicle armed: the function test runs disarmed")
     if ParamClient(ap).read(NAIL_SCRIPT_PARAM, PROBE_ATTEMPTS) is None:
         if opts.require_script:
             return Check("function_test", False, f"no vehicle script ({NAIL_SCRIPT_PARAM} absent)")
         return Check("function_test", True, f"skipped: no vehicle script ({NAIL_SCRIPT_PARAM})")
-    wait = opts.timeout_s
-    if not nv.wait_for(lambda: any(n == "NAILFIRE" for n, _ in nv.seen), wait):
-        return Check("function_test", False, "no NAILFIRE report from the script")
-    fires0 = nv.latest("NAILFIRE")
-    with nv.cond:
-        start = len(nv.seen)
-    ap.send(
-        M.MAVLink_command_long_message(
-            ap.target_system or 0, ap.target_component, M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 0,
-            NAIL_MSG_ID, float(next_seq()), NAIL_TEST_REQUEST, 0, 0, 0, 0,
-        )
-    )  # fmt: skip
+    # The nailer numbers the TEST above the script's last accepted sequence number (NAILSEQ),
+    # so wait for that report first (5 Hz from the script).
+    if not nv.wait_for(lambda: any(n == NailReport.SEQ.value for n, _ in nv.seen), opts.timeout_s):
+        return Check("function_test", False, "no NAILSEQ report from the script")
+    res = nailer.function_test(opts.timeout_s)
+    if not res.ok:
+        return Check("function_test", False, res.detail)
+    detail = "NAILRLY 1 then 0, NAILFIRE unchanged, NAILSW released"
+    if opts.operator:
+        detail += _operator_test(nv, opts)
+    ok = not detail.endswith(_NOT_FOLLOWED)
+    return Check("function_test", ok, detail)
 
-    def after(name: str, value: float, since: int) -> int | None:
+
+_NOT_FOLLOWED = "did not follow"
+
+
+def _operator_test(nv: NamedValues, opts: PreflightOptions) -> str:
+    """Prompt the operator to press and release the tip; the detail's tail."""
+
+    def after(value: float, since: int) -> int | None:
         return next(
-            (i for i, (n, v) in enumerate(nv.seen) if i >= since and n == name and v == value),
+            (
+                i
+                for i, (n, v) in enumerate(nv.seen)
+                if i >= since and n == NailReport.SWITCH.value and v == value
+            ),
             None,
         )
 
-    if not nv.wait_for(lambda: after("NAILRLY", 1.0, start) is not None, wait):
-        return Check("function_test", False, "NAILRLY did not report 1 after TEST")
-    closed_at = after("NAILRLY", 1.0, start) or start
-    if not nv.wait_for(lambda: after("NAILRLY", 0.0, closed_at) is not None, wait):
-        return Check("function_test", False, "NAILRLY stayed 1 after the TEST pulse")
     with nv.cond:
-        during = nv.seen[start:]
-    fires = [v for n, v in during if n == "NAILFIRE"]
-    if any(v != fires0 for v in fires):
-        return Check("function_test", False, f"NAILFIRE changed from {fires0:g}: loaded nailer?")
-    if any(n == "NAILSW" and v != 0.0 for n, v in during):
-        return Check("function_test", False, "NAILSW pressed during the relay test")
-    detail = "NAILRLY 1 then 0, NAILFIRE unchanged, NAILSW released"
-    if opts.operator:
-        with nv.cond:
-            mark = len(nv.seen)
-        opts.prompt("function test: press the tooltip by hand, then release it")
-        if not nv.wait_for(lambda: after("NAILSW", 1.0, mark) is not None, 6 * wait):
-            return Check("function_test", False, detail + "; NAILSW did not follow the press")
-        pressed = after("NAILSW", 1.0, mark) or mark
-        if not nv.wait_for(lambda: after("NAILSW", 0.0, pressed) is not None, 6 * wait):
-            return Check("function_test", False, detail + "; NAILSW did not follow the release")
-        detail += "; NAILSW followed the operator's press and release"
-    return Check("function_test", True, detail)
+        mark = len(nv.seen)
+    opts.prompt("function test: press the tooltip by hand, then release it")
+    wait = OPERATOR_WAIT_FACTOR * opts.timeout_s
+    if not nv.wait_for(lambda: after(1.0, mark) is not None, wait):
+        return f"; NAILSW press {_NOT_FOLLOWED}"
+    pressed = after(1.0, mark) or mark
+    if not nv.wait_for(lambda: after(0.0, pressed) is not None, wait):
+        return f"; NAILSW release {_NOT_FOLLOWED}"
+    return "; NAILSW followed the operator's press and release"
 
 
 def run_preflight(
-    ap: MavlinkAutopilot,
-    opts: PreflightOptions,
-    next_seq: Callable[[], int] | None = None,
+    ap: MavlinkAutopilot, opts: PreflightOptions, nailer: MavlinkNailer | None = None
 ) -> list[Check]:
     """Run every check on the connected vehicle ``ap`` (disarmed, on the ground).
 
@@ -302,10 +300,11 @@ def run_preflight(
         The connected link.
     opts
         Thresholds, gain file and function-test options.
-    next_seq
-        The nailer protocol's sequence numbers (strictly increasing per ground session); share
-        the executive's nailer counter so its later ENABLEs are above the TEST's. Default: a
-        counter from the wall clock in 10 ms steps, which later sessions keep above.
+    nailer
+        The nailer whose TEST request runs the function test
+        (:meth:`~aeroroof.mavlink.ground.nailer.MavlinkNailer.function_test`): the executive's
+        own, so the TEST and the later ENABLEs share one sequence; None: the relay is not the
+        script's (``fly --relay gpio``) and the function test is skipped.
 
     Returns
     -------
@@ -314,7 +313,6 @@ def run_preflight(
     """
     nv = NamedValues()
     ap.on_message(nv.on_message)
-    seq = next_seq or _wall_seq()
     deadline = time.monotonic() + opts.timeout_s
     while time.monotonic() < deadline and (ap._tel.ekf_flags is None or nv.sys_status is None):
         nv.wait_for(lambda: nv.sys_status is not None, 0.1)
@@ -325,24 +323,5 @@ def run_preflight(
         _params(ap, opts.gains),
         _battery(ap, opts.min_battery_fraction),
         _mocap(st, opts),
-        _function_test(ap, nv, opts, seq),
+        _function_test(ap, nv, opts, nailer),
     ]
-
-
-_SEQ_LIMIT = 2**24
-"""The protocol's sequence numbers stay below this (exact in a float32 param)."""
-_SEQ_PER_S = 100.0
-"""Wall-clock sequence numbers advance 100 per second (so 46 h fit below 2**24)."""
-
-
-def _wall_seq() -> Callable[[], int]:
-    last = [0]
-
-    def nxt() -> int:
-        # Seconds since the start of the current 46-hour block, so a later session's numbers
-        # are larger than an earlier one's on the same vehicle boot.
-        v = int((time.time() * _SEQ_PER_S) % _SEQ_LIMIT)
-        last[0] = max(last[0] + 1, v)
-        return last[0]
-
-    return nxt
