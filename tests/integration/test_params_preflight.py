@@ -193,3 +193,21 @@ def test_operator_press_and_release_is_followed(operator_presses: bool) -> None:
     assert len(prompts) == 1 and "press" in prompts[0]
     assert ft.passed is operator_presses
     assert ("followed the operator" in ft.detail) is operator_presses
+
+
+def test_a_second_ground_session_is_not_ignored_as_stale() -> None:
+    """`aeroroof preflight`, then `aeroroof fly`: two ground sessions on one script boot. The
+    script keeps its last accepted sequence number; the second session must number above it."""
+    with _sitl(ParamFamily.LEGACY) as srv:
+        results = []
+        for _session in range(2):
+            ap = _autopilot(srv.local_address[1])
+            try:
+                nailer = MavlinkNailer(ap)
+                checks = run_preflight(ap, PreflightOptions(), nailer)
+                results.append({c.name: c for c in checks}["function_test"])
+                last = nailer.last_sequence
+            finally:
+                ap.close()
+        assert all(r.passed for r in results), results
+        assert last >= 2  # the second session's TEST was numbered after the first's
