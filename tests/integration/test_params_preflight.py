@@ -168,7 +168,7 @@ def test_fly_refuses_to_arm_on_a_failed_preflight(tmp_path, capsys) -> None:
             m for m in veh.of_type("COMMAND_LONG")
             if m.command == M.MAV_CMD_COMPONENT_ARM_DISARM and m.param1 == 1
         ]  # fmt: skip
-    text = capsys.readouterr().out
+    text = " ".join(capsys.readouterr().out.split())  # the console wraps long lines
     assert rc == 1 and arms == []
     assert "preflight_failed: prearm" in text and "not armed" in text
     assert not out.exists() and (tmp_path / "fly.failed" / "link.tlog").is_file()

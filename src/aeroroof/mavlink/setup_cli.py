@@ -221,8 +221,9 @@ def add_fly_preflight_args(p: argparse.ArgumentParser) -> None:
 def fly_preflight_options(args: argparse.Namespace) -> Any:
     """Build the :class:`~aeroroof.mavlink.ground.preflight.PreflightOptions` of ``fly``.
 
-    The battery threshold is the executive's take-off one; the function test is skipped only
-    when the vehicle runs no script (its NAIL_* parameters absent).
+    The battery threshold is the executive's take-off one. With ``--relay mavlink`` the
+    vehicle script owns the relay, so a vehicle without it (no NAIL_* parameters) fails the
+    function test: the flight could never fire. With ``--relay gpio`` the test is skipped.
     """
     from aeroroof.executive.config import ExecutiveConfig
     from aeroroof.mavlink.ground.preflight import PreflightOptions
@@ -231,7 +232,7 @@ def fly_preflight_options(args: argparse.Namespace) -> Any:
         gains=_gains(args.gains) if args.gains else None,
         min_battery_fraction=ExecutiveConfig().takeoff_battery_fraction,
         mocap_stats=args.mocap_stats,
-        require_script=False,
+        require_script=args.relay == "mavlink",
         operator=args.operator,
         prompt=_operator_prompt,
     )

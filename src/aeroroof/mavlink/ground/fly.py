@@ -144,8 +144,8 @@ def fly_mission(
     preflight
         The pre-flight checks run after connecting and before the executive may arm
         (:func:`~aeroroof.mavlink.ground.preflight.run_preflight`); default: no gain file, the
-        executive's take-off battery, the function test skipped only when the vehicle runs no
-        script.
+        executive's take-off battery, the vehicle script required (its TEST pulse is the
+        function test; skipped with the GPIO relay, which is not the script's).
 
     Returns
     -------
@@ -169,9 +169,7 @@ def fly_mission(
         else:
             nailer = MavlinkNailer(ap)
         cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=_checked_margin(ap))
-        opts = preflight or PreflightOptions(
-            min_battery_fraction=cfg.takeoff_battery_fraction, require_script=False
-        )
+        opts = preflight or PreflightOptions(min_battery_fraction=cfg.takeoff_battery_fraction)
         script = nailer if isinstance(nailer, MavlinkNailer) else None
         checks = run_preflight(ap, opts, script)
         if not all(c.passed for c in checks):
