@@ -113,6 +113,7 @@ class MavlinkAutopilot:
         self._acks = CommandAcks(self._lock)
         self._named: dict[str, tuple[float, float]] = {}
         self._named_listeners: list[Callable[[str, float, float], None]] = []
+        self._message_listeners: list[Callable[[mavlink2.MAVLink_message], None]] = []
         self._loss_handlers: list[Callable[[], None]] = []
         self.events: list[LinkEvent] = []
         self.target_system = self.config.target_system
@@ -186,6 +187,17 @@ class MavlinkAutopilot:
         """Call ``listener(name, vehicle_t_s, value)`` for every NAMED_VALUE_INT or _FLOAT."""
         self._named_listeners.append(listener)
 
+    def on_message(self, listener: Callable[[mavlink2.MAVLink_message], None]) -> None:
+        """Call ``listener(msg)`` (from the receive thread) for every message of the vehicle.
+
+        For clients of messages the autopilot does not decode itself (PARAM_VALUE, TIMESYNC).
+        """
+        self._message_listeners.append(listener)
+
+    def send(self, msg: mavlink2.MAVLink_message) -> None:
+        """Send any message to the vehicle (dropped while no peer is bound)."""
+        self._send(msg)
+
     def named_value(self, name: str) -> tuple[float, float] | None:
         """Latest (vehicle time (s), value) of a NAMED_VALUE_INT or _FLOAT (None: never seen).
 
@@ -220,6 +232,8 @@ class MavlinkAutopilot:
             elif isinstance(msg, NAMED_VALUE_TYPES):
                 self._named[named_value_name(msg)] = (msg.time_boot_ms / MS_PER_S, float(msg.value))
             self._lock.notify_all()
+        for message_listener in self._message_listeners:
+            message_listener(msg)
         if isinstance(msg, NAMED_VALUE_TYPES):
             name = named_value_name(msg)
             for listener in self._named_listeners:
