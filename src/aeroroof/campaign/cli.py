@@ -41,9 +41,19 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("campaign", nargs="?", type=Path, help="campaign YAML file")
     p.add_argument(
-        "--builtin", metavar="NAME", help="a bundled campaign: smoke (8 flights) or paper-test-sets"
+        "--builtin",
+        metavar="NAME",
+        help="a bundled campaign: smoke (8 flights), paper-test-sets or reliability (short "
+        "fault-injected flights and their safety invariants)",
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="campaign dir")
+    p.add_argument(
+        "--flights",
+        type=_flight_count,
+        metavar="N",
+        help="fly exactly N flights (seeds 0..N-1) instead of the campaign's 'flights:' count "
+        "(campaigns with one, e.g. --builtin reliability: default 10000)",
+    )
     p.add_argument("--workers", type=nonnegative_int, help="worker processes (default: all cores)")
     p.add_argument(
         "--world",
@@ -61,16 +71,32 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_cmd_campaign)
 
 
+def _flight_count(text: str) -> int:
+    """Parse ``--flights``: a whole number >= 1."""
+    n = nonnegative_int(text)
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"got {n}: must be at least 1")
+    return n
+
+
 def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.campaign.runner import run_campaign
-    from aeroroof.campaign.spec import builtin_campaign, load_campaign
+    from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path, load_campaign
 
     if (args.campaign is None) == (args.builtin is None):
         raise ConfigError("give a campaign file or --builtin NAME (exactly one)")
     if args.builtin is not None:
-        spec, mission_path = builtin_campaign(args.builtin), None
+        spec = builtin_campaign(args.builtin)
+        mission_path = builtin_mission_path(spec)
     else:
         spec, mission_path = load_campaign(args.campaign)
+    if args.flights is not None:
+        if spec.flights is None:
+            raise ConfigError(
+                f"--flights: got {args.flights}: campaign '{spec.name}' has no 'flights:' count "
+                "(it crosses its matrix with its seeds); set repetitions in its file instead"
+            )
+        spec = spec.model_copy(update={"flights": args.flights})
     if args.world:
         worlds = list(dict.fromkeys(args.world))  # in the order given, once each
         matrix = spec.matrix.model_copy(update={"world": worlds})

@@ -6,10 +6,12 @@ import hashlib
 import json
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from aeroroof import __version__
+from aeroroof.campaign.faults import NO_FAULT, fault_label
 from aeroroof.campaign.records import (
     FlightRecord,
     FlightRow,
@@ -19,6 +21,10 @@ from aeroroof.campaign.records import (
 )
 from aeroroof.config.loader import mission_from_dict
 from aeroroof.config.models import MissionConfig, NailPattern
+from aeroroof.flight.faults import Fault
+
+if TYPE_CHECKING:
+    from aeroroof.flight.record import RunRecord
 
 __all__ = ["mission_for", "fly_task", "result_path"]
 
@@ -61,6 +67,29 @@ def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.
     return mission_from_dict(data, source=f"campaign flight {task['flight_id']}"), targets
 
 
+def _fault(d: dict[str, Any]) -> Fault:
+    """Rebuild a :class:`Fault` from its JSON (``asdict``; ``v_G`` a list)."""
+    return Fault(**{**d, "v_G": tuple(d.get("v_G", (0.0, 0.0, 0.0)))})
+
+
+def crash_cause(run: RunRecord, fault: str) -> str | None:
+    """Say in one line how a crashed flight crashed (None when it did not crash).
+
+    What touched what, when, how fast and where (R), the executive's state and the fault.
+    """
+    sim = run.sim
+    if sim is None or sim.crash is None:
+        return None
+    c = sim.crash
+    before = [tr for tr in run.result.transitions if tr.t <= c.t]
+    state = before[-1].to_state.value if before else "preflight"
+    return (
+        f"{c.part} hit {c.other} at t {c.t:.2f} s ({c.speed_m_s:.2f} m/s, at "
+        f"p_R ({c.p_R[0]:+.2f}, {c.p_R[1]:+.2f}, {c.p_R[2]:+.2f}) m) in state {state}, "
+        f"fault {fault}"
+    )
+
+
 def result_path(out: Path, flight_id: str) -> Path:
     """Where a finished flight's record lives."""
     return out / "flights" / f"{flight_id}.json"
@@ -88,12 +117,14 @@ def fly_task(task: FlightTask) -> FlightRecord:
 
     mission, targets = mission_for(task["base_mission"], task)
     cond = task["condition"]
+    faults = [_fault(f) for f in task.get("faults", [])]
     run = simulate_mission(
         mission,
         seed=task["seed"],
         gains=cond["gains"],
         wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
         targets_R=targets,
+        faults=faults,
     )
     config_hash = hashlib.sha256(
         json.dumps(mission.model_dump(mode="json"), sort_keys=True).encode()
@@ -116,9 +147,12 @@ def fly_task(task: FlightTask) -> FlightRecord:
         "seed": task["seed"],
         "shift_x": float(task["shift_R"][0]),
         "shift_y": float(task["shift_R"][1]),
+        "fault_kind": task["faults"][0]["kind"] if task.get("faults") else NO_FAULT,
+        "fault": "; ".join(fault_label(f) for f in task.get("faults", [])) or NO_FAULT,
     }
     full = summary_of(run)
     summary = {k: v for k, v in full.items() if not isinstance(v, dict | list)}
+    summary["unsafe_fire_reasons"] = "; ".join(full.get("unsafe_fire_reasons", [])) or None
     crash = full["crash"]
     # the crash object as one line: the tables hold scalars
     summary["crash"] = (
@@ -129,6 +163,7 @@ def fly_task(task: FlightTask) -> FlightRecord:
             f"{crash['speed_m_s']:.2f} m/s"
         )
     )
+    summary["crash_cause"] = crash_cause(run, flight["fault"])
     cmd = mission.shingle.nail_points_R()
     nails = [
         RecordNailRow(**n.as_row(), x_cmd=float(c[0]), y_cmd=float(c[1]))

@@ -63,6 +63,8 @@ class FlightTask(TypedDict):
     """The campaign's mission resolved in the condition's world (states ``sim.world``)."""
     out: str
     """Campaign folder (a path)."""
+    faults: list[dict[str, Any]]
+    """The faults injected (``asdict(Fault)`` each, JSON): the ``faults:`` axis's draw."""
 
 
 class FlightRow(TypedDict):
@@ -91,6 +93,10 @@ class FlightRow(TypedDict):
     """Commanded-point shift along x_R (m)."""
     shift_y: float
     """Commanded-point shift along y_R (m)."""
+    fault_kind: str
+    """Kind of the injected fault (``none`` for none; :class:`aeroroof.flight.faults.FaultKind`)."""
+    fault: str
+    """The injected fault in one line (kind and drawn parameters)."""
 
 
 class RecordNailRow(NailRow):

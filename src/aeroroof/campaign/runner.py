@@ -14,12 +14,16 @@ import multiprocessing
 import os
 from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
 from pydantic import ValidationError
 
+from aeroroof.analysis.rundir import json_ready
+from aeroroof.campaign.faults import sample_fault
 from aeroroof.campaign.flight import fly_task, mission_for, result_path
 from aeroroof.campaign.records import FlightRecord, FlightTask, MissionData
 from aeroroof.campaign.spec import CampaignSpec, Condition, FlightSpec
@@ -163,13 +167,13 @@ def plan_stage(
     """
     tasks = []
     h = spec.content_hash()
-    for cond in spec.conditions():
+    for cond, seeds in spec.flight_conditions():
         shift = (0.0, 0.0)
         for k in range(1, stage):
             prev = [records[FlightSpec(campaign_hash=h, condition=cond, stage=k, seed=s).flight_id]
-                    for s in spec.seed_list]  # fmt: skip
+                    for s in seeds]  # fmt: skip
             shift = stage_shift(prev, shift, spec.correct_horizontal)
-        for seed in spec.seed_list:
+        for seed in seeds:
             fs = FlightSpec(campaign_hash=h, condition=cond, stage=stage, seed=seed)
             tasks.append(_task(spec, bases[cond.world.value], out, fs, cond, shift))
     return tasks
@@ -195,7 +199,14 @@ def _task(
         "shift_R": [shift[0], shift[1]],
         "base_mission": base,
         "out": str(out),
+        "faults": _faults_of(spec, fs.seed),
     }
+
+
+def _faults_of(spec: CampaignSpec, seed: int) -> list[dict[str, Any]]:
+    """Return the flight's faults as JSON (``asdict(Fault)``): the axis's draw for ``seed``."""
+    f = sample_fault(spec.faults, seed)
+    return [] if f is None else [json_ready(asdict(f))]
 
 
 def run_tasks(

@@ -22,6 +22,7 @@ from typing import Any
 import yaml
 from pydantic import Field, NonNegativeInt, ValidationError, model_validator
 
+from aeroroof.campaign.faults import FaultEntry
 from aeroroof.campaign.records import ConditionData
 from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError, format_validation_error
@@ -39,6 +40,7 @@ __all__ = [
     "FlightSpec",
     "load_campaign",
     "builtin_campaign",
+    "builtin_mission_path",
 ]
 
 
@@ -49,6 +51,8 @@ class BuiltinCampaign(StrEnum):
     """A quick check: 8 flights."""
     PAPER_TEST_SETS = "paper-test-sets"
     """The paper's test sets."""
+    RELIABILITY = "reliability"
+    """Short fault-injected flights in the lab and outdoor worlds (10,000 by default)."""
 
 
 BUILTIN_CAMPAIGNS: tuple[str, ...] = tuple(c.value for c in BuiltinCampaign)
@@ -123,6 +127,38 @@ class CampaignSpec(Frozen):
     correct_horizontal: bool = Field(
         False, description="bias_corrected: also shift by the mean horizontal error"
     )
+    # --- rel ---
+    faults: list[FaultEntry] = Field(
+        [],
+        description="fault axis: per flight one entry drawn from its seed (aeroroof.campaign."
+        "faults); empty: no faults",
+    )
+    flights: int | None = Field(
+        None,
+        ge=1,
+        le=1_000_000,
+        description="exactly this many flights, seeds 0..flights-1, flight k in condition "
+        "k mod (number of conditions) (the matrix is cycled, not crossed with every seed); "
+        "single procedure only; null: conditions x seeds",
+    )
+
+    @model_validator(mode="after")
+    def _check_flights(self) -> CampaignSpec:
+        if self.flights is not None and self.procedure is not Procedure.SINGLE:
+            raise ValueError(
+                "flights: needs procedure: single (a bias correction needs every seed)"
+            )
+        if self.flights is not None and self.seeds:
+            raise ValueError("flights: give flights or seeds, not both")
+        return self
+
+    def flight_conditions(self) -> list[tuple[Condition, list[int]]]:
+        """Each condition with the seeds flown in it (per test)."""
+        conds = self.conditions()
+        if self.flights is None:
+            return [(c, self.seed_list) for c in conds]
+        n = len(conds)
+        return [(c, list(range(i, self.flights, n))) for i, c in enumerate(conds)]
 
     @property
     def seed_list(self) -> list[int]:
@@ -160,6 +196,8 @@ class CampaignSpec(Frozen):
     @property
     def flight_count(self) -> int:
         """Total flights."""
+        if self.flights is not None:
+            return self.flights
         return len(self.conditions()) * len(self.seed_list) * self.stages
 
 
@@ -249,3 +287,21 @@ def builtin_campaign(name: BuiltinCampaign | str) -> CampaignSpec:
     campaign = BuiltinCampaign(name)
     text = resources.files("aeroroof.campaign.data").joinpath(f"{campaign}.yaml").read_text()
     return _parse(yaml.safe_load(text), f"<bundled {campaign}.yaml>")
+
+
+def builtin_mission_path(spec: CampaignSpec) -> Path | None:
+    """Locate the bundled mission file a bundled campaign names (``mission:``).
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        A campaign from :func:`builtin_campaign`.
+
+    Returns
+    -------
+    Path or None
+        ``aeroroof/campaign/data/<mission>`` on disk, or None when the campaign sets none.
+    """
+    if spec.mission is None:
+        return None
+    return Path(str(resources.files("aeroroof.campaign.data").joinpath(spec.mission)))

@@ -25,6 +25,23 @@ class FaultKind(StrEnum):
     """A gust of ``v_G`` (m/s, G, NED) from ``t_s`` for ``duration_s``."""
     LOW_BATTERY = "low_battery"
     """The charge is set to ``value`` (0..1) at ``t_s``."""
+    # --- rel --- (reliability campaign faults; injected by aeroroof.flight.simulated)
+    MOCAP_DROPOUT = "mocap_dropout"
+    """From ``t_s`` for ``duration_s`` each motion-capture frame is lost with probability
+    ``value`` (0..1): a burst of dropouts (consecutive lost frames merge into one gap)."""
+    MOCAP_JITTER = "mocap_jitter"
+    """From ``t_s`` for ``duration_s`` every frame arrives late by up to ``value`` (s): the
+    estimator sees no new frame until it arrives (the arrival intervals jitter)."""
+    SWITCH_BOUNCE = "switch_bounce"
+    """From ``t_s`` the limit switch chatters for ``value`` (s) after each transition (worn
+    contacts), longer than the trigger's debounce."""
+    RELAY_STUCK_CLOSED = "relay_stuck_closed"
+    """From ``t_s`` the trigger relay is physically closed whatever is commanded (welded
+    contacts)."""
+    MISFIRE = "misfire"
+    """From ``t_s`` every shot misfires: the gun cycles on relay and press, no nail is set."""
+    MOTOR_LOST = "motor_lost"
+    """Motor ``motor`` (1..8, motor order) stops at ``t_s``: no thrust, no torque after."""
 
 
 @dataclass(frozen=True)
@@ -43,7 +60,11 @@ class Fault:
     v_G : tuple of 3 float
         Gust wind velocity in G, NED (m/s), for ``gust``.
     value : float
-        Battery charge (0..1) for ``low_battery``.
+        Battery charge (0..1) for ``low_battery``; the loss probability (0..1) for
+        ``mocap_dropout``; the largest delay (s) for ``mocap_jitter``; the bounce time (s) for
+        ``switch_bounce``.
+    motor : int
+        The motor (1..8, motor order) for ``motor_lost``; 0 otherwise.
     """
 
     kind: FaultKind
@@ -51,6 +72,7 @@ class Fault:
     duration_s: float = 0.0
     v_G: tuple[float, float, float] = (0.0, 0.0, 0.0)
     value: float = 0.0
+    motor: int = 0
 
     def __post_init__(self) -> None:
         """Convert ``kind`` to a :class:`FaultKind`; ConfigError naming the allowed kinds."""

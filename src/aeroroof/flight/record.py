@@ -45,6 +45,7 @@ from aeroroof.executive.states import ExitReason, MissionState
 from aeroroof.flight.crash import CrashDict, CrashRecord
 from aeroroof.flight.events import LinkEvent, run_events
 from aeroroof.flight.faults import Fault
+from aeroroof.flight.invariants import Invariants
 from aeroroof.guidance.export import plan_to_dict
 from aeroroof.guidance.plan import MissionPlan
 
@@ -152,6 +153,10 @@ class SimTruth:
         The propeller or arm contact that ended the flight (``sim.crash.end_flight``).
     air_shots : int
         Fires with the tip not on the shingle (never deployed, each a safety violation).
+    invariants : Invariants or None
+        The flight's safety invariants (:mod:`aeroroof.flight.invariants`).
+    unsafe_fire_reasons : tuple of str
+        One line per unsafe fire: when, and what the executive had commanded.
     """
 
     seed: int
@@ -165,6 +170,9 @@ class SimTruth:
     misfires: tuple[int, ...] = ()
     crash: CrashRecord | None = None
     air_shots: int = 0
+    # --- rel ---
+    invariants: Invariants | None = None
+    unsafe_fire_reasons: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -287,6 +295,13 @@ class RunSummary(TypedDict):
     relay: NotRequired[str]
     signed: NotRequired[bool]
     tlog: NotRequired[str | None]
+    # --- rel --- (a simulated flight's invariants, aeroroof.flight.invariants)
+    unsafe_fires: NotRequired[int]
+    relay_air_closures: NotRequired[int]
+    strikes: NotRequired[int]
+    crashed: NotRequired[bool]
+    landed_safe: NotRequired[bool]
+    unsafe_fire_reasons: NotRequired[list[str]]
 
 
 def _time_per_nail_s(run: RunRecord) -> float:
@@ -363,6 +378,14 @@ def summary_of(run: RunRecord) -> RunSummary:
     }
     if sim is not None:
         summary["nails_misfired"] = len(sim.misfires)
+    if sim is not None and sim.invariants is not None:  # --- rel ---
+        inv = sim.invariants
+        summary["unsafe_fires"] = inv.unsafe_fires
+        summary["relay_air_closures"] = inv.relay_air_closures
+        summary["strikes"] = inv.strikes
+        summary["crashed"] = inv.crashed
+        summary["landed_safe"] = inv.landed_safe
+        summary["unsafe_fire_reasons"] = list(sim.unsafe_fire_reasons)
     if link is not None:
         summary["connect"] = link.connect
         summary["relay"] = link.relay

@@ -34,11 +34,13 @@ from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet, WindConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.execute import run_executive
-from aeroroof.flight.faults import Fault, FaultKind
+from aeroroof.flight.faults import Fault
+from aeroroof.flight.invariants_sim import flight_invariants
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 from aeroroof.sim.backend import SimAutopilot, SimNailer
+from aeroroof.sim.fault_schedule import TimedFault, inject_faults
 from aeroroof.sim.records import NailHit
 from aeroroof.sim.truth import believed_from_true_R
 from aeroroof.sim.world import SimWorld
@@ -63,17 +65,14 @@ class _RecordingAutopilot:
         self,
         inner: SimAutopilot,
         world: SimWorld,
-        faults: Sequence[Fault],
+        timed: Sequence[TimedFault],
         progress: Callable[[float], None] | None,
     ) -> None:
         self._inner, self._world, self._progress = inner, world, progress
-        self._pending = sorted(
-            (f for f in faults if f.kind is FaultKind.LOW_BATTERY),
-            key=lambda f: f.t_s,
-            reverse=True,
-        )
+        self._pending = sorted(timed, key=lambda f: f.t_s, reverse=True)
         self.rows: list[tuple[float, ...]] = []
         self.times: list[float] = []
+        self.relay_phys: list[bool] = []
         self._record()
 
     def _record(self) -> None:
@@ -82,6 +81,7 @@ class _RecordingAutopilot:
         yaw, pitch, roll = (float(a) for a in s.euler)
         f, p = w.readout.tip_force_R, w.readout.p_tip_R
         self.times.append(w.t)
+        self.relay_phys.append(w.nailgun.relay_closed)
         self.rows.append(
             (
                 *(float(v) for v in s.p_G),
@@ -103,7 +103,7 @@ class _RecordingAutopilot:
 
     def wait_until(self, t_s: float) -> None:
         while self._pending and self._pending[-1].t_s <= t_s:
-            self._world.faults.set_battery_fraction(self._pending.pop().value)
+            self._pending.pop().apply()
         self._inner.wait_until(t_s)
         self._record()
         if self._progress is not None:
@@ -135,21 +135,6 @@ def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.n
     for j, name in enumerate(TRUTH_COLUMNS):
         exec_cols[name] = rows[k, j]
     exec_cols["tip_contact"] = exec_cols["tip_contact"] > 0.5
-
-
-def _inject(world: SimWorld, faults: Sequence[Fault]) -> None:
-    """Schedule the faults the world applies itself (low battery is the autopilot's)."""
-    for f in faults:
-        if f.kind is FaultKind.STUCK_SWITCH:
-            if f.t_s > 0:
-                raise ConfigError(
-                    "stuck_switch faults start at t_s = 0 (switch stuck from power-on)"
-                )
-            world.faults.inject_switch_stuck(True)
-        elif f.kind is FaultKind.ESTIMATE_LOSS:
-            world.faults.inject_estimate_loss(f.t_s, f.duration_s)
-        elif f.kind is FaultKind.GUST:
-            world.faults.inject_gust(f.t_s, f.duration_s, np.asarray(f.v_G, float))
 
 
 def _attributed(world: SimWorld, result: ExecutiveResult) -> list[tuple[int | None, NailHit]]:
@@ -256,13 +241,16 @@ def simulate_mission(
     plan = plan_mission(mission)
     wind = mission.sim.wind if wind is None else wind
     world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)
-    _inject(world, faults)
-    ap = _RecordingAutopilot(SimAutopilot(world), world, faults, progress)
+    timed = inject_faults(world, faults)
+    ap = _RecordingAutopilot(SimAutopilot(world), world, timed, progress)
     nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
     result = run_executive(plan, ap, nailer, exec_config, max_time_s)
     cols = result.telemetry_columns()
     _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))
     hits, air = _nails_hit(world, result, mission)
+    invariants, unsafe = flight_invariants(
+        world, plan, result, cols, TRUTH_COLUMNS, np.asarray(ap.rows), ap.relay_phys, len(air)
+    )
     nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air)
     truth = SimTruth(
         seed=seed,
@@ -275,6 +263,8 @@ def simulate_mission(
         misfires=tuple(n for n, h in _attributed(world, result) if h.misfire and n is not None),
         crash=world.crash,
         air_shots=len(air),
+        invariants=invariants,
+        unsafe_fire_reasons=tuple(unsafe),
     )
     return RunRecord(
         mission=mission,

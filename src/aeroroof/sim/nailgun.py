@@ -9,6 +9,8 @@ reads the switch as the trigger sees it, and records fires and nails.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from aeroroof.interfaces import FireEvent
 from aeroroof.sim.nailer import switch_physical, switch_seen
 from aeroroof.sim.nailer_setup import NailerDraws
@@ -32,6 +34,9 @@ class Nailgun:
         Where a nail lands (tooltip point in R, contact with the deck).
     seed : int
         The world's seed (the nailer's own generator, :class:`NailerDraws`).
+    relay_stuck : callable, optional
+        Says whether the relay is welded closed (an injected fault): then it stays closed
+        whatever :meth:`set_relay` commands.
 
     Attributes
     ----------
@@ -41,14 +46,23 @@ class Nailgun:
         Nail number that labels the fires the closed relay causes.
     """
 
-    def __init__(self, core: WorldCore, readout: WorldReadout, seed: int = 0) -> None:
+    def __init__(
+        self,
+        core: WorldCore,
+        readout: WorldReadout,
+        seed: int = 0,
+        relay_stuck: Callable[[], bool] | None = None,
+    ) -> None:
         self._core = core
+        self._relay_stuck = relay_stuck
         self._P = core.params[0]
         self._S = core.state[0]
         self._readout = readout
         self.nails: list[NailHit] = []
         self.relay_nail: int | None = None
         self._fire_events: list[FireEvent] = []
+        self.fire_times: list[float] = []
+        """Sim time of every trigger fire (s), misfires included: the truth of the fires."""
         self._shot_nail: int | None = None
         self._draws = NailerDraws(core.mission.sim.nailer, seed)
         self._draws.refill(self._S)
@@ -63,12 +77,13 @@ class Nailgun:
         nail : int or None
             Labels the fires it causes (from 1).
         """
-        self._S["relay"] = int(bool(closed))
+        stuck = self._relay_stuck is not None and self._relay_stuck()
+        self._S["relay"] = 1 if stuck else int(bool(closed))  # a welded relay stays closed
         self.relay_nail = nail
 
     @property
     def relay_closed(self) -> bool:
-        """Trigger relay state."""
+        """Trigger relay state (physical: closed when welded, whatever was commanded)."""
         return bool(self._S["relay"])
 
     @property
@@ -141,6 +156,7 @@ class Nailgun:
         S = self._S
         if S["fire_now"]:
             self._fire_events.append(FireEvent(self._core.t, self.relay_nail))
+            self.fire_times.append(self._core.t)
             self._shot_nail = self.relay_nail
         if S["shot_now"]:
             self.fire(self._shot_nail, misfire=bool(S["shot_misfire"]))

@@ -153,7 +153,9 @@ class SimWorld:
         self._core = WorldCore(true, self.sim_model, self.data, self._params, self._state)
         self.readout = WorldReadout(self._core)
         self.faults = FaultInjector(self._core)
-        self.nailgun = Nailgun(self._core, self.readout, seed)
+        self.nailgun = Nailgun(
+            self._core, self.readout, seed, relay_stuck=lambda: self.faults.relay_stuck_closed
+        )
         self._crash_monitor = CrashMonitor(self._core) if mission.sim.crash.end_flight else None
         self.crash: CrashRecord | None = None
 
