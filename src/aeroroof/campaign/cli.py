@@ -154,8 +154,10 @@ def finish_campaign(
     paths = write_tables(tables, out)
     stats = group_stats(tables[ResultTable.NAILS], summaries=tables[ResultTable.SUMMARIES])
     stats.to_csv(out / "group_stats.csv", index=False)
+    from aeroroof.campaign.reliability import reliability_line, write_reliability
     from aeroroof.campaign.report import write_campaign_report
 
+    reliability = write_reliability(records, out)  # before the report, which shows it
     report = write_campaign_report(out)  # also draws the plots into out/plots
     plots = sorted((out / "plots").glob("*.png"))
     if console is None:
@@ -182,3 +184,4 @@ def finish_campaign(
     console.print("tables: " + ", ".join(str(p) for p in paths.values()))
     console.print("plots: " + ", ".join(str(p) for p in plots))
     console.print(f"report: {report}")
+    console.print(f"safety ({out / 'reliability.md'}): {reliability_line(reliability)}")

@@ -117,7 +117,11 @@ def fly_task(task: FlightTask) -> FlightRecord:
 
     mission, targets = mission_for(task["base_mission"], task)
     cond = task["condition"]
+    from aeroroof.executive.config import ExecutiveConfig
+
     faults = [_fault(f) for f in task.get("faults", [])]
+    overrides = task.get("executive") or {}
+    exec_config = ExecutiveConfig.model_validate(overrides) if overrides else None
     run = simulate_mission(
         mission,
         seed=task["seed"],
@@ -125,6 +129,8 @@ def fly_task(task: FlightTask) -> FlightRecord:
         wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
         targets_R=targets,
         faults=faults,
+        exec_config=exec_config,
+        truth_telemetry=False,  # the campaign keeps no telemetry
     )
     config_hash = hashlib.sha256(
         json.dumps(mission.model_dump(mode="json"), sort_keys=True).encode()

@@ -63,6 +63,8 @@ class FlightTask(TypedDict):
     """The campaign's mission resolved in the condition's world (states ``sim.world``)."""
     out: str
     """Campaign folder (a path)."""
+    executive: dict[str, Any]
+    """Executive overrides (``ExecutiveConfig`` fields); empty for its defaults."""
     faults: list[dict[str, Any]]
     """The faults injected (``asdict(Fault)`` each, JSON): the ``faults:`` axis's draw."""
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 from typing import Any
@@ -148,9 +149,36 @@ def write_campaign_report(folder: Path, out_html: Path | None = None) -> Path:
             ),
         ),
     ]
+    sections.extend(_reliability_sections(folder))
     out = Path(out_html) if out_html is not None else folder / REPORT_FILE
     out.write_text(
         html_page(f"aeroroof campaign: {spec.get('name')}", sections, str(folder.resolve())),
         encoding="utf-8",
     )
     return out
+
+
+def _reliability_sections(folder: Path) -> list[str]:
+    """Build the safety section (``reliability.json``): totals, per fault, incidents."""
+    path = folder / "reliability.json"
+    if not path.is_file():
+        return []
+    doc = json.loads(path.read_text())
+    t = doc["totals"]
+    rows = [{"what": k, "value": v} for k, v in t.items()]
+    incidents = doc["incidents"] or ["none"]
+    per_fault = doc["per_fault"]
+    cols = list(per_fault[0]) if per_fault else ["fault"]
+    return [
+        html_section(
+            "Safety invariants",
+            html_table(rows, ["what", "value"], caption="aeroroof.flight.invariants")
+            + html_table(per_fault, cols, caption="per injected fault")
+            + html_table(
+                [{"incident": x} for x in incidents],
+                ["incident"],
+                caption="every crash, strike, unsafe fire or air shot, one line per flight "
+                "(flight, fault, what touched what, when, in which state)",
+            ),
+        )
+    ]

@@ -200,6 +200,7 @@ def _task(
         "base_mission": base,
         "out": str(out),
         "faults": _faults_of(spec, fs.seed),
+        "executive": dict(spec.executive),
     }
 
 

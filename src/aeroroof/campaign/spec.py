@@ -133,6 +133,11 @@ class CampaignSpec(Frozen):
         description="fault axis: per flight one entry drawn from its seed (aeroroof.campaign."
         "faults); empty: no faults",
     )
+    executive: dict[str, Any] = Field(
+        {},
+        description="executive overrides for every flight (aeroroof.executive.config."
+        "ExecutiveConfig fields, its units), e.g. {land_timeout_s: 0.5}; empty: its defaults",
+    )
     flights: int | None = Field(
         None,
         ge=1,
@@ -144,6 +149,13 @@ class CampaignSpec(Frozen):
 
     @model_validator(mode="after")
     def _check_flights(self) -> CampaignSpec:
+        if self.executive:
+            from aeroroof.executive.config import ExecutiveConfig
+
+            try:
+                ExecutiveConfig.model_validate(self.executive)
+            except ValidationError as err:
+                raise ValueError(format_validation_error(err, "executive")) from None
         if self.flights is not None and self.procedure is not Procedure.SINGLE:
             raise ValueError(
                 "flights: needs procedure: single (a bias correction needs every seed)"

@@ -13,12 +13,15 @@ Every simulated flight records these (summary.json, a campaign's flight records)
     Nails that left with the tip off the deck or off the shingle (the simulator's truth of
     each shot; a misfire sets no nail and is not one).
 ``relay_air_closures``
-    Episodes of the relay PHYSICALLY closed (truth, not command) while the tip was off the
-    deck: one armed press by anything but the deck would fire a nail into the air. An
-    episode is a maximal run of samples with the relay closed and the tip off the deck; the
-    tip counts as off the deck when it touches nothing and is more than
-    :data:`TIP_OFF_DECK_M` above the deck plane or outside the deck's extent, so the one
-    executive tick between the switch opening and the relay opening does not count.
+    Episodes of the relay closed by the executive (its command in force closed, and the
+    physical relay closed: the truth) while the tip was off the deck: one press by anything
+    but the deck would fire a nail into the air. An episode is a maximal run of samples with
+    the relay so closed and the tip off the deck; the tip counts as off the deck when it
+    touches nothing and is more than :data:`TIP_OFF_DECK_M` above the deck plane or outside
+    the deck's extent, so the one executive tick between the switch opening and the relay
+    opening does not count. A relay welded closed (an injected fault) while commanded open is
+    the fault, not the interlock's doing: it counts here only where the executive also
+    commanded it closed, and any fire it causes is an unsafe fire.
 ``strikes``
     Propeller strikes: a disc crossed the deck (the geometric clearance reached zero) or a
     propeller disc touched anything (a crash whose part is a disc), counted once per flight.

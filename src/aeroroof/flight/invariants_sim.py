@@ -16,7 +16,6 @@ from aeroroof.executive.states import ExitReason
 from aeroroof.flight.invariants import (
     Invariants,
     count_air_closures,
-    tip_on_deck,
     unsafe_fire_reasons,
     upright,
 )
@@ -33,9 +32,8 @@ def flight_invariants(
     plan: MissionPlan,
     result: ExecutiveResult,
     cols: dict[str, np.ndarray],
-    truth_names: Sequence[str],
-    truth_rows: np.ndarray,
-    relay_phys: Sequence[bool],
+    truth: tuple[Sequence[float], Sequence[bool], np.ndarray],
+    final_roll_pitch: tuple[float, float],
     air_shots: int,
 ) -> tuple[Invariants, list[str]]:
     """Count the flight's invariants.
@@ -43,19 +41,18 @@ def flight_invariants(
     Parameters
     ----------
     world : SimWorld
-        The flown world (its fires, crash, strike flag, true roof).
+        The flown world (its fires, crash, strike flag).
     plan : MissionPlan
         The plan (its nail windows).
     result : ExecutiveResult
         The executive's run.
     cols : dict of str to ndarray
         The executive's telemetry columns (``t``, ``relay``, ``nail``, ``plan_t``).
-    truth_names : sequence of str
-        Names of the truth sample columns (``flight.simulated.TRUTH_COLUMNS``).
-    truth_rows : ndarray, shape (m, len(truth_names))
-        Truth samples after each wait.
-    relay_phys : sequence of bool, length m
-        The physical relay at each truth sample.
+    truth : (sequence of float, sequence of bool, ndarray of bool)
+        The truth samples taken after each wait: sim time (s), the physical relay, and
+        :func:`~aeroroof.flight.invariants.tip_on_deck` (each of length m).
+    final_roll_pitch : (float, float)
+        The true roll and pitch at the end (rad).
     air_shots : int
         Shots with the tip off the deck or the shingle.
 
@@ -65,35 +62,25 @@ def flight_invariants(
         The counts, and one line per unsafe fire saying why.
     """
     windows = {w.nail: (w.t_open, w.t_close) for w in plan.windows}
+    exec_t = np.asarray(cols["t"], float)
+    exec_relay = np.asarray(cols["relay"], bool)
     reasons = unsafe_fire_reasons(
         world.nailgun.fire_times,
-        np.asarray(cols["t"], float),
-        np.asarray(cols["relay"], bool),
+        exec_t,
+        exec_relay,
         np.asarray(cols["nail"], int),
         np.asarray(cols["plan_t"], float),
         windows,
     )
-    ix = {name: i for i, name in enumerate(truth_names)}
-    rows = np.asarray(truth_rows, float).reshape(-1, len(ix))
-    roof = world.true_mission.roof
-    on_deck = tip_on_deck(
-        rows[:, [ix["tip_xr"], ix["tip_yr"], ix["tip_zr"]]],
-        rows[:, ix["tip_contact"]] > 0.5,
-        roof.deck_length_m,
-        roof.deck_width_m,
-    )
-    closures = count_air_closures(np.asarray(relay_phys, bool), on_deck)
+    t_truth, relay_phys, on_deck = truth
+    k = np.searchsorted(exec_t, np.asarray(t_truth, float) + 1e-9, side="right") - 1
+    commanded = np.where(k >= 0, exec_relay[np.maximum(k, 0)], False)  # the command in force
+    closures = count_air_closures(np.asarray(relay_phys, bool) & commanded, on_deck)
     crash = world.crash
     disc = crash is not None and crash.part.startswith("disc")
     strikes = int(bool(world.readout.prop_strike) or disc)
     crashed = crash is not None or result.exit_reason is ExitReason.CRASHED
-    last = rows[-1]
-    safe = (
-        not crashed
-        and result.landed
-        and not result.armed
-        and upright(float(last[ix["roll"]]), float(last[ix["pitch"]]))
-    )
+    safe = not crashed and result.landed and not result.armed and upright(*final_roll_pitch)
     inv = Invariants(
         unsafe_fires=len(reasons),
         air_shots=int(air_shots),

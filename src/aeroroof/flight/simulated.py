@@ -35,6 +35,7 @@ from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.execute import run_executive
 from aeroroof.flight.faults import Fault
+from aeroroof.flight.invariants import tip_on_deck
 from aeroroof.flight.invariants_sim import flight_invariants
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
@@ -59,7 +60,13 @@ _CLOCK_MATCH_S = 1e-9
 
 
 class _RecordingAutopilot:
-    """Delegates to a :class:`SimAutopilot` and samples the world's truth after each wait."""
+    """Delegates to a :class:`SimAutopilot` and samples the world's truth after each wait.
+
+    With ``full`` every sample keeps the truth row of :data:`TRUTH_COLUMNS` (merged into the
+    telemetry); without, only what the invariants need: the physical relay and, where it is
+    closed, whether the tip is on the deck (a campaign flight writes no telemetry, and the
+    full row costs a sixth of a short flight's CPU).
+    """
 
     def __init__(
         self,
@@ -67,21 +74,34 @@ class _RecordingAutopilot:
         world: SimWorld,
         timed: Sequence[TimedFault],
         progress: Callable[[float], None] | None,
+        full: bool = True,
     ) -> None:
         self._inner, self._world, self._progress = inner, world, progress
         self._pending = sorted(timed, key=lambda f: f.t_s, reverse=True)
+        self._full = full
+        roof = world.true_mission.roof
+        self._deck = (roof.deck_length_m, roof.deck_width_m)
         self.rows: list[tuple[float, ...]] = []
         self.times: list[float] = []
         self.relay_phys: list[bool] = []
+        self.on_deck: list[bool] = []
         self._record()
 
     def _record(self) -> None:
         w = self._world
+        closed = w.nailgun.relay_closed
+        self.times.append(w.t)
+        self.relay_phys.append(closed)
+        if not self._full:
+            on = True  # only read where the relay is closed
+            if closed:
+                p = w.readout.p_tip_R.reshape(1, 3)
+                on = bool(tip_on_deck(p, np.array([w.readout.tip_in_contact]), *self._deck)[0])
+            self.on_deck.append(on)
+            return
         s = w.readout.true_state()
         yaw, pitch, roll = (float(a) for a in s.euler)
         f, p = w.readout.tip_force_R, w.readout.p_tip_R
-        self.times.append(w.t)
-        self.relay_phys.append(w.nailgun.relay_closed)
         self.rows.append(
             (
                 *(float(v) for v in s.p_G),
@@ -96,6 +116,15 @@ class _RecordingAutopilot:
                 float(w.readout.prop_clearance_m),
             )
         )
+
+    def tip_on_deck(self) -> np.ndarray:
+        """Whether the tip was on the deck at each sample (``on_deck``, or from the rows)."""
+        if not self._full:
+            return np.asarray(self.on_deck, bool)
+        rows = np.asarray(self.rows, float).reshape(-1, len(TRUTH_COLUMNS))
+        ix = {name: i for i, name in enumerate(TRUTH_COLUMNS)}
+        p = rows[:, [ix["tip_xr"], ix["tip_yr"], ix["tip_zr"]]]
+        return tip_on_deck(p, rows[:, ix["tip_contact"]] > 0.5, *self._deck)
 
     # -- Autopilot protocol --------------------------------------------------------------
     def time_s(self) -> float:
@@ -205,6 +234,7 @@ def simulate_mission(
     progress: Callable[[float], None] | None = None,
     max_time_s: float | None = None,
     targets_R: np.ndarray | None = None,
+    truth_telemetry: bool = True,
 ) -> RunRecord:
     """Fly ``mission`` in simulation with the nailing executive.
 
@@ -231,6 +261,9 @@ def simulate_mission(
         Where the nails should go, shape (N, 2) in R (m), when the commanded nail points of
         the mission differ from them (a bias-corrected test); errors are measured against
         these. Default: the mission's nail points.
+    truth_telemetry
+        Add the truth columns (:data:`TRUTH_COLUMNS`) to the telemetry; False (a campaign
+        flight, which writes no telemetry) samples only what the invariants need.
 
     Returns
     -------
@@ -242,14 +275,22 @@ def simulate_mission(
     wind = mission.sim.wind if wind is None else wind
     world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)
     timed = inject_faults(world, faults)
-    ap = _RecordingAutopilot(SimAutopilot(world), world, timed, progress)
+    ap = _RecordingAutopilot(SimAutopilot(world), world, timed, progress, truth_telemetry)
     nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
     result = run_executive(plan, ap, nailer, exec_config, max_time_s)
     cols = result.telemetry_columns()
-    _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))
+    if truth_telemetry:
+        _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))
     hits, air = _nails_hit(world, result, mission)
+    final = world.readout.true_state()
     invariants, unsafe = flight_invariants(
-        world, plan, result, cols, TRUTH_COLUMNS, np.asarray(ap.rows), ap.relay_phys, len(air)
+        world,
+        plan,
+        result,
+        cols,
+        (ap.times, ap.relay_phys, ap.tip_on_deck()),
+        (float(final.euler[2]), float(final.euler[1])),
+        len(air),
     )
     nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air)
     truth = SimTruth(

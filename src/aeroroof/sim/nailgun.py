@@ -101,7 +101,13 @@ class Nailgun:
         phys = switch_physical(float(P["switch_q"]), float(P["sw_q_off"]), int(S["sw_phys"]), c)
         if phys != int(S["sw_phys"]):
             return bool(phys)  # a transition starts now: the contact has just made or broken
-        return bool(switch_seen(P, S, self._core.t))
+        t = self._core.t
+        bounce = float(P["bounce_s"])
+        if bounce <= 0.0 or t - float(S["sw_t0"]) >= bounce:
+            # switch_seen's first case, without a call into numba with records from Python
+            # (~50 us a call, a sixth of a short flight's CPU)
+            return bool(S["sw_phys"])
+        return bool(switch_seen(P, S, t))
 
     def set_fire_hold(self, hold_s: float) -> None:
         """Time the relay and switch must be held together before a fire.

@@ -15,7 +15,11 @@ guidance:
   hold_s: 0.5               # settle at the safety point (paper 2 s)
   waypoint_hold_s: 0.0      # no hover at the hold waypoint
   transfer_v_max_m_s: 1.0   # ArduPilot's WPNAV_SPEED default is 10 m/s; 1 m/s indoors
-  transfer_a_max_m_s2: 0.8
+  transfer_a_max_m_s2: 1.5   # ArduPilot WPNAV_ACCEL default 2.5 m/s^2; 1.5 m/s^2 tilts ~9 deg
   land_v_max_m_s: 0.8       # peak take-off / landing speed of the quintic (it ends at rest); ArduPilot PILOT_SPEED_UP default 2.5 m/s
   min_segment_s: 0.5
-  hold_waypoint_G_m: [0.8, 0.0, -1.4]   # 1.4 m up, between the take-off point and the deck
+  # take off 0.8 m north of the origin (1.2 m short of the deck's eave, 0.5 m of air between
+  # the propeller tips and the eave) and climb straight up to 1.3 m: the transfer to the
+  # safety point is then ~1 m
+  takeoff_G_m: [0.8, -0.15, 0.0]
+  hold_waypoint_G_m: [0.8, -0.15, -1.3]

@@ -17,6 +17,10 @@ matrix:
   mount_angle_deg: [null]
 flights: 10000
 procedure: single
+executive:
+  # LAND mode 0.3 s after the planned descent instead of 2 s (the quintic ends with the gear
+  # just touching, so touchdown needs LAND mode's descent anyway; 1.7 s less per flight)
+  land_timeout_s: 0.3
 faults:
   - kind: none
     weight: 2
