@@ -51,6 +51,11 @@ def test_builtin_campaigns(name):
     spec = builtin_campaign(name)
     if name == "smoke":
         assert spec.flight_count <= 8
+    elif name == "reliability":
+        # issue 12: 10,000 short fault-injected flights, slopes 0-45 deg, both worlds
+        assert spec.flight_count == 10_000 and spec.faults
+        assert min(spec.matrix.slope_deg) == 0 and max(spec.matrix.slope_deg) == 45
+        assert {w.value for w in spec.matrix.world} == {"lab", "outdoor"}
     else:
         # the paper's design: 4 slopes x calm/windy x set1/set2 x first and corrected tests
         assert sorted(spec.matrix.slope_deg) == [0, 15, 30, 45]

@@ -90,13 +90,14 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
         mission_path = builtin_mission_path(spec)
     else:
         spec, mission_path = load_campaign(args.campaign)
-    if args.flights is not None:
+    flights = getattr(args, "flights", None)
+    if flights is not None:
         if spec.flights is None:
             raise ConfigError(
-                f"--flights: got {args.flights}: campaign '{spec.name}' has no 'flights:' count "
+                f"--flights: got {flights}: campaign '{spec.name}' has no 'flights:' count "
                 "(it crosses its matrix with its seeds); set repetitions in its file instead"
             )
-        spec = spec.model_copy(update={"flights": args.flights})
+        spec = spec.model_copy(update={"flights": flights})
     if args.world:
         worlds = list(dict.fromkeys(args.world))  # in the order given, once each
         matrix = spec.matrix.model_copy(update={"world": worlds})

@@ -48,7 +48,7 @@ NO_FAULT = "none"
 Range = list[float] | float
 
 
-def _bounds(r: Range | None, name: str, kind: str) -> tuple[float, float] | None:
+def _bounds(r: Range | list[int] | int | None, name: str, kind: str) -> tuple[float, float] | None:
     if r is None:
         return None
     lo, hi = (float(r), float(r)) if isinstance(r, int | float) else (None, None)

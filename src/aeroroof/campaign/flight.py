@@ -21,7 +21,7 @@ from aeroroof.campaign.records import (
 )
 from aeroroof.config.loader import mission_from_dict
 from aeroroof.config.models import MissionConfig, NailPattern
-from aeroroof.flight.faults import Fault
+from aeroroof.flight.faults import Fault, FaultKind
 
 if TYPE_CHECKING:
     from aeroroof.flight.record import RunRecord
@@ -69,7 +69,15 @@ def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.
 
 def _fault(d: dict[str, Any]) -> Fault:
     """Rebuild a :class:`Fault` from its JSON (``asdict``; ``v_G`` a list)."""
-    return Fault(**{**d, "v_G": tuple(d.get("v_G", (0.0, 0.0, 0.0)))})
+    v = [float(x) for x in d.get("v_G", (0.0, 0.0, 0.0))]
+    return Fault(
+        kind=FaultKind(d["kind"]),
+        t_s=float(d.get("t_s", 0.0)),
+        duration_s=float(d.get("duration_s", 0.0)),
+        v_G=(v[0], v[1], v[2]),
+        value=float(d.get("value", 0.0)),
+        motor=int(d.get("motor", 0)),
+    )
 
 
 def crash_cause(run: RunRecord, fault: str) -> str | None:
@@ -153,7 +161,7 @@ def fly_task(task: FlightTask) -> FlightRecord:
         "seed": task["seed"],
         "shift_x": float(task["shift_R"][0]),
         "shift_y": float(task["shift_R"][1]),
-        "fault_kind": task["faults"][0]["kind"] if task.get("faults") else NO_FAULT,
+        "fault_kind": next((f["kind"] for f in task.get("faults", [])), NO_FAULT),
         "fault": "; ".join(fault_label(f) for f in task.get("faults", [])) or NO_FAULT,
     }
     full = summary_of(run)

@@ -7,7 +7,7 @@ results tables (:mod:`aeroroof.campaign.store`) are built from the records.
 
 from __future__ import annotations
 
-from typing import Any, TypedDict
+from typing import Any, NotRequired, TypedDict
 
 from aeroroof.analysis.errors import NailRow
 
@@ -63,9 +63,9 @@ class FlightTask(TypedDict):
     """The campaign's mission resolved in the condition's world (states ``sim.world``)."""
     out: str
     """Campaign folder (a path)."""
-    executive: dict[str, Any]
+    executive: NotRequired[dict[str, Any]]
     """Executive overrides (``ExecutiveConfig`` fields); empty for its defaults."""
-    faults: list[dict[str, Any]]
+    faults: NotRequired[list[dict[str, Any]]]
     """The faults injected (``asdict(Fault)`` each, JSON): the ``faults:`` axis's draw."""
 
 

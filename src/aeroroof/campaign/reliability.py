@@ -186,7 +186,7 @@ def write_reliability(records: Mapping[str, FlightRecord], out: Path) -> Reliabi
         "",
         "| " + " | ".join(cols) + " |",
         "|" + "---|" * len(cols),
-        *("| " + " | ".join(str(row[c]) for c in cols) + " |" for row in faults),  # type: ignore[literal-required]
+        *("| " + " | ".join(str(v) for v in row.values()) + " |" for row in faults),
         "",
         "## Incidents (crashes, strikes, unsafe fires, air shots), one line per flight",
         "",
