@@ -21,6 +21,7 @@ from aeroroof.campaign.records import (
 )
 from aeroroof.config.loader import mission_from_dict
 from aeroroof.config.models import MissionConfig, NailPattern
+from aeroroof.executive.states import MissionState
 from aeroroof.flight.faults import Fault, FaultKind
 
 if TYPE_CHECKING:
@@ -89,7 +90,11 @@ def crash_cause(run: RunRecord, fault: str) -> str | None:
     if sim is None or sim.crash is None:
         return None
     c = sim.crash
-    before = [tr for tr in run.result.transitions if tr.t <= c.t]
+    before = [  # the state it was in: the executive logs CRASHED at its next tick
+        tr
+        for tr in run.result.transitions
+        if tr.t <= c.t and tr.to_state is not MissionState.CRASHED
+    ]
     state = before[-1].to_state.value if before else "preflight"
     return (
         f"{c.part} hit {c.other} at t {c.t:.2f} s ({c.speed_m_s:.2f} m/s, at "
