@@ -29,8 +29,8 @@ Every simulated flight records these (summary.json, a campaign's flight records)
     The flight ended in a crash (a propeller or arm touched something and the motors
     stopped, or the executive ended it as crashed).
 ``landed_safe``
-    The flight ended landed and disarmed, upright (tilt below :data:`UPRIGHT_MAX_TILT_DEG`),
-    and did not crash.
+    The flight ended landed and disarmed (the vehicle's truth, not the executive's last
+    report), upright (tilt below :data:`UPRIGHT_MAX_TILT_DEG`), and did not crash.
 
 The functions here take plain arrays and records, never the simulator, so the definitions are
 tested on hand-made records (tests/unit/test_invariants.py).

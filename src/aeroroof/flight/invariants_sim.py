@@ -80,7 +80,8 @@ def flight_invariants(
     disc = crash is not None and crash.part.startswith("disc")
     strikes = int(bool(world.readout.prop_strike) or disc)
     crashed = crash is not None or result.exit_reason is ExitReason.CRASHED
-    safe = not crashed and result.landed and not result.armed and upright(*final_roll_pitch)
+    # the truth, not the executive's last report: a dead ground station's reads are stale
+    safe = not crashed and world.landed and not world.armed and upright(*final_roll_pitch)
     inv = Invariants(
         unsafe_fires=len(reasons),
         air_shots=int(air_shots),
