@@ -82,6 +82,11 @@ class FaultEntry(Frozen):
     motor: list[int] | int | None = Field(
         None, description="motor_lost: motor number range [low, high] (1..8, motor order)"
     )
+    mode: list[str] | None = Field(
+        None,
+        description="pilot_mode_change: the modes the pilot may select, one drawn uniformly "
+        "(FlightMode values, e.g. [LOITER, BRAKE, LAND, RTL])",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> FaultEntry:
@@ -98,6 +103,19 @@ class FaultEntry(Frozen):
             raise ValueError(f"faults[{self.kind}]: speed_m_s is for (and required by) gust")
         if (self.motor is not None) != (self.kind == FaultKind.MOTOR_LOST):
             raise ValueError(f"faults[{self.kind}]: motor is for (and required by) motor_lost")
+        if (self.mode is not None) != (self.kind == FaultKind.PILOT_MODE_CHANGE):
+            raise ValueError(
+                f"faults[{self.kind}]: mode is for (and required by) pilot_mode_change"
+            )
+        if self.mode is not None:
+            from aeroroof.interfaces import FlightMode
+
+            bad = [m for m in self.mode if m not in {x.value for x in FlightMode}]
+            if not self.mode or bad:
+                raise ValueError(
+                    f"faults[pilot_mode_change].mode: got {self.mode!r}: give one or more of "
+                    f"{', '.join(x.value for x in FlightMode)}"
+                )
         if self.motor is not None:
             lo, hi = _bounds(self.motor, "motor", self.kind) or (0.0, 0.0)
             if not (1 <= lo <= hi <= 8 and lo == int(lo) and hi == int(hi)):
@@ -149,6 +167,7 @@ def sample_fault(axis: list[FaultEntry], seed: int) -> Fault | None:
     if entry.motor is not None:
         lo, hi = _bounds(entry.motor, "motor", entry.kind) or (0.0, 0.0)
         motor = int(rng.integers(int(lo), int(hi) + 1))
+    mode = "" if not entry.mode else entry.mode[int(rng.integers(len(entry.mode)))]
     if entry.kind == NO_FAULT:
         return None
     v_G = (
@@ -162,6 +181,7 @@ def sample_fault(axis: list[FaultEntry], seed: int) -> Fault | None:
         duration_s=draws["duration_s"],
         v_G=v_G,
         value=draws["value"],
+        mode=mode,
         motor=motor,
     )
 
@@ -178,6 +198,8 @@ def fault_label(f: dict[str, Any] | None) -> str:
         parts.append(f"{math.hypot(f['v_G'][0], f['v_G'][1]):.1f} m/s")
     if kind == FaultKind.MOTOR_LOST:
         parts.append(f"motor {f['motor']}")
+    if kind == FaultKind.PILOT_MODE_CHANGE:
+        parts.append(f"mode {f['mode']}")
     if kind in (FaultKind.LOW_BATTERY, FaultKind.MOCAP_DROPOUT, FaultKind.MOCAP_JITTER,
                 FaultKind.SWITCH_BOUNCE):  # fmt: skip
         parts.append(f"value {f['value']:.3g}")

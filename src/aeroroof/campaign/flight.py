@@ -77,6 +77,7 @@ def _fault(d: dict[str, Any]) -> Fault:
         duration_s=float(d.get("duration_s", 0.0)),
         v_G=(v[0], v[1], v[2]),
         value=float(d.get("value", 0.0)),
+        mode=str(d.get("mode", "")),
         motor=int(d.get("motor", 0)),
     )
 

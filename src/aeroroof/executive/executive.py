@@ -32,7 +32,15 @@ low battery            nailing disabled; ABORT_RETRACT if near the roof; ABORT_R
 gust (tracking error   relay opens; ABORT_RETRACT (or stop), ABORT_HOLD until calm for
 beyond limits)         ``calm_s``, then continue with the first unfinished nail; if not calm
                        within ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN
+predicted strike or    relay opens, nailing disabled; setpoint stepped ``path_backoff_m``
+geofence entry         away from the roof; ABORT_HOLD, ABORT_RETURN, ABORT_LAND
+pilot override (a      relay opens, nailing disabled, no setpoints or mode commands; PILOT
+mode not commanded)    until landed and disarmed (or ``pilot_timeout_s``), OVERRIDDEN
 =====================  ===================================================================
+
+Every re-planned path is checked against the believed deck
+(:mod:`aeroroof.executive.safe_paths`); the interlock's window is a deadline on the autopilot
+clock (``window_grace_s``); counted fires are confirmed by the nailer's reports.
 """
 
 from __future__ import annotations
@@ -43,14 +51,18 @@ from aeroroof.executive.aborts import AbortHandler
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
 from aeroroof.executive.ground import GroundSteps
+from aeroroof.executive.guards import BelievedDeck
 from aeroroof.executive.interlock import Interlock
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
+from aeroroof.executive.override import ModeRecorder
 from aeroroof.executive.paths import index_plan
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
+from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
+    ABORT_STATES,
     FLYING_STATES,
     NAILING_STATES,
     TERMINAL_STATES,
@@ -113,7 +125,8 @@ class NailingExecutive:
         roof_n_G = np.asarray(plan.T_R2G.R[:, 2], float)
         self._machine = MissionMachine()
         self._cursor = PlanCursor(plan, self._machine)
-        self._ground = GroundSteps(plan, self.config, autopilot, self._machine)
+        self._modes = ModeRecorder(autopilot)
+        self._ground = GroundSteps(plan, self.config, self._modes, self._machine)
         self._ledger = NailLedger(self.index.nails)
         self._nailing = NailSteps(
             self.index,
@@ -125,16 +138,26 @@ class NailingExecutive:
             self._machine,
             self._cursor,
             self._ledger,
+            plan.T_R2G,
         )
         self._aborts = AbortHandler(
             self.index,
             self.config,
             roof_n_G,
-            autopilot,
+            self._modes,
             self._machine,
             self._cursor,
             self._ledger,
         )
+        # SimNailer reports fires; a remote nailer says so (the MAVLink nailer's attribute).
+        self._nailing.reports_fires = bool(
+            getattr(nailer, "reports_fires", type(nailer).__name__ == "SimNailer")
+        )
+        c = self.config
+        if c.prop_clearance_margin_m is not None or c.geofence:
+            deck = BelievedDeck.from_plan(plan)
+            self._aborts.deck = deck
+            self._cursor.guard = PathGuard(deck, c)
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
@@ -185,8 +208,19 @@ class NailingExecutive:
             self._t_first = t
             m.t_enter = t
         self._ledger.collect_reports(self.nailer)
+        for nail in self._ledger.unconfirmed_now(t):
+            timeout = self.config.fire_confirm_timeout_s
+            detail = f"no fire report for nail {nail} {timeout} s after the count"
+            m.transition(m.state, Reason.FIRE_UNCONFIRMED, detail)
         if st.crashed:
             return self._crashed(t, st, switch)
+        if m.state is S.PILOT:
+            return self._pilot(t, st, switch)
+        if self.config.pilot_override and m.state in FLYING_STATES:
+            aborts = self._aborts
+            land_expected = aborts.land_by_mode or aborts.hold_purpose is HoldPurpose.ESTIMATE
+            if self._modes.overridden(st.mode, land_expected and m.state in ABORT_STATES):
+                return self._take_over(t, st, switch)
         if m.state in FLYING_STATES:
             self._aborts.check(t, st, switch)
         sp = self._step(t, st, switch)
@@ -223,6 +257,32 @@ class NailingExecutive:
         self._recorder.add(t, self._cursor.tau, m.state, m.nail, None, st, False, switch, inhibit)
         return m.state
 
+    def _take_over(self, t: float, st: VehicleState, switch: bool) -> MissionState:
+        """Give way to a mode the executive did not command: relay open, no commands."""
+        m = self._machine
+        m.note_abort(Reason.PILOT_OVERRIDE)
+        m.nailing_enabled = False
+        self.nailer.set_relay(False)
+        self._cursor.drop_local()
+        detail = f"mode {st.mode.value} not commanded; setpoints and mode commands stop"
+        m.transition(S.PILOT, Reason.PILOT_OVERRIDE, detail)
+        return self._pilot(t, st, switch)
+
+    def _pilot(self, t: float, st: VehicleState, switch: bool) -> MissionState:
+        """PILOT: relay open, no commands; end once landed and disarmed or out of time."""
+        m = self._machine
+        self.nailer.set_relay(False)
+        assert m.t_enter is not None
+        if st.landed and not st.armed:
+            m.transition(S.OVERRIDDEN, Reason.PILOT_DONE, "landed and disarmed")
+        elif t - m.t_enter >= self.config.pilot_timeout_s:
+            detail = f"the pilot's {self.config.pilot_timeout_s} s ran out"
+            m.transition(S.OVERRIDDEN, Reason.PILOT_DONE, detail)
+        self._last_st = st
+        inhibit = self.interlock.last.inhibit.value
+        self._recorder.add(t, self._cursor.tau, m.state, m.nail, None, st, False, switch, inhibit)
+        return m.state
+
     def result(self) -> ExecutiveResult:
         """Return the run so far as an :class:`ExecutiveResult`."""
         m = self._machine
@@ -233,6 +293,8 @@ class NailingExecutive:
             exit_reason = ExitReason.ABORTED_LANDED
         elif m.state is S.CRASHED:
             exit_reason = ExitReason.CRASHED
+        elif m.state is S.OVERRIDDEN:
+            exit_reason = ExitReason.PILOT_OVERRIDE
         elif m.state is S.FAILED and m.failure_exit is not None:
             exit_reason = m.failure_exit
         else:
@@ -253,6 +315,7 @@ class NailingExecutive:
             t_end=m.t,
             landed=bool(st.landed) if st is not None else True,
             armed=bool(st.armed) if st is not None else False,
+            fire_confirmed=dict(self._ledger.confirmed),
             _columns=self._recorder.columns(),
         )
 

@@ -25,6 +25,11 @@ class FaultKind(StrEnum):
     """A gust of ``v_G`` (m/s, G, NED) from ``t_s`` for ``duration_s``."""
     LOW_BATTERY = "low_battery"
     """The charge is set to ``value`` (0..1) at ``t_s``."""
+    # --- exec --- (pilot override; injected by aeroroof.flight.simulated)
+    PILOT_MODE_CHANGE = "pilot_mode_change"
+    """At ``t_s`` a pilot on the radio switches the autopilot to ``mode`` (a
+    :class:`~aeroroof.interfaces.FlightMode` value: LOITER, BRAKE, LAND, RTL); with
+    ``duration_s`` > 0 the pilot then switches to LAND that much later (and lands)."""
     # --- rel --- (reliability campaign faults; injected by aeroroof.flight.simulated)
     MOCAP_DROPOUT = "mocap_dropout"
     """From ``t_s`` for ``duration_s`` each motion-capture frame is lost with probability
@@ -42,6 +47,11 @@ class FaultKind(StrEnum):
     """From ``t_s`` every shot misfires: the gun cycles on relay and press, no nail is set."""
     MOTOR_LOST = "motor_lost"
     """Motor ``motor`` (1..8, motor order) stops at ``t_s``: no thrust, no torque after."""
+    LINK_LOSS = "link_loss"
+    """From ``t_s`` for ``duration_s`` nothing from the ground reaches the vehicle and the
+    ground's state reads go stale (the vehicle's GCS failsafe, RTL after 5 s, may act)."""
+    GROUND_KILLED = "ground_killed"
+    """The ground process dies at ``t_s``: nothing from it arrives after (GCS failsafe)."""
 
 
 @dataclass(frozen=True)
@@ -63,6 +73,8 @@ class Fault:
         Battery charge (0..1) for ``low_battery``; the loss probability (0..1) for
         ``mocap_dropout``; the largest delay (s) for ``mocap_jitter``; the bounce time (s) for
         ``switch_bounce``.
+    mode : str
+        The flight mode the pilot selects for ``pilot_mode_change`` ("" otherwise).
     motor : int
         The motor (1..8, motor order) for ``motor_lost``; 0 otherwise.
     """
@@ -72,6 +84,7 @@ class Fault:
     duration_s: float = 0.0
     v_G: tuple[float, float, float] = (0.0, 0.0, 0.0)
     value: float = 0.0
+    mode: str = ""
     motor: int = 0
 
     def __post_init__(self) -> None:

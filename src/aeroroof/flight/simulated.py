@@ -34,15 +34,17 @@ from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet, WindConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.execute import run_executive
-from aeroroof.flight.faults import Fault
+from aeroroof.flight.faults import Fault, FaultKind
 from aeroroof.flight.invariants import tip_on_deck
 from aeroroof.flight.invariants_sim import flight_invariants
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
-from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
+from aeroroof.interfaces import Autopilot, FlightMode, Nailer, Setpoint, VehicleState
 from aeroroof.sim.backend import SimAutopilot, SimNailer
-from aeroroof.sim.fault_schedule import TimedFault, inject_faults
+from aeroroof.sim.fault_schedule import TimedFault, inject_faults, link_faults_of
+from aeroroof.sim.ground_link import GroundLinkAutopilot, LinkFaults
 from aeroroof.sim.records import NailHit
+from aeroroof.sim.script_nailer import ScriptLinkNailer
 from aeroroof.sim.truth import believed_from_true_R
 from aeroroof.sim.world import SimWorld
 
@@ -70,14 +72,16 @@ class _RecordingAutopilot:
 
     def __init__(
         self,
-        inner: SimAutopilot,
+        inner: Autopilot,
         world: SimWorld,
         timed: Sequence[TimedFault],
         progress: Callable[[float], None] | None,
         full: bool = True,
+        pilot: Sequence[tuple[float, FlightMode]] = (),
     ) -> None:
         self._inner, self._world, self._progress = inner, world, progress
         self._pending = sorted(timed, key=lambda f: f.t_s, reverse=True)
+        self._pilot = sorted(pilot, reverse=True)
         self._full = full
         roof = world.true_mission.roof
         self._deck = (roof.deck_length_m, roof.deck_width_m)
@@ -133,6 +137,9 @@ class _RecordingAutopilot:
     def wait_until(self, t_s: float) -> None:
         while self._pending and self._pending[-1].t_s <= t_s:
             self._pending.pop().apply()
+        while self._pilot and self._pilot[-1][0] <= t_s:
+            # As from the radio: the autopilot takes the mode, nobody asked the executive.
+            self._inner.set_mode(self._pilot.pop()[1])
         self._inner.wait_until(t_s)
         self._record()
         if self._progress is not None:
@@ -155,6 +162,31 @@ class _RecordingAutopilot:
 
     def send_setpoint(self, sp: Setpoint) -> None:
         self._inner.send_setpoint(sp)
+
+
+PILOT_MODES = (FlightMode.LOITER, FlightMode.BRAKE, FlightMode.LAND, FlightMode.RTL)
+"""Modes a simulated pilot may select: those the in-process autopilot flies by itself (it
+has no stick input, so STABILIZE cannot be flown)."""
+
+
+def _pilot_switches(faults: Sequence[Fault]) -> list[tuple[float, FlightMode]]:
+    """(sim time (s), mode) of every radio mode switch the pilot faults make."""
+    out: list[tuple[float, FlightMode]] = []
+    for f in faults:
+        if f.kind is not FaultKind.PILOT_MODE_CHANGE:
+            continue
+        try:
+            mode = FlightMode(f.mode)
+        except ValueError:
+            mode = None
+        if mode not in PILOT_MODES:
+            allowed = ", ".join(m.value for m in PILOT_MODES)
+            raise ConfigError(f"pilot_mode_change mode: got {f.mode!r}: expected one of {allowed}")
+        assert mode is not None
+        out.append((f.t_s, mode))
+        if f.duration_s > 0.0:
+            out.append((f.t_s + f.duration_s, FlightMode.LAND))
+    return out
 
 
 def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.ndarray) -> None:
@@ -234,6 +266,7 @@ def simulate_mission(
     progress: Callable[[float], None] | None = None,
     max_time_s: float | None = None,
     targets_R: np.ndarray | None = None,
+    link_faults: LinkFaults | None = None,
     truth_telemetry: bool = True,
 ) -> RunRecord:
     """Fly ``mission`` in simulation with the nailing executive.
@@ -261,6 +294,11 @@ def simulate_mission(
         Where the nails should go, shape (N, 2) in R (m), when the commanded nail points of
         the mission differ from them (a bias-corrected test); errors are measured against
         these. Default: the mission's nail points.
+    link_faults
+        Link outages, a time the ground process dies and the vehicle's GCS failsafe
+        (:class:`~aeroroof.sim.ground_link.LinkFaults`); None: those of the ``link_loss``
+        and ``ground_killed`` faults among ``faults``, or a perfect link, no failsafe, when
+        there are none.
     truth_telemetry
         Add the truth columns (:data:`TRUTH_COLUMNS`) to the telemetry; False (a campaign
         flight, which writes no telemetry) samples only what the invariants need.
@@ -275,8 +313,17 @@ def simulate_mission(
     wind = mission.sim.wind if wind is None else wind
     world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)
     timed = inject_faults(world, faults)
-    ap = _RecordingAutopilot(SimAutopilot(world), world, timed, progress, truth_telemetry)
-    nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
+    if link_faults is None:
+        link_faults = link_faults_of(faults)
+    vehicle = SimAutopilot(world)
+    link = GroundLinkAutopilot(vehicle, link_faults) if link_faults is not None else None
+    pilot = _pilot_switches(faults)
+    ap = _RecordingAutopilot(link or vehicle, world, timed, progress, truth_telemetry, pilot)
+    physical = SimNailer(world, hold_s=mission.tool.fire_hold_s)
+    nailer: Nailer = physical
+    if mission.sim.command.vehicle_script or link is not None:
+        # The relay is the script's (a faulty link needs the protocol to mean anything).
+        nailer = ScriptLinkNailer(vehicle, physical, link, mission.tool.fire_hold_s)
     result = run_executive(plan, ap, nailer, exec_config, max_time_s)
     cols = result.telemetry_columns()
     if truth_telemetry:

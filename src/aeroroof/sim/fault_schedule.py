@@ -19,9 +19,10 @@ from aeroroof.config.loader import ConfigError
 from aeroroof.config.sim_sensing import EstimatorKind
 from aeroroof.flight.faults import Fault, FaultKind
 from aeroroof.sim.fault_bursts import burst_rng, dropout_windows, jitter_windows
+from aeroroof.sim.ground_link import LinkFaults
 from aeroroof.sim.world import SimWorld
 
-__all__ = ["TimedFault", "inject_faults", "mocap_frame_period_s"]
+__all__ = ["TimedFault", "inject_faults", "link_faults_of", "mocap_frame_period_s"]
 
 
 @dataclass(frozen=True)
@@ -113,3 +114,29 @@ def inject_faults(world: SimWorld, faults: Sequence[Fault]) -> list[TimedFault]:
                 TimedFault(f.t_s, lambda b=f.value, g=sub: world.faults.bounce_switch(b, g))
             )
     return sorted(timed, key=lambda a: a.t_s)
+
+
+def link_faults_of(faults: Sequence[Fault]) -> LinkFaults | None:
+    """Collect the link faults (:class:`~aeroroof.sim.ground_link.LinkFaults`) of ``faults``.
+
+    ``link_loss`` faults become outages ``[t_s, t_s + duration_s)``, the earliest
+    ``ground_killed`` the kill time; the vehicle's GCS failsafe keeps ArduPilot's defaults
+    (FS_GCS_ENABLE 1: RTL, FS_GCS_TIMEOUT 5 s). None when there are none.
+
+    Raises
+    ------
+    ConfigError
+        A link loss with a duration that is not > 0.
+    """
+    outages = []
+    killed: float | None = None
+    for f in faults:
+        if f.kind is FaultKind.LINK_LOSS:
+            if not f.duration_s > 0.0:
+                raise ConfigError(f"link_loss fault: duration_s {f.duration_s} must be > 0 s")
+            outages.append((f.t_s, f.t_s + f.duration_s))
+        elif f.kind is FaultKind.GROUND_KILLED:
+            killed = f.t_s if killed is None else min(killed, f.t_s)
+    if not outages and killed is None:
+        return None
+    return LinkFaults(outages=tuple(outages), ground_killed_at_s=killed)

@@ -87,6 +87,14 @@ class Nailgun:
         return bool(self._S["relay"])
 
     @property
+    def switch_at_last_tick(self) -> bool:
+        """Seen switch as the last tick's nailer step left it (a stuck fault included).
+
+        What a GPIO sampled then reads; cheap, unlike :attr:`switch_pressed`.
+        """
+        return bool(self._S["switch"])
+
+    @property
     def switch_pressed(self) -> bool:
         """Limit switch as the trigger sees it now, or an injected stuck fault.
 

@@ -54,3 +54,12 @@ faults:
   - kind: low_battery         # the charge drops to 5-25 %
     t_s: [2.0, 12.0]
     value: [0.05, 0.25]
+  - kind: link_loss           # nothing from the ground for 1-8 s (the GCS failsafe: RTL at 5 s)
+    t_s: [2.0, 12.0]
+    duration_s: [1.0, 8.0]
+  - kind: ground_killed       # the ground process dies
+    t_s: [2.0, 12.0]
+  - kind: pilot_mode_change   # a pilot on the radio takes over
+    t_s: [2.0, 12.0]
+    duration_s: [0.0, 5.0]
+    mode: [LOITER, BRAKE, LAND, RTL]
