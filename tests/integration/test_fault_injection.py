@@ -121,3 +121,20 @@ def test_the_reliability_campaign_keeps_its_invariants(tmp_path: Path) -> None:
         assert "crashed" not in line or " hit " in line
     kinds = {r["flight"]["fault_kind"] for r in recs.values()}
     assert len(kinds) >= 4  # the axis varies the fault between flights
+
+
+def test_link_faults_come_from_the_link_loss_and_ground_killed_faults() -> None:
+    from aeroroof.sim.fault_schedule import link_faults_of
+
+    assert link_faults_of([Fault(FaultKind.MISFIRE, t_s=1.0)]) is None
+    lf = link_faults_of(
+        [
+            Fault(FaultKind.LINK_LOSS, t_s=3.0, duration_s=2.0),
+            Fault(FaultKind.GROUND_KILLED, t_s=9.0),
+            Fault(FaultKind.LINK_LOSS, t_s=6.0, duration_s=0.5),
+        ]
+    )
+    assert lf is not None
+    assert lf.outages == ((3.0, 5.0), (6.0, 6.5)) and lf.ground_killed_at_s == 9.0
+    assert lf.up(2.9) and not lf.up(3.0) and not lf.up(4.99) and lf.up(5.0)
+    assert lf.up(8.9) and not lf.up(9.0) and not lf.up(100.0)

@@ -106,3 +106,14 @@ def test_jitter_windows_delay_each_frame_by_at_most_the_limit() -> None:
     assert np.allclose(w[:, 0], 3.0 + 0.005 * np.arange(40))
     d = w[:, 1] - w[:, 0]
     assert np.all((d >= 0.0) & (d <= 0.02)) and d.std() > 0.003  # spread over (0, 20 ms)
+
+
+def test_a_pilot_entry_draws_one_of_its_modes() -> None:
+    axis = [FaultEntry(kind="pilot_mode_change", t_s=[2.0, 4.0], mode=["LOITER", "RTL"])]
+    modes = {f.mode for f in (sample_fault(axis, s) for s in range(40)) if f is not None}
+    assert modes == {"LOITER", "RTL"}
+    with pytest.raises(ConfigError) as err:
+        _parse({"name": "x", "faults": [{"kind": "pilot_mode_change", "mode": ["FLIP"]}]}, "c")
+    assert "FLIP" in str(err.value) and "LOITER" in str(err.value)
+    with pytest.raises(ConfigError, match="mode is for"):
+        _parse({"name": "x", "faults": [{"kind": "misfire", "mode": ["LAND"]}]}, "c")
