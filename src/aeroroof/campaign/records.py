@@ -7,7 +7,7 @@ results tables (:mod:`aeroroof.campaign.store`) are built from the records.
 
 from __future__ import annotations
 
-from typing import Any, TypedDict
+from typing import Any, NotRequired, TypedDict
 
 from aeroroof.analysis.errors import NailRow
 
@@ -63,6 +63,10 @@ class FlightTask(TypedDict):
     """The campaign's mission resolved in the condition's world (states ``sim.world``)."""
     out: str
     """Campaign folder (a path)."""
+    executive: NotRequired[dict[str, Any]]
+    """Executive overrides (``ExecutiveConfig`` fields); empty for its defaults."""
+    faults: NotRequired[list[dict[str, Any]]]
+    """The faults injected (``asdict(Fault)`` each, JSON): the ``faults:`` axis's draw."""
 
 
 class FlightRow(TypedDict):
@@ -91,6 +95,10 @@ class FlightRow(TypedDict):
     """Commanded-point shift along x_R (m)."""
     shift_y: float
     """Commanded-point shift along y_R (m)."""
+    fault_kind: str
+    """Kind of the injected fault (``none`` for none; :class:`aeroroof.flight.faults.FaultKind`)."""
+    fault: str
+    """The injected fault in one line (kind and drawn parameters)."""
 
 
 class RecordNailRow(NailRow):

@@ -35,10 +35,13 @@ from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.execute import run_executive
 from aeroroof.flight.faults import Fault, FaultKind
+from aeroroof.flight.invariants import tip_on_deck
+from aeroroof.flight.invariants_sim import flight_invariants
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, Setpoint, VehicleState
 from aeroroof.sim.backend import SimAutopilot, SimNailer
+from aeroroof.sim.fault_schedule import TimedFault, inject_faults, link_faults_of
 from aeroroof.sim.ground_link import GroundLinkAutopilot, LinkFaults
 from aeroroof.sim.records import NailHit
 from aeroroof.sim.script_nailer import ScriptLinkNailer
@@ -59,32 +62,50 @@ _CLOCK_MATCH_S = 1e-9
 
 
 class _RecordingAutopilot:
-    """Delegates to a :class:`SimAutopilot` and samples the world's truth after each wait."""
+    """Delegates to a :class:`SimAutopilot` and samples the world's truth after each wait.
+
+    With ``full`` every sample keeps the truth row of :data:`TRUTH_COLUMNS` (merged into the
+    telemetry); without, only what the invariants need: the physical relay and, where it is
+    closed, whether the tip is on the deck (a campaign flight writes no telemetry, and the
+    full row costs a sixth of a short flight's CPU).
+    """
 
     def __init__(
         self,
         inner: Autopilot,
         world: SimWorld,
-        faults: Sequence[Fault],
+        timed: Sequence[TimedFault],
         progress: Callable[[float], None] | None,
+        full: bool = True,
+        pilot: Sequence[tuple[float, FlightMode]] = (),
     ) -> None:
         self._inner, self._world, self._progress = inner, world, progress
-        self._pending = sorted(
-            (f for f in faults if f.kind is FaultKind.LOW_BATTERY),
-            key=lambda f: f.t_s,
-            reverse=True,
-        )
-        self._pilot = sorted(_pilot_switches(faults), reverse=True)
+        self._pending = sorted(timed, key=lambda f: f.t_s, reverse=True)
+        self._pilot = sorted(pilot, reverse=True)
+        self._full = full
+        roof = world.true_mission.roof
+        self._deck = (roof.deck_length_m, roof.deck_width_m)
         self.rows: list[tuple[float, ...]] = []
         self.times: list[float] = []
+        self.relay_phys: list[bool] = []
+        self.on_deck: list[bool] = []
         self._record()
 
     def _record(self) -> None:
         w = self._world
+        closed = w.nailgun.relay_closed
+        self.times.append(w.t)
+        self.relay_phys.append(closed)
+        if not self._full:
+            on = True  # only read where the relay is closed
+            if closed:
+                p = w.readout.p_tip_R.reshape(1, 3)
+                on = bool(tip_on_deck(p, np.array([w.readout.tip_in_contact]), *self._deck)[0])
+            self.on_deck.append(on)
+            return
         s = w.readout.true_state()
         yaw, pitch, roll = (float(a) for a in s.euler)
         f, p = w.readout.tip_force_R, w.readout.p_tip_R
-        self.times.append(w.t)
         self.rows.append(
             (
                 *(float(v) for v in s.p_G),
@@ -100,13 +121,22 @@ class _RecordingAutopilot:
             )
         )
 
+    def tip_on_deck(self) -> np.ndarray:
+        """Whether the tip was on the deck at each sample (``on_deck``, or from the rows)."""
+        if not self._full:
+            return np.asarray(self.on_deck, bool)
+        rows = np.asarray(self.rows, float).reshape(-1, len(TRUTH_COLUMNS))
+        ix = {name: i for i, name in enumerate(TRUTH_COLUMNS)}
+        p = rows[:, [ix["tip_xr"], ix["tip_yr"], ix["tip_zr"]]]
+        return tip_on_deck(p, rows[:, ix["tip_contact"]] > 0.5, *self._deck)
+
     # -- Autopilot protocol --------------------------------------------------------------
     def time_s(self) -> float:
         return self._inner.time_s()
 
     def wait_until(self, t_s: float) -> None:
         while self._pending and self._pending[-1].t_s <= t_s:
-            self._world.faults.set_battery_fraction(self._pending.pop().value)
+            self._pending.pop().apply()
         while self._pilot and self._pilot[-1][0] <= t_s:
             # As from the radio: the autopilot takes the mode, nobody asked the executive.
             self._inner.set_mode(self._pilot.pop()[1])
@@ -166,21 +196,6 @@ def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.n
     for j, name in enumerate(TRUTH_COLUMNS):
         exec_cols[name] = rows[k, j]
     exec_cols["tip_contact"] = exec_cols["tip_contact"] > 0.5
-
-
-def _inject(world: SimWorld, faults: Sequence[Fault]) -> None:
-    """Schedule the faults the world applies itself (low battery is the autopilot's)."""
-    for f in faults:
-        if f.kind is FaultKind.STUCK_SWITCH:
-            if f.t_s > 0:
-                raise ConfigError(
-                    "stuck_switch faults start at t_s = 0 (switch stuck from power-on)"
-                )
-            world.faults.inject_switch_stuck(True)
-        elif f.kind is FaultKind.ESTIMATE_LOSS:
-            world.faults.inject_estimate_loss(f.t_s, f.duration_s)
-        elif f.kind is FaultKind.GUST:
-            world.faults.inject_gust(f.t_s, f.duration_s, np.asarray(f.v_G, float))
 
 
 def _attributed(world: SimWorld, result: ExecutiveResult) -> list[tuple[int | None, NailHit]]:
@@ -252,6 +267,7 @@ def simulate_mission(
     max_time_s: float | None = None,
     targets_R: np.ndarray | None = None,
     link_faults: LinkFaults | None = None,
+    truth_telemetry: bool = True,
 ) -> RunRecord:
     """Fly ``mission`` in simulation with the nailing executive.
 
@@ -280,7 +296,12 @@ def simulate_mission(
         these. Default: the mission's nail points.
     link_faults
         Link outages, a time the ground process dies and the vehicle's GCS failsafe
-        (:class:`~aeroroof.sim.ground_link.LinkFaults`); None: a perfect link, no failsafe.
+        (:class:`~aeroroof.sim.ground_link.LinkFaults`); None: those of the ``link_loss``
+        and ``ground_killed`` faults among ``faults``, or a perfect link, no failsafe, when
+        there are none.
+    truth_telemetry
+        Add the truth columns (:data:`TRUTH_COLUMNS`) to the telemetry; False (a campaign
+        flight, which writes no telemetry) samples only what the invariants need.
 
     Returns
     -------
@@ -291,10 +312,13 @@ def simulate_mission(
     plan = plan_mission(mission)
     wind = mission.sim.wind if wind is None else wind
     world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)
-    _inject(world, faults)
+    timed = inject_faults(world, faults)
+    if link_faults is None:
+        link_faults = link_faults_of(faults)
     vehicle = SimAutopilot(world)
     link = GroundLinkAutopilot(vehicle, link_faults) if link_faults is not None else None
-    ap = _RecordingAutopilot(link or vehicle, world, faults, progress)
+    pilot = _pilot_switches(faults)
+    ap = _RecordingAutopilot(link or vehicle, world, timed, progress, truth_telemetry, pilot)
     physical = SimNailer(world, hold_s=mission.tool.fire_hold_s)
     nailer: Nailer = physical
     if mission.sim.command.vehicle_script or link is not None:
@@ -302,8 +326,19 @@ def simulate_mission(
         nailer = ScriptLinkNailer(vehicle, physical, link, mission.tool.fire_hold_s)
     result = run_executive(plan, ap, nailer, exec_config, max_time_s)
     cols = result.telemetry_columns()
-    _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))
+    if truth_telemetry:
+        _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))
     hits, air = _nails_hit(world, result, mission)
+    final = world.readout.true_state()
+    invariants, unsafe = flight_invariants(
+        world,
+        plan,
+        result,
+        cols,
+        (ap.times, ap.relay_phys, ap.tip_on_deck()),
+        (float(final.euler[2]), float(final.euler[1])),
+        len(air),
+    )
     nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air)
     truth = SimTruth(
         seed=seed,
@@ -316,6 +351,8 @@ def simulate_mission(
         misfires=tuple(n for n, h in _attributed(world, result) if h.misfire and n is not None),
         crash=world.crash,
         air_shots=len(air),
+        invariants=invariants,
+        unsafe_fire_reasons=tuple(unsafe),
     )
     return RunRecord(
         mission=mission,
