@@ -270,6 +270,39 @@ class ExecutiveConfig(Frozen):
     use_takeoff_command: bool = Field(
         True, description="send the autopilot's take-off command before streaming setpoints"
     )
+    # --- safe --- (the relay's tip-on-face gate, aeroroof.executive.tip_face)
+    tip_face_nail_tol_m: float | None = Field(
+        0.05,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "the relay closes only with the estimated tip within this of the nail point in the "
+            "roof plane (m): 5 cm, the 3 cm nail band plus the 1-2 cm down-slope bias of a first "
+            "test at 30 deg (README); a switch closed elsewhere (a deck edge) is not the nail; "
+            "null: the tip-on-face gate is off"
+        ),
+    )
+    tip_face_plane_tol_m: float = Field(
+        0.03,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "... and within this of the believed deck plane, either side (m): the tip's 7 mm "
+            "travel, the mount's 16-27 mrad turn under the press over the 0.6 m tool arm "
+            "(README) and the deck pose error of the lab world; the off-deck closure of the "
+            "reliability campaign had the tip 2.4 cm past the plane at the deck's edge"
+        ),
+    )
+    tip_face_margin_m: float = Field(
+        0.01,
+        ge=0.0,
+        le=0.5,
+        description=(
+            "... and inside the believed deck outline shrunk by this on every side (m): 1 cm, "
+            "so that a tip at an edge, where the switch can close against the edge, never "
+            "fires"
+        ),
+    )
 
     @model_validator(mode="after")
     def _check_battery(self) -> ExecutiveConfig:

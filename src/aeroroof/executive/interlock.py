@@ -11,6 +11,8 @@ The relay may be closed only if **all** hold:
 - nail i has not fired;
 - the position estimate is healthy;
 - the tilt is within the limit;
+- the estimated tip is on the believed deck face at the nail (:mod:`aeroroof.executive.
+  tip_face`; True when the executive does not check it);
 - the tooltip switch is pressed.
 
 Otherwise it opens at once (the same tick). A nail counts as fired when the relay has been
@@ -53,6 +55,9 @@ class RelayInhibit(str, Enum):
     ESTIMATE_UNHEALTHY = "estimate_unhealthy"
     EXCESSIVE_TILT = "excessive_tilt"
     SWITCH_OPEN = "switch_open"
+    # --- safe ---
+    TIP_OFF_FACE = "tip_off_face"
+    """The estimated tip is not on the believed deck face at the nail (an edge, the air)."""
 
 
 @dataclass(frozen=True)
@@ -106,6 +111,9 @@ class InterlockInputs:
         The nail is known to have fired by other means (the nailer reported it).
     nailing_enabled : bool
         False once nailing is disabled (stuck switch, abort).
+    tip_on_face : bool
+        The estimated tip is on the believed deck face at the nail
+        (:func:`aeroroof.executive.tip_face.tip_on_face`); True when not checked.
     """
 
     t: float
@@ -118,6 +126,7 @@ class InterlockInputs:
     nail_fired: bool = False
     window_deadline_t: float = float("inf")
     nailing_enabled: bool = True
+    tip_on_face: bool = True
 
 
 @dataclass(frozen=True)
@@ -186,6 +195,8 @@ def _inhibit(limits: InterlockLimits, memory: InterlockMemory, u: InterlockInput
     # Written so that a NaN tilt inhibits.
     if not u.tilt <= limits.max_tilt:
         return RelayInhibit.EXCESSIVE_TILT
+    if not u.tip_on_face:
+        return RelayInhibit.TIP_OFF_FACE
     if not u.switch_pressed:
         return RelayInhibit.SWITCH_OPEN
     return RelayInhibit.NONE

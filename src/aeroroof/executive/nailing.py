@@ -19,6 +19,7 @@ from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import in_plane, tip_estimate_G
 from aeroroof.executive.paths import PlanIndex
 from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
+from aeroroof.executive.tip_face import TipFace, tip_on_face
 from aeroroof.geometry.transforms import Transform
 from aeroroof.guidance.segments import Segment, SegmentKind
 from aeroroof.interfaces import Setpoint, VehicleState
@@ -49,6 +50,8 @@ class NailSteps:
         The executive's mission state, setpoint source and nail bookkeeping.
     T_R2G
         The believed roof pose (the approach slip check's safety point is in R).
+    deck_lw : (float, float)
+        Believed deck extent along x_R and y_R (m), for the interlock's tip-on-face gate.
     """
 
     def __init__(
@@ -63,8 +66,10 @@ class NailSteps:
         cursor: PlanCursor,
         ledger: NailLedger,
         T_R2G: Transform,
+        deck_lw: tuple[float, float] = (np.inf, np.inf),
     ) -> None:
         self.T_R2G = T_R2G
+        self.deck_length_m, self.deck_width_m = deck_lw
         self.reports_fires = False
         self.index = index
         self.config = config
@@ -236,6 +241,18 @@ class NailSteps:
             self.cursor.next_in_plan(k),
         )
 
+    def _tip_on_face(self, st: VehicleState, p_nail_G: np.ndarray | None) -> bool:
+        """Return the interlock's tip-on-face gate (True when off or no nail is worked on)."""
+        c = self.config
+        if c.tip_face_nail_tol_m is None or p_nail_G is None:
+            return True
+        R_G2R = np.asarray(self.T_R2G.R, float).T
+        t_G = np.asarray(self.T_R2G.t, float)
+        tip_R = R_G2R @ (tip_estimate_G(st, self.p_tip_V) - t_G)
+        nail_R = R_G2R @ (np.asarray(p_nail_G, float) - t_G)
+        tol = TipFace(c.tip_face_margin_m, c.tip_face_plane_tol_m, c.tip_face_nail_tol_m)
+        return tip_on_face(tip_R, nail_R, self.deck_length_m, self.deck_width_m, tol)
+
     def update_interlock(self, t: float, st: VehicleState, switch: bool) -> bool:
         """Step the interlock on this tick's readings; returns the relay command."""
         m, book = self.machine, self.ledger
@@ -267,6 +284,7 @@ class NailSteps:
                 or (nail in book.reported and not self.pressing(nail)),
                 nailing_enabled=m.nailing_enabled,
                 window_deadline_t=float(deadline),
+                tip_on_face=self._tip_on_face(st, w.p_nail_G if w is not None else None),
             )
         )
         if was_closed and not relay and in_window and t > deadline:
