@@ -41,7 +41,9 @@ class Faults:
 
     stuck_switch_from: float | None = None
     estimate_lost_from: float | None = None
+    estimate_lost_until: float = math.inf
     link_lost_from: float | None = None
+    link_lost_until: float = math.inf
     tilt_from: float | None = None
     tilt_until: float = math.inf
     tilt_rad: float = math.radians(25.0)
@@ -199,7 +201,7 @@ class KinematicAutopilot:
 
     def state(self) -> VehicleState:
         w, f = self.world, self.world.faults
-        if f.active(f.link_lost_from, w.t) and w.last_state is not None:
+        if f.active(f.link_lost_from, w.t, f.link_lost_until) and w.last_state is not None:
             return w.last_state
         yaw, pitch, roll = euler_zyx_from_matrix(w.R_V2G)
         if f.active(f.tilt_from, w.t, f.tilt_until):
@@ -212,7 +214,7 @@ class KinematicAutopilot:
             omega_V=np.zeros(3),
             armed=w.armed,
             landed=w.landed,
-            position_healthy=not f.active(f.estimate_lost_from, w.t),
+            position_healthy=not f.active(f.estimate_lost_from, w.t, f.estimate_lost_until),
             battery_fraction=w.battery,
             mode=w.mode,
         )

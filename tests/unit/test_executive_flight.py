@@ -485,16 +485,46 @@ def test_estimate_loss_lands_in_autopilot_land_mode() -> None:
     assert max(t for t, _ in f.autopilot.setpoints) < t_land
 
 
-def test_link_loss_holds_then_commands_land_mode() -> None:
+def test_a_link_that_never_returns_holds_and_commands_no_land_in_place() -> None:
     T = times()
     f = fly(FAULT_SLOPE_DEG, Faults(link_lost_from=T["hold"][3] + 0.5))
     r = f.result
     assert r.abort_reason is Reason.LINK_LOST
-    # The stale link never reports the touchdown: the run ends in ABORT_LAND, timed out.
-    assert r.final_state is S.ABORT_LAND and r.exit_reason is ExitReason.TIMED_OUT
-    assert f.autopilot.modes[-1] is FlightMode.LAND
-    assert f.world.p[2] == pytest.approx(f.world.ground_z, abs=2e-3)
+    # LAND in place next to a sloped roof puts the deck under the rotors; over a dead link it
+    # would not arrive anyway. The executive holds (the vehicle's GCS failsafe would act).
+    assert r.final_state is S.ABORT_HOLD and r.exit_reason is ExitReason.TIMED_OUT
+    assert FlightMode.LAND not in f.autopilot.modes
+    assert f.world.p[2] < f.world.ground_z - 0.5  # still in the air, not landed where it was
     assert r.nails_fired == (1, 2)
+    assert_interlock_held(f)
+
+
+@pytest.mark.parametrize("kind", ["estimate", "link"])
+def test_a_loss_that_ends_returns_and_lands_at_home(kind: str) -> None:
+    T = times()
+    t0 = T["contact"][2] + 0.2
+    # Shorter than the 1 s hold; the link's loss shows once its state is 0.5 s old.
+    dur = 0.5 if kind == "estimate" else 0.9
+    if kind == "estimate":
+        faults = Faults(estimate_lost_from=t0, estimate_lost_until=t0 + dur)
+    else:
+        faults = Faults(link_lost_from=t0, link_lost_until=t0 + dur)
+    f = fly(FAULT_SLOPE_DEG, faults)
+    r = f.result
+    assert r.abort_reason is (Reason.ESTIMATE_LOST if kind == "estimate" else Reason.LINK_LOST)
+    seq = r.states_visited()
+    tail = list(seq[seq.index(S.ABORT_HOLD) :])
+    assert tail == [S.ABORT_HOLD, S.ABORT_RETURN, S.ABORT_LAND, S.ABORTED]
+    back = next(tr for tr in r.transitions if tr.reason is Reason.ESTIMATE_BACK)
+    # The return starts within a tick or two of the loss's end, not at the hold's timeout.
+    assert t0 + dur - TOL <= back.t <= t0 + dur + 2 * TICK_S + TOL
+    assert FlightMode.LAND not in f.autopilot.modes
+    # Landed at home: where the plan's landing ends, horizontally (the double tracks exactly).
+    last = f.plan.segments[-1].pieces[-1]
+    home = last.eval(last.t_end)
+    assert np.linalg.norm(f.world.p[:2] - home[:2]) < 0.05
+    assert f.world.p[2] == pytest.approx(f.world.ground_z, abs=2e-3)
+    assert r.exit_reason is ExitReason.ABORTED_LANDED
     assert_interlock_held(f)
 
 

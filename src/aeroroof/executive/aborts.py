@@ -86,6 +86,8 @@ class AbortHandler:
         self._gust_resumes = 0
         self.land_by_mode = False
         self._land_mode_sent = False
+        # LAND mode as the last resort of a loss hold (left again if the estimate returns).
+        self._lost_land = False
         self.last_good_p: np.ndarray | None = None
         self.deck: BelievedDeck | None = None
 
@@ -214,8 +216,20 @@ class AbortHandler:
         sp = Setpoint(self.hold_p.copy(), np.zeros(3), np.zeros(3), self.cursor.plan.yaw)
         held = t - m.t_enter
         if self.hold_purpose is HoldPurpose.ESTIMATE:
+            if st.landed:  # the vehicle's own EKF failsafe LAND came down during the hold
+                self._finish_landed()
+                return None
+            if self.recovered(t, st):
+                return self.abort_after_loss(st, f"after a hold of {held:.2f} s")
             if held >= c.estimate_loss_hold_s:
+                if t - st.t > c.max_state_age_s:
+                    # Link down: a LAND command would not arrive, and when it did it would
+                    # land in place next to the roof. Hold on; the vehicle's GCS failsafe
+                    # (RTL: climb first) acts if the link never comes back.
+                    return sp
+                # Last resort: the estimate has not come back, so no path can be flown.
                 self.land_by_mode = True
+                self._lost_land = True
                 m.transition(S.ABORT_LAND, Reason.HOLD_DONE, "LAND mode")
                 self.mode_land(st)
                 return None
@@ -289,6 +303,35 @@ class AbortHandler:
             self.mode_land(st)
             return None
         return cur.plan_setpoint(seg, seg.t_end)
+
+    def recovered(self, t: float, st: VehicleState) -> bool:
+        """Whether the estimate is healthy and fresh (the link delivers it) again."""
+        return bool(st.position_healthy) and t - st.t <= self.config.max_state_age_s
+
+    def abort_after_loss(self, st: VehicleState, detail: str) -> Setpoint:
+        """Abort properly once the estimate and the link are back, instead of LAND in place.
+
+        LAND descends vertically, and next to a sloped roof the deck is below the vehicle (a
+        strike). The way home is a re-planned return from the estimated state, which the path
+        guard first backs off along the roof normal where the direct path would bring a rotor
+        disc near the deck; then the landing at home. A vehicle whose own EKF failsafe took LAND
+        during the loss is taken back to GUIDED first.
+        """
+        self.hold_purpose = None
+        self.land_by_mode = False
+        self._lost_land = False
+        self._land_mode_sent = False
+        if st.mode is not FlightMode.GUIDED:
+            self.autopilot.set_mode(FlightMode.GUIDED)
+            detail += f"; {st.mode.value} -> GUIDED"
+        return self.start_return(st, Reason.ESTIMATE_BACK, detail + "; return and land at home")
+
+    def land_tick(self, t: float, st: VehicleState) -> Setpoint | None:
+        """One tick in LAND mode; a last-resort LAND is left once the estimate is back."""
+        if self._lost_land and not st.landed and self.recovered(t, st):
+            return self.abort_after_loss(st, "in LAND mode")
+        self.mode_land(st)
+        return None
 
     def mode_land(self, st: VehicleState) -> None:
         """Descend in the autopilot's LAND mode (asked until it accepts); finish on touchdown."""

@@ -26,7 +26,11 @@ pressed
 excessive tilt         relay opens, nailing disabled; ABORT_RETRACT (away from the roof, or
                        a stop), ABORT_HOLD ``abort_hold_s``, ABORT_RETURN, ABORT_LAND
 estimate lost / link   relay opens, nailing disabled; ABORT_HOLD at the last good position
-lost                   ``estimate_loss_hold_s``, then ABORT_LAND in the autopilot's LAND mode
+lost                   until a fresh, healthy estimate is back: ABORT_RETURN (path guard:
+                       away from the roof first), ABORT_LAND at home; still lost after
+                       ``estimate_loss_hold_s``: with the link up, LAND mode as the last
+                       resort (left for the return if the estimate comes back); with the
+                       link down, hold on (the vehicle's GCS failsafe, RTL, climbs first)
 low battery            nailing disabled; ABORT_RETRACT if near the roof; ABORT_RETURN,
                        ABORT_LAND
 gust (tracking error   relay opens; ABORT_RETRACT (or stop), ABORT_HOLD until calm for
@@ -139,6 +143,7 @@ class NailingExecutive:
             self._cursor,
             self._ledger,
             plan.T_R2G,
+            (float(plan.mission.roof.deck_length_m), float(plan.mission.roof.deck_width_m)),
         )
         self._aborts = AbortHandler(
             self.index,
@@ -383,8 +388,7 @@ class NailingExecutive:
             if cur.local is not None:
                 return cur.setpoint(cur.local, t)
         if self._aborts.land_by_mode:
-            self._aborts.mode_land(st)
-            return None
+            return self._aborts.land_tick(t, st)
         if m.state is S.ABORT_HOLD:
             return self._aborts.hold(t, st)
         if m.state in TERMINAL_STATES:

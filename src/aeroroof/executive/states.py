@@ -150,6 +150,9 @@ class Reason(str, Enum):
     """The interlock counted a fire and the nailer, which reports fires, sent no report in time."""
     PILOT_DONE = "pilot_done"
     """After an override: landed and disarmed, or the pilot's time ran out."""
+    # --- safe ---
+    ESTIMATE_BACK = "estimate_back"
+    """After an estimate or link loss: a healthy, fresh estimate again (abort from there)."""
 
 
 class ExitReason(str, Enum):
