@@ -34,9 +34,10 @@ from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet, WindConfig
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.execute import run_executive
-from aeroroof.flight.faults import Fault, FaultKind
+from aeroroof.flight.faults import Fault
 from aeroroof.flight.invariants import tip_on_deck
 from aeroroof.flight.invariants_sim import flight_invariants
+from aeroroof.flight.pilot import pilot_mode, pilot_switches
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, Setpoint, VehicleState
@@ -138,8 +139,11 @@ class _RecordingAutopilot:
         while self._pending and self._pending[-1].t_s <= t_s:
             self._pending.pop().apply()
         while self._pilot and self._pilot[-1][0] <= t_s:
-            # As from the radio: the autopilot takes the mode, nobody asked the executive.
-            self._inner.set_mode(self._pilot.pop()[1])
+            # As from the radio: the autopilot takes the mode, nobody asked the executive;
+            # a pilot next to the roof takes RTL (climb first) rather than LAND over the deck.
+            mode = self._pilot.pop()[1]
+            p_G = self._world.readout.true_state().p_G
+            self._inner.set_mode(pilot_mode(mode, p_G, self._world.true_mission))
         self._inner.wait_until(t_s)
         self._record()
         if self._progress is not None:
@@ -162,31 +166,6 @@ class _RecordingAutopilot:
 
     def send_setpoint(self, sp: Setpoint) -> None:
         self._inner.send_setpoint(sp)
-
-
-PILOT_MODES = (FlightMode.LOITER, FlightMode.BRAKE, FlightMode.LAND, FlightMode.RTL)
-"""Modes a simulated pilot may select: those the in-process autopilot flies by itself (it
-has no stick input, so STABILIZE cannot be flown)."""
-
-
-def _pilot_switches(faults: Sequence[Fault]) -> list[tuple[float, FlightMode]]:
-    """(sim time (s), mode) of every radio mode switch the pilot faults make."""
-    out: list[tuple[float, FlightMode]] = []
-    for f in faults:
-        if f.kind is not FaultKind.PILOT_MODE_CHANGE:
-            continue
-        try:
-            mode = FlightMode(f.mode)
-        except ValueError:
-            mode = None
-        if mode not in PILOT_MODES:
-            allowed = ", ".join(m.value for m in PILOT_MODES)
-            raise ConfigError(f"pilot_mode_change mode: got {f.mode!r}: expected one of {allowed}")
-        assert mode is not None
-        out.append((f.t_s, mode))
-        if f.duration_s > 0.0:
-            out.append((f.t_s + f.duration_s, FlightMode.LAND))
-    return out
 
 
 def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.ndarray) -> None:
@@ -317,7 +296,7 @@ def simulate_mission(
         link_faults = link_faults_of(faults)
     vehicle = SimAutopilot(world)
     link = GroundLinkAutopilot(vehicle, link_faults) if link_faults is not None else None
-    pilot = _pilot_switches(faults)
+    pilot = pilot_switches(faults)
     ap = _RecordingAutopilot(link or vehicle, world, timed, progress, truth_telemetry, pilot)
     physical = SimNailer(world, hold_s=mission.tool.fire_hold_s)
     nailer: Nailer = physical
