@@ -91,12 +91,29 @@ class Matrix(Frozen):
     guidance: list[dict[str, float]] = Field(
         [{}], min_length=1, description="guidance overrides, e.g. {v_f_m_s: 0.2}"
     )
+    # --- safe ---
+    gains_by_slope: dict[float, GainSet] | None = Field(
+        None,
+        description="instead of the gains axis, one gain set per slope: {largest slope (deg): "
+        "gain set}; a slope flies the set of the smallest bound >= it, e.g. {30: set2, 45: "
+        "steep} (what the project recommends: README, Known limitations); null: the gains axis",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Matrix:
         for s in self.slope_deg:
             if not 0.0 <= s < 90.0:
                 raise ValueError(f"matrix.slope_deg: got {s}: must be in [0, 90) deg")
+        if self.gains_by_slope is not None:
+            if "gains" in self.model_fields_set:
+                raise ValueError("matrix: give gains or gains_by_slope, not both")
+            for s in self.slope_deg:
+                if self.gains_for(s) is None:
+                    top = max(self.gains_by_slope, default=None)
+                    raise ValueError(
+                        f"matrix.gains_by_slope: slope {s} deg has no gain set: the largest "
+                        f"bound is {top}; give a bound >= {s}"
+                    )
         for w in self.wind:
             if w == WORLD_WIND:
                 continue
@@ -105,6 +122,20 @@ class Matrix(Frozen):
             except ConfigError as err:
                 raise ValueError(str(err)) from None
         return self
+
+    def gains_for(self, slope_deg: float) -> GainSet | None:
+        """Return the gain set ``gains_by_slope`` gives ``slope_deg`` (deg), None if none does."""
+        assert self.gains_by_slope is not None
+        bounds = sorted(b for b in self.gains_by_slope if b >= slope_deg)
+        return self.gains_by_slope[bounds[0]] if bounds else None
+
+    def gain_axis(self, slope_deg: float) -> list[GainSet]:
+        """Return the gain sets flown at ``slope_deg`` (deg): the axis, or the slope's set."""
+        if self.gains_by_slope is None:
+            return list(self.gains)
+        g = self.gains_for(slope_deg)
+        assert g is not None  # checked on load
+        return [g]
 
 
 class CampaignSpec(Frozen):
@@ -186,9 +217,14 @@ class CampaignSpec(Frozen):
         """Every condition of the matrix, in a fixed order."""
         m = self.matrix
         out = []
-        for world, slope, gains, wind, mount, guid in itertools.product(
-            m.world, m.slope_deg, m.gains, m.wind, m.mount_angle_deg, m.guidance
-        ):
+        cells = (
+            (world, slope, gains, wind, mount, guid)
+            for world, slope in itertools.product(m.world, m.slope_deg)
+            for gains, wind, mount, guid in itertools.product(
+                m.gain_axis(slope), m.wind, m.mount_angle_deg, m.guidance
+            )
+        )
+        for world, slope, gains, wind, mount, guid in cells:
             out.append(
                 Condition(
                     world=world,
@@ -203,7 +239,10 @@ class CampaignSpec(Frozen):
 
     def content_hash(self) -> str:
         """Hash of the campaign's content (not its file name), 12 hex digits."""
-        return _hash(self.model_dump(mode="json"))
+        d = self.model_dump(mode="json")
+        if d["matrix"]["gains_by_slope"] is None:  # the hash of a campaign without it is kept
+            del d["matrix"]["gains_by_slope"]
+        return _hash(d)
 
     @property
     def flight_count(self) -> int:
@@ -230,7 +269,10 @@ class Condition(Frozen):
     @property
     def key(self) -> str:
         """Stable id of the condition, 12 hex digits."""
-        return _hash(self.model_dump(mode="json"))
+        d = self.model_dump(mode="json")
+        if d["matrix"]["gains_by_slope"] is None:  # the hash of a campaign without it is kept
+            del d["matrix"]["gains_by_slope"]
+        return _hash(d)
 
     @property
     def label(self) -> str:
