@@ -177,3 +177,54 @@ def test_campaign_world_option_replaces_the_matrix_world_axis(monkeypatch, tmp_p
     base = 4 * 2 * 2 * 3 * 2  # the file's 96 flights (slopes x gains x winds x reps x tests)
     assert spec.flight_count == 2 * base
     assert {c.world for c in spec.conditions()} == {World.OUTDOOR, World.LAB}
+
+
+def test_gains_by_slope_gives_each_slope_one_set():
+    spec = CampaignSpec.model_validate(
+        {
+            "name": "t",
+            "matrix": {
+                "slope_deg": [0, 30, 31, 45],
+                "wind": ["calm", "windy"],
+                "gains_by_slope": {30: "set2", 45: "steep"},
+            },
+        }
+    )
+    got = [(c.slope_deg, c.gains.value, c.wind) for c in spec.conditions()]
+    want = [
+        (s, "set2" if s <= 30 else "steep", w) for s in (0, 30, 31, 45) for w in ("calm", "windy")
+    ]
+    assert got == want
+    # The reliability campaign flies no set1 and steep only above 30 deg.
+    rel = builtin_campaign("reliability")
+    assert {(c.slope_deg > 30, c.gains.value) for c in rel.conditions()} == {
+        (False, "set2"),
+        (True, "steep"),
+    }
+
+
+def test_gains_by_slope_keeps_the_hash_of_campaigns_without_it():
+    # The hash of a campaign without the field is that of its content alone (a campaign dir
+    # made before the field existed still continues): sha256 of the dump without the key.
+    import hashlib
+    import json
+
+    spec = CampaignSpec.model_validate({"name": "a", "matrix": {"slope_deg": [30]}})
+    d = spec.model_dump(mode="json")
+    del d["matrix"]["gains_by_slope"]
+    want = hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:12]
+    assert spec.content_hash() == want
+    other = CampaignSpec.model_validate(
+        {"name": "a", "matrix": {"slope_deg": [30], "gains_by_slope": {30: "set2"}}}
+    )
+    assert other.content_hash() != want
+
+
+def test_bad_gains_by_slope(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text("name: x\nmatrix:\n  slope_deg: [45]\n  gains_by_slope: {30: set2}\n")
+    with pytest.raises(ConfigError, match=r"slope 45\.0 deg has no gain set"):
+        load_campaign(p)
+    p.write_text("name: x\nmatrix:\n  gains: [set1]\n  gains_by_slope: {30: set2}\n")
+    with pytest.raises(ConfigError, match="gains or gains_by_slope"):
+        load_campaign(p)

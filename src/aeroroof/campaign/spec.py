@@ -269,10 +269,7 @@ class Condition(Frozen):
     @property
     def key(self) -> str:
         """Stable id of the condition, 12 hex digits."""
-        d = self.model_dump(mode="json")
-        if d["matrix"]["gains_by_slope"] is None:  # the hash of a campaign without it is kept
-            del d["matrix"]["gains_by_slope"]
-        return _hash(d)
+        return _hash(self.model_dump(mode="json"))
 
     @property
     def label(self) -> str:
