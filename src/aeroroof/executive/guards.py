@@ -19,6 +19,7 @@ z_R into the roof).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -70,6 +71,11 @@ class BelievedDeck:
             hubs,
             float(m.vehicle.prop_radius_m),
         )
+
+    @cached_property
+    def span_m(self) -> float:
+        """Largest distance of a rotor-disc point from the vehicle origin (m)."""
+        return float(np.max(np.linalg.norm(self.hubs_V, axis=1))) + self.prop_radius_m
 
     def to_R(self, p_G: np.ndarray) -> np.ndarray:
         """Points in G (m), shape (..., 3), to R (m), same shape."""

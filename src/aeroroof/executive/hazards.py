@@ -40,6 +40,30 @@ def _points(deck: BelievedDeck, p_G: np.ndarray, R_V2G: np.ndarray) -> np.ndarra
     return np.vstack([np.asarray(p_G, float)[None, :], hubs_G(p_G, R_V2G, deck.hubs_V)])
 
 
+def _far_from_deck(deck: BelievedDeck, p_G: np.ndarray, config: ExecutiveConfig) -> bool:
+    """Whether no point within the rotor span of ``p_G`` can trip either check (exact bound).
+
+    Every hub is ``|hubs_V|`` from the origin and every disc point ``prop_radius_m`` from its
+    hub, so all lie within ``span`` of the origin. If the origin is more than ``span`` plus the
+    clearance margin in front of the deck's plane (and in front of the geofence's depth), every
+    such point has clearance above the margin (over the deck it is -z_R, off it at least
+    |min(z_R, 0)|) and none is in the no-go volume; likewise if the origin's in-plane distance
+    from the outline exceeds ``span`` plus the larger of the margin and the geofence margin.
+    The checks are skipped only then, so the decisions are the same.
+    """
+    c = config
+    margin = c.prop_clearance_margin_m if c.prop_clearance_margin_m is not None else -np.inf
+    span = deck.span_m + 1e-9
+    q = deck.to_R(p_G)
+    depth = c.geofence_depth_m if c.geofence else np.inf
+    if q[2] < min(-margin, depth) - span:
+        return True
+    dx = max(0.0, -q[0], q[0] - deck.length_m)
+    dy = max(0.0, -q[1], q[1] - deck.width_m)
+    reach = max(margin, c.geofence_margin_m if c.geofence else -np.inf)
+    return bool(np.hypot(dx, dy) > reach + span)
+
+
 def detect_hazard(
     state: MissionState, est: VehicleState, deck: BelievedDeck, config: ExecutiveConfig
 ) -> Fault | None:
@@ -65,6 +89,8 @@ def detect_hazard(
     if state not in HAZARD_SCOPE or not est.position_healthy:
         return None
     for h in (0.0, c.clearance_horizon_s):
+        if _far_from_deck(deck, np.asarray(est.p_G, float) + h * np.asarray(est.v_G, float), c):
+            continue  # the same origin predict_pose gives; its attitude is not needed then
         p, R = predict_pose(est.p_G, est.v_G, est.euler, h)
         if c.prop_clearance_margin_m is not None:
             d = deck.disc_clearance(p, R)
