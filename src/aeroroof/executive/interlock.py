@@ -11,9 +11,9 @@ The relay may be closed only if **all** hold:
 - nail i has not fired;
 - the position estimate is healthy;
 - the tilt is within the limit;
+- the tooltip switch is pressed;
 - the estimated tip is on the believed deck face at the nail (:mod:`aeroroof.executive.
-  tip_face`; True when the executive does not check it);
-- the tooltip switch is pressed.
+  tip_face`; True when the executive does not check it).
 
 Otherwise it opens at once (the same tick). A nail counts as fired when the relay has been
 closed for that nail, with the switch pressed, over consecutive updates spanning at least the
@@ -195,10 +195,12 @@ def _inhibit(limits: InterlockLimits, memory: InterlockMemory, u: InterlockInput
     # Written so that a NaN tilt inhibits.
     if not u.tilt <= limits.max_tilt:
         return RelayInhibit.EXCESSIVE_TILT
-    if not u.tip_on_face:
-        return RelayInhibit.TIP_OFF_FACE
     if not u.switch_pressed:
         return RelayInhibit.SWITCH_OPEN
+    # After the switch: an approaching tip is off the face until it touches, and reads as
+    # SWITCH_OPEN there as before.
+    if not u.tip_on_face:
+        return RelayInhibit.TIP_OFF_FACE
     return RelayInhibit.NONE
 
 
