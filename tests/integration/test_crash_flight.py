@@ -134,9 +134,7 @@ def test_issue_flight_set1_30deg_seed0_now_crashes() -> None:
 
     Flown with issue 12's strike-preventing monitors off (they prevent this strike: see
     :func:`test_issue_flight_set1_30deg_seed0_prevented_by_the_monitors`)."""
-    off = ExecutiveConfig(
-        prop_clearance_margin_m=None, geofence=False, approach_slip_limit_m=None
-    )
+    off = ExecutiveConfig(prop_clearance_margin_m=None, geofence=False, approach_slip_limit_m=None)
     run = simulate_mission(_crash_mission(30.0), seed=0, gains="set1", exec_config=off)
     s = summary_of(run)
     assert s["exit_reason"] == "crashed" and s["final_state"] == "crashed"

@@ -20,7 +20,7 @@ from aeroroof.executive.tip_face import TipFace, tip_on_face
 from support.profiles import examples
 
 L, W = 0.6096, 1.2192  # the bundled deck (m)
-TOL = TipFace(margin_m=0.01, plane_tol_m=0.03, nail_tol_m=0.05)
+TOL = TipFace(margin_m=0.03, plane_tol_m=0.05, nail_tol_m=0.15)
 NAIL = np.array([0.2429, 0.4572, 0.0])  # the reliability mission's nail (m, R)
 
 
@@ -33,8 +33,8 @@ NAIL = np.array([0.2429, 0.4572, 0.0])  # the reliability mission's nail (m, R)
 def test_near_a_nail_well_inside_the_deck_the_gate_is_the_two_tolerances(
     d: float, ang: float, z: float
 ) -> None:
-    # The nail is 0.24 m inside the outline: a tip within 0.2 m of it is inside the shrunk
-    # outline, so only the in-plane distance d and the plane offset z decide.
+    # The nail is 0.24 m inside the outline: a tip within 0.2 m of it is inside the outline
+    # shrunk by 0.03 m, so only the in-plane distance d and the plane offset z decide.
     tip = NAIL + np.array([d * math.cos(ang), d * math.sin(ang), z])
     want = d <= TOL.nail_tol_m - 1e-12 and abs(z) <= TOL.plane_tol_m - 1e-12
     if abs(d - TOL.nail_tol_m) > 1e-9 and abs(abs(z) - TOL.plane_tol_m) > 1e-9:

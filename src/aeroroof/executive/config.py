@@ -272,35 +272,36 @@ class ExecutiveConfig(Frozen):
     )
     # --- safe --- (the relay's tip-on-face gate, aeroroof.executive.tip_face)
     tip_face_nail_tol_m: float | None = Field(
-        0.05,
+        0.15,
         gt=0.0,
         le=1.0,
         description=(
             "the relay closes only with the estimated tip within this of the nail point in the "
-            "roof plane (m): 5 cm, the 3 cm nail band plus the 1-2 cm down-slope bias of a first "
-            "test at 30 deg (README); a switch closed elsewhere (a deck edge) is not the nail; "
+            "roof plane (m): 15 cm, so that a press that landed off the nail (the 1-2 cm "
+            "down-slope bias at 30 deg, README; lab survey, 30 deg windy: contact 3.5 cm off "
+            "the nail, then 2 cm of slide) still counts, while a switch closed against the "
+            "deck's edge (the campaign's off-deck closure: 24 cm from the nail) does not; "
             "null: the tip-on-face gate is off"
         ),
     )
     tip_face_plane_tol_m: float = Field(
-        0.03,
+        0.05,
         gt=0.0,
         le=1.0,
         description=(
-            "... and within this of the believed deck plane, either side (m): the tip's 7 mm "
-            "travel, the mount's 16-27 mrad turn under the press over the 0.6 m tool arm "
-            "(README) and the deck pose error of the lab world; the off-deck closure of the "
-            "reliability campaign had the tip 2.4 cm past the plane at the deck's edge"
+            "... and within this of the believed deck plane, either side (m): the pressed tip's "
+            "estimate sits up to 2 cm past the plane in the lab world (mount compliance, "
+            "16-27 mrad over the 0.58 m tool arm, README; the deck pose error), with margin"
         ),
     )
     tip_face_margin_m: float = Field(
-        0.01,
+        0.03,
         ge=0.0,
         le=0.5,
         description=(
-            "... and inside the believed deck outline shrunk by this on every side (m): 1 cm, "
-            "so that a tip at an edge, where the switch can close against the edge, never "
-            "fires"
+            "... and inside the believed deck outline shrunk by this on every side (m): 3 cm, "
+            "the estimate's 1-2 cm error plus margin, so that a tip at an edge, where the "
+            "switch can close against the edge, never fires"
         ),
     )
 
