@@ -270,6 +270,40 @@ class ExecutiveConfig(Frozen):
     use_takeoff_command: bool = Field(
         True, description="send the autopilot's take-off command before streaming setpoints"
     )
+    # --- safe --- (the relay's tip-on-face gate, aeroroof.executive.tip_face)
+    tip_face_nail_tol_m: float | None = Field(
+        0.15,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "the relay closes only with the estimated tip within this of the nail point in the "
+            "roof plane (m): 15 cm, so that a press that landed off the nail (the 1-2 cm "
+            "down-slope bias at 30 deg, README; lab survey, 30 deg windy: contact 3.5 cm off "
+            "the nail, then 2 cm of slide) still counts, while a switch closed against the "
+            "deck's edge (the campaign's off-deck closure: 24 cm from the nail) does not; "
+            "null: the tip-on-face gate is off"
+        ),
+    )
+    tip_face_plane_tol_m: float = Field(
+        0.05,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "... and within this of the believed deck plane, either side (m): the pressed tip's "
+            "estimate sits up to 2 cm past the plane in the lab world (mount compliance, "
+            "16-27 mrad over the 0.58 m tool arm, README; the deck pose error), with margin"
+        ),
+    )
+    tip_face_margin_m: float = Field(
+        0.03,
+        ge=0.0,
+        le=0.5,
+        description=(
+            "... and inside the believed deck outline shrunk by this on every side (m): 3 cm, "
+            "the estimate's 1-2 cm error plus margin, so that a tip at an edge, where the "
+            "switch can close against the edge, never fires"
+        ),
+    )
 
     @model_validator(mode="after")
     def _check_battery(self) -> ExecutiveConfig:
