@@ -30,6 +30,7 @@ from aeroroof.campaign.reliability import (
 )
 from aeroroof.campaign.runner import run_campaign
 from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path
+from aeroroof.config.loader import ConfigError
 
 FULL_FLIGHTS = 10_000
 SECONDS_PER_MINUTE = 60.0
@@ -50,19 +51,25 @@ def main() -> None:
     args = ap.parse_args()
     if args.flights < 1:
         ap.error(f"--flights: got {args.flights}: must be at least 1")
+    if args.workers is not None and args.workers < 1:
+        ap.error(f"--workers: got {args.workers}: must be at least 1")
     spec = builtin_campaign("reliability").model_copy(update={"flights": args.flights})
     workers = args.workers or os.cpu_count() or 1
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp) / "reliability"
         t0 = time.perf_counter()
         c0 = os.times()
-        recs = run_campaign(
-            spec,
-            out,
-            builtin_mission_path(spec),
-            workers,
-            on_progress=lambda d, n: _bar(d, n, t0),
-        )
+        try:
+            recs = run_campaign(
+                spec,
+                out,
+                builtin_mission_path(spec),
+                workers,
+                on_progress=lambda d, n: _bar(d, n, t0),
+            )
+        except ConfigError as e:  # e.g. --out holding another campaign
+            print(f"bench/reliability.py: {e}", file=sys.stderr)
+            sys.exit(2)
         wall = time.perf_counter() - t0
         c1 = os.times()
         write_reliability(recs, out)

@@ -69,6 +69,9 @@ def test_script_owns_the_relay_in_a_simulated_flight() -> None:
     shots = world.nailgun.nails
     assert len(shots) == 4 and all(h.in_contact for h in shots)
     assert len(result.nailer_fires) == 4  # the script's count matches the tool's fires
+    # Each fire the interlock counted is confirmed by the script's report (the nailer says it
+    # reports fires only once its first report arrived: asked at each fire, not at the start).
+    assert len(result.fire_confirmed) == 4 and all(result.fire_confirmed.values())
 
 
 def test_no_shot_while_the_link_is_out() -> None:

@@ -60,3 +60,20 @@ def test_the_bound_skips_far_poses_and_keeps_near_ones() -> None:
     assert _far_from_deck(d, up_front, CFG)
     assert _far_from_deck(d, beside, CFG)
     assert not _far_from_deck(d, near, CFG)
+
+
+def test_the_bound_keeps_poses_near_a_corner_of_the_widened_no_go_box() -> None:
+    """The no-go volume is the outline widened by g on every side: a box. Off a corner by
+    g + 0.6 span in x and in y, the origin is sqrt(2) (g + 0.6 span) > g + span from the
+    outline, yet only 0.6 sqrt(2) span = 0.85 span from the box: a hub pointing at the corner
+    is inside. The bound must not skip this pose, and such a hub is indeed in the box."""
+    d = deck(30.0)
+    g, span = CFG.geofence_margin_m, d.span_m
+    off = g + 0.6 * span
+    assert math.hypot(off, off) > g + span  # what the Euclidean bound would have skipped
+    q = np.array([-off, -off, 0.05])  # behind the plane's extension, off the eave corner
+    p_G = d.t_R2G + d.R_G2R.T @ q
+    assert not _far_from_deck(d, p_G, CFG)
+    # A point 0.9 span from the origin towards the corner (a hub can be there) is in the box.
+    toward = d.t_R2G + d.R_G2R.T @ (q + 0.9 * span * np.array([1.0, 1.0, 0.0]) / math.sqrt(2))
+    assert d.in_no_go(toward[None, :], CFG.geofence_depth_m, CFG.geofence_margin_m)

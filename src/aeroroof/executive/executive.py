@@ -155,7 +155,7 @@ class NailingExecutive:
             self._ledger,
         )
         # SimNailer reports fires; a remote nailer says so (the MAVLink nailer's attribute).
-        self._nailing.reports_fires = bool(
+        self._nailing.reports_fires = lambda: bool(
             getattr(nailer, "reports_fires", type(nailer).__name__ == "SimNailer")
         )
         c = self.config

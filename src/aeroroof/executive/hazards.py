@@ -60,8 +60,15 @@ def _far_from_deck(deck: BelievedDeck, p_G: np.ndarray, config: ExecutiveConfig)
         return True
     dx = max(0.0, -q[0], q[0] - deck.length_m)
     dy = max(0.0, -q[1], q[1] - deck.width_m)
-    reach = max(margin, c.geofence_margin_m if c.geofence else -np.inf)
-    return bool(np.hypot(dx, dy) > reach + span)
+    # The clearance: the disc rims are within span of the origin, the deck is the outline.
+    far_clear = bool(np.hypot(dx, dy) > margin + span)
+    if not c.geofence:
+        return far_clear
+    # The no-go volume is the outline widened by the margin on every side: a box, so the
+    # distance is to the widened box (the origin may be within the margin in x and y at once).
+    g = c.geofence_margin_m
+    far_fence = bool(np.hypot(max(0.0, dx - g), max(0.0, dy - g)) > span)
+    return far_clear and far_fence
 
 
 def detect_hazard(

@@ -9,6 +9,8 @@ says. After a fire the executive retracts from the estimated state to the next s
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig, FaultPolicy
@@ -70,7 +72,9 @@ class NailSteps:
     ) -> None:
         self.T_R2G = T_R2G
         self.deck_length_m, self.deck_width_m = deck_lw
-        self.reports_fires = False
+        self.reports_fires: Callable[[], bool] = lambda: False
+        """Whether the nailer reports fires, asked at each counted fire (a remote nailer knows
+        only once its first report arrived)."""
         self.index = index
         self.config = config
         self.hold_s = hold_s
@@ -295,7 +299,7 @@ class NailSteps:
         d = self.interlock.last
         if d.fired_nail is not None:
             book.record_fire(d.fired_nail, t, d.press_held_s, FireSource.INTERLOCK_COUNT, st.p_G)
-            if self.reports_fires:
+            if self.reports_fires():
                 book.await_confirmation(d.fired_nail, t + self.config.fire_confirm_timeout_s)
             if m.state in NAILING_STATES:
                 detail = f"press {d.press_held_s:.3f} s >= {self.hold_s:.3f} s"
