@@ -117,3 +117,20 @@ def test_a_pilot_entry_draws_one_of_its_modes() -> None:
     assert "FLIP" in str(err.value) and "LOITER" in str(err.value)
     with pytest.raises(ConfigError, match="mode is for"):
         _parse({"name": "x", "faults": [{"kind": "misfire", "mode": ["LAND"]}]}, "c")
+
+
+@pytest.mark.parametrize(
+    ("entry", "says"),
+    [
+        ({"kind": "low_battery", "value": [1.2, 1.5]}, "charge fraction range within [0, 1]"),
+        ({"kind": "link_loss"}, "must be > 0 s"),
+        ({"kind": "estimate_loss", "duration_s": 0}, "must be > 0 s"),
+        ({"kind": "pilot_mode_change", "mode": ["stabilize"]}, "modes a pilot takes"),
+    ],
+)
+def test_a_fault_entry_outside_what_the_simulator_can_fly_is_refused_at_load(
+    entry: dict, says: str
+) -> None:
+    """Refused when the file is read (exit 2 at the CLI), not at the first flight."""
+    with pytest.raises(ValueError, match=says.replace("[", r"\[").replace("]", r"\]")):
+        FaultEntry(**entry)

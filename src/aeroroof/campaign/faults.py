@@ -108,13 +108,29 @@ class FaultEntry(Frozen):
                 f"faults[{self.kind}]: mode is for (and required by) pilot_mode_change"
             )
         if self.mode is not None:
-            from aeroroof.interfaces import FlightMode
+            from aeroroof.flight.pilot import PILOT_MODES
 
-            bad = [m for m in self.mode if m not in {x.value for x in FlightMode}]
+            allowed = [x.value for x in PILOT_MODES]
+            bad = [m for m in self.mode if m not in allowed]
             if not self.mode or bad:
                 raise ValueError(
                     f"faults[pilot_mode_change].mode: got {self.mode!r}: give one or more of "
-                    f"{', '.join(x.value for x in FlightMode)}"
+                    f"{', '.join(allowed)} (the modes a pilot takes from the radio)"
+                )
+        if self.kind == FaultKind.LOW_BATTERY:
+            b = _bounds(self.value, "value", self.kind)
+            if b is None or not 0.0 <= b[0] <= b[1] <= 1.0:
+                raise ValueError(
+                    f"faults[low_battery].value: got {self.value!r}: a charge fraction "
+                    "range within [0, 1]"
+                )
+        timed = (FaultKind.ESTIMATE_LOSS, FaultKind.LINK_LOSS, FaultKind.GUST)
+        if self.kind in timed:
+            b = _bounds(self.duration_s, "duration_s", self.kind)
+            if b is None or not b[1] > 0.0:
+                raise ValueError(
+                    f"faults[{self.kind}].duration_s: got {self.duration_s!r}: "
+                    "must be > 0 s (how long it lasts)"
                 )
         if self.motor is not None:
             lo, hi = _bounds(self.motor, "motor", self.kind) or (0.0, 0.0)

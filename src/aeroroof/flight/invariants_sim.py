@@ -77,8 +77,11 @@ def flight_invariants(
     commanded = np.where(k >= 0, exec_relay[np.maximum(k, 0)], False)  # the command in force
     closures = count_air_closures(np.asarray(relay_phys, bool) & commanded, on_deck)
     crash = world.crash
-    disc = crash is not None and crash.part.startswith("disc")
-    strikes = int(bool(world.readout.prop_strike) or disc)
+    # A rotor part (a disc or the arm carrying it) meeting anything is a strike: the crash
+    # record names the first part in contact only, so an arm first with a disc in the same
+    # tick still counts.
+    rotor_part = crash is not None and crash.part.startswith(("disc", "arm"))
+    strikes = int(bool(world.readout.prop_strike) or rotor_part)
     crashed = crash is not None or result.exit_reason is ExitReason.CRASHED
     # the truth, not the executive's last report: a dead ground station's reads are stale
     safe = not crashed and world.landed and not world.armed and upright(*final_roll_pitch)
