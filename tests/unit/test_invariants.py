@@ -105,3 +105,19 @@ def test_upright_is_a_tilt_below_the_limit(
     )
     assert (tilt < UPRIGHT_MAX_TILT_DEG) is expected
     assert upright(math.radians(roll_deg), math.radians(pitch_deg)) is expected
+
+
+def test_a_plan_clock_held_still_cannot_stretch_the_window_past_its_deadline() -> None:
+    # Nail 1's window opens at t 0.9 s (plan time 0.4 s) and is 0.2 s long; the plan clock is
+    # then held at t_close 0.6 s (a press completing after the approach's end) while the
+    # relay stays closed from t 1.00 s to 1.80 s. On the plan clock every fire reads "in the
+    # window"; on the autopilot clock the deadline is 0.9 + 0.2 + grace.
+    held = np.where(T < 1.1, T - 0.5, np.where(T < 2.0, 0.6, T - 0.5))
+    relay = (T >= 1.0 - 1e-9) & (T <= 1.8 + 1e-9)
+    grace = 0.3
+    ok = unsafe_fire_reasons([1.05, 1.39], T, relay, NAIL, held, WINDOWS, grace)
+    assert ok == []  # before 0.9 + 0.2 + 0.3 = 1.4 s
+    late = unsafe_fire_reasons([1.45, 1.79], T, relay, NAIL, held, WINDOWS, grace)
+    assert len(late) == 2 and all("deadline 1.400 s" in r for r in late)
+    # no grace: the nominal window's end on the autopilot clock, 1.1 s
+    assert len(unsafe_fire_reasons([1.15], T, relay, NAIL, held, WINDOWS)) == 1

@@ -97,6 +97,7 @@ def unsafe_fire_reasons(
     exec_nail: np.ndarray,
     exec_plan_t: np.ndarray,
     windows: Mapping[int, tuple[float, float]],
+    grace_s: float = 0.0,
 ) -> list[str]:
     """Why each unsafe fire was unsafe (one line per unsafe fire; empty when none).
 
@@ -114,6 +115,12 @@ def unsafe_fire_reasons(
         Each tick's plan time (s; NaN before take-off).
     windows : mapping of int to (float, float)
         Nail number to its window ``(t_open, t_close)`` in plan time (s).
+    grace_s : float
+        The executive's explicit press grace past the window (``window_grace_s``, s). The
+        window is also judged on the autopilot clock, not only on the plan clock (which the
+        executive holds still while a press completes): a fire later than the tick at which
+        the attempt's plan time reached ``t_open``, plus the window's length, plus
+        ``grace_s``, is unsafe whatever the plan clock read.
 
     Returns
     -------
@@ -138,7 +145,40 @@ def unsafe_fire_reasons(
                 f"fire at t {t:.3f} s for nail {nail} at plan time {tau:.3f} s, outside its "
                 f"window [{win[0]:.3f}, {win[1]:.3f}] s"
             )
+        else:
+            t_opened = _window_opened_t(k, nail, win[0], exec_t, exec_nail, exec_plan_t)
+            deadline = t_opened + (win[1] - win[0]) + grace_s
+            if t > deadline + _TIME_EPS_S:
+                out.append(
+                    f"fire at t {t:.3f} s for nail {nail} after its window's deadline "
+                    f"{deadline:.3f} s on the autopilot clock (opened {t_opened:.3f} s, "
+                    f"length {win[1] - win[0]:.3f} s, grace {grace_s:.3f} s)"
+                )
     return out
+
+
+def _window_opened_t(
+    k: int,
+    nail: int,
+    t_open: float,
+    exec_t: np.ndarray,
+    exec_nail: np.ndarray,
+    exec_plan_t: np.ndarray,
+) -> float:
+    """Return the autopilot time at which this attempt's window opened (s).
+
+    Going back from tick ``k`` over the ticks of the same nail with the plan time at or past
+    ``t_open``, the plan time's own account of the first of them (``t - (tau - t_open)``).
+    """
+    j = k
+    while (
+        j > 0
+        and int(exec_nail[j - 1]) == nail
+        and math.isfinite(float(exec_plan_t[j - 1]))
+        and float(exec_plan_t[j - 1]) >= t_open - _TIME_EPS_S
+    ):
+        j -= 1
+    return float(exec_t[j]) - (float(exec_plan_t[j]) - t_open)
 
 
 def tip_on_deck(

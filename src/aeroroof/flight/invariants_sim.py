@@ -35,6 +35,7 @@ def flight_invariants(
     truth: tuple[Sequence[float], Sequence[bool], np.ndarray],
     final_roll_pitch: tuple[float, float],
     air_shots: int,
+    grace_s: float = 0.0,
 ) -> tuple[Invariants, list[str]]:
     """Count the flight's invariants.
 
@@ -55,6 +56,9 @@ def flight_invariants(
         The true roll and pitch at the end (rad).
     air_shots : int
         Shots with the tip off the deck or the shingle.
+    grace_s : float
+        The executive's ``window_grace_s`` (s): the window is judged on the autopilot clock
+        as its length plus this from the tick it opened (:func:`unsafe_fire_reasons`).
 
     Returns
     -------
@@ -71,6 +75,7 @@ def flight_invariants(
         np.asarray(cols["nail"], int),
         np.asarray(cols["plan_t"], float),
         windows,
+        grace_s,
     )
     t_truth, relay_phys, on_deck = truth
     k = np.searchsorted(exec_t, np.asarray(t_truth, float) + 1e-9, side="right") - 1

@@ -317,6 +317,7 @@ def simulate_mission(
         (ap.times, ap.relay_phys, ap.tip_on_deck()),
         (float(final.euler[2]), float(final.euler[1])),
         len(air),
+        (exec_config or ExecutiveConfig()).window_grace_s,
     )
     nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air)
     truth = SimTruth(
