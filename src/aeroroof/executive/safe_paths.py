@@ -111,4 +111,9 @@ def constrained_path(
     if path_hazard(seg, R, guard.deck, guard.config) is None:
         return seg, f"direct path {why}; back off {guard.config.path_backoff_m} m first"
     seg = _chain(kind, t0, [p0, back, pf + away, pf], v0, limits, nail)
-    return seg, f"direct path {why}; back off, then via a waypoint off the roof above the target"
+    how = f"direct path {why}; back off, then via a waypoint off the roof above the target"
+    still = path_hazard(seg, R, guard.deck, guard.config)
+    if still is not None:
+        # No candidate passes: fly the one that backs off first, and say so (never silently).
+        how += f"; that path too fails the check ({still}): flown as the least bad"
+    return seg, how
