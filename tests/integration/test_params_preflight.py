@@ -131,6 +131,24 @@ def test_function_test_against_a_fake_script(mode: str, passes: bool, needle: st
     assert 0 < t.param2 < 2**24 and t.param2 == int(t.param2)
 
 
+def test_function_test_refused_with_the_tip_pressed() -> None:
+    """The TEST closes the relay: with NAILSW pressed no TEST is sent at all."""
+    with FakeVehicle(params={"NAIL_ENABLE": 1.0}, telemetry=True) as veh:
+        veh.switch = 1.0
+        ap = _autopilot(veh.port)
+        try:
+            checks = run_preflight(ap, PreflightOptions(timeout_s=2.0), MavlinkNailer(ap))
+        finally:
+            ap.close()
+        tests = [
+            m for m in veh.of_type("COMMAND_LONG")
+            if m.command == M.MAV_CMD_DO_SEND_SCRIPT_MESSAGE and m.param3 == 2
+        ]  # fmt: skip
+    ft = {c.name: c for c in checks}["function_test"]
+    assert not ft.passed and "NAILSW pressed" in ft.detail
+    assert tests == []
+
+
 def test_preflight_cli_fails_on_unhealthy_prearm_and_names_it(capsys) -> None:
     with FakeVehicle(
         params={"NAIL_ENABLE": 1.0},
@@ -207,6 +225,9 @@ def test_a_second_ground_session_is_not_ignored_as_stale() -> None:
                 checks = run_preflight(ap, PreflightOptions(), nailer)
                 results.append({c.name: c for c in checks}["function_test"])
                 last = nailer.last_sequence
+                # The script pulses at most once a second (a TEST flood cannot hold the relay
+                # closed): a person starts the next session later than this anyway.
+                ap.wait_until(ap.time_s() + 1.1)
             finally:
                 ap.close()
         assert all(r.passed for r in results), results

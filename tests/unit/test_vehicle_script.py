@@ -155,6 +155,31 @@ def test_test_pulse_only_disarmed() -> None:
     assert "NAIL: test refused: armed" in r.texts
 
 
+def test_test_refused_unless_enabled_released_and_not_flooded() -> None:
+    """A TEST needs NAIL_ENABLE, the tip clear and a second since the last pulse."""
+    r = Rig()
+    r.v.params.set("NAIL_ENABLE", 0)
+    r.send(1, NailRequest.TEST, 0)
+    r.step(armed=False, mode=0, switch=False)
+    assert not r.closed and "NAIL: test refused: NAIL_ENABLE 0" in r.texts
+    r.v.params.set("NAIL_ENABLE", 1)
+    r.send(2, NailRequest.TEST, 0)
+    r.step(armed=False, mode=0, switch=True)
+    assert not r.closed and "NAIL: test refused: switch pressed" in r.texts
+    # A TEST every 100 ms for 3 s: at most one 150 ms pulse per second.
+    seq, closed_ms = 2, []
+    for k in range(300):
+        if k % 10 == 0:
+            seq += 1
+            r.send(seq, NailRequest.TEST, 0)
+        r.step(armed=False, mode=0, switch=False)
+        closed_ms.append(UPDATE_MS if r.closed else 0)
+    for start in range(0, 300 - 100 + 1, 10):  # every 1 s window
+        assert sum(closed_ms[start : start + 100]) <= TEST_MS + UPDATE_MS
+    assert sum(closed_ms) <= 3 * TEST_MS + UPDATE_MS
+    assert 0 < sum(closed_ms) and "NAIL: test refused: one pulse per second" in r.texts
+
+
 def test_unknown_binding_and_sandbox_raise() -> None:
     for src in (
         "relay:set(0, 1)\nreturn function() end, 10",

@@ -329,7 +329,9 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
             "Run the nailing executive against a vehicle over MAVLink and write the same run "
             "directory as `aeroroof simulate` (plus link.tlog). Before arming it runs the "
             "pre-flight checks of `aeroroof preflight` and refuses to arm on a failure (exit 1, "
-            "preflight_failed, the failed check named). Link loss opens the relay, "
+            "preflight_failed, the failed check named); its relay function test must run with "
+            "the nailer unloaded or the tip clear (switch released, so the gun cannot fire). "
+            "Link loss opens the relay, "
             "stops nailing, commands BRAKE and then RTL or LAND."
         ),
     )

@@ -170,8 +170,10 @@ def add_preflight_parser(subparsers: Any) -> argparse.ArgumentParser:
             "On a disarmed vehicle: EKF_STATUS_REPORT flags, the pre-arm state of SYS_STATUS, "
             "the gain file against the parameters (as `params verify`), battery, mocap (the "
             "vehicle's vision sensor health and the bridge's measured rate from `aeroroof mocap "
-            "--stats`), and the relay function test with the nailer UNLOADED (the vehicle "
-            "script's TEST request: NAILRLY 1 then 0, NAILFIRE unchanged, NAILSW released). "
+            "--stats`), and the relay function test with the nailer UNLOADED or its tip clear "
+            "(the switch released, so the gun cannot fire: it fires only with the tip pressed; "
+            "NAILSW must read released before the TEST is sent; the vehicle script's TEST "
+            "request: NAILRLY 1 then 0, NAILFIRE unchanged, NAILSW released). "
             "Prints a pass/fail table; exit 1 on a failure."
         ),
     )

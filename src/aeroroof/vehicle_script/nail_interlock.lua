@@ -17,8 +17,10 @@ last accepted one is ignored), param3 = request (1 ENABLE, 0 OPEN, 2 TEST), para
 (>= 1 for ENABLE). A ground station's COMMAND_LONG is read with mavlink:receive_chan (ArduPilot
 does not hand a GCS command to mission_receive, which carries DO_SEND_SCRIPT_MESSAGE items of a
 running AUTO mission); mission_receive is read too, so the same message in a mission works.
-TEST: a relay pulse of at most TEST_PULSE_MS, only while disarmed (pre-flight function test
-with the nailer unloaded); refused while armed.
+TEST: a relay pulse of at most TEST_PULSE_MS, only with NAIL_ENABLE >= 1, disarmed, the switch
+released and no pulse started in the last TEST_GAP_MS (pre-flight function test with the nailer
+unloaded or its tip clear: the nailer fires only with the tip pressed); each refusal is said in
+a STATUSTEXT.
 
 Vehicle -> ground: NAMED_VALUE_FLOAT NAILSW, NAILRLY, NAILFIRE, NAILSEQ, NAILNAIL on change
 and at REPORT_HZ; STATUSTEXT for every refusal and every reason the relay opens.
@@ -35,6 +37,7 @@ local COMMAND_LONG_ID = 76
 local UPDATE_MS = 10
 local REPORT_MS = 200
 local TEST_PULSE_MS = 150
+local TEST_GAP_MS = 1000 -- at most one TEST pulse per second (a TEST flood cannot hold it closed)
 local MAX_MSGS_PER_UPDATE = 20
 local SEV_CRITICAL = 2
 local SEV_WARNING = 4
@@ -71,6 +74,7 @@ local fired = {}
 local fires = 0
 local last_fire_nail = 0
 local test_until_ms = -1
+local last_test_ms = -1
 local relay_closed = false
 local sw_was = false
 local close_start_ms = -1
@@ -111,9 +115,17 @@ local function handle(now, msg_id, seq, req, nail)
       enable_until_ms = now + p("EN_TMO") * 1000
     end
   elseif req == REQ_TEST then
-    if arming:is_armed() then
+    if p("ENABLE") < 1 then
+      text(SEV_WARNING, "test refused: NAIL_ENABLE 0")
+    elseif arming:is_armed() then
       text(SEV_CRITICAL, "test refused: armed")
+    elseif gpio:read(math.floor(p("SW_PIN"))) then
+      -- The tip pressed: a loaded nailer would fire. The test runs with the tip clear.
+      text(SEV_CRITICAL, "test refused: switch pressed")
+    elseif test_until_ms >= 0 or (last_test_ms >= 0 and now - last_test_ms < TEST_GAP_MS) then
+      text(SEV_WARNING, "test refused: one pulse per second")
     else
+      last_test_ms = now
       test_until_ms = now + TEST_PULSE_MS
       text(SEV_INFO, "test pulse")
     end
@@ -221,9 +233,10 @@ local function update()
     held_out = true
   end
   if test_until_ms >= 0 then
-    if armed or now >= test_until_ms then
+    if armed or sw or p("ENABLE") < 1 or now >= test_until_ms then
       test_until_ms = -1
-      set_relay(false, armed and "armed during test" or "test done")
+      set_relay(false, armed and "armed during test" or (sw and "switch pressed during test")
+        or "test done")
     else
       set_relay(true, nil)
     end

@@ -18,7 +18,9 @@ stock ArduPilot Copter sends):
   --stats FILE`` writes its measured rate once a second (:mod:`aeroroof.mocap.bridge`), which
   this check reads when given (rate >= ``min_mocap_hz``, file fresher than its own age limit).
 - ``function_test``: the vehicle script's TEST request (DO_SEND_SCRIPT_MESSAGE, NAIL_MSG_ID
-  20033, request 2) while disarmed, with the nailer unloaded, sent by the executive's own
+  20033, request 2) while disarmed, with the nailer unloaded or its tip clear (NAILSW must
+  read released before the TEST is sent: the nailer fires only with the tip pressed), sent
+  by the executive's own
   :class:`~aeroroof.mavlink.ground.nailer.MavlinkNailer` (one sequence for the TEST and the
   flight's ENABLEs): NAILRLY must report 1 then 0, NAILFIRE must not change and NAILSW must
   stay released; with ``operator`` the operator presses and releases the tip by hand and
@@ -251,6 +253,14 @@ def _function_test(
     # so wait for that report first (5 Hz from the script).
     if not nv.wait_for(lambda: any(n == NailReport.SEQ.value for n, _ in nv.seen), opts.timeout_s):
         return Check("function_test", False, "no NAILSEQ report from the script")
+    # The TEST closes the relay: with the tip pressed a loaded nailer would fire. Check the
+    # switch is released first (the script refuses a TEST with it pressed, too).
+    if not nv.wait_for(
+        lambda: any(n == NailReport.SWITCH.value for n, _ in nv.seen), opts.timeout_s
+    ):
+        return Check("function_test", False, "no NAILSW report from the script")
+    if nv.latest(NailReport.SWITCH.value) != 0.0:
+        return Check("function_test", False, "NAILSW pressed: release the tip before the test")
     res = nailer.function_test(opts.timeout_s)
     if not res.ok:
         return Check("function_test", False, res.detail)
