@@ -53,9 +53,7 @@ class Rig:
 
     def send(self, seq: float, req: int, nail: int, msg_id: int = NAIL_MSG_ID) -> None:
         p = (float(msg_id), float(seq), float(req), float(nail), 0.0, 0.0, 0.0)
-        self.v.command_longs.append(
-            (command_long_bytes(p, MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 255, 190), 0)
-        )
+        self.v.deliver_command_long(command_long_bytes(p, MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 255, 190))
 
     def step(self, *, armed: bool, mode: int, switch: bool, gcs_age_ms: int | None = 0) -> int:
         now = self.rt.next_ms
@@ -178,6 +176,24 @@ def test_test_refused_unless_enabled_released_and_not_flooded() -> None:
         assert sum(closed_ms[start : start + 100]) <= TEST_MS + UPDATE_MS
     assert sum(closed_ms) <= 3 * TEST_MS + UPDATE_MS
     assert 0 < sum(closed_ms) and "NAIL: test refused: one pulse per second" in r.texts
+
+
+def test_mavlink_init_queue_holds_a_burst_and_drops_when_full() -> None:
+    """mavlink:init(queue_size, num_msgs) in lua_bindings.cpp's order: an ENABLE then an OPEN
+    between two updates are both read (a 1-deep queue would drop the OPEN and close)."""
+    r = Rig()
+    assert (r.v.rx_queue_size, r.v.rx_num_msgs) == (10, 1)
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    r.send(1, NailRequest.ENABLE, 1)
+    r.send(2, NailRequest.OPEN, 0)
+    r.step(**ok)
+    assert not r.closed and r.floats["NAILSEQ"] == 2.0
+    for k in range(12):  # 12 into a 10-deep queue: the last 2 are dropped, as ArduPilot does
+        r.send(10 + k, NailRequest.OPEN, 0)
+    assert len(r.v.command_longs) == 10 and r.v.rx_dropped == 2
+    r.step(**ok)
+    assert r.floats["NAILSEQ"] == 19.0
+    assert not r.v.register_rx_msgid(33)  # num_msgs = 1: COMMAND_LONG only
 
 
 def test_unknown_binding_and_sandbox_raise() -> None:

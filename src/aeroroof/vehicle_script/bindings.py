@@ -21,7 +21,9 @@ mode)``
 ``param:add_table(key, prefix, n)``         boolean
 ``param:add_param(key, idx, name, dflt)``   boolean
 ``param:get(name)``                         number or nil
-``mavlink:init(n_rx, queue)``               nothing
+``mavlink:init(queue_size, num_msgs)``      nothing: rx queue depth and how many msgids may
+                                            be registered, each 0..25 (lua_bindings.cpp's
+                                            ``lua_mavlink_init`` reads them in this order)
 ``mavlink:register_rx_msgid(id)``           boolean
 ``mavlink:receive_chan()``                  string (mavlink_message_t bytes), integer
                                             (channel), uint32_t_ud (time) or nil
@@ -136,8 +138,12 @@ class ScriptVehicle:
     gcs_last_seen_ms : int
         ``gcs:last_seen()`` (ms; 0: never).
     command_longs : deque
-        COMMAND_LONGs for ``mavlink:receive_chan`` (bytes, channel) once the script registered
-        msgid 76; the host appends and the script pops.
+        The script's mavlink receive queue (bytes, channel) for ``mavlink:receive_chan``: the
+        host delivers with :meth:`deliver_command_long`, which (as ArduPilot's ObjectBuffer)
+        drops a message when the queue holds ``rx_queue_size`` already or msgid 76 is not
+        registered; the script pops.
+    rx_queue_size, rx_num_msgs : int
+        What ``mavlink:init`` set (0 before: no queue, nothing can be registered).
     mission_items : deque
         (time ms, id, p2, p3, p4) for ``mission_receive``.
     on_named_float, on_text : callable
@@ -161,6 +167,9 @@ class ScriptVehicle:
     params: ScriptParams = field(default_factory=ScriptParams)
     binding_errors: list[str] = field(default_factory=list)
     registered_msgids: set[int] = field(default_factory=set)
+    rx_queue_size: int = 0
+    rx_num_msgs: int = 0
+    rx_dropped: int = 0
     blocked_commands: set[int] = field(default_factory=set)
 
     # -- the Python ends of the bindings (called from LUA_PRELUDE)
@@ -176,6 +185,36 @@ class ScriptVehicle:
     def relay_get(self, instance: int) -> int:
         """``relay:get``: 1 closed, 0 open (or not configured)."""
         return int(self.relays.get(instance, False))
+
+    def mavlink_init(self, queue_size: int, num_msgs: int) -> None:
+        """``mavlink:init(queue_size, num_msgs)``: both 0..25 (``get_uint32(L, i, 0, 25)``).
+
+        As in ArduPilot, the first call allocates; a later one changes nothing.
+        """
+        for what, n in (("queue_size", queue_size), ("num_msgs", num_msgs)):
+            if not 0 <= n <= 25:
+                raise ValueError(f"mavlink:init: {what} {n} out of 0..25")
+        if self.rx_queue_size == 0 and self.rx_num_msgs == 0:
+            self.rx_queue_size, self.rx_num_msgs = int(queue_size), int(num_msgs)
+
+    def register_rx_msgid(self, msgid: int) -> bool:
+        """``mavlink:register_rx_msgid``: False once ``num_msgs`` ids are registered."""
+        if msgid in self.registered_msgids:
+            return True
+        if len(self.registered_msgids) >= self.rx_num_msgs:
+            return False
+        self.registered_msgids.add(int(msgid))
+        return True
+
+    def deliver_command_long(self, raw: bytes, channel: int = 0) -> bool:
+        """Queue a COMMAND_LONG for the script; False: dropped (full or not registered)."""
+        if 76 not in self.registered_msgids:
+            return False
+        if len(self.command_longs) >= self.rx_queue_size:
+            self.rx_dropped += 1
+            return False
+        self.command_longs.append((raw, channel))
+        return True
 
     def pop_command_long(self) -> bytes | None:
         """Next COMMAND_LONG for ``mavlink:receive_chan`` (None: none, or not registered)."""
@@ -277,7 +316,9 @@ B.param = object("param", {
   get = function(_, name) return py.param_get(str_arg(name, "param:get")) end,
 })
 B.mavlink = object("mavlink", {
-  init = function(_, n_rx, depth) int_arg(n_rx, "mavlink:init"); int_arg(depth, "mavlink:init") end,
+  init = function(_, queue_size, num_msgs)
+    py.mavlink_init(int_arg(queue_size, "mavlink:init"), int_arg(num_msgs, "mavlink:init"))
+  end,
   register_rx_msgid = function(_, id)
     return py.register_rx_msgid(int_arg(id, "mavlink:register_rx_msgid"))
   end,

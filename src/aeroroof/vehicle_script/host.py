@@ -130,7 +130,7 @@ class NailScriptHost:
         self, params: tuple[float, ...], command: int, sysid: int, compid: int
     ) -> None:
         """Queue a COMMAND_LONG for the script's ``mavlink:receive_chan``."""
-        self.vehicle.command_longs.append((command_long_bytes(params, command, sysid, compid), 0))
+        self.vehicle.deliver_command_long(command_long_bytes(params, command, sysid, compid))
 
     def script_message(self, seq: int, request: int, nail: int, sysid: int = 255) -> None:
         """Queue the protocol's DO_SEND_SCRIPT_MESSAGE (in-process ground stations)."""

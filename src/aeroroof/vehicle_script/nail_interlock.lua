@@ -62,7 +62,9 @@ end
 
 local have_mavlink = mavlink ~= nil
 if have_mavlink then
-  mavlink:init(1, 10)
+  -- (queue_size, num_msgs) as lua_bindings.cpp's lua_mavlink_init reads them: a receive queue
+  -- of 10 messages (ENABLEs at 10 Hz, read at 100 Hz) and one registered msgid (COMMAND_LONG).
+  mavlink:init(10, 1)
   mavlink:register_rx_msgid(COMMAND_LONG_ID)
   mavlink:block_command(MAV_CMD_DO_SEND_SCRIPT_MESSAGE)
 end

@@ -77,6 +77,7 @@ class ScriptRuntime:
             "add_table": lambda k, prefix, n: v.params.add_table(int(k), str(prefix), int(n)),
             "add_param": lambda k, i, name, d: v.params.add_param(int(k), int(i), str(name), d),
             "param_get": lambda name: v.params.get(str(name)),
+            "mavlink_init": lambda q, n: v.mavlink_init(int(q), int(n)),
             "register_rx_msgid": self._register,
             "block_command": self._block,
             "pop_command_long": v.pop_command_long,
@@ -103,9 +104,7 @@ class ScriptRuntime:
         self._fn, self.next_ms = self._call(loader, chunk_name + " (load)")
 
     def _register(self, msgid: int) -> bool:
-        new = int(msgid) not in self.vehicle.registered_msgids
-        self.vehicle.registered_msgids.add(int(msgid))
-        return new
+        return self.vehicle.register_rx_msgid(int(msgid))
 
     def _block(self, command: int) -> bool:
         self.vehicle.blocked_commands.add(int(command))
