@@ -138,6 +138,26 @@ def test_hold_limits_one_press_and_one_fire_per_nail() -> None:
     assert r.closed
 
 
+def test_hold_is_per_press_not_per_closure() -> None:
+    """A GUIDED flicker reopens the relay; reclosing must not restart NAIL_HOLD."""
+    r = Rig()
+    seq, closed_ms = 0, 0
+    for k in range(300):  # 3 s, tip held down, ENABLE at 10 Hz, every 5th 100 ms not GUIDED
+        if k % 10 == 0:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 1 + seq)  # fresh nails: no fire blocks a reclose
+        mode = 5 if (k // 10) % 5 == 4 else GUIDED
+        r.step(armed=True, mode=mode, switch=True)
+        closed_ms += UPDATE_MS if r.closed else 0
+    assert HOLD_MS - UPDATE_MS <= closed_ms <= HOLD_MS + UPDATE_MS
+    # Released and pressed again: a new press has its own NAIL_HOLD.
+    r.step(armed=True, mode=GUIDED, switch=False)
+    seq += 1
+    r.send(seq, NailRequest.ENABLE, 99)
+    r.step(armed=True, mode=GUIDED, switch=True)
+    assert r.closed
+
+
 def test_test_pulse_only_disarmed() -> None:
     r = Rig()
     r.send(1, NailRequest.TEST, 0)
@@ -294,7 +314,8 @@ def test_relay_invariants_over_random_inputs(steps: list[Step]) -> None:
             )
             if r.closed:
                 assert allowed or in_test, (s, now, enable_at, test_at)
-            pressed_closed_ms = pressed_closed_ms + UPDATE_MS if r.closed and s.switch else 0
+            if r.closed and s.switch:  # summed over the press, reset only on release
+                pressed_closed_ms += UPDATE_MS
             assert pressed_closed_ms <= HOLD_MS + UPDATE_MS
             fires = r.floats.get("NAILFIRE", 0.0)
             if fires > fires_before:

@@ -8,7 +8,7 @@ ONLY while all hold:
   (gpio:read(NAIL_SW_PIN)), a fresh ENABLE from the ground station (accepted less than
   NAIL_EN_TMO ago, for a nail number that has not fired yet), the GCS seen within NAIL_GCS_TMO
   (gcs:last_seen(): heartbeats from SYSID_MYGCS) and the relay closed for less than NAIL_HOLD
-  in this press.
+  in this press (summed over every closure of the press, reset only when the switch releases).
 It opens the relay at the first update after any of them stops holding, and on a ground OPEN.
 
 Ground -> vehicle: COMMAND_LONG MAV_CMD_DO_SEND_SCRIPT_MESSAGE (217), param1 = NAIL_MSG_ID,
@@ -80,6 +80,7 @@ local last_test_ms = -1
 local relay_closed = false
 local sw_was = false
 local close_start_ms = -1
+local press_closed_ms = 0 -- closed time of this press before the current closure (NAIL_HOLD)
 local together_ms = -1
 local held_out = false
 local fire_this_press = false
@@ -229,9 +230,13 @@ local function update()
     held_out = false
     fire_this_press = false
     together_ms = -1
+    press_closed_ms = 0
   end
   sw_was = sw
-  if relay_closed and close_start_ms >= 0 and now - close_start_ms >= p("HOLD") * 1000 then
+  -- NAIL_HOLD bounds the closed time of the whole press (summed over closures: a GUIDED or
+  -- link flicker that opens and recloses the relay does not restart it); reset on release.
+  local closing_ms = (relay_closed and close_start_ms >= 0) and (now - close_start_ms) or 0
+  if press_closed_ms + closing_ms >= p("HOLD") * 1000 then
     held_out = true
   end
   if test_until_ms >= 0 then
@@ -260,6 +265,9 @@ local function update()
       end
     else
       if relay_closed then
+        if sw and close_start_ms >= 0 then
+          press_closed_ms = press_closed_ms + (now - close_start_ms)
+        end
         close_start_ms = -1
         together_ms = -1
       end
