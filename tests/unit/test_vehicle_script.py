@@ -158,6 +158,49 @@ def test_hold_is_per_press_not_per_closure() -> None:
     assert r.closed
 
 
+def test_open_then_enable_of_the_next_nail_in_one_update_opens_and_restarts() -> None:
+    """OPEN then ENABLE(n+1) read in the same update: the relay opens for that update and
+    nail n+1 fires only NAIL_FIRE_T after it closes again, not on nail n's timer."""
+    fire_t_ms = 500
+    r = Rig()
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    seq = 0
+    for _ in range(40):  # 400 ms together for nail 1 (< NAIL_FIRE_T: no fire yet)
+        if r.rt.next_ms % 100 == 0 or seq == 0:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 1)
+        r.step(**ok)
+    assert r.closed and r.floats["NAILFIRE"] == 0.0
+    r.send(seq + 1, NailRequest.OPEN, 0)
+    r.send(seq + 2, NailRequest.ENABLE, 2)
+    seq += 2
+    r.step(**ok)
+    assert not r.closed and r.v.relays[0] is False
+    for _ in range(80):  # the same press: nail 1's closed time counts toward NAIL_HOLD
+        if r.rt.next_ms % 100 == 0:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 2)
+        r.step(**ok)
+        assert r.floats["NAILFIRE"] == 0.0
+    assert not r.closed  # held out
+    # A fresh press: nail 2 fires NAIL_FIRE_T after the relay closes, not earlier.
+    r.step(armed=True, mode=GUIDED, switch=False)
+    reclosed: int | None = None
+    for _ in range(80):
+        if r.rt.next_ms % 100 == 0 or reclosed is None:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 2)
+        now = r.step(**ok)
+        if r.closed and reclosed is None:
+            reclosed = now
+        if r.floats["NAILFIRE"] == 1.0:
+            assert reclosed is not None and now - reclosed >= fire_t_ms
+            assert r.floats["NAILNAIL"] == 2.0
+            break
+    else:
+        raise AssertionError("nail 2 never fired")
+
+
 def test_test_pulse_only_disarmed() -> None:
     r = Rig()
     r.send(1, NailRequest.TEST, 0)

@@ -83,6 +83,7 @@ local close_start_ms = -1
 local press_closed_ms = 0 -- closed time of this press before the current closure (NAIL_HOLD)
 local together_ms = -1
 local held_out = false
+local force_open = nil -- why the next update must open the relay (an OPEN, a change of nail)
 local fire_this_press = false
 local refused_told = 0
 local next_report_ms = 0
@@ -104,6 +105,7 @@ local function handle(now, msg_id, seq, req, nail)
   if req == REQ_OPEN then
     enable_until_ms = -1
     test_until_ms = -1
+    force_open = "ground OPEN"
   elseif req == REQ_ENABLE then
     if nail < 1 then
       text(SEV_WARNING, "enable refused: nail number < 1")
@@ -114,6 +116,9 @@ local function handle(now, msg_id, seq, req, nail)
         text(SEV_WARNING, string.format("enable refused: nail %.0f already fired", nail))
       end
     else
+      if nail ~= enable_nail and relay_closed then
+        force_open = "new nail" -- the fire timer of one nail never counts for the next
+      end
       enable_nail = nail
       enable_until_ms = now + p("EN_TMO") * 1000
     end
@@ -248,7 +253,13 @@ local function update()
       set_relay(true, nil)
     end
   else
-    local why = open_reason(now, armed, sw)
+    -- An OPEN or a change of nail in this update's messages opens the relay for at least this
+    -- update even when a later message re-enables, and restarts the fire timer.
+    local why = force_open or open_reason(now, armed, sw)
+    if force_open ~= nil then
+      force_open = nil
+      together_ms = -1
+    end
     if why == nil then
       if not relay_closed then
         close_start_ms = now
