@@ -51,9 +51,18 @@ class Rig:
         )
         self.rt = ScriptRuntime(self.v)
 
-    def send(self, seq: float, req: int, nail: int, msg_id: int = NAIL_MSG_ID) -> None:
+    def send(
+        self,
+        seq: float,
+        req: int,
+        nail: int,
+        msg_id: int = NAIL_MSG_ID,
+        sysid: int = 255,
+        target: int = 1,
+    ) -> None:
         p = (float(msg_id), float(seq), float(req), float(nail), 0.0, 0.0, 0.0)
-        self.v.deliver_command_long(command_long_bytes(p, MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 255, 190))
+        cmd = MAV_CMD_DO_SEND_SCRIPT_MESSAGE
+        self.v.deliver_command_long(command_long_bytes(p, cmd, sysid, 190, target))
 
     def step(self, *, armed: bool, mode: int, switch: bool, gcs_age_ms: int | None = 0) -> int:
         now = self.rt.next_ms
@@ -239,6 +248,19 @@ def test_test_refused_unless_enabled_released_and_not_flooded() -> None:
         assert sum(closed_ms[start : start + 100]) <= TEST_MS + UPDATE_MS
     assert sum(closed_ms) <= 3 * TEST_MS + UPDATE_MS
     assert 0 < sum(closed_ms) and "NAIL: test refused: one pulse per second" in r.texts
+
+
+def test_only_our_gcs_to_this_vehicle_is_heard() -> None:
+    """target_system must be SYSID_THISMAV (1) or 0, the sender SYSID_MYGCS (255)."""
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    for sysid, target, heard in ((255, 1, True), (255, 0, True), (255, 2, False), (42, 1, False)):
+        r = Rig()
+        r.send(1, NailRequest.ENABLE, 1, sysid=sysid, target=target)
+        r.step(**ok)
+        assert r.closed is heard, (sysid, target)
+        assert r.floats["NAILSEQ"] == (1.0 if heard else 0.0)
+        if sysid == 42:
+            assert "NAIL: message from sysid 42 ignored (not SYSID_MYGCS)" in r.texts
 
 
 def test_mavlink_init_queue_holds_a_burst_and_drops_when_full() -> None:

@@ -20,7 +20,8 @@ mode)``
 ``gcs:send_text(severity, text)``           STATUSTEXT
 ``param:add_table(key, prefix, n)``         boolean
 ``param:add_param(key, idx, name, dflt)``   boolean
-``param:get(name)``                         number or nil
+``param:get(name)``                         number or nil (the script's own, or the
+                                            autopilot's: SYSID_THISMAV, SYSID_MYGCS)
 ``mavlink:init(queue_size, num_msgs)``      nothing: rx queue depth and how many msgids may
                                             be registered, each 0..25 (lua_bindings.cpp's
                                             ``lua_mavlink_init`` reads them in this order)
@@ -46,13 +47,21 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-__all__ = ["LUA_PRELUDE", "ScriptParams", "ScriptVehicle", "command_long_bytes"]
+__all__ = [
+    "AUTOPILOT_DEFAULTS",
+    "LUA_PRELUDE",
+    "ScriptParams",
+    "ScriptVehicle",
+    "command_long_bytes",
+]
 
 MAVLINK_MESSAGE_T_BYTES = 2 + 7 + 3 + 264 + 2 + 13
 """sizeof(mavlink_message_t): checksum, 7 header bytes, 24-bit msgid, payload64[33], ck, sig."""
 
 
-def command_long_bytes(params: tuple[float, ...], command: int, sysid: int, compid: int) -> bytes:
+def command_long_bytes(
+    params: tuple[float, ...], command: int, sysid: int, compid: int, target_system: int = 1
+) -> bytes:
     """Pack a COMMAND_LONG as the ``mavlink_message_t`` bytes ``mavlink:receive_chan`` returns.
 
     Parameters
@@ -62,13 +71,19 @@ def command_long_bytes(params: tuple[float, ...], command: int, sysid: int, comp
     command : int
         MAV_CMD.
     sysid, compid : int
-        Sender.
+        Sender (header bytes 8 and 9 of ``mavlink_message_t``).
+    target_system : int
+        COMMAND_LONG's target_system (0: broadcast).
     """
-    payload = struct.pack("<7fHBBB", *params, command, 1, 1, 0)
+    payload = struct.pack("<7fHBBB", *params, command, target_system, 1, 0)
     head = struct.pack("<HBBBBBBB", 0, 0xFD, len(payload), 0, 0, 0, sysid, compid)
     msgid = (76).to_bytes(3, "little")
     body = head + msgid + payload
     return body + bytes(MAVLINK_MESSAGE_T_BYTES - len(body))
+
+
+AUTOPILOT_DEFAULTS: dict[str, float] = {"SYSID_THISMAV": 1.0, "SYSID_MYGCS": 255.0}
+"""The autopilot parameters the script reads, at ArduPilot's defaults (stand-in without one)."""
 
 
 class ScriptParams:
@@ -76,12 +91,19 @@ class ScriptParams:
 
     Names are ``prefix + name`` (at most 16 characters, as AP_Param allows); ``preset`` values
     (what the parameter file on the SD card holds) replace the defaults when added.
+    ``autopilot`` answers ``param:get`` for the vehicle's own parameters (default:
+    :data:`AUTOPILOT_DEFAULTS`); :meth:`get` itself returns only the script's.
     """
 
-    def __init__(self, preset: dict[str, float] | None = None) -> None:
+    def __init__(
+        self,
+        preset: dict[str, float] | None = None,
+        autopilot: Callable[[str], float | None] | None = None,
+    ) -> None:
         self._tables: dict[int, tuple[str, int]] = {}
         self._values: dict[str, float] = {}
         self._preset = dict(preset or {})
+        self._autopilot = autopilot or AUTOPILOT_DEFAULTS.get
 
     def add_table(self, key: int, prefix: str, n: int) -> bool:
         """``param:add_table``: False if the key or prefix is taken or ``n`` is out of 1..63."""
@@ -106,6 +128,13 @@ class ScriptParams:
     def get(self, name: str) -> float | None:
         """Value of ``name`` (None when no script added it)."""
         return self._values.get(name)
+
+    def lua_get(self, name: str) -> float | None:
+        """``param:get``: the script's parameter, else the autopilot's (None: neither)."""
+        if name in self._values:
+            return self._values[name]
+        value = self._autopilot(name)
+        return None if value is None else float(value)
 
     def set(self, name: str, value: float) -> float | None:
         """Set an added parameter (a PARAM_SET); the value, or None when unknown."""

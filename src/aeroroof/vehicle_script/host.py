@@ -41,6 +41,9 @@ class NailScriptHost:
         Vehicle time the script is loaded at (s).
     switch
         How the switch pin reads (default: ``nailer.switch_pressed``).
+    autopilot_params
+        The autopilot's own parameters for the script's ``param:get`` (SYSID_THISMAV,
+        SYSID_MYGCS; default: ArduPilot's defaults 1 and 255).
     """
 
     def __init__(
@@ -52,6 +55,7 @@ class NailScriptHost:
         params: dict[str, float] | None = None,
         t0_s: float = 0.0,
         switch: Callable[[], bool] | None = None,
+        autopilot_params: Callable[[str], float | None] | None = None,
     ) -> None:
         self.nailer = nailer
         self._switch = switch or nailer.switch_pressed
@@ -61,7 +65,7 @@ class NailScriptHost:
             relays={self.relay_instance: nailer.relay_closed()},
             on_named_float=on_named_float,
             on_text=on_text,
-            params=ScriptParams(params),
+            params=ScriptParams(params, autopilot_params),
         )
         self.runtime = ScriptRuntime(self.vehicle)
         self._apply_relay()
@@ -127,10 +131,21 @@ class NailScriptHost:
         return command in v.blocked_commands and 76 in v.registered_msgids
 
     def command_long(
-        self, params: tuple[float, ...], command: int, sysid: int, compid: int
+        self,
+        params: tuple[float, ...],
+        command: int,
+        sysid: int,
+        compid: int,
+        target_system: int | None = None,
     ) -> None:
-        """Queue a COMMAND_LONG for the script's ``mavlink:receive_chan``."""
-        self.vehicle.deliver_command_long(command_long_bytes(params, command, sysid, compid))
+        """Queue a COMMAND_LONG for the script's ``mavlink:receive_chan``.
+
+        ``target_system`` None: addressed to this vehicle (its SYSID_THISMAV).
+        """
+        if target_system is None:
+            target_system = int(self.vehicle.params.lua_get("SYSID_THISMAV") or 1)
+        raw = command_long_bytes(params, command, sysid, compid, target_system)
+        self.vehicle.deliver_command_long(raw)
 
     def script_message(self, seq: int, request: int, nail: int, sysid: int = 255) -> None:
         """Queue the protocol's DO_SEND_SCRIPT_MESSAGE (in-process ground stations)."""

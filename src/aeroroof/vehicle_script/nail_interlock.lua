@@ -88,6 +88,7 @@ local fire_this_press = false
 local refused_told = 0
 local next_report_ms = 0
 local last_sent = {}
+local refused_sender_told = -1
 
 local function text(severity, msg)
   gcs:send_text(severity, "NAIL: " .. msg)
@@ -160,9 +161,17 @@ local function receive(now)
     end
     -- mavlink_message_t: checksum (2), magic, len, flags x2, seq, sysid, compid (7), msgid (3),
     -- then COMMAND_LONG's payload: param1..param7 (float), command (uint16), ...
-    local p1, p2, p3, p4, _, _, _, command = string.unpack("<fffffffI2", raw, 13)
+    local p1, p2, p3, p4, _, _, _, command, target = string.unpack("<fffffffI2B", raw, 13)
+    local sender = string.byte(raw, 8)
     if command == MAV_CMD_DO_SEND_SCRIPT_MESSAGE then
-      handle(now, math.floor(p1 + 0.5), p2, p3, p4)
+      -- Only for this vehicle (or broadcast), only from our GCS (SYSID_MYGCS).
+      local ours = target == 0 or target == param:get("SYSID_THISMAV")
+      if ours and sender == param:get("SYSID_MYGCS") then
+        handle(now, math.floor(p1 + 0.5), p2, p3, p4)
+      elseif ours and refused_sender_told ~= sender then
+        refused_sender_told = sender
+        text(SEV_WARNING, string.format("message from sysid %d ignored (not SYSID_MYGCS)", sender))
+      end
     end
   end
 end

@@ -76,7 +76,7 @@ class ScriptRuntime:
             "text": lambda sev, text: v.on_text(int(sev), str(text)),
             "add_table": lambda k, prefix, n: v.params.add_table(int(k), str(prefix), int(n)),
             "add_param": lambda k, i, name, d: v.params.add_param(int(k), int(i), str(name), d),
-            "param_get": lambda name: v.params.get(str(name)),
+            "param_get": lambda name: v.params.lua_get(str(name)),
             "mavlink_init": lambda q, n: v.mavlink_init(int(q), int(n)),
             "register_rx_msgid": self._register,
             "block_command": self._block,

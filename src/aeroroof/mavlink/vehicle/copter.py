@@ -97,6 +97,7 @@ class SitlCopter:
             self._named_float,
             self._script_text,
             t0_s=self.st.t,
+            autopilot_params=params.get,
         )
         params.attach(self.script.params)
 
@@ -265,5 +266,6 @@ class SitlCopter:
             int(msg.command),
             msg.get_srcSystem(),
             msg.get_srcComponent(),
+            int(msg.target_system),
         )
         return True
