@@ -10,7 +10,7 @@ when), not against the script's own state:
   opens the relay within that one update;
 - a stale sequence number (not above the greatest accepted) never enables anything;
 - the relay is never closed for longer than NAIL_HOLD (plus one update) within one press;
-- at most one fire per nail number.
+- at most one fire per nail number in one flight (between disarms).
 """
 
 from __future__ import annotations
@@ -210,6 +210,26 @@ def test_open_then_enable_of_the_next_nail_in_one_update_opens_and_restarts() ->
         raise AssertionError("nail 2 never fired")
 
 
+def test_fired_nails_are_per_flight_cleared_on_disarm() -> None:
+    """Ground nail numbers restart per session: after a disarm nail 1 may fire again."""
+    r = Rig()
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    seq = 0
+    for flight in (1, 2):
+        for _ in range(80):  # ENABLE nail 1 at 10 Hz, tip held: it fires once
+            if r.rt.next_ms % 100 == 0 or seq == 0:
+                seq += 1
+                r.send(seq, NailRequest.ENABLE, 1)
+            r.step(**ok)
+        assert r.floats["NAILFIRE"] == float(flight) and r.floats["NAILNAIL"] == 1.0
+        r.step(armed=True, mode=GUIDED, switch=False)
+        seq += 1
+        r.send(seq, NailRequest.ENABLE, 1)
+        r.step(**ok)
+        assert not r.closed  # the same flight: nail 1 fired already
+        r.step(armed=False, mode=GUIDED, switch=False)  # landed, disarmed: the flight ends
+
+
 def test_test_pulse_only_disarmed() -> None:
     r = Rig()
     r.send(1, NailRequest.TEST, 0)
@@ -390,3 +410,5 @@ def test_relay_invariants_over_random_inputs(steps: list[Step]) -> None:
                 fires_before = fires
             if not s.switch:
                 pressed_closed_ms = 0
+            if not s.armed:  # a disarm ends the flight: nail numbers may fire again
+                fired_nails.clear()

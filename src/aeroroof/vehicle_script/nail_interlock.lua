@@ -6,7 +6,8 @@ relay (relay instance NAIL_RELAY, 0 = RELAY1 as relay:on/off number them). It cl
 ONLY while all hold:
   armed (arming:is_armed()), GUIDED (vehicle:get_mode() == 4), tooltip switch pressed
   (gpio:read(NAIL_SW_PIN)), a fresh ENABLE from the ground station (accepted less than
-  NAIL_EN_TMO ago, for a nail number that has not fired yet), the GCS seen within NAIL_GCS_TMO
+  NAIL_EN_TMO ago, for a nail number that has not fired yet in this flight: the fired set is
+  cleared when the vehicle disarms), the GCS seen within NAIL_GCS_TMO
   (gcs:last_seen(): heartbeats from SYSID_MYGCS) and the relay closed for less than NAIL_HOLD
   in this press (summed over every closure of the press, reset only when the switch releases).
 It opens the relay at the first update after any of them stops holding, and on a ground OPEN.
@@ -79,6 +80,7 @@ local test_until_ms = -1
 local last_test_ms = -1
 local relay_closed = false
 local sw_was = false
+local armed_was = false
 local close_start_ms = -1
 local press_closed_ms = 0 -- closed time of this press before the current closure (NAIL_HOLD)
 local together_ms = -1
@@ -239,6 +241,14 @@ local function update()
   local now = millis():tofloat()
   receive(now)
   local armed = arming:is_armed()
+  if armed_was and not armed then
+    -- A disarm ends the flight: the ground numbers nails from 1 again in its next session, so
+    -- the fired set is per flight (NAILFIRE still counts since boot).
+    fired = {}
+    refused_told = 0
+    enable_until_ms = -1
+  end
+  armed_was = armed
   local sw = gpio:read(math.floor(p("SW_PIN")))
   if not sw then
     held_out = false
