@@ -230,6 +230,41 @@ def test_fired_nails_are_per_flight_cleared_on_disarm() -> None:
         r.step(armed=False, mode=GUIDED, switch=False)  # landed, disarmed: the flight ends
 
 
+class _Wire:
+    """A nailer's relay wire and switch (the host's Nailer side)."""
+
+    def __init__(self) -> None:
+        self.closed = False
+
+    def relay_closed(self) -> bool:
+        return self.closed
+
+    def set_relay(self, closed: bool) -> None:
+        self.closed = closed
+
+    def switch_pressed(self) -> bool:
+        return False
+
+
+def test_nail_relay_is_the_one_relay_instance_of_the_nailer() -> None:
+    """DO_SET_RELAY on another instance cannot latch the nailer, before or after NAIL_RELAY
+    changes; a NAIL_RELAY preset that disagrees with the wiring is refused."""
+    from aeroroof.vehicle_script.host import NailScriptHost
+
+    with pytest.raises(ValueError, match="NAIL_RELAY 3"):
+        NailScriptHost(_Wire(), 0, params={"NAIL_RELAY": 3.0})  # type: ignore[arg-type]
+    wire = _Wire()
+    host = NailScriptHost(wire, 0, t0_s=60.0)  # type: ignore[arg-type]
+    assert not host.set_relay_command(1, True) and not wire.closed
+    host.params.set("NAIL_RELAY", 2)
+    host.step(60.1, armed=False, mode=0, gcs_last_seen_s=60.0)
+    assert host.relay_instance == 2
+    assert not host.set_relay_command(0, True) and not wire.closed  # the old instance is gone
+    assert host.set_relay_command(2, True) and wire.closed  # stock latch on the nailer's relay
+    host.step(60.2, armed=False, mode=0, gcs_last_seen_s=60.0)
+    assert not wire.closed  # the script opens what it did not close
+
+
 def test_test_pulse_only_disarmed() -> None:
     r = Rig()
     r.send(1, NailRequest.TEST, 0)

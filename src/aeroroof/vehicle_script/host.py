@@ -3,7 +3,9 @@
 :class:`NailScriptHost` owns a :class:`~aeroroof.vehicle_script.runtime.ScriptRuntime` of the
 shipped ``nail_interlock.lua`` and does what the autopilot's hardware does around it: the
 tooltip switch appears on the gpio pin the script reads (NAIL_SW_PIN, as if wired there), the
-relay the script drives is the nailer's trigger relay (relay instance ``relay_instance``), and
+relay the script drives is the nailer's trigger relay (relay instance NAIL_RELAY: the one source
+of truth for which instance is the nailer; a PARAM_SET of NAIL_RELAY moves the nailer there,
+opened, so no other instance can latch it), and
 a GCS's COMMAND_LONG reaches the script's ``mavlink:receive_chan`` once the script registered
 COMMAND_LONG. The host calls :meth:`step` on its vehicle clock; the script runs when due.
 """
@@ -32,7 +34,8 @@ class NailScriptHost:
     nailer
         The physical nailer (relay actuator and switch).
     relay_instance
-        The relay instance (from 0) wired to the trigger.
+        The relay instance (from 0) wired to the trigger: NAIL_RELAY's value at load (a
+        ``params`` NAIL_RELAY that differs is refused with ValueError).
     on_named_float, on_text
         Where ``gcs:send_named_float`` and ``gcs:send_text`` go.
     params
@@ -60,12 +63,18 @@ class NailScriptHost:
         self.nailer = nailer
         self._switch = switch or nailer.switch_pressed
         self.relay_instance = int(relay_instance)
+        preset = dict(params or {})
+        if preset.setdefault("NAIL_RELAY", float(relay_instance)) != float(relay_instance):
+            raise ValueError(
+                f"NAIL_RELAY {preset['NAIL_RELAY']:g} is not the nailer's relay instance "
+                f"{relay_instance}: NAIL_RELAY names the one relay the nailer is wired to"
+            )
         self.vehicle = ScriptVehicle(
             now_ms=self.ms(t0_s),
             relays={self.relay_instance: nailer.relay_closed()},
             on_named_float=on_named_float,
             on_text=on_text,
-            params=ScriptParams(params, autopilot_params),
+            params=ScriptParams(preset, autopilot_params),
         )
         self.runtime = ScriptRuntime(self.vehicle)
         self._apply_relay()
@@ -83,6 +92,15 @@ class NailScriptHost:
     def relay_closed(self) -> bool:
         """Return the trigger relay's state."""
         return self.vehicle.relays[self.relay_instance]
+
+    def _follow_nail_relay(self) -> None:
+        """Move the nailer to NAIL_RELAY's instance (opened) when a PARAM_SET changed it."""
+        want = self.vehicle.params.get("NAIL_RELAY")
+        if want is None or int(want) == self.relay_instance:
+            return
+        self.relay_instance = int(want)
+        self.vehicle.relays = {self.relay_instance: False}
+        self._apply_relay()
 
     def _apply_relay(self) -> None:
         closed = self.vehicle.relays[self.relay_instance]
@@ -103,6 +121,7 @@ class NailScriptHost:
         gcs_last_seen_s : float or None
             Vehicle time of the last SYSID_MYGCS heartbeat (s); None: never.
         """
+        self._follow_nail_relay()
         now = self.ms(t_s)
         if now < self.runtime.next_ms:
             return False
@@ -118,7 +137,11 @@ class NailScriptHost:
         return ran
 
     def set_relay_command(self, instance: int, closed: bool) -> bool:
-        """MAV_CMD_DO_SET_RELAY as stock ArduPilot does it (latched); False: no such relay."""
+        """MAV_CMD_DO_SET_RELAY as stock ArduPilot does it (latched); False: no such relay.
+
+        The only relay is the nailer's (NAIL_RELAY): another instance is refused.
+        """
+        self._follow_nail_relay()
         if instance not in self.vehicle.relays:
             return False
         self.vehicle.relays[instance] = bool(closed)

@@ -50,7 +50,8 @@ class SitlCopter:
     autopilot, nailer
         The vehicle.
     params
-        Parameter store (ARMING_CHECK, GUID_TIMEOUT, FS_GCS_*, RELAY_PIN_NAIL, SYSID_MYGCS).
+        Parameter store (ARMING_CHECK, GUID_TIMEOUT, FS_GCS_*, SYSID_MYGCS); the nailer's
+            relay instance is the script's NAIL_RELAY.
     config
         Serving parameters (the arming battery threshold).
     broadcast
@@ -93,7 +94,7 @@ class SitlCopter:
         self._crash_told = False
         self.script = NailScriptHost(
             nailer,
-            self.relay_pin(),
+            0,
             self._named_float,
             self._script_text,
             t0_s=self.st.t,
@@ -123,8 +124,8 @@ class SitlCopter:
         return NailerReport(self.nailer.switch_pressed(), self.nailer.relay_closed(), self.fires)
 
     def relay_pin(self) -> int:
-        """RELAY_PIN_NAIL: the relay instance that drives the nailer."""
-        return int(self.params.get("RELAY_PIN_NAIL") or 0)
+        """Return the nailer's relay instance: the script's NAIL_RELAY (the one source)."""
+        return self.script.relay_instance
 
     def _guid_timeout_s(self) -> float:
         return float(self.params.get("GUID_TIMEOUT") or 0.0)

@@ -54,9 +54,9 @@ VEHICLE_PARAMS: dict[str, ParamSpec] = {
     "FS_GCS_TIMEOUT": ParamSpec(5.0, 2.0, 120.0, False, "GCS heartbeat timeout (s)"),
     "GUID_TIMEOUT": ParamSpec(3.0, 0.1, 5.0, False, "guided vel/acc target timeout (s)"),
     "ARMING_CHECK": ParamSpec(1, 0, 1, True, "1: check position and battery before arming"),
-    "RELAY_PIN_NAIL": ParamSpec(0, 0, 5, True, "relay instance of the nailgun trigger"),
 }
-"""The vehicle's own parameters (ArduPilot names; RELAY_PIN_NAIL is ours)."""
+"""The vehicle's own parameters (ArduPilot names). The nailer's relay instance is the vehicle
+script's NAIL_RELAY, not a parameter of its own here (two names for it could disagree)."""
 
 
 class ExtraParams(Protocol):
