@@ -145,6 +145,10 @@ def test_cli_streams_the_motioncapture_mock(tmp_path) -> None:
     vpe = veh.of_type("VISION_POSITION_ESTIMATE")
     assert len(vpe) > 2 and all((m.x, m.y, m.z) == (0.0, 0.0, 0.0) for m in vpe)
     assert stats.is_file()
+    # The bridge is a companion (the vehicle's system 1, component 197), never SYSID_MYGCS
+    # 255: its heartbeats must not keep the vehicle's GCS failsafe and NAIL_GCS_TMO fed.
+    beats = veh.of_type("HEARTBEAT")
+    assert beats and {(m.get_srcSystem(), m.get_srcComponent()) for m in beats} == {(1, 197)}
 
 
 @pytest.mark.parametrize(

@@ -32,6 +32,12 @@ _DEFAULT_AXES = {
 """The world frame's axes per system when --frame is not given (module doc of mocap.frames)."""
 _VISION_COMPONENT = 197
 """MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY: the component id the bridge sends as."""
+_FIRST_SYSTEM_ID = 1
+"""The bridge's system id until the vehicle's HEARTBEAT names it (ArduPilot's SYSID_THISMAV
+default). The bridge is a companion of the vehicle, never system 255 (SYSID_MYGCS): its
+heartbeats (the first packets a udpout link sends, which the vehicle learns our address from)
+would otherwise keep ``gcs:last_seen()`` fresh after ``aeroroof fly`` died, defeating FS_GCS and
+the nail script's NAIL_GCS_TMO."""
 _BODY_WAIT_S = 3.0
 """Wait this long for a frame with the named body (s, wall)."""
 _HEARTBEAT_WAIT_S = 10.0
@@ -76,12 +82,18 @@ def _open_link(url_text: str, on_message: Any) -> tuple[Any, int]:
             found.set()
         on_message(msg)
 
-    cfg = GcsConfig(component_id=_VISION_COMPONENT, connect_timeout_s=_HEARTBEAT_WAIT_S)
+    cfg = GcsConfig(
+        system_id=_FIRST_SYSTEM_ID,
+        component_id=_VISION_COMPONENT,
+        connect_timeout_s=_HEARTBEAT_WAIT_S,
+    )
     link = GcsLink(url, cfg, None, None, handle, lambda _now: None, lambda: 0.0)
     link.open()
     if not found.wait(_HEARTBEAT_WAIT_S):
         link.close()
         raise ConfigError(f"--connect {url}: no vehicle HEARTBEAT within {_HEARTBEAT_WAIT_S:g} s")
+    if target[0] != link.config.system_id:
+        link.rebind_as(target[0])  # a companion sends as its vehicle's system
     return link, target[0]
 
 

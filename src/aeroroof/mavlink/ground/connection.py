@@ -117,6 +117,13 @@ class GcsLink:
         with self._send_lock:
             self._channel.send(msg)
 
+    def rebind_as(self, system_id: int) -> None:
+        """Send as ``system_id`` from now on (e.g. a companion taking its vehicle's id)."""
+        self.config = self.config.model_copy(update={"system_id": int(system_id)})
+        with self._send_lock:
+            if self._peer is not None:
+                self._bind_peer(self._peer)
+
     def _bind_peer(self, peer: PeerKey) -> None:
         assert self._transport is not None
         transport = self._transport
