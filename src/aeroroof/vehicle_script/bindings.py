@@ -15,7 +15,8 @@ mode)``
 ``relay:on(i)`` ``relay:off(i)``            nothing; ``i`` from 0 (0 = RELAY1)
 ``relay:get(i)`` / ``relay:enabled(i)``     integer (uint8_t 0/1) / boolean
 ``gcs:last_seen()``                         uint32_t_ud: ms of the last heartbeat from
-                                            SYSID_MYGCS (0 when never seen)
+                                            SYSID_MYGCS (seeded at boot, not 0, before
+                                            the first one)
 ``gcs:send_named_float(name, value)``       NAMED_VALUE_FLOAT
 ``gcs:send_text(severity, text)``           STATUSTEXT
 ``param:add_table(key, prefix, n)``         boolean
@@ -165,7 +166,8 @@ class ScriptVehicle:
     relays : dict of int to bool
         Relay instance (from 0) -> closed; ``relay:enabled`` is True for the keys present.
     gcs_last_seen_ms : int
-        ``gcs:last_seen()`` (ms; 0: never).
+        ``gcs:last_seen()`` (ms; the host seeds it with the load time, as ArduPilot seeds
+        it at boot).
     command_longs : deque
         The script's mavlink receive queue (bytes, channel) for ``mavlink:receive_chan``: the
         host delivers with :meth:`deliver_command_long`, which (as ArduPilot's ObjectBuffer)

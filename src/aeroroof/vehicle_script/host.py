@@ -76,6 +76,8 @@ class NailScriptHost:
             on_text=on_text,
             params=ScriptParams(preset, autopilot_params),
         )
+        self._load_ms = self.ms(t0_s)
+        self.vehicle.gcs_last_seen_ms = self._load_ms  # seeded, as ArduPilot does at boot
         self.runtime = ScriptRuntime(self.vehicle)
         self._apply_relay()
 
@@ -119,7 +121,10 @@ class NailScriptHost:
         mode : int
             Copter mode number.
         gcs_last_seen_s : float or None
-            Vehicle time of the last SYSID_MYGCS heartbeat (s); None: never.
+            Vehicle time of the last SYSID_MYGCS heartbeat (s); None: none since the script
+            loaded. ArduPilot seeds ``gcs:last_seen()`` at boot (it is not 0 before the first
+            heartbeat), so None reads as the load time: with no GCS the relay still opens
+            NAIL_GCS_TMO after load.
         """
         self._follow_nail_relay()
         now = self.ms(t_s)
@@ -128,8 +133,8 @@ class NailScriptHost:
         v = self.vehicle
         v.armed = bool(armed)
         v.mode = int(mode)
-        # 0 means "never" to the script: a heartbeat at boot counts as 1 ms.
-        v.gcs_last_seen_ms = 0 if gcs_last_seen_s is None else max(self.ms(gcs_last_seen_s), 1)
+        seen_ms = self._load_ms if gcs_last_seen_s is None else self.ms(gcs_last_seen_s)
+        v.gcs_last_seen_ms = max(seen_ms, self._load_ms)
         pin = v.params.get("NAIL_SW_PIN")
         v.pins = {int(pin): self._switch()} if pin is not None else {}
         ran = self.runtime.run_due(now)

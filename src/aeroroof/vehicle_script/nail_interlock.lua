@@ -222,7 +222,9 @@ local function open_reason(now, armed, sw)
   end
   local seen = gcs:last_seen():tofloat()
   if seen == 0 or now - seen > p("GCS_TMO") * 1000 then
-    return "GCS link lost" -- 0: no heartbeat from SYSID_MYGCS since boot
+    -- ArduPilot seeds last_seen at boot (not 0), so with no GCS ever the age test opens the
+    -- relay NAIL_GCS_TMO after boot; 0 (a build that does not seed it) reads as lost too.
+    return "GCS link lost"
   elseif vehicle:get_mode() ~= MODE_GUIDED then
     return "not GUIDED"
   elseif not sw then
