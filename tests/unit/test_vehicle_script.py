@@ -386,7 +386,8 @@ def test_script_params_and_mission_receive_path() -> None:
     r.v.mission_items.append((0, NAIL_MSG_ID, 3.0, float(NailRequest.ENABLE), 1.0))
     r.step(armed=True, mode=GUIDED, switch=True)
     assert r.closed
-    assert "nail_interlock" not in script_source()[:0]  # the shipped file reads
+    src = script_source()  # the shipped file reads, and it is the interlock the rig ran
+    assert src.startswith("--[[\nnail_interlock.lua:") and "return protected, UPDATE_MS" in src
 
 
 # --------------------------------------------------------------------------- properties
