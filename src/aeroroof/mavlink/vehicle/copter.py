@@ -29,7 +29,7 @@ from aeroroof.mavlink.link.ardupilot import (
 )
 from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
 from aeroroof.mavlink.vehicle.guided import guided_target_from_message
-from aeroroof.mavlink.vehicle.messages import NailerReport
+from aeroroof.mavlink.vehicle.messages import NailerReport, TelemetryBuilder
 from aeroroof.mavlink.vehicle.params import FsGcsAction, ParamStore
 from aeroroof.vehicle_script.host import NailScriptHost
 
@@ -113,7 +113,7 @@ class SitlCopter:
         self._broadcast(M.MAVLink_statustext_message(severity, text.encode()[:_STATUSTEXT_LEN]))
 
     def _named_float(self, name: str, value: float) -> None:
-        ms = int(self.ap.time_s() * 1000.0)
+        ms = TelemetryBuilder.boot_ms(self.ap.time_s())  # rounded as every other message
         self._broadcast(M.MAVLink_named_value_float_message(ms, name.encode(), value))
 
     def _script_text(self, severity: int, text: str) -> None:
