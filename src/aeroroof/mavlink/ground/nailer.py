@@ -6,6 +6,11 @@ from us; it reports the switch, relay, fires, last accepted sequence number and 
 last fire as NAMED_VALUE_FLOAT (``NAILSW``, ``NAILRLY``, ``NAILFIRE``, ``NAILSEQ``,
 ``NAILNAIL``; NAMED_VALUE_INT with those names is read too).
 
+A NAILFIRE count is **inferred, not measured**: the script counts a fire when its relay was
+closed with the tooltip switch pressed for NAIL_FIRE_T (the tool's sequential-trigger hold);
+nothing senses the nail leaving the gun (an empty magazine, a jam or a dead air supply still
+counts).
+
 Every relay command is a DO_SEND_SCRIPT_MESSAGE (:mod:`aeroroof.vehicle_script.protocol`) with a
 new sequence number, and the decision to send it and the send itself happen under one lock: a
 re-sent ENABLE can no longer reach the wire after the executive's OPEN (the script would ignore
@@ -219,7 +224,11 @@ class MavlinkNailer:
 
     @property
     def reports_fires(self) -> bool:
-        """The vehicle sends fire reports (a NAILFIRE arrived): a fire can be confirmed."""
+        """The vehicle sends fire reports (a NAILFIRE arrived): a fire can be inferred.
+
+        NAILFIRE is the script's inference (relay and switch held together for NAIL_FIRE_T),
+        not a measured discharge.
+        """
         with self._lock:
             return self._fire_count is not None
 
