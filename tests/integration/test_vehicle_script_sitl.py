@@ -97,3 +97,23 @@ def test_reports_params_function_test_and_stock_relay(
         assert not res.ok and not res.relay_closed_seen
         ap.wait_until(ap.time_s() + 0.2)
         assert any("test refused: armed" in e.detail for e in ap.events)
+
+
+def test_named_value_float_time_is_rounded_like_the_telemetry() -> None:
+    """time_boot_ms of the script's reports: the vehicle time rounded to the ms, as every
+    other message (11.9996 ms is 12, not the truncated 11)."""
+    from types import SimpleNamespace
+
+    from aeroroof.config.sim_gains import GainsConfig
+    from aeroroof.mavlink.vehicle.copter import SitlCopter
+    from aeroroof.mavlink.vehicle.params import ParamStore
+
+    plan = plan_mission(load_mission(None, 30.0, "ideal"))
+    veh = KinematicVehicle(plan)
+    sent: list[M.MAVLink_message] = []
+    copter = SitlCopter(
+        veh, KinematicNailer(veh, plan), ParamStore(GainsConfig()), SitlConfig(), sent.append
+    )
+    copter.ap = SimpleNamespace(time_s=lambda: 0.0119996)  # type: ignore[assignment]
+    copter._named_float("NAILSW", 0.0)
+    assert [m.time_boot_ms for m in sent if m.get_type() == "NAMED_VALUE_FLOAT"] == [12]

@@ -51,7 +51,7 @@ class SitlCopter:
         The vehicle.
     params
         Parameter store (ARMING_CHECK, GUID_TIMEOUT, FS_GCS_*, SYSID_MYGCS); the nailer's
-            relay instance is the script's NAIL_RELAY.
+        relay instance is the script's NAIL_RELAY.
     config
         Serving parameters (the arming battery threshold).
     broadcast
