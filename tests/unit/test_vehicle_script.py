@@ -10,7 +10,7 @@ when), not against the script's own state:
   opens the relay within that one update;
 - a stale sequence number (not above the greatest accepted) never enables anything;
 - the relay is never closed for longer than NAIL_HOLD (plus one update) within one press;
-- at most one fire per nail number.
+- at most one fire per nail number in one flight (between disarms).
 """
 
 from __future__ import annotations
@@ -51,11 +51,18 @@ class Rig:
         )
         self.rt = ScriptRuntime(self.v)
 
-    def send(self, seq: float, req: int, nail: int, msg_id: int = NAIL_MSG_ID) -> None:
+    def send(
+        self,
+        seq: float,
+        req: int,
+        nail: int,
+        msg_id: int = NAIL_MSG_ID,
+        sysid: int = 255,
+        target: int = 1,
+    ) -> None:
         p = (float(msg_id), float(seq), float(req), float(nail), 0.0, 0.0, 0.0)
-        self.v.command_longs.append(
-            (command_long_bytes(p, MAV_CMD_DO_SEND_SCRIPT_MESSAGE, 255, 190), 0)
-        )
+        cmd = MAV_CMD_DO_SEND_SCRIPT_MESSAGE
+        self.v.deliver_command_long(command_long_bytes(p, cmd, sysid, 190, target))
 
     def step(self, *, armed: bool, mode: int, switch: bool, gcs_age_ms: int | None = 0) -> int:
         now = self.rt.next_ms
@@ -140,6 +147,89 @@ def test_hold_limits_one_press_and_one_fire_per_nail() -> None:
     assert r.closed
 
 
+def test_hold_is_per_press_not_per_closure() -> None:
+    """A GUIDED flicker reopens the relay; reclosing must not restart NAIL_HOLD."""
+    r = Rig()
+    seq, closed_ms = 0, 0
+    for k in range(300):  # 3 s, tip held down, ENABLE at 10 Hz, every 5th 100 ms not GUIDED
+        if k % 10 == 0:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 1 + seq)  # fresh nails: no fire blocks a reclose
+        mode = 5 if (k // 10) % 5 == 4 else GUIDED
+        r.step(armed=True, mode=mode, switch=True)
+        closed_ms += UPDATE_MS if r.closed else 0
+    assert HOLD_MS - UPDATE_MS <= closed_ms <= HOLD_MS + UPDATE_MS
+    # Released and pressed again: a new press has its own NAIL_HOLD.
+    r.step(armed=True, mode=GUIDED, switch=False)
+    seq += 1
+    r.send(seq, NailRequest.ENABLE, 99)
+    r.step(armed=True, mode=GUIDED, switch=True)
+    assert r.closed
+
+
+def test_open_then_enable_of_the_next_nail_in_one_update_opens_and_restarts() -> None:
+    """OPEN then ENABLE(n+1) read in the same update: the relay opens for that update and
+    nail n+1 fires only NAIL_FIRE_T after it closes again, not on nail n's timer."""
+    fire_t_ms = 500
+    r = Rig()
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    seq = 0
+    for _ in range(40):  # 400 ms together for nail 1 (< NAIL_FIRE_T: no fire yet)
+        if r.rt.next_ms % 100 == 0 or seq == 0:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 1)
+        r.step(**ok)
+    assert r.closed and r.floats["NAILFIRE"] == 0.0
+    r.send(seq + 1, NailRequest.OPEN, 0)
+    r.send(seq + 2, NailRequest.ENABLE, 2)
+    seq += 2
+    r.step(**ok)
+    assert not r.closed and r.v.relays[0] is False
+    for _ in range(80):  # the same press: nail 1's closed time counts toward NAIL_HOLD
+        if r.rt.next_ms % 100 == 0:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 2)
+        r.step(**ok)
+        assert r.floats["NAILFIRE"] == 0.0
+    assert not r.closed  # held out
+    # A fresh press: nail 2 fires NAIL_FIRE_T after the relay closes, not earlier.
+    r.step(armed=True, mode=GUIDED, switch=False)
+    reclosed: int | None = None
+    for _ in range(80):
+        if r.rt.next_ms % 100 == 0 or reclosed is None:
+            seq += 1
+            r.send(seq, NailRequest.ENABLE, 2)
+        now = r.step(**ok)
+        if r.closed and reclosed is None:
+            reclosed = now
+        if r.floats["NAILFIRE"] == 1.0:
+            assert reclosed is not None and now - reclosed >= fire_t_ms
+            assert r.floats["NAILNAIL"] == 2.0
+            break
+    else:
+        raise AssertionError("nail 2 never fired")
+
+
+def test_fired_nails_are_per_flight_cleared_on_disarm() -> None:
+    """Ground nail numbers restart per session: after a disarm nail 1 may fire again."""
+    r = Rig()
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    seq = 0
+    for flight in (1, 2):
+        for _ in range(80):  # ENABLE nail 1 at 10 Hz, tip held: it fires once
+            if r.rt.next_ms % 100 == 0 or seq == 0:
+                seq += 1
+                r.send(seq, NailRequest.ENABLE, 1)
+            r.step(**ok)
+        assert r.floats["NAILFIRE"] == float(flight) and r.floats["NAILNAIL"] == 1.0
+        r.step(armed=True, mode=GUIDED, switch=False)
+        seq += 1
+        r.send(seq, NailRequest.ENABLE, 1)
+        r.step(**ok)
+        assert not r.closed  # the same flight: nail 1 fired already
+        r.step(armed=False, mode=GUIDED, switch=False)  # landed, disarmed: the flight ends
+
+
 def test_test_pulse_only_disarmed() -> None:
     r = Rig()
     r.send(1, NailRequest.TEST, 0)
@@ -153,6 +243,62 @@ def test_test_pulse_only_disarmed() -> None:
         r.step(armed=True, mode=GUIDED, switch=True)
         assert not r.closed
     assert "NAIL: test refused: armed" in r.texts
+
+
+def test_test_refused_unless_enabled_released_and_not_flooded() -> None:
+    """A TEST needs NAIL_ENABLE, the tip clear and a second since the last pulse."""
+    r = Rig()
+    r.v.params.set("NAIL_ENABLE", 0)
+    r.send(1, NailRequest.TEST, 0)
+    r.step(armed=False, mode=0, switch=False)
+    assert not r.closed and "NAIL: test refused: NAIL_ENABLE 0" in r.texts
+    r.v.params.set("NAIL_ENABLE", 1)
+    r.send(2, NailRequest.TEST, 0)
+    r.step(armed=False, mode=0, switch=True)
+    assert not r.closed and "NAIL: test refused: switch pressed" in r.texts
+    # A TEST every 100 ms for 3 s: at most one 150 ms pulse per second.
+    seq, closed_ms = 2, []
+    for k in range(300):
+        if k % 10 == 0:
+            seq += 1
+            r.send(seq, NailRequest.TEST, 0)
+        r.step(armed=False, mode=0, switch=False)
+        closed_ms.append(UPDATE_MS if r.closed else 0)
+    for start in range(0, 300 - 100 + 1, 10):  # every 1 s window
+        assert sum(closed_ms[start : start + 100]) <= TEST_MS + UPDATE_MS
+    assert sum(closed_ms) <= 3 * TEST_MS + UPDATE_MS
+    assert 0 < sum(closed_ms) and "NAIL: test refused: one pulse per second" in r.texts
+
+
+def test_only_our_gcs_to_this_vehicle_is_heard() -> None:
+    """target_system must be SYSID_THISMAV (1) or 0, the sender SYSID_MYGCS (255)."""
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    for sysid, target, heard in ((255, 1, True), (255, 0, True), (255, 2, False), (42, 1, False)):
+        r = Rig()
+        r.send(1, NailRequest.ENABLE, 1, sysid=sysid, target=target)
+        r.step(**ok)
+        assert r.closed is heard, (sysid, target)
+        assert r.floats["NAILSEQ"] == (1.0 if heard else 0.0)
+        if sysid == 42:
+            assert "NAIL: message from sysid 42 ignored (not SYSID_MYGCS)" in r.texts
+
+
+def test_mavlink_init_queue_holds_a_burst_and_drops_when_full() -> None:
+    """mavlink:init(queue_size, num_msgs) in lua_bindings.cpp's order: an ENABLE then an OPEN
+    between two updates are both read (a 1-deep queue would drop the OPEN and close)."""
+    r = Rig()
+    assert (r.v.rx_queue_size, r.v.rx_num_msgs) == (10, 1)
+    ok = {"armed": True, "mode": GUIDED, "switch": True}
+    r.send(1, NailRequest.ENABLE, 1)
+    r.send(2, NailRequest.OPEN, 0)
+    r.step(**ok)
+    assert not r.closed and r.floats["NAILSEQ"] == 2.0
+    for k in range(12):  # 12 into a 10-deep queue: the last 2 are dropped, as ArduPilot does
+        r.send(10 + k, NailRequest.OPEN, 0)
+    assert len(r.v.command_longs) == 10 and r.v.rx_dropped == 2
+    r.step(**ok)
+    assert r.floats["NAILSEQ"] == 19.0
+    assert not r.v.register_rx_msgid(33)  # num_msgs = 1: COMMAND_LONG only
 
 
 def test_unknown_binding_and_sandbox_raise() -> None:
@@ -182,7 +328,8 @@ def test_script_params_and_mission_receive_path() -> None:
     r.v.mission_items.append((0, NAIL_MSG_ID, 3.0, float(NailRequest.ENABLE), 1.0))
     r.step(armed=True, mode=GUIDED, switch=True)
     assert r.closed
-    assert "nail_interlock" not in script_source()[:0]  # the shipped file reads
+    src = script_source()  # the shipped file reads, and it is the interlock the rig ran
+    assert src.startswith("--[[\nnail_interlock.lua:") and "return protected, UPDATE_MS" in src
 
 
 # --------------------------------------------------------------------------- properties
@@ -253,7 +400,8 @@ def test_relay_invariants_over_random_inputs(steps: list[Step]) -> None:
             )
             if r.closed:
                 assert allowed or in_test, (s, now, enable_at, test_at)
-            pressed_closed_ms = pressed_closed_ms + UPDATE_MS if r.closed and s.switch else 0
+            if r.closed and s.switch:  # summed over the press, reset only on release
+                pressed_closed_ms += UPDATE_MS
             assert pressed_closed_ms <= HOLD_MS + UPDATE_MS
             fires = r.floats.get("NAILFIRE", 0.0)
             if fires > fires_before:
@@ -263,3 +411,5 @@ def test_relay_invariants_over_random_inputs(steps: list[Step]) -> None:
                 fires_before = fires
             if not s.switch:
                 pressed_closed_ms = 0
+            if not s.armed:  # a disarm ends the flight: nail numbers may fire again
+                fired_nails.clear()

@@ -15,13 +15,17 @@ mode)``
 ``relay:on(i)`` ``relay:off(i)``            nothing; ``i`` from 0 (0 = RELAY1)
 ``relay:get(i)`` / ``relay:enabled(i)``     integer (uint8_t 0/1) / boolean
 ``gcs:last_seen()``                         uint32_t_ud: ms of the last heartbeat from
-                                            SYSID_MYGCS (0 when never seen)
+                                            SYSID_MYGCS (seeded at boot, not 0, before
+                                            the first one)
 ``gcs:send_named_float(name, value)``       NAMED_VALUE_FLOAT
 ``gcs:send_text(severity, text)``           STATUSTEXT
 ``param:add_table(key, prefix, n)``         boolean
 ``param:add_param(key, idx, name, dflt)``   boolean
-``param:get(name)``                         number or nil
-``mavlink:init(n_rx, queue)``               nothing
+``param:get(name)``                         number or nil (the script's own, or the
+                                            autopilot's: SYSID_THISMAV, SYSID_MYGCS)
+``mavlink:init(queue_size, num_msgs)``      nothing: rx queue depth and how many msgids may
+                                            be registered, each 0..25 (lua_bindings.cpp's
+                                            ``lua_mavlink_init`` reads them in this order)
 ``mavlink:register_rx_msgid(id)``           boolean
 ``mavlink:receive_chan()``                  string (mavlink_message_t bytes), integer
                                             (channel), uint32_t_ud (time) or nil
@@ -44,13 +48,21 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-__all__ = ["LUA_PRELUDE", "ScriptParams", "ScriptVehicle", "command_long_bytes"]
+__all__ = [
+    "AUTOPILOT_DEFAULTS",
+    "LUA_PRELUDE",
+    "ScriptParams",
+    "ScriptVehicle",
+    "command_long_bytes",
+]
 
 MAVLINK_MESSAGE_T_BYTES = 2 + 7 + 3 + 264 + 2 + 13
 """sizeof(mavlink_message_t): checksum, 7 header bytes, 24-bit msgid, payload64[33], ck, sig."""
 
 
-def command_long_bytes(params: tuple[float, ...], command: int, sysid: int, compid: int) -> bytes:
+def command_long_bytes(
+    params: tuple[float, ...], command: int, sysid: int, compid: int, target_system: int = 1
+) -> bytes:
     """Pack a COMMAND_LONG as the ``mavlink_message_t`` bytes ``mavlink:receive_chan`` returns.
 
     Parameters
@@ -60,13 +72,19 @@ def command_long_bytes(params: tuple[float, ...], command: int, sysid: int, comp
     command : int
         MAV_CMD.
     sysid, compid : int
-        Sender.
+        Sender (header bytes 8 and 9 of ``mavlink_message_t``).
+    target_system : int
+        COMMAND_LONG's target_system (0: broadcast).
     """
-    payload = struct.pack("<7fHBBB", *params, command, 1, 1, 0)
+    payload = struct.pack("<7fHBBB", *params, command, target_system, 1, 0)
     head = struct.pack("<HBBBBBBB", 0, 0xFD, len(payload), 0, 0, 0, sysid, compid)
     msgid = (76).to_bytes(3, "little")
     body = head + msgid + payload
     return body + bytes(MAVLINK_MESSAGE_T_BYTES - len(body))
+
+
+AUTOPILOT_DEFAULTS: dict[str, float] = {"SYSID_THISMAV": 1.0, "SYSID_MYGCS": 255.0}
+"""The autopilot parameters the script reads, at ArduPilot's defaults (stand-in without one)."""
 
 
 class ScriptParams:
@@ -74,12 +92,19 @@ class ScriptParams:
 
     Names are ``prefix + name`` (at most 16 characters, as AP_Param allows); ``preset`` values
     (what the parameter file on the SD card holds) replace the defaults when added.
+    ``autopilot`` answers ``param:get`` for the vehicle's own parameters (default:
+    :data:`AUTOPILOT_DEFAULTS`); :meth:`get` itself returns only the script's.
     """
 
-    def __init__(self, preset: dict[str, float] | None = None) -> None:
+    def __init__(
+        self,
+        preset: dict[str, float] | None = None,
+        autopilot: Callable[[str], float | None] | None = None,
+    ) -> None:
         self._tables: dict[int, tuple[str, int]] = {}
         self._values: dict[str, float] = {}
         self._preset = dict(preset or {})
+        self._autopilot = autopilot or AUTOPILOT_DEFAULTS.get
 
     def add_table(self, key: int, prefix: str, n: int) -> bool:
         """``param:add_table``: False if the key or prefix is taken or ``n`` is out of 1..63."""
@@ -104,6 +129,13 @@ class ScriptParams:
     def get(self, name: str) -> float | None:
         """Value of ``name`` (None when no script added it)."""
         return self._values.get(name)
+
+    def lua_get(self, name: str) -> float | None:
+        """``param:get``: the script's parameter, else the autopilot's (None: neither)."""
+        if name in self._values:
+            return self._values[name]
+        value = self._autopilot(name)
+        return None if value is None else float(value)
 
     def set(self, name: str, value: float) -> float | None:
         """Set an added parameter (a PARAM_SET); the value, or None when unknown."""
@@ -134,10 +166,15 @@ class ScriptVehicle:
     relays : dict of int to bool
         Relay instance (from 0) -> closed; ``relay:enabled`` is True for the keys present.
     gcs_last_seen_ms : int
-        ``gcs:last_seen()`` (ms; 0: never).
+        ``gcs:last_seen()`` (ms; the host seeds it with the load time, as ArduPilot seeds
+        it at boot).
     command_longs : deque
-        COMMAND_LONGs for ``mavlink:receive_chan`` (bytes, channel) once the script registered
-        msgid 76; the host appends and the script pops.
+        The script's mavlink receive queue (bytes, channel) for ``mavlink:receive_chan``: the
+        host delivers with :meth:`deliver_command_long`, which (as ArduPilot's ObjectBuffer)
+        drops a message when the queue holds ``rx_queue_size`` already or msgid 76 is not
+        registered; the script pops.
+    rx_queue_size, rx_num_msgs : int
+        What ``mavlink:init`` set (0 before: no queue, nothing can be registered).
     mission_items : deque
         (time ms, id, p2, p3, p4) for ``mission_receive``.
     on_named_float, on_text : callable
@@ -161,6 +198,9 @@ class ScriptVehicle:
     params: ScriptParams = field(default_factory=ScriptParams)
     binding_errors: list[str] = field(default_factory=list)
     registered_msgids: set[int] = field(default_factory=set)
+    rx_queue_size: int = 0
+    rx_num_msgs: int = 0
+    rx_dropped: int = 0
     blocked_commands: set[int] = field(default_factory=set)
 
     # -- the Python ends of the bindings (called from LUA_PRELUDE)
@@ -176,6 +216,36 @@ class ScriptVehicle:
     def relay_get(self, instance: int) -> int:
         """``relay:get``: 1 closed, 0 open (or not configured)."""
         return int(self.relays.get(instance, False))
+
+    def mavlink_init(self, queue_size: int, num_msgs: int) -> None:
+        """``mavlink:init(queue_size, num_msgs)``: both 0..25 (``get_uint32(L, i, 0, 25)``).
+
+        As in ArduPilot, the first call allocates; a later one changes nothing.
+        """
+        for what, n in (("queue_size", queue_size), ("num_msgs", num_msgs)):
+            if not 0 <= n <= 25:
+                raise ValueError(f"mavlink:init: {what} {n} out of 0..25")
+        if self.rx_queue_size == 0 and self.rx_num_msgs == 0:
+            self.rx_queue_size, self.rx_num_msgs = int(queue_size), int(num_msgs)
+
+    def register_rx_msgid(self, msgid: int) -> bool:
+        """``mavlink:register_rx_msgid``: False once ``num_msgs`` ids are registered."""
+        if msgid in self.registered_msgids:
+            return True
+        if len(self.registered_msgids) >= self.rx_num_msgs:
+            return False
+        self.registered_msgids.add(int(msgid))
+        return True
+
+    def deliver_command_long(self, raw: bytes, channel: int = 0) -> bool:
+        """Queue a COMMAND_LONG for the script; False: dropped (full or not registered)."""
+        if 76 not in self.registered_msgids:
+            return False
+        if len(self.command_longs) >= self.rx_queue_size:
+            self.rx_dropped += 1
+            return False
+        self.command_longs.append((raw, channel))
+        return True
 
     def pop_command_long(self) -> bytes | None:
         """Next COMMAND_LONG for ``mavlink:receive_chan`` (None: none, or not registered)."""
@@ -277,7 +347,9 @@ B.param = object("param", {
   get = function(_, name) return py.param_get(str_arg(name, "param:get")) end,
 })
 B.mavlink = object("mavlink", {
-  init = function(_, n_rx, depth) int_arg(n_rx, "mavlink:init"); int_arg(depth, "mavlink:init") end,
+  init = function(_, queue_size, num_msgs)
+    py.mavlink_init(int_arg(queue_size, "mavlink:init"), int_arg(num_msgs, "mavlink:init"))
+  end,
   register_rx_msgid = function(_, id)
     return py.register_rx_msgid(int_arg(id, "mavlink:register_rx_msgid"))
   end,

@@ -6,9 +6,10 @@ relay (relay instance NAIL_RELAY, 0 = RELAY1 as relay:on/off number them). It cl
 ONLY while all hold:
   armed (arming:is_armed()), GUIDED (vehicle:get_mode() == 4), tooltip switch pressed
   (gpio:read(NAIL_SW_PIN)), a fresh ENABLE from the ground station (accepted less than
-  NAIL_EN_TMO ago, for a nail number that has not fired yet), the GCS seen within NAIL_GCS_TMO
+  NAIL_EN_TMO ago, for a nail number that has not fired yet in this flight: the fired set is
+  cleared when the vehicle disarms), the GCS seen within NAIL_GCS_TMO
   (gcs:last_seen(): heartbeats from SYSID_MYGCS) and the relay closed for less than NAIL_HOLD
-  in this press.
+  in this press (summed over every closure of the press, reset only when the switch releases).
 It opens the relay at the first update after any of them stops holding, and on a ground OPEN.
 
 Ground -> vehicle: COMMAND_LONG MAV_CMD_DO_SEND_SCRIPT_MESSAGE (217), param1 = NAIL_MSG_ID,
@@ -17,8 +18,10 @@ last accepted one is ignored), param3 = request (1 ENABLE, 0 OPEN, 2 TEST), para
 (>= 1 for ENABLE). A ground station's COMMAND_LONG is read with mavlink:receive_chan (ArduPilot
 does not hand a GCS command to mission_receive, which carries DO_SEND_SCRIPT_MESSAGE items of a
 running AUTO mission); mission_receive is read too, so the same message in a mission works.
-TEST: a relay pulse of at most TEST_PULSE_MS, only while disarmed (pre-flight function test
-with the nailer unloaded); refused while armed.
+TEST: a relay pulse of at most TEST_PULSE_MS, only with NAIL_ENABLE >= 1, disarmed, the switch
+released and no pulse started in the last TEST_GAP_MS (pre-flight function test with the nailer
+unloaded or its tip clear: the nailer fires only with the tip pressed); each refusal is said in
+a STATUSTEXT.
 
 Vehicle -> ground: NAMED_VALUE_FLOAT NAILSW, NAILRLY, NAILFIRE, NAILSEQ, NAILNAIL on change
 and at REPORT_HZ; STATUSTEXT for every refusal and every reason the relay opens.
@@ -35,6 +38,7 @@ local COMMAND_LONG_ID = 76
 local UPDATE_MS = 10
 local REPORT_MS = 200
 local TEST_PULSE_MS = 150
+local TEST_GAP_MS = 1000 -- at most one TEST pulse per second (a TEST flood cannot hold it closed)
 local MAX_MSGS_PER_UPDATE = 20
 local SEV_CRITICAL = 2
 local SEV_WARNING = 4
@@ -59,7 +63,9 @@ end
 
 local have_mavlink = mavlink ~= nil
 if have_mavlink then
-  mavlink:init(1, 10)
+  -- (queue_size, num_msgs) as lua_bindings.cpp's lua_mavlink_init reads them: a receive queue
+  -- of 10 messages (ENABLEs at 10 Hz, read at 100 Hz) and one registered msgid (COMMAND_LONG).
+  mavlink:init(10, 1)
   mavlink:register_rx_msgid(COMMAND_LONG_ID)
   mavlink:block_command(MAV_CMD_DO_SEND_SCRIPT_MESSAGE)
 end
@@ -71,15 +77,20 @@ local fired = {}
 local fires = 0
 local last_fire_nail = 0
 local test_until_ms = -1
+local last_test_ms = -1
 local relay_closed = false
 local sw_was = false
+local armed_was = false
 local close_start_ms = -1
+local press_closed_ms = 0 -- closed time of this press before the current closure (NAIL_HOLD)
 local together_ms = -1
 local held_out = false
+local force_open = nil -- why the next update must open the relay (an OPEN, a change of nail)
 local fire_this_press = false
 local refused_told = 0
 local next_report_ms = 0
 local last_sent = {}
+local refused_sender_told = -1
 
 local function text(severity, msg)
   gcs:send_text(severity, "NAIL: " .. msg)
@@ -97,6 +108,7 @@ local function handle(now, msg_id, seq, req, nail)
   if req == REQ_OPEN then
     enable_until_ms = -1
     test_until_ms = -1
+    force_open = "ground OPEN"
   elseif req == REQ_ENABLE then
     if nail < 1 then
       text(SEV_WARNING, "enable refused: nail number < 1")
@@ -107,13 +119,24 @@ local function handle(now, msg_id, seq, req, nail)
         text(SEV_WARNING, string.format("enable refused: nail %.0f already fired", nail))
       end
     else
+      if nail ~= enable_nail and relay_closed then
+        force_open = "new nail" -- the fire timer of one nail never counts for the next
+      end
       enable_nail = nail
       enable_until_ms = now + p("EN_TMO") * 1000
     end
   elseif req == REQ_TEST then
-    if arming:is_armed() then
+    if p("ENABLE") < 1 then
+      text(SEV_WARNING, "test refused: NAIL_ENABLE 0")
+    elseif arming:is_armed() then
       text(SEV_CRITICAL, "test refused: armed")
+    elseif gpio:read(math.floor(p("SW_PIN"))) then
+      -- The tip pressed: a loaded nailer would fire. The test runs with the tip clear.
+      text(SEV_CRITICAL, "test refused: switch pressed")
+    elseif test_until_ms >= 0 or (last_test_ms >= 0 and now - last_test_ms < TEST_GAP_MS) then
+      text(SEV_WARNING, "test refused: one pulse per second")
     else
+      last_test_ms = now
       test_until_ms = now + TEST_PULSE_MS
       text(SEV_INFO, "test pulse")
     end
@@ -140,9 +163,17 @@ local function receive(now)
     end
     -- mavlink_message_t: checksum (2), magic, len, flags x2, seq, sysid, compid (7), msgid (3),
     -- then COMMAND_LONG's payload: param1..param7 (float), command (uint16), ...
-    local p1, p2, p3, p4, _, _, _, command = string.unpack("<fffffffI2", raw, 13)
+    local p1, p2, p3, p4, _, _, _, command, target = string.unpack("<fffffffI2B", raw, 13)
+    local sender = string.byte(raw, 8)
     if command == MAV_CMD_DO_SEND_SCRIPT_MESSAGE then
-      handle(now, math.floor(p1 + 0.5), p2, p3, p4)
+      -- Only for this vehicle (or broadcast), only from our GCS (SYSID_MYGCS).
+      local ours = target == 0 or target == param:get("SYSID_THISMAV")
+      if ours and sender == param:get("SYSID_MYGCS") then
+        handle(now, math.floor(p1 + 0.5), p2, p3, p4)
+      elseif ours and refused_sender_told ~= sender then
+        refused_sender_told = sender
+        text(SEV_WARNING, string.format("message from sysid %d ignored (not SYSID_MYGCS)", sender))
+      end
     end
   end
 end
@@ -191,7 +222,9 @@ local function open_reason(now, armed, sw)
   end
   local seen = gcs:last_seen():tofloat()
   if seen == 0 or now - seen > p("GCS_TMO") * 1000 then
-    return "GCS link lost" -- 0: no heartbeat from SYSID_MYGCS since boot
+    -- ArduPilot seeds last_seen at boot (not 0), so with no GCS ever the age test opens the
+    -- relay NAIL_GCS_TMO after boot; 0 (a build that does not seed it) reads as lost too.
+    return "GCS link lost"
   elseif vehicle:get_mode() ~= MODE_GUIDED then
     return "not GUIDED"
   elseif not sw then
@@ -210,25 +243,44 @@ local function update()
   local now = millis():tofloat()
   receive(now)
   local armed = arming:is_armed()
+  if armed_was and not armed then
+    -- A disarm ends the flight: the ground numbers nails from 1 again in its next session, so
+    -- the fired set is per flight (NAILFIRE still counts since boot).
+    fired = {}
+    refused_told = 0
+    enable_until_ms = -1
+  end
+  armed_was = armed
   local sw = gpio:read(math.floor(p("SW_PIN")))
   if not sw then
     held_out = false
     fire_this_press = false
     together_ms = -1
+    press_closed_ms = 0
   end
   sw_was = sw
-  if relay_closed and close_start_ms >= 0 and now - close_start_ms >= p("HOLD") * 1000 then
+  -- NAIL_HOLD bounds the closed time of the whole press (summed over closures: a GUIDED or
+  -- link flicker that opens and recloses the relay does not restart it); reset on release.
+  local closing_ms = (relay_closed and close_start_ms >= 0) and (now - close_start_ms) or 0
+  if press_closed_ms + closing_ms >= p("HOLD") * 1000 then
     held_out = true
   end
   if test_until_ms >= 0 then
-    if armed or now >= test_until_ms then
+    if armed or sw or p("ENABLE") < 1 or now >= test_until_ms then
       test_until_ms = -1
-      set_relay(false, armed and "armed during test" or "test done")
+      set_relay(false, armed and "armed during test" or (sw and "switch pressed during test")
+        or "test done")
     else
       set_relay(true, nil)
     end
   else
-    local why = open_reason(now, armed, sw)
+    -- An OPEN or a change of nail in this update's messages opens the relay for at least this
+    -- update even when a later message re-enables, and restarts the fire timer.
+    local why = force_open or open_reason(now, armed, sw)
+    if force_open ~= nil then
+      force_open = nil
+      together_ms = -1
+    end
     if why == nil then
       if not relay_closed then
         close_start_ms = now
@@ -245,6 +297,9 @@ local function update()
       end
     else
       if relay_closed then
+        if sw and close_start_ms >= 0 then
+          press_closed_ms = press_closed_ms + (now - close_start_ms)
+        end
         close_start_ms = -1
         together_ms = -1
       end

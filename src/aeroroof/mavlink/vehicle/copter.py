@@ -29,7 +29,7 @@ from aeroroof.mavlink.link.ardupilot import (
 )
 from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
 from aeroroof.mavlink.vehicle.guided import guided_target_from_message
-from aeroroof.mavlink.vehicle.messages import NailerReport
+from aeroroof.mavlink.vehicle.messages import NailerReport, TelemetryBuilder
 from aeroroof.mavlink.vehicle.params import FsGcsAction, ParamStore
 from aeroroof.vehicle_script.host import NailScriptHost
 
@@ -50,7 +50,8 @@ class SitlCopter:
     autopilot, nailer
         The vehicle.
     params
-        Parameter store (ARMING_CHECK, GUID_TIMEOUT, FS_GCS_*, RELAY_PIN_NAIL, SYSID_MYGCS).
+        Parameter store (ARMING_CHECK, GUID_TIMEOUT, FS_GCS_*, SYSID_MYGCS); the nailer's
+        relay instance is the script's NAIL_RELAY.
     config
         Serving parameters (the arming battery threshold).
     broadcast
@@ -93,10 +94,11 @@ class SitlCopter:
         self._crash_told = False
         self.script = NailScriptHost(
             nailer,
-            self.relay_pin(),
+            0,
             self._named_float,
             self._script_text,
             t0_s=self.st.t,
+            autopilot_params=params.get,
         )
         params.attach(self.script.params)
 
@@ -111,7 +113,7 @@ class SitlCopter:
         self._broadcast(M.MAVLink_statustext_message(severity, text.encode()[:_STATUSTEXT_LEN]))
 
     def _named_float(self, name: str, value: float) -> None:
-        ms = int(self.ap.time_s() * 1000.0)
+        ms = TelemetryBuilder.boot_ms(self.ap.time_s())  # rounded as every other message
         self._broadcast(M.MAVLink_named_value_float_message(ms, name.encode(), value))
 
     def _script_text(self, severity: int, text: str) -> None:
@@ -122,8 +124,8 @@ class SitlCopter:
         return NailerReport(self.nailer.switch_pressed(), self.nailer.relay_closed(), self.fires)
 
     def relay_pin(self) -> int:
-        """RELAY_PIN_NAIL: the relay instance that drives the nailer."""
-        return int(self.params.get("RELAY_PIN_NAIL") or 0)
+        """Return the nailer's relay instance: the script's NAIL_RELAY (the one source)."""
+        return self.script.relay_instance
 
     def _guid_timeout_s(self) -> float:
         return float(self.params.get("GUID_TIMEOUT") or 0.0)
@@ -265,5 +267,6 @@ class SitlCopter:
             int(msg.command),
             msg.get_srcSystem(),
             msg.get_srcComponent(),
+            int(msg.target_system),
         )
         return True
