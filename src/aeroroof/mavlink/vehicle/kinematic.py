@@ -3,10 +3,13 @@
 :class:`KinematicVehicle` implements ``Autopilot``: a point mass that follows the GUIDED target
 with a first-order lag (``p' = v_sp + (p_sp - p) / tau``) at the plan's hover attitude; BRAKE
 and LOITER hold the position where they were entered, LAND descends at ``land_speed_m_s`` and
-disarms on the ground, RTL climbs to ``rtl_alt_m``, returns above home, then lands.
+disarms on the ground, RTL climbs to ``rtl_alt_m``, returns above home, then lands. The deck
+is rigid: over its outline the vehicle is stopped where the uncompressed tip is the tool's
+full travel into the deck (the tool bottomed out), its velocity into the deck removed; no
+force is modelled, so the press holds wherever the setpoint lies beyond the deck.
 :class:`KinematicNailer` implements ``Nailer`` against the mission's roof plane: the switch
 reads pressed while the uncompressed tip is at least ``switch_fraction`` of the tool's travel
-into the deck (the deck exerts no force: the point mass is not stopped), and a fire happens
+into the deck, and a fire happens
 after the relay has been closed with the switch pressed for the tool's ``fire_hold_s``.
 Used by ``aeroroof sitl --vehicle kinematic`` and the link tests; the physics live in
 :mod:`aeroroof.sim`.
@@ -65,6 +68,12 @@ class KinematicVehicle:
         self._sp: Setpoint | None = None
         self._hold = self.p.copy()
         self._rtl_leg = 0
+        m = plan.mission
+        self._T_G2R = plan.T_R2G.inverse()
+        self._n_G = np.asarray(plan.T_R2G.R[:, 2], float)  # z_R, into the deck
+        self._tip_G = np.asarray(plan.R_V2G, float) @ np.asarray(plan.p_tip_V, float)
+        self._deck = (m.roof.deck_length_m, m.roof.deck_width_m)
+        self._travel = m.tool.travel_m
 
     # -------------------------------------------------------------------- Autopilot
     def time_s(self) -> float:
@@ -176,8 +185,20 @@ class KinematicVehicle:
         if self.p[2] > self.ground_z:
             self.p[2] = self.ground_z
             self.v[2] = 0.0
+        self._stop_at_deck()
         if self.mode is FlightMode.LAND and self.landed:
             self.armed = False
+
+    def _stop_at_deck(self) -> None:
+        """Keep the uncompressed tip at most the tool's travel into the deck (over the outline)."""
+        r = self._T_G2R @ (self.p + self._tip_G)
+        on_deck = 0.0 <= r[0] <= self._deck[0] and 0.0 <= r[1] <= self._deck[1]
+        excess = float(r[2]) - self._travel
+        if on_deck and excess > 0.0:
+            self.p = self.p - excess * self._n_G
+            into = float(self.v @ self._n_G)
+            if into > 0.0:
+                self.v = self.v - into * self._n_G
 
 
 class KinematicNailer:
