@@ -27,7 +27,8 @@ sim:
                              # congested bound this lab stays under)
     loss_probability: 0.002  # 0.2 % of datagrams lost on a quiet Wi-Fi hop (assumption: no
                              # public figure for this link)
-    guid_timeout_s: 3.0      # GUID_TIMEOUT, ArduCopter default (sec. 2)
+    guid_timeout_s: 0.5      # GUID_TIMEOUT as aeroroof's INSTALL.md sets it (ArduCopter's 3 s default
+                             # carries a dead ground's last target 45 cm into the deck)
     target_time: arrival     # ArduCopter refers a target to its arrival (mode_guided.cpp,
                              # update_time_ms = millis()) and ignores time_boot_ms
     telemetry: true          # the executive reads the state over the same link

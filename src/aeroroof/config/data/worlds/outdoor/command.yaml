@@ -22,7 +22,8 @@ sim:
                              # (sarodeoverwireless.com, 2022, unsure: a loaded home network)
     loss_probability: 0.01   # 1 % of datagrams lost at range with interference (assumption: no
                              # public figure for this link)
-    guid_timeout_s: 3.0      # GUID_TIMEOUT, ArduCopter default (sec. 2)
+    guid_timeout_s: 0.5      # GUID_TIMEOUT as aeroroof's INSTALL.md sets it (ArduCopter's 3 s default
+                             # carries a dead ground's last target 45 cm into the deck)
     target_time: arrival     # ArduCopter refers a target to its arrival, not time_boot_ms
     telemetry: true          # the executive reads the state over the same link
     telemetry_hz: 50.0       # the LOCAL_POSITION_NED / ATTITUDE rate aeroroof fly requests
