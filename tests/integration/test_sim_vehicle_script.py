@@ -9,8 +9,12 @@ down (RTL/LAND within FS_GCS_TIMEOUT) and land disarmed.
 
 from __future__ import annotations
 
+from dataclasses import replace
+from pathlib import Path
+
 import pytest
 
+import aeroroof.campaign
 from aeroroof.config import load_mission
 from aeroroof.config.models import MissionConfig
 from aeroroof.flight.execute import run_executive
@@ -94,3 +98,47 @@ def test_killed_ground_gcs_failsafe_lands() -> None:
     assert not any(relay for t, relay, *_ in ticks if t >= t_kill + EN_TMO_S + SCRIPT_PERIOD_S)
     assert not world.armed and world.landed
     assert vehicle.mode in (FlightMode.RTL, FlightMode.LAND)
+
+
+RELIABILITY_MISSION = Path(aeroroof.campaign.__file__).parent / "data" / "reliability-mission.yaml"
+PRESS_MAX_S = 1.5
+
+
+@pytest.mark.slow  # the vehicle flies home on its own after the kill (about 25 s of wall time)
+@pytest.mark.parametrize("slope", [10.0, 30.0])
+def test_ground_killed_in_the_press_lands_on_the_ground_not_on_the_roof(slope: float) -> None:
+    """The ground dies the moment the tip touches the deck: its last target lies in the deck.
+    Whatever the script and the GCS failsafe do, the vehicle must end landed and disarmed on
+    the ground (not on the roof, not fallen), with no strike and no crash; the press watchdog
+    (NAIL_PRESS_MAX) takes it out of GUIDED before the GCS failsafe would."""
+    mission = _with_script(load_mission(RELIABILITY_MISSION, slope, "lab"))
+    plan = plan_mission(mission)
+    world = SimWorld(mission, seed=SEED, gains="set2")
+    vehicle = SimAutopilot(world)
+    link = GroundLinkAutopilot(vehicle, LinkFaults(fs_gcs_timeout_s=5.0))
+    physical = SimNailer(world, hold_s=mission.tool.fire_hold_s)
+    nailer = ScriptLinkNailer(vehicle, physical, link, mission.tool.fire_hold_s)
+    killed: list[float] = []
+    modes: list[tuple[float, FlightMode]] = []
+
+    def kill_at_first_press(t: float) -> None:
+        modes.append((t, vehicle.mode))
+        if not killed and world.armed and physical.switch_pressed():
+            killed.append(t)
+            link.faults = replace(link.faults, ground_killed_at_s=t)
+
+    vehicle.tick_hooks.append(kill_at_first_press)
+    run_executive(plan, link, nailer, None, 60.0)
+    assert killed, "the tip never touched the deck"
+    t_kill = killed[0]
+    left_guided = next(t for t, m in modes if t > t_kill and m is not FlightMode.GUIDED)
+    # the press watchdog, not the GCS failsafe (FS_GCS_TIMEOUT 5 s after the last beat), took
+    # the vehicle out of GUIDED
+    assert t_kill + PRESS_MAX_S <= left_guided < t_kill + 5.0
+    assert link.failsafe_t is None or link.failsafe_t > left_guided
+    assert world.crash is None
+    assert not world.readout.prop_strike
+    assert not world.armed and world.landed
+    # standing on its gear on the ground (its origin landed_height_m above it), not on the roof
+    ground_z = float(mission.guidance.takeoff_G_m[2]) - mission.vehicle.landed_height_m
+    assert abs(float(world.readout.true_state().p_G[2]) - ground_z) < 0.05

@@ -413,3 +413,93 @@ def test_relay_invariants_over_random_inputs(steps: list[Step]) -> None:
                 pressed_closed_ms = 0
             if not s.armed:  # a disarm ends the flight: nail numbers may fire again
                 fired_nails.clear()
+
+
+PRESS_MAX_MS = 1500
+PRESS_GAP_MS = 300
+RTL = 6
+
+
+def _watchdog_rig() -> tuple[Rig, list[tuple[int, int]]]:
+    rig = Rig()
+    calls: list[tuple[int, int]] = []
+
+    def set_mode(mode: int) -> bool:
+        calls.append((rig.v.now_ms, mode))
+        rig.v.mode = mode
+        return True
+
+    rig.v.on_set_mode = set_mode
+    return rig, calls
+
+
+def test_press_watchdog_switches_to_rtl_once_per_overlong_press() -> None:
+    """A press (the switch closing while armed) held NAIL_PRESS_MAX in GUIDED: one RTL request,
+    at the first update at or after NAIL_PRESS_MAX; none before, none again in that press."""
+    rig, calls = _watchdog_rig()
+    for _ in range(5):
+        rig.step(armed=True, mode=GUIDED, switch=False)
+    t_press = rig.step(armed=True, mode=GUIDED, switch=True)
+    while rig.rt.next_ms < t_press + PRESS_MAX_MS:
+        rig.step(armed=True, mode=GUIDED, switch=True)
+    assert calls == []
+    t = rig.step(armed=True, mode=GUIDED, switch=True)
+    assert calls == [(t, RTL)] and t - t_press == PRESS_MAX_MS
+    assert any("press over 1.5 s: RTL" in s for s in rig.texts)
+    for _ in range(300):  # the press goes on (in GUIDED again, say): no second request
+        rig.step(armed=True, mode=GUIDED, switch=True)
+    assert len(calls) == 1
+    # released longer than the watchdog's gap: a new press, watched afresh
+    for _ in range(PRESS_GAP_MS // UPDATE_MS + 1):
+        rig.step(armed=True, mode=GUIDED, switch=False)
+    t2 = rig.step(armed=True, mode=GUIDED, switch=True)
+    for _ in range(PRESS_MAX_MS // UPDATE_MS):
+        rig.step(armed=True, mode=GUIDED, switch=True)
+    assert [m for _, m in calls] == [RTL, RTL] and calls[1][0] - t2 == PRESS_MAX_MS
+
+
+def test_press_watchdog_ignores_short_presses_other_modes_and_a_switch_held_from_disarmed() -> None:
+    rig, calls = _watchdog_rig()
+    # nailing presses (1.4 s, under the limit), released between for longer than the gap
+    for _ in range(3):
+        for _ in range((PRESS_MAX_MS - 100) // UPDATE_MS):
+            rig.step(armed=True, mode=GUIDED, switch=True)
+        for _ in range(PRESS_GAP_MS // UPDATE_MS + 1):
+            rig.step(armed=True, mode=GUIDED, switch=False)
+    # a long press in LOITER (the pilot's): not ours to end
+    for _ in range(2 * PRESS_MAX_MS // UPDATE_MS):
+        rig.step(armed=True, mode=5, switch=True)
+    for _ in range(PRESS_GAP_MS // UPDATE_MS + 1):
+        rig.step(armed=False, mode=GUIDED, switch=False)
+    # a switch pressed while disarmed (stuck) and held through arming: not a press
+    for _ in range(10):
+        rig.step(armed=False, mode=GUIDED, switch=True)
+    for _ in range(2 * PRESS_MAX_MS // UPDATE_MS):
+        rig.step(armed=True, mode=GUIDED, switch=True)
+    assert calls == []
+    # NAIL_PRESS_MAX 0 turns the watchdog off
+    rig.step(armed=True, mode=GUIDED, switch=False)
+    rig.v.params.set("NAIL_PRESS_MAX", 0.0)
+    for _ in range(2 * PRESS_MAX_MS // UPDATE_MS):
+        rig.step(armed=True, mode=GUIDED, switch=True)
+    assert calls == []
+
+
+def test_press_watchdog_counts_a_chattering_press_as_one() -> None:
+    """A tip chattering on the deck (released for less than the gap, here 10-290 ms) is one
+    press: RTL at NAIL_PRESS_MAX after its first touch."""
+    rig, calls = _watchdog_rig()
+    rig.step(armed=True, mode=GUIDED, switch=False)
+    t_press = rig.step(armed=True, mode=GUIDED, switch=True)
+    gaps = [1, 29, 5, 12, 29, 3]  # updates released between presses
+    k = 0
+    while not calls:
+        for _ in range(7):
+            rig.step(armed=True, mode=GUIDED, switch=True)
+        if not calls:
+            for _ in range(gaps[k % len(gaps)]):
+                rig.step(armed=True, mode=GUIDED, switch=False)
+            k += 1
+    assert calls[0][1] == RTL
+    assert calls[0][0] - t_press <= PRESS_MAX_MS + PRESS_GAP_MS
+    assert calls[0][0] - t_press >= PRESS_MAX_MS

@@ -16,7 +16,7 @@ its next update and reports the ground at once, unless the link is down
 
 from __future__ import annotations
 
-from aeroroof.interfaces import FireEvent
+from aeroroof.interfaces import FireEvent, FlightMode
 from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.ground_link import GroundLinkAutopilot
 from aeroroof.vehicle_script.host import NailScriptHost
@@ -28,6 +28,9 @@ from aeroroof.vehicle_script.protocol import (
 )
 
 __all__ = ["ScriptLinkNailer"]
+
+_MODE_BY_NUMBER = {m.ardupilot_number: m for m in FlightMode}
+"""Copter mode numbers (what the script's ``vehicle:set_mode`` takes) to modes."""
 
 
 class ScriptLinkNailer:
@@ -70,6 +73,7 @@ class ScriptLinkNailer:
             {"NAIL_FIRE_T": hold_s, "NAIL_HOLD": hold_s + 0.2},
             t0_s=autopilot.time_s(),
             switch=lambda: autopilot.world.nailgun.switch_at_last_tick,
+            set_mode=self._script_set_mode,
         )
         autopilot.tick_hooks.append(self._on_tick)
 
@@ -84,6 +88,11 @@ class ScriptLinkNailer:
 
     def _up(self) -> bool:
         return self._link is None or self._link.up()
+
+    def _script_set_mode(self, number: int) -> bool:
+        """``vehicle:set_mode`` from the script: on the vehicle itself, whatever the link."""
+        mode = _MODE_BY_NUMBER.get(int(number))
+        return mode is not None and bool(self._ap.set_mode(mode))
 
     def _on_tick(self, t: float) -> None:
         w = self._ap.world

@@ -10,6 +10,7 @@ name, the argument types and the return types docs.lua gives:
                                             running mission (time, param1 = id, p2..p4)
 ``arming:is_armed()``                       boolean
 ``vehicle:get_mode()``                      integer (Copter mode number, GUIDED = 4)
+``vehicle:set_mode(mode)``                  boolean (the mode change was accepted)
 ``gpio:read(pin)`` / ``gpio:pinMode(pin,    boolean / nothing
 mode)``
 ``relay:on(i)`` ``relay:off(i)``            nothing; ``i`` from 0 (0 = RELAY1)
@@ -179,6 +180,9 @@ class ScriptVehicle:
         (time ms, id, p2, p3, p4) for ``mission_receive``.
     on_named_float, on_text : callable
         Sinks of ``gcs:send_named_float(name, value)`` and ``gcs:send_text(severity, text)``.
+    on_set_mode : callable
+        ``vehicle:set_mode(mode)``: asks the vehicle for Copter mode ``mode``; True when it
+        changed (the default refuses every change).
     params : ScriptParams
         The script's parameters.
     binding_errors : list of str
@@ -195,6 +199,7 @@ class ScriptVehicle:
     mission_items: deque[tuple[int, int, float, float, float]] = field(default_factory=deque)
     on_named_float: Callable[[str, float], None] = lambda name, value: None
     on_text: Callable[[int, str], None] = lambda severity, text: None
+    on_set_mode: Callable[[int], bool] = lambda mode: False
     params: ScriptParams = field(default_factory=ScriptParams)
     binding_errors: list[str] = field(default_factory=list)
     registered_msgids: set[int] = field(default_factory=set)
@@ -311,7 +316,10 @@ local function object(name, methods)
   return setmetatable(methods, strict(name))
 end
 B.arming = object("arming", { is_armed = function(_) return py.armed() end })
-B.vehicle = object("vehicle", { get_mode = function(_) return math.tointeger(py.mode()) end })
+B.vehicle = object("vehicle", {
+  get_mode = function(_) return math.tointeger(py.mode()) end,
+  set_mode = function(_, mode) return py.set_mode(int_arg(mode, "vehicle:set_mode")) end,
+})
 B.gpio = object("gpio", {
   read = function(_, pin) return py.gpio_read(int_arg(pin, "gpio:read")) end,
   pinMode = function(_, pin, mode)

@@ -47,6 +47,9 @@ class NailScriptHost:
     autopilot_params
         The autopilot's own parameters for the script's ``param:get`` (SYSID_THISMAV,
         SYSID_MYGCS; default: ArduPilot's defaults 1 and 255).
+    set_mode
+        The vehicle's mode change for the script's ``vehicle:set_mode`` (Copter mode number
+        -> accepted); default: every change refused.
     """
 
     def __init__(
@@ -59,6 +62,7 @@ class NailScriptHost:
         t0_s: float = 0.0,
         switch: Callable[[], bool] | None = None,
         autopilot_params: Callable[[str], float | None] | None = None,
+        set_mode: Callable[[int], bool] | None = None,
     ) -> None:
         self.nailer = nailer
         self._switch = switch or nailer.switch_pressed
@@ -76,6 +80,8 @@ class NailScriptHost:
             on_text=on_text,
             params=ScriptParams(preset, autopilot_params),
         )
+        if set_mode is not None:
+            self.vehicle.on_set_mode = set_mode
         self._load_ms = self.ms(t0_s)
         self.vehicle.gcs_last_seen_ms = self._load_ms  # seeded, as ArduPilot does at boot
         self.runtime = ScriptRuntime(self.vehicle)

@@ -12,6 +12,18 @@ ONLY while all hold:
   in this press (summed over every closure of the press, reset only when the switch releases).
 It opens the relay at the first update after any of them stops holding, and on a ground OPEN.
 
+Press watchdog: a press (the switch closing while armed, then held; releases shorter than
+PRESS_GAP_MS do not end it, so a chattering tip on the deck is one press) that lasts
+NAIL_PRESS_MAX in GUIDED, armed, switches the vehicle to RTL (vehicle:set_mode, once per press). A nailing press
+ends well within it (the tool fires in NAIL_FIRE_T, the ground then retracts); a press that goes
+on means the ground is no longer steering: dead or cut off, its last GUIDED target lies beyond
+the deck (a press is commanded into it), and within seconds the position controller's
+integrator winds the throttle down: the vehicle sits on its tool, the land detector calls it
+landed, and the GCS failsafe then disarms it on the roof. BRAKE or LOITER would hold it there
+(the wound integrator does not unwind with the deck holding the vehicle); RTL's target moves
+away (its climb, with RTL_CLIMB_MIN, then home), so the throttle comes back before the land
+detector's second is up.
+
 Ground -> vehicle: COMMAND_LONG MAV_CMD_DO_SEND_SCRIPT_MESSAGE (217), param1 = NAIL_MSG_ID,
 param2 = sequence number (strictly increasing; a message whose number is not greater than the
 last accepted one is ignored), param3 = request (1 ENABLE, 0 OPEN, 2 TEST), param4 = nail number
@@ -30,6 +42,7 @@ and at REPORT_HZ; STATUSTEXT for every refusal and every reason the relay opens.
 local PARAM_TABLE_KEY = 87
 local PARAM_PREFIX = "NAIL_"
 local MODE_GUIDED = 4
+local MODE_RTL = 6
 local REQ_OPEN = 0
 local REQ_ENABLE = 1
 local REQ_TEST = 2
@@ -38,13 +51,14 @@ local COMMAND_LONG_ID = 76
 local UPDATE_MS = 10
 local REPORT_MS = 200
 local TEST_PULSE_MS = 150
+local PRESS_GAP_MS = 300 -- a release shorter than this does not end a press (the watchdog)
 local TEST_GAP_MS = 1000 -- at most one TEST pulse per second (a TEST flood cannot hold it closed)
 local MAX_MSGS_PER_UPDATE = 20
 local SEV_CRITICAL = 2
 local SEV_WARNING = 4
 local SEV_INFO = 6
 
-assert(param:add_table(PARAM_TABLE_KEY, PARAM_PREFIX, 8), "NAIL: cannot add param table")
+assert(param:add_table(PARAM_TABLE_KEY, PARAM_PREFIX, 9), "NAIL: cannot add param table")
 local function add_param(index, name, default)
   assert(param:add_param(PARAM_TABLE_KEY, index, name, default), "NAIL: cannot add " .. name)
 end
@@ -56,6 +70,7 @@ add_param(5, "HOLD", 0.7)      -- s, most the relay stays closed in one press
 add_param(6, "GCS_TMO", 2.0)   -- s, GCS heartbeat age that counts as link loss (1 Hz beats)
 add_param(7, "MSG_ID", 20033)  -- param1 of our DO_SEND_SCRIPT_MESSAGE
 add_param(8, "FIRE_T", 0.5)    -- s, relay and switch together before the tool fires
+add_param(9, "PRESS_MAX", 1.5) -- s, a press this long in GUIDED switches to RTL (0: off)
 
 local function p(name)
   return param:get(PARAM_PREFIX .. name)
@@ -87,6 +102,10 @@ local together_ms = -1
 local held_out = false
 local force_open = nil -- why the next update must open the relay (an OPEN, a change of nail)
 local fire_this_press = false
+local press_start_ms = -1 -- when the current press began (the press watchdog)
+local last_pressed_ms = -1 -- when the switch last read pressed
+local press_watched = false
+local press_braked = false
 local refused_told = 0
 local next_report_ms = 0
 local last_sent = {}
@@ -239,6 +258,24 @@ local function open_reason(now, armed, sw)
   return nil
 end
 
+-- The press watchdog (see the header): RTL once per press that outlasts NAIL_PRESS_MAX.
+local function watch_press(now, armed, sw)
+  local limit = p("PRESS_MAX")
+  if press_braked or not press_watched or limit <= 0 or not armed or not sw then
+    return
+  elseif now - press_start_ms < limit * 1000 then
+    return
+  elseif vehicle:get_mode() ~= MODE_GUIDED then
+    return
+  end
+  press_braked = true
+  if vehicle:set_mode(MODE_RTL) then
+    text(SEV_CRITICAL, string.format("press over %.1f s: RTL", limit))
+  else
+    text(SEV_CRITICAL, string.format("press over %.1f s: RTL refused", limit))
+  end
+end
+
 local function update()
   local now = millis():tofloat()
   receive(now)
@@ -257,8 +294,19 @@ local function update()
     fire_this_press = false
     together_ms = -1
     press_closed_ms = 0
+  else
+    if last_pressed_ms < 0 or now - last_pressed_ms > PRESS_GAP_MS then
+      -- a new press for the watchdog (a bouncing or chattering switch, released for less
+      -- than PRESS_GAP_MS, goes on with the same one); one that began disarmed (a stuck
+      -- switch, which the ground refuses to nail with) is not watched
+      press_start_ms = now
+      press_watched = armed
+      press_braked = false
+    end
+    last_pressed_ms = now
   end
   sw_was = sw
+  watch_press(now, armed, sw)
   -- NAIL_HOLD bounds the closed time of the whole press (summed over closures: a GUIDED or
   -- link flicker that opens and recloses the relay does not restart it); reset on release.
   local closing_ms = (relay_closed and close_start_ms >= 0) and (now - close_start_ms) or 0

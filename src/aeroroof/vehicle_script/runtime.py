@@ -67,6 +67,7 @@ class ScriptRuntime:
             "now_ms": lambda: int(v.now_ms),
             "armed": lambda: bool(v.armed),
             "mode": lambda: int(v.mode),
+            "set_mode": lambda mode: bool(v.on_set_mode(int(mode))),
             "gpio_read": lambda pin: bool(v.pins.get(int(pin), False)),
             "relay_set": v.relay_set,
             "relay_get": v.relay_get,

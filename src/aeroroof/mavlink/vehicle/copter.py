@@ -99,6 +99,7 @@ class SitlCopter:
             self._script_text,
             t0_s=self.st.t,
             autopilot_params=params.get,
+            set_mode=lambda number: self.set_mode(number) == M.MAV_RESULT_ACCEPTED,
         )
         params.attach(self.script.params)
 
