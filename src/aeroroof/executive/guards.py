@@ -24,6 +24,7 @@ from functools import cached_property
 import numpy as np
 
 from aeroroof.config.reach import FIRST_ROTOR_DEG
+from aeroroof.executive.disc_deck import disc_deck_clearance
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import MissionPlan
 
@@ -96,18 +97,9 @@ class BelievedDeck:
         float
             Negative when a disc cuts the deck (m).
         """
-        n_R = self.R_G2R @ R_V2G[:, 2]  # disc normal in R
-        s = float(np.sqrt(max(0.0, 1.0 - n_R[2] ** 2)))
-        # In-disc unit vector pointing furthest into the roof (+z_R); zero for a parallel disc.
-        u_R = (
-            np.zeros(3) if s < 1e-12 else np.array([-n_R[2] * n_R[0], -n_R[2] * n_R[1], s * s]) / s
-        )
-        deep = self.to_R(hubs_G(p_G, R_V2G, self.hubs_V)) + self.prop_radius_m * u_R
-        dx = np.clip(deep[:, 0], 0.0, self.length_m) - deep[:, 0]
-        dy = np.clip(deep[:, 1], 0.0, self.width_m) - deep[:, 1]
-        over = (dx == 0.0) & (dy == 0.0)
-        off = np.sqrt(dx * dx + dy * dy + np.minimum(deep[:, 2], 0.0) ** 2)
-        return float(np.min(np.where(over, -deep[:, 2], off)))
+        n_R = self.R_G2R @ np.asarray(R_V2G, float)[:, 2]  # disc normal in R
+        c_R = self.to_R(hubs_G(p_G, R_V2G, self.hubs_V))
+        return disc_deck_clearance(c_R, n_R, self.prop_radius_m, self.length_m, self.width_m)
 
     def in_no_go(self, p_G: np.ndarray, depth_m: float, margin_m: float) -> bool:
         """Whether any of the points ``p_G`` (m, shape (k, 3) or (3,)) is in the no-go volume.
