@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from aeroroof.analysis.errors import NailResult
+from aeroroof.analysis.figures import FIG_WIDTH_IN, save_figure
 from aeroroof.analysis.plan_plot import to_display
 from aeroroof.config.models import MissionConfig
 
@@ -45,11 +46,14 @@ def _shade_states(ax: plt.Axes, tel: Columns) -> None:
             ax.axvspan(t[a], t[min(b, len(t) - 1)], color=color, alpha=0.12, lw=0)
 
 
-def plot_tracking(tel: Columns, path: Path, title: str = "") -> None:
-    """Position, velocity and attitude against the reference over the whole flight."""
+def plot_tracking(tel: Columns, path: Path, title: str = "") -> float:
+    """Position, velocity and attitude against the reference over the whole flight.
+
+    Returns the smallest text as shown at laptop width (CSS px, :func:`save_figure`).
+    """
     pre = flown_prefix(tel)
     t = np.asarray(tel["t"])
-    fig, axes = plt.subplots(3, 3, figsize=(15, 9), sharex=True)
+    fig, axes = plt.subplots(3, 3, figsize=(FIG_WIDTH_IN, 7.5), sharex=True)
     axis_names = ("north", "east", "down")
     for k, ax_name in enumerate("xyz"):
         for row, (kind, unit) in enumerate((("", "m"), ("v", "m/s"))):
@@ -83,13 +87,12 @@ def plot_tracking(tel: Columns, path: Path, title: str = "") -> None:
     axes[0, 0].legend(loc="best", fontsize=8)
     fig.suptitle(title or "tracking (shaded: approach green, contact red)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    return save_figure(fig, path)
 
 
 def plot_nails_on_shingle(
     mission: MissionConfig, nails: Sequence[NailResult], path: Path, title: str = ""
-) -> None:
+) -> float:
     """Plot the shingle in R: cutouts, shingle and tar lines, commanded and actual nails.
 
     Parameters
@@ -102,10 +105,15 @@ def plot_nails_on_shingle(
         The PNG file to write.
     title : str, optional
         Figure title (default: a description of the plot).
+
+    Returns
+    -------
+    float
+        The smallest text as shown at laptop width (CSS px, :func:`save_figure`).
     """
     s = mission.shingle
     x0, y0 = s.origin_R_m
-    fig, ax = plt.subplots(figsize=(12, 5))
+    fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 4.6))
     ax.add_patch(plt.Rectangle((y0, x0), s.length_m, s.height_m, facecolor="0.55", alpha=0.5,
                                edgecolor="k"))  # fmt: skip
     for yc in s.cutout_y_m():
@@ -142,14 +150,16 @@ def plot_nails_on_shingle(
     ax.legend(loc="upper right", fontsize=8, ncol=3)
     ax.set_title(title or "nails on the shingle (roof frame)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    return save_figure(fig, path)
 
 
 def plot_path_3d(
     mission: MissionConfig, tel: Columns, path: Path, nails: Sequence[NailResult] = ()
-) -> None:
-    """3D view: deck, shingle, reference and flown vehicle paths, nails."""
+) -> float:
+    """3D view: deck, shingle, reference and flown vehicle paths, nails.
+
+    Returns the smallest text as shown at laptop width (CSS px, :func:`save_figure`).
+    """
     T = mission.roof.T_R2G()
     r, s = mission.roof, mission.shingle
     deck_R = np.array([[0, 0, 0], [r.deck_length_m, 0, 0], [r.deck_length_m, r.deck_width_m, 0],
@@ -159,7 +169,7 @@ def plot_path_3d(
                      [x0, y0 + s.length_m, 0]], float)  # fmt: skip
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    fig = plt.figure(figsize=(9, 8))
+    fig = plt.figure(figsize=(8, 6.8))
     ax = fig.add_subplot(projection="3d")
     ax.add_collection3d(Poly3DCollection([to_display(T @ deck_R)], facecolor="burlywood", alpha=0.5,
                                          edgecolor="k"))  # fmt: skip
@@ -196,5 +206,4 @@ def plot_path_3d(
     ax.view_init(elev=20, azim=-120)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    return save_figure(fig, path)
