@@ -19,6 +19,7 @@ from aeroroof.analysis.html import (
     html_section,
     html_table,
 )
+from aeroroof.analysis.report_replay import replay_section
 from aeroroof.analysis.rundir import RunData, read_run_dir
 from aeroroof.units import MM_PER_M
 
@@ -158,5 +159,9 @@ def write_run_report(run_dir: Path, out_html: Path | None = None) -> Path:
     title = f"aeroroof run: {run.mission.name}"
     sub = f"run directory {run_dir.resolve().name}; final state {run.summary['final_state']}"
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(html_page(title, run_sections(run), sub), encoding="utf-8")
+    sections = run_sections(run)
+    replay = replay_section(run_dir, out.parent)
+    if replay is not None:  # after the summary and safety: what people look at first
+        sections.insert(2, replay)
+    out.write_text(html_page(title, sections, sub), encoding="utf-8")
     return out
