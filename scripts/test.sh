@@ -7,6 +7,22 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh test
 export MPLBACKEND=Agg
+# The browser test of the reports (tests/integration/test_report_browser.py) drives Debian's
+# chromium through Playwright: install it when it is missing (as root, else with sudo). If
+# neither works the suite still runs and that test skips, saying why.
+CHROMIUM=/usr/bin/chromium
+if [ ! -x "$CHROMIUM" ]; then
+  echo "$CHROMIUM is missing: installing Debian's chromium for the browser test" >&2
+  if [ "$(id -u)" -eq 0 ]; then
+    apt-get update -qq && apt-get install -y chromium || true
+  elif command -v sudo >/dev/null 2>&1; then
+    sudo apt-get update -qq && sudo apt-get install -y chromium || true
+  fi
+  if [ ! -x "$CHROMIUM" ]; then
+    echo "could not install chromium (apt-get install -y chromium needs root or sudo): the" \
+      "browser test of the reports will be skipped" >&2
+  fi
+fi
 # Lint includes the numpydoc docstring rules (ruff's D, selected in pyproject.toml) over src;
 # tests, bench, examples and scripts are exempt from D there.
 .venv/bin/ruff check src tests bench examples scripts

@@ -60,7 +60,8 @@ figcaption{font-size:.9em;color:#555}.note{color:#555;font-size:.9em;overflow-wr
 .files a{margin-right:1.5em}
 """
 """Inline style of every report page. Tables sit in a ``.tw`` box that scrolls (both ways,
-header row sticky) so that a wide table never widens the page; figures shrink to the page."""
+header row sticky) so that a wide table never widens the page; figures shrink to the page.
+Column titles wrap at spaces only (a title is also what tests and readers search for)."""
 
 
 def fmt_value(v: Any, digits: int = 4) -> str:
@@ -85,11 +86,6 @@ def fmt_value(v: Any, digits: int = 4) -> str:
     if isinstance(v, float):
         return "\u2013" if not math.isfinite(v) else f"{v:.{digits}f}"
     return str(v)
-
-
-def _breakable(title: str) -> str:
-    """Escape a column title and allow line breaks after its underscores (``e_h_median``)."""
-    return html.escape(title).replace("_", "_<wbr>")
 
 
 def html_table(
@@ -129,7 +125,7 @@ def html_table(
     out = ['<div class="tw"><table>']
     if caption:
         out.append(f"<caption>{html.escape(caption)}</caption>")
-    out.append("<thead><tr>" + "".join(f"<th>{_breakable(headers.get(c, c))}</th>" for c in cols)
+    out.append("<thead><tr>" + "".join(f"<th>{html.escape(headers.get(c, c))}</th>" for c in cols)
                + "</tr></thead><tbody>")  # fmt: skip
     for r in rows:
         cls = row_class(r) if row_class else ""
