@@ -1,10 +1,11 @@
 """The "Replay" section of a run's report: the flight video inline, its poster, the files.
 
 ``aeroroof replay`` and ``simulate --video`` leave in the run directory an H.264 MP4
-(:data:`VIDEO_FILE`), an animated GIF poster (:data:`POSTER_FILE`) and a Foxglove recording
-(:data:`MCAP_FILE`). The page links the video relatively (a file beside the page, not
-embedded: a clip is megabytes) and embeds the poster as a data URI, so a page mailed without
-its folder still shows the flight moving. A run with none of the files gets no section.
+(:data:`VIDEO_FILE`), an animated GIF poster (:data:`POSTER_FILE`), a Foxglove recording
+(:data:`MCAP_FILE`) and a rerun recording (:data:`RRD_FILE`). The page links the video
+relatively (a file beside the page, not embedded: a clip is megabytes) and embeds the poster
+as a data URI, so a page mailed without its folder still shows the flight moving. A run with
+none of the files gets no section.
 """
 
 from __future__ import annotations
@@ -21,7 +22,14 @@ from aeroroof.analysis.html import (
     html_video,
 )
 
-__all__ = ["MCAP_FILE", "POSTER_EMBED_MAX_BYTES", "POSTER_FILE", "VIDEO_FILE", "replay_section"]
+__all__ = [
+    "MCAP_FILE",
+    "POSTER_EMBED_MAX_BYTES",
+    "POSTER_FILE",
+    "RRD_FILE",
+    "VIDEO_FILE",
+    "replay_section",
+]
 
 # TODO(merge): import these from aeroroof.replay.files, which the replay branch adds.
 VIDEO_FILE = "replay.mp4"
@@ -30,6 +38,8 @@ POSTER_FILE = "replay_poster.gif"
 """Its animated poster (GIF)."""
 MCAP_FILE = "replay.mcap"
 """The flight for Foxglove (MCAP)."""
+RRD_FILE = "replay.rrd"
+"""The flight for rerun (the ``rrd`` extra)."""
 POSTER_EMBED_MAX_BYTES = 4_000_000
 """Largest poster embedded in the page (bytes); a bigger one is linked instead, so that a
 report stays a few megabytes at most (a poster is meant to be a few hundred kB)."""
@@ -58,8 +68,8 @@ def replay_section(run_dir: Path, page_dir: Path) -> str | None:
         as its still), the animated poster embedded (when :data:`POSTER_FILE` exists) and
         links to the files with their sizes.
     """
-    video, poster, mcap = (run_dir / n for n in (VIDEO_FILE, POSTER_FILE, MCAP_FILE))
-    present = [p for p in (video, mcap, poster) if p.is_file()]
+    video, poster, mcap, rrd = (run_dir / n for n in (VIDEO_FILE, POSTER_FILE, MCAP_FILE, RRD_FILE))
+    present = [p for p in (video, mcap, rrd, poster) if p.is_file()]
     if not present:
         return None
     body = []
@@ -88,4 +98,6 @@ def replay_section(run_dir: Path, page_dir: Path) -> str | None:
             f'<p class="note">{MCAP_FILE}: open it in Foxglove (frames, 3D scene, '
             "setpoint/estimate/truth plots, state log).</p>"
         )
+    if rrd.is_file():
+        body.append(f'<p class="note">{RRD_FILE}: open it with the rerun viewer.</p>')
     return html_section("Replay", "\n".join(body))
