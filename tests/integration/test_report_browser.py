@@ -127,7 +127,7 @@ def test_report_layout_fits_the_window(browser, reports, which: str, width: int)
     finally:
         page.close()
     vw = lay["vw"]
-    assert vw == width  # headless Chromium: no scrollbar takes width
+    assert width - 20 <= vw <= width  # the window less a vertical scrollbar, if one is drawn
     assert lay["page"] <= vw, "the page itself scrolls sideways"
     assert lay["scrollX"] == 0
     assert lay["boxes"], "the report has tables"
