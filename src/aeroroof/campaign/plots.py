@@ -137,7 +137,7 @@ def plot_rates(nails: pd.DataFrame, path: Path, title: str = "") -> float:
     nails = nails if "world" in nails.columns else nails.assign(world="ideal")
     st = group_stats(nails, ("world", "gains", "wind", "stage", "slope_deg"))
     lines = st.groupby(["world", "gains", "wind", "stage"], sort=True).ngroups
-    legend_in = 0.22 * int(np.ceil(lines / 2)) + 0.3
+    legend_in = 0.2 * int(np.ceil(lines / 2)) + 0.12
     fig, axes = plt.subplots(1, 2, figsize=(FIG_WIDTH_IN, 4.0 + legend_in), sharey=True)
     for key, g in st.groupby(["world", "gains", "wind", "stage"], sort=True):
         assert isinstance(key, tuple)  # grouped by a list of columns, so the key is a tuple
