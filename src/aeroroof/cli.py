@@ -293,6 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.mavlink.cli import add_fly_parser, add_physics_server_parser, add_sitl_parser
     from aeroroof.mavlink.setup_cli import add_params_parser, add_preflight_parser
     from aeroroof.mocap.cli import add_mocap_parser, add_register_parser
+    from aeroroof.replay.cli import add_replay_parser
     from aeroroof.report import add_report_parser
     from aeroroof.vehicle_script.cli import add_vehicle_script_parser
 
@@ -300,6 +301,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_budget_parser(sub)
     add_analyze_parser(sub)
     add_report_parser(sub)
+    add_replay_parser(sub)
     add_sitl_parser(sub)
     add_fly_parser(sub)
     add_physics_server_parser(sub)
