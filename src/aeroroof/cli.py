@@ -57,6 +57,15 @@ def _add_mission_args(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_video_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--video",
+        action="store_true",
+        help="also render the flight: DIR/replay.mp4 (chase camera, 640x480, 30 fps) and "
+        "DIR/replay_poster.gif (the key moments, 320x240); see `aeroroof replay`",
+    )
+
+
 def _cmd_init(args: argparse.Namespace, console: Console) -> int:
     path: Path = args.path
     check_output_file(path, "PATH")
@@ -109,8 +118,13 @@ def _simulate_and_write(
     console: Console,
     overwrite: bool = False,
     world: World | None = None,
+    video: bool = False,
 ) -> int:
-    """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary."""
+    """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary.
+
+    With ``video`` the run directory also gets ``replay.mp4`` and ``replay_poster.gif``
+    (:func:`aeroroof.replay.cli.render_run_media`), rendered before it is renamed into place.
+    """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from aeroroof.config.wind import resolve_wind
@@ -120,6 +134,10 @@ def _simulate_and_write(
     from aeroroof.flight.summary_table import print_run_summary
     from aeroroof.guidance.plan import plan_mission
 
+    if video:  # before flying: a missing video encoder fails now
+        from aeroroof.replay.deps import require
+
+        require("av", "replay", "--video")
     mission = load_mission(mission_path, slope, world)
     wind = resolve_wind(wind_spec, mission.sim.wind)
     what = (
@@ -157,6 +175,10 @@ def _simulate_and_write(
         bar.update(task, completed=planned)
     try:
         written = write_run(run, tmp, plots=plots)
+        if video:
+            from aeroroof.replay.cli import render_run_media
+
+            render_run_media(tmp, console)
         staged.commit()
     finally:
         staged.discard()
@@ -178,14 +200,14 @@ def _simulate_and_write(
 def _cmd_simulate(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
         args.mission, args.slope, args.seed, GainSet(args.gains), args.wind, args.output,
-        not args.no_plots, console, args.overwrite, args.world,
+        not args.no_plots, console, args.overwrite, args.world, args.video,
     )  # fmt: skip
 
 
 def _cmd_demo(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
         None, args.slope, args.seed, GainSet.SET2, None, args.output, True, console,
-        args.overwrite, args.world,
+        args.overwrite, args.world, args.video,
     )  # fmt: skip
 
 
@@ -263,6 +285,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_world_arg(p)
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    _add_video_arg(p)
     add_overwrite_arg(p)
     p.set_defaults(func=_cmd_simulate)
 
@@ -284,6 +307,7 @@ def build_parser() -> argparse.ArgumentParser:
         "-o", "--output", type=Path, default=Path("runs/demo"), metavar="DIR",
         help="run directory (default: runs/demo)",
     )  # fmt: skip
+    _add_video_arg(p)
     add_overwrite_arg(p)
     p.set_defaults(func=_cmd_demo)
 

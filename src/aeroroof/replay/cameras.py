@@ -3,7 +3,8 @@
 Each camera is MuJoCo's free camera (``mjvCamera``: a look-at point, a distance, an azimuth
 and an elevation, in W = North-West-Up) with the model's vertical field of view:
 
-- ``chase``: follows the vehicle from behind and above, looking along its heading;
+- ``chase``: follows the vehicle from behind, above and to one side, looking roughly along
+  its heading;
 - ``side``: fixed, beside the roof, looking along the eave (+y_R) at the middle of the nail
   row: the approach to the roof and the climb show as motion across the picture;
 - ``tool``: a close side view of the tooltip (the slide, the nails going in, the force);
@@ -43,9 +44,11 @@ class CameraName(StrEnum):
 
 
 SINGLE_CAMERAS = (CameraName.CHASE, CameraName.SIDE, CameraName.TOOL)
-#: Chase: distance (m) and elevation (deg, negative = looking down).
+#: Chase: distance (m), elevation (deg, negative = looking down) and azimuth off the heading
+#: (deg, to the left): a three-quarter view from behind shows the roof's slope and the tool.
 CHASE_DISTANCE_M = 2.6
-CHASE_ELEVATION_DEG = -18.0
+CHASE_ELEVATION_DEG = -15.0
+CHASE_AZIMUTH_OFFSET_DEG = 35.0
 #: Side: distance (m) from the middle of the nail row, elevation (deg), and the look-at point
 #: lifted this far above the deck's surface (m, toward the flight).
 SIDE_DISTANCE_M = 4.0
@@ -91,7 +94,10 @@ def camera_view(
     if name is CameraName.CHASE:
         yaw = math.atan2(pose.R_V2G[1, 0], pose.R_V2G[0, 0])
         return CameraView(
-            mj_from_ned(pose.p_G), CHASE_DISTANCE_M, _heading_deg_W(yaw), CHASE_ELEVATION_DEG
+            mj_from_ned(pose.p_G),
+            CHASE_DISTANCE_M,
+            _heading_deg_W(yaw) + CHASE_AZIMUTH_OFFSET_DEG,
+            CHASE_ELEVATION_DEG,
         )
     # side views look along +y_R: the eave's direction in W
     T = roof.T_R2G()
