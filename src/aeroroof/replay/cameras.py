@@ -10,8 +10,8 @@ and an elevation, in W = North-West-Up) with the model's vertical field of view:
 - ``tool``: a close side view of the tooltip (the slide, the nails going in, the force);
 - ``all``: the three tiled (:mod:`aeroroof.replay.frames`).
 
-:func:`camera_extrinsics` gives a camera's position and axes in W, and :func:`project_points`
-the pinhole projection to pixels, for checks and overlays.
+:func:`camera_extrinsics` gives a camera's position and axes in W (to project points into the
+picture: a pinhole with the model's ``vis.global_.fovy`` and square pixels).
 """
 
 from __future__ import annotations
@@ -30,7 +30,6 @@ __all__ = [
     "CameraView",
     "camera_extrinsics",
     "camera_view",
-    "project_points",
 ]
 
 
@@ -128,18 +127,3 @@ def camera_extrinsics(view: CameraView) -> tuple[np.ndarray, np.ndarray]:
     right = np.cross(fwd, up)
     pos = np.asarray(view.lookat_W, float) - view.distance_m * fwd
     return pos, np.column_stack([right, up, -fwd])
-
-
-def project_points(
-    view: CameraView, fovy_deg: float, width: int, height: int, p_W: np.ndarray
-) -> np.ndarray:
-    """Pinhole projection of points in W to pixel coordinates (u right, v down), shape (N, 2).
-
-    ``fovy_deg`` is the vertical field of view; pixels are square (MuJoCo's free camera).
-    """
-    pos, R = camera_extrinsics(view)
-    p_C = (np.atleast_2d(p_W) - pos) @ R  # camera coordinates: x right, y up, z backward
-    f = (height / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
-    u = width / 2.0 + f * p_C[:, 0] / -p_C[:, 2]
-    v = height / 2.0 - f * p_C[:, 1] / -p_C[:, 2]
-    return np.column_stack([u, v])
