@@ -1,10 +1,11 @@
 """Frames of the recorded flight: pose the model, draw one camera or three tiled, add text.
 
 One offscreen OpenGL context (:mod:`aeroroof.replay.gl`) and one MuJoCo render context draw
-every frame. Shadows, reflections and multisampling are off: on Mesa's llvmpipe
-(a CPU renderer) the shadow map alone costs ~10x the rest of the frame, and none of them helps
-to judge a flight (``bench/render_speed.py`` measures each). ``all`` draws the three cameras
-into three viewports of one frame (2 x 2 tiles; the fourth holds the text) and reads it once.
+every frame, with the switches of :class:`~aeroroof.replay.quality.RenderQuality` (shadows,
+reflections and multisampling off by default: on Mesa's llvmpipe, a CPU renderer, they cost
+most of a frame and none helps to judge a flight; ``bench/render_speed.py`` measures each).
+``all`` draws the three cameras into three viewports of one frame (2 x 2 tiles; the fourth
+holds the text) and reads it once.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 from aeroroof.replay.cameras import CameraName, CameraView, camera_view
 from aeroroof.replay.gl import make_context
 from aeroroof.replay.overlay import caption_lines, draw_panel, draw_text_bar
+from aeroroof.replay.quality import RenderQuality
 from aeroroof.replay.scene import ReplayModel, build_replay_model
 from aeroroof.replay.track import ReplayPose, ReplayTrack
 
@@ -22,13 +24,6 @@ __all__ = ["FrameRenderer"]
 
 #: Room in the scene for the model's geoms plus the nails and the force arrow.
 EXTRA_GEOMS = 64
-#: Scene features switched off (module docstring).
-OFF_FLAGS = (
-    mujoco.mjtRndFlag.mjRND_SHADOW,
-    mujoco.mjtRndFlag.mjRND_REFLECTION,
-    mujoco.mjtRndFlag.mjRND_FOG,
-    mujoco.mjtRndFlag.mjRND_HAZE,
-)
 
 
 class FrameRenderer:
@@ -44,14 +39,25 @@ class FrameRenderer:
         Frame size (pixels).
     overlay : bool
         Draw the text (time, state, nail, force).
+    quality : RenderQuality, optional
+        Rendering switches (default: the replay's, :mod:`aeroroof.replay.quality`).
     """
 
     def __init__(
-        self, track: ReplayTrack, camera: CameraName, width: int, height: int, overlay: bool = True
+        self,
+        track: ReplayTrack,
+        camera: CameraName,
+        width: int,
+        height: int,
+        overlay: bool = True,
+        quality: RenderQuality | None = None,
     ) -> None:
         self.track, self.camera = track, CameraName(camera)
         self.width, self.height, self.overlay = int(width), int(height), overlay
-        self.rm: ReplayModel = build_replay_model(track.mission, self.width, self.height)
+        self.quality = quality or RenderQuality()
+        self.rm: ReplayModel = build_replay_model(
+            track.mission, self.width, self.height, self.quality
+        )
         m = self.rm.model
         self.data = mujoco.MjData(m)
         self._gl, self.backend = make_context(self.width, self.height)
@@ -60,7 +66,11 @@ class FrameRenderer:
         self.scene = mujoco.MjvScene(m, maxgeom=m.ngeom + EXTRA_GEOMS)
         self.option = mujoco.MjvOption()
         self.option.sitegroup[:] = 0  # the rotor sites: the props are drawn as geoms
-        for f in OFF_FLAGS:
+        flags = mujoco.mjtRndFlag
+        self.scene.flags[flags.mjRND_SHADOW] = int(self.quality.shadows)
+        self.scene.flags[flags.mjRND_REFLECTION] = int(self.quality.reflections)
+        self.scene.flags[flags.mjRND_SKYBOX] = int(self.quality.skybox)
+        for f in (flags.mjRND_FOG, flags.mjRND_HAZE):
             self.scene.flags[f] = 0
         self._cam = mujoco.MjvCamera()
         self._cam.type = mujoco.mjtCamera.mjCAMERA_FREE

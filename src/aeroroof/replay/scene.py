@@ -22,6 +22,7 @@ import numpy as np
 from aeroroof.config.models import MissionConfig
 from aeroroof.geometry.rotations import quat_from_matrix
 from aeroroof.geometry.tool import tool_axis_in_vehicle, tooltip_in_vehicle
+from aeroroof.replay.quality import SHADOW_MAP_PX, RenderQuality
 from aeroroof.replay.track import ReplayPose, ReplayTrack
 from aeroroof.sim.frames import (
     mj_body_from_frd,
@@ -65,6 +66,8 @@ TAR_LINE_RGBA = (0.02, 0.02, 0.02, 1.0)
 NAIL_RGBA = (0.2, 0.9, 1.0, 1.0)
 FORCE_RGBA = (1.0, 0.9, 0.1, 1.0)
 GROUND_RGBA = (0.42, 0.5, 0.42, 1.0)
+#: Ground reflectance when reflections are on (bench only: RenderQuality.reflections).
+GROUND_REFLECTANCE = 0.3
 #: Sun direction in W (down, from the south-east), sky gradient (RGB) and texture size (px).
 SUN_DIR_W = (-0.3, 0.4, -1.0)
 SKY_TOP_RGB = (0.45, 0.65, 0.9)
@@ -283,14 +286,14 @@ def _dress_roof(spec: mujoco.MjSpec, mission: MissionConfig) -> None:
         )
 
 
-def _light(spec: mujoco.MjSpec) -> None:
+def _light(spec: mujoco.MjSpec, shadows: bool) -> None:
     """Add a sun (directional, no shadow) and a brighter headlight; a sky-blue gradient skybox."""
     sun = spec.worldbody.add_light(name="sun")
     sun.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
     sun.dir = list(SUN_DIR_W)
     sun.diffuse = [0.6, 0.6, 0.6]
     sun.ambient = [0.15, 0.15, 0.15]
-    sun.castshadow = False
+    sun.castshadow = shadows
     spec.visual.headlight.ambient = [0.3, 0.3, 0.3]
     spec.visual.headlight.diffuse = [0.4, 0.4, 0.4]
     sky = spec.add_texture(name="sky")
@@ -300,7 +303,9 @@ def _light(spec: mujoco.MjSpec) -> None:
     sky.width = sky.height = SKY_TEXTURE_PX
 
 
-def build_replay_model(mission: MissionConfig, width: int, height: int) -> ReplayModel:
+def build_replay_model(
+    mission: MissionConfig, width: int, height: int, quality: RenderQuality | None = None
+) -> ReplayModel:
     """Compile the replay model of ``mission`` with an offscreen buffer of ``width x height``.
 
     Parameters
@@ -309,6 +314,8 @@ def build_replay_model(mission: MissionConfig, width: int, height: int) -> Repla
         The scene (roof, shingle, vehicle and tool).
     width, height : int
         Largest image the renderer will draw (pixels).
+    quality : RenderQuality, optional
+        Shadows, reflections, multisampling, buffer size (default: the replay's).
 
     Returns
     -------
@@ -318,11 +325,18 @@ def build_replay_model(mission: MissionConfig, width: int, height: int) -> Repla
     spec = model_spec(mission)
     _dress_vehicle(spec, mission)
     _dress_roof(spec, mission)
-    spec.visual.global_.offwidth = int(width)
-    spec.visual.global_.offheight = int(height)
-    spec.visual.quality.shadowsize = 0
-    spec.visual.quality.offsamples = 0
-    _light(spec)
+    q = quality or RenderQuality()
+    bw, bh = q.buffer_px or (width, height)
+    spec.visual.global_.offwidth = max(int(width), int(bw))
+    spec.visual.global_.offheight = max(int(height), int(bh))
+    spec.visual.quality.shadowsize = SHADOW_MAP_PX if q.shadows else 0
+    spec.visual.quality.offsamples = int(q.multisamples)
+    _light(spec, q.shadows)
+    if q.reflections:
+        mat = spec.add_material(name="ground_mirror")
+        mat.reflectance = GROUND_REFLECTANCE
+        mat.rgba = list(GROUND_RGBA)
+        spec.geom("ground").material = "ground_mirror"
     m = spec.compile()
 
     def oid(kind: mujoco.mjtObj, name: str) -> int:
@@ -332,8 +346,10 @@ def build_replay_model(mission: MissionConfig, width: int, height: int) -> Repla
     if env >= 0:
         m.geom_rgba[env, 3] = 0.0
     m.geom_rgba[oid(mujoco.mjtObj.mjOBJ_GEOM, "deck")] = DECK_RGBA
-    m.geom_rgba[oid(mujoco.mjtObj.mjOBJ_GEOM, "ground")] = GROUND_RGBA
-    m.light_castshadow[:] = 0
+    if not q.reflections:
+        m.geom_rgba[oid(mujoco.mjtObj.mjOBJ_GEOM, "ground")] = GROUND_RGBA
+    if not q.shadows:
+        m.light_castshadow[:] = 0
     vehicle = oid(mujoco.mjtObj.mjOBJ_BODY, "vehicle")
     jid = oid(mujoco.mjtObj.mjOBJ_JOINT, "tool")
     T = mission.roof.T_R2G()

@@ -18,6 +18,7 @@ import numpy as np
 from aeroroof.replay.cameras import CameraName
 from aeroroof.replay.deps import require
 from aeroroof.replay.frames import FrameRenderer
+from aeroroof.replay.quality import RenderQuality
 from aeroroof.replay.track import ReplayTrack
 
 __all__ = ["VideoOptions", "frame_times", "write_video"]
@@ -64,6 +65,8 @@ def write_video(
     opts: VideoOptions,
     progress: Callable[[int, int], None] | None = None,
     times: np.ndarray | None = None,
+    quality: RenderQuality | None = None,
+    preset: str = X264_PRESET,
 ) -> int:
     """Render ``track`` and write it as an H.264 MP4 to ``out``.
 
@@ -79,6 +82,10 @@ def write_video(
         Called with (frames done, frames total) after each frame.
     times : ndarray, optional
         Flight times of the frames (s); default :func:`frame_times` of the whole flight.
+    quality : RenderQuality, optional
+        Rendering switches (default: the replay's).
+    preset : str
+        x264 preset (default :data:`X264_PRESET`).
 
     Returns
     -------
@@ -90,13 +97,13 @@ def write_video(
     out = Path(out)
     tmp = out.with_name(f".{out.name}.partial")
     rate = Fraction(opts.fps).limit_denominator(1001)
-    with FrameRenderer(track, opts.camera, opts.width, opts.height) as fr:
+    with FrameRenderer(track, opts.camera, opts.width, opts.height, quality=quality) as fr:
         container = av.open(str(tmp), mode="w", format="mp4")
         try:
             stream = container.add_stream("libx264", rate=rate)
             stream.width, stream.height = opts.width, opts.height
             stream.pix_fmt = "yuv420p"
-            stream.options = {"preset": X264_PRESET, "crf": str(X264_CRF)}
+            stream.options = {"preset": preset, "crf": str(X264_CRF)}
             for k, t in enumerate(ts):
                 frame = av.VideoFrame.from_ndarray(fr.frame(float(t)), format="rgb24")
                 for packet in stream.encode(frame):
