@@ -136,3 +136,14 @@ def test_simulate_video_writes_the_replay_into_the_run_directory(tmp_path: Path)
         n = sum(1 for _ in c.decode(video=0))
     assert abs(n - tr.duration * 30) <= 1
     assert (out / POSTER_FILE).stat().st_size < MAX_POSTER_BYTES
+
+
+def test_lean_core_writes_the_mcap_and_explains_the_video(run_dir: Path, tmp_path: Path) -> None:
+    """Without the simulator (MuJoCo, numba): --mcap works, --video says what to install."""
+    from test_lean_core import core_cli  # the lean-core test's runner: simulator unimportable
+
+    r = core_cli("replay", str(run_dir), "--mcap", str(tmp_path / "x.mcap"), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "x.mcap").stat().st_size > 1000
+    r = core_cli("replay", str(run_dir), "--video", str(tmp_path / "x.mp4"), cwd=tmp_path)
+    assert r.returncode == 2 and "aeroroof[sim]" in r.stderr and "Traceback" not in r.stderr

@@ -18,10 +18,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import StrEnum
 
 import numpy as np
 
+from aeroroof.replay.options import CameraName
 from aeroroof.replay.track import ReplayPose, ReplayTrack
 from aeroroof.sim.frames import mj_from_ned
 
@@ -31,15 +31,6 @@ __all__ = [
     "camera_extrinsics",
     "camera_view",
 ]
-
-
-class CameraName(StrEnum):
-    """``--camera`` choices."""
-
-    CHASE = "chase"
-    SIDE = "side"
-    TOOL = "tool"
-    ALL = "all"
 
 
 SINGLE_CAMERAS = (CameraName.CHASE, CameraName.SIDE, CameraName.TOOL)

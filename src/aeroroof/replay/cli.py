@@ -18,8 +18,8 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from aeroroof.cliargs import positive_float
 from aeroroof.config.errors import ConfigError
 from aeroroof.outdir import check_output_file
-from aeroroof.replay.cameras import CameraName
 from aeroroof.replay.files import POSTER_FILE, VIDEO_FILE
+from aeroroof.replay.options import CameraName
 
 __all__ = ["add_replay_parser", "render_run_media", "video_size"]
 

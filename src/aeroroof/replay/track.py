@@ -3,7 +3,9 @@
 Any run directory replays: ``simulate`` (the vehicle from the simulator's truth, the true scene
 the world drew: :func:`aeroroof.sim.truth.true_mission`), ``fly`` and ``analyze`` (motion
 capture when the directory has it, the columns ``x, y, z, roll, pitch, yaw``, else the
-autopilot's estimate ``est_*``; the roof and shingle from the mission file). Rows whose pose is
+autopilot's estimate ``est_*``; the roof and shingle from the mission file). Without the
+simulator installed (the lean core, which can still write the MCAP) a simulated run's scene is
+its mission file's: the world's drawn truth needs :mod:`aeroroof.sim` to rebuild. Rows whose pose is
 not finite (a log's gaps) are dropped; between rows the pose is interpolated linearly (yaw
 unwrapped), the state and the force are held from the last row.
 """
@@ -18,6 +20,7 @@ import numpy as np
 
 from aeroroof.analysis.rundir import RunData, RunDirError, read_run_dir
 from aeroroof.config.models import MissionConfig
+from aeroroof.extras import SIM_MODULES
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 
 __all__ = ["PoseSource", "ReplayEvent", "ReplayNail", "ReplayPose", "ReplayTrack", "read_track"]
@@ -210,7 +213,12 @@ def _scene_mission(run: RunData) -> tuple[MissionConfig, Any]:
     truth = run.summary.get("truth")
     if run.summary.get("backend") != "sim" or not isinstance(truth, dict):
         return run.mission, None
-    from aeroroof.sim.truth import Truth, true_mission
+    try:
+        from aeroroof.sim.truth import Truth, true_mission
+    except ModuleNotFoundError as err:  # the lean core (no simulator): the mission's scene
+        if err.name is None or err.name.partition(".")[0] not in SIM_MODULES:
+            raise
+        return run.mission, None
 
     try:
         fields: dict[str, Any] = {
