@@ -114,3 +114,33 @@ def test_frame_times_cover_the_flight_at_speed_over_fps() -> None:
     ts = frame_times(10.0, 3.0, 30.0, 1.5)
     assert ts.size == 61 and ts[0] == 10.0 and ts[-1] == pytest.approx(13.0)
     assert np.allclose(np.diff(ts), 1.5 / 30.0)
+
+
+OSMESA = any(Path(d, "libOSMesa.so.8").exists() or Path(d, "libOSMesa.so.6").exists()
+             for d in ("/usr/lib/x86_64-linux-gnu", "/usr/lib64", "/usr/lib"))  # fmt: skip
+
+
+@pytest.mark.skipif(not OSMESA, reason="libosmesa6 not installed")
+def test_osmesa_draws_the_same_picture_as_egl(track: ReplayTrack, tmp_path: Path) -> None:
+    """MUJOCO_GL chooses the context (checked at import, so in a fresh process)."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, numpy as np\n"
+        "from aeroroof.replay.frames import FrameRenderer\n"
+        "from aeroroof.replay.track import read_track\n"
+        f"fr = FrameRenderer(read_track({str(track.path)!r}), 'side', {W}, {H}, overlay=False)\n"
+        f"np.save({str(tmp_path / 'f.npy')!r}, fr.frame(3.0)); print(fr.backend)\n"
+    )
+    env = dict(os.environ, MUJOCO_GL="osmesa")
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                       timeout=120)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "osmesa"
+    other = np.load(tmp_path / "f.npy").astype(int)
+    with FrameRenderer(track, CameraName.SIDE, W, H, overlay=False) as fr:
+        here = fr.frame(3.0).astype(int)
+    # both rasterise on the CPU with Mesa: the same picture up to rounding at a few edges
+    assert np.mean(np.abs(other - here).sum(axis=-1) > 30) < 0.01
