@@ -10,8 +10,11 @@ The first configuration is the replay's default (the one the target is for); the
 change one thing: shadows, reflections, no skybox, 4x multisampling, a 1920x1080 offscreen
 buffer, llvmpipe threads 1 / 2, x264 presets ultrafast / medium, the ``all`` camera.
 
-Target on the 2-core machine: >= 20 fps. Last line: ``fps=<default configuration>``.
-Run: ``python bench/render_speed.py [--frames N] [--only NAME]``.
+``render_only`` times the frames without the encoder. Each configuration runs ``--repeat``
+times, interleaved, and reports its median (the machine is shared).
+
+Target on the 2-core machine: >= 20 fps. Last line: ``fps=<default configuration, median>``.
+Run: ``python bench/render_speed.py [--frames N] [--repeat N] [--only NAME]``.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import argparse
 import json
 import os
 import platform
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -39,6 +43,7 @@ CONFIGS: dict[str, tuple[dict[str, object], dict[str, str]]] = {
     "x264_ultrafast": ({"preset": "ultrafast"}, {}),
     "x264_medium": ({"preset": "medium"}, {}),
     "camera_all": ({"camera": "all"}, {}),
+    "render_only": ({"encode": False}, {}),
 }
 
 
@@ -69,6 +74,7 @@ def _child(name: str, frames: int, warmup: int) -> None:
     from aeroroof.replay.video import X264_PRESET, VideoOptions, write_video
 
     over = dict(CONFIGS[name][0])
+    encode = bool(over.pop("encode", True))
     camera = CameraName(str(over.pop("camera", "chase")))
     preset = str(over.pop("preset", X264_PRESET))
     if "buffer_px" in over:
@@ -81,6 +87,15 @@ def _child(name: str, frames: int, warmup: int) -> None:
 
     times = np.linspace(t0, t0 + track.duration, warmup + frames)  # type: ignore[attr-defined]
     stamps: list[float] = []
+    if not encode:  # the frames alone: pose, draw, read back, overlay
+        from aeroroof.replay.frames import FrameRenderer
+
+        with FrameRenderer(track, camera, 640, 480, quality=quality) as fr:  # type: ignore[arg-type]
+            for t in times:
+                fr.frame(float(t))
+                stamps.append(time.perf_counter())
+        print(json.dumps({"name": name, "fps": frames / (stamps[-1] - stamps[warmup - 1])}))
+        return
     with tempfile.TemporaryDirectory() as d:
         write_video(track, Path(d) / "b.mp4", VideoOptions(camera=camera), times=times,  # type: ignore[arg-type]
                     progress=lambda k, n: stamps.append(time.perf_counter()),
@@ -94,6 +109,8 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=150, help="frames timed per configuration")
     ap.add_argument("--warmup", type=int, default=10, help="frames before the timing starts")
     ap.add_argument("--only", choices=sorted(CONFIGS), help="run one configuration")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="runs per configuration, interleaved; the median is reported")  # fmt: skip
     ap.add_argument("--child", choices=sorted(CONFIGS), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
@@ -104,15 +121,21 @@ def main() -> None:
     print(f"machine: {platform.machine()}, {os.cpu_count()} cpus, python "
           f"{platform.python_version()}, MUJOCO_GL={gl}")  # fmt: skip
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    results = {}
+    runs: dict[str, list[float]] = {n: [] for n in names}
+    for _ in range(args.repeat):  # interleaved, so a busy spell on the machine hits all alike
+        for name in names:
+            env = dict(os.environ, **CONFIGS[name][1])
+            cmd = [sys.executable, __file__, "--child", name, "--frames", str(args.frames),
+                   "--warmup", str(args.warmup)]  # fmt: skip
+            out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
+            runs[name].append(json.loads(out.strip().splitlines()[-1])["fps"])
+    results = {n: statistics.median(v) for n, v in runs.items()}
     for name in names:
-        env = dict(os.environ, **CONFIGS[name][1])
-        cmd = [sys.executable, __file__, "--child", name, "--frames", str(args.frames),
-               "--warmup", str(args.warmup)]  # fmt: skip
-        out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
-        fps = json.loads(out.strip().splitlines()[-1])["fps"]
-        results[name] = fps
-        print(f"{name:16s} {fps:7.1f} fps  ({fps / results[names[0]]:.2f}x {names[0]})")
+        fps = results[name]
+        spread = " ".join(f"{x:.1f}" for x in runs[name])
+        print(
+            f"{name:16s} {fps:7.1f} fps  ({fps / results[names[0]]:.2f}x {names[0]}; runs {spread})"
+        )
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print(f"fps={results[names[0]]:.1f}")
 
