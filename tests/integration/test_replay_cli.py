@@ -35,7 +35,8 @@ def test_video_mcap_and_rrd_in_one_call(run_dir: Path, tmp_path: Path) -> None:
         n = sum(1 for _ in c.decode(s))
         assert (s.width, s.height) == (128, 96)
     assert n == 5  # 4 s * 4 fps / 4x, plus the first frame
-    assert mcap.stat().st_size > 1000 and rrd.stat().st_size > 1000
+    assert mcap.read_bytes()[:8] == b"\x89MCAP0\r\n"  # the MCAP magic
+    assert rrd.read_bytes()[:4] == b"RRF2" and rrd.stat().st_size > 1000  # rerun's file magic
     assert not list(tmp_path.glob(".*.partial"))
 
 

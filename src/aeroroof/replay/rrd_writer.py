@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aeroroof.geometry.rotations import quat_from_matrix
+from aeroroof.geometry.rotations import matrix_from_euler_zyx, quat_from_matrix
 from aeroroof.geometry.tool import tool_axis_in_vehicle, tooltip_in_vehicle
 from aeroroof.replay.deps import require
 from aeroroof.replay.track import ReplayTrack
@@ -87,34 +87,37 @@ def write_rrd(track: ReplayTrack, out: Path) -> None:
     tip_V = tooltip_in_vehicle(mission.tool.w_m, mission.tool.l_m, mission.tool.h_m, mission.delta)
     axis_V = tool_axis_in_vehicle(mission.delta)
     fires = sorted((n.t_fire, n) for n in track.nails if np.isfinite(n.t_fire))
-    events = sorted(track.events, key=lambda e: e.t)
-    k_fire = k_ev = 0
-    for i, t in enumerate(track.t):
-        t = float(t)
-        rec.set_time(TIMELINE, duration=t)
-        while k_fire < len(fires) and fires[k_fire][0] <= t:
-            k_fire += 1
-            pts = [list(n.p_R) for _, n in fires[:k_fire]]
-            rec.log("world/roof/nails", rr.Points3D(pts, radii=0.006, colors=[[50, 230, 255]]))
-        while k_ev < len(events) and events[k_ev].t <= t:
-            rec.log("log", rr.TextLog(events[k_ev].text, level="INFO"))
-            k_ev += 1
-        p = track.at(t)
-        rec.log("world/vehicle", rr.Transform3D(translation=p.p_G, quaternion=_xyzw(p.R_V2G)))
-        rec.log(
-            "world/vehicle/tip",
-            rr.Points3D([tip_V - p.tip_compression * axis_V], radii=0.01, colors=[[255, 120, 10]]),
-        )
-        for name, arr in (
-            ("setpoint", track.setpoint_G),
-            ("estimate", track.estimate_G),
-            ("truth", track.truth_G),
-        ):
-            if np.isfinite(arr[i]).all():
-                for k, ax in enumerate("xyz"):
-                    rec.log(f"plots/{name}/{ax}", rr.Scalars(float(arr[i, k])))
+    for k, (tf, _) in enumerate(fires):  # the nails driven so far, from each fire on
+        rec.set_time(TIMELINE, duration=max(tf, track.t0))
+        pts = [list(n.p_R) for _, n in fires[: k + 1]]
+        rec.log("world/roof/nails", rr.Points3D(pts, radii=0.006, colors=[[50, 230, 255]]))
+    for e in sorted(track.events, key=lambda e: e.t):
+        rec.set_time(TIMELINE, duration=max(e.t, track.t0))
+        rec.log("log", rr.TextLog(e.text, level="INFO"))
+    # the per-sample streams as columns (one call each, not one per row)
+    t = track.t
+    times = [rr.TimeColumn(TIMELINE, duration=t)]
+    R = matrix_from_euler_zyx(track.ypr[:, 0], track.ypr[:, 1], track.ypr[:, 2])
+    q = quat_from_matrix(R)[:, [1, 2, 3, 0]]  # (w, x, y, z) -> rerun's (x, y, z, w)
+    rec.send_columns(
+        "world/vehicle", times, rr.Transform3D.columns(translation=track.p_G, quaternion=q)
+    )
+    tips = tip_V[None, :] - track.tip_compression[:, None] * axis_V[None, :]
+    rec.send_columns("world/vehicle/tip", times, rr.Points3D.columns(positions=tips))
+    rec.log("world/vehicle/tip", rr.Points3D.from_fields(radii=0.01, colors=[[255, 120, 10]]),
+            static=True)  # fmt: skip
+    series = {"setpoint": track.setpoint_G, "estimate": track.estimate_G, "truth": track.truth_G}
+    series["force_R"] = track.f_tip_R
+    for name, arr in series.items():
+        ok = np.isfinite(arr).all(axis=1)
+        if not ok.any():
+            continue
         for k, ax in enumerate("xyz"):
-            rec.log(f"plots/force_R/{ax}", rr.Scalars(float(track.f_tip_R[i, k])))
+            rec.send_columns(
+                f"plots/{name}/{ax}",
+                [rr.TimeColumn(TIMELINE, duration=t[ok])],
+                rr.Scalars.columns(scalars=arr[ok, k]),
+            )
     rec.flush()
     rec.disconnect()
     tmp.replace(out)
