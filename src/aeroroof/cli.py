@@ -134,10 +134,12 @@ def _simulate_and_write(
     from aeroroof.flight.summary_table import print_run_summary
     from aeroroof.guidance.plan import plan_mission
 
-    if video:  # before flying: a missing video encoder fails now
+    if video:  # before flying: a missing encoder or OpenGL fails now, not after the flight
         from aeroroof.replay.deps import require
+        from aeroroof.replay.gl import probe
 
         require("av", "replay", "--video")
+        probe()
     mission = load_mission(mission_path, slope, world)
     wind = resolve_wind(wind_spec, mission.sim.wind)
     what = (

@@ -98,3 +98,25 @@ def test_fly_directory_is_posed_from_the_estimate(tmp_path: Path) -> None:
     assert not np.isfinite(tr.truth_G).any()
     counts = write_mcap(tr, tmp_path / "f.mcap")
     assert "/truth" not in counts and counts["/estimate"] == len(tr.t)
+
+
+def test_repeated_time_stamps_keep_the_first_row_and_backwards_is_refused(tmp_path: Path) -> None:
+    from aeroroof.analysis.rundir import (
+        RunDirError,
+        read_telemetry_parquet,
+        write_telemetry_parquet,
+    )
+
+    d = write_hover_run(tmp_path / "fly", backend="mavlink")
+    tel = read_telemetry_parquet(d / "telemetry.parquet")
+    n0 = len(tel["t"])
+    dup = {k: np.insert(v, 10, v[10]) for k, v in tel.items()}  # row 10 twice
+    dup["est_x"][11] += 5.0  # the repeat says something else: it is not drawn
+    write_telemetry_parquet(dup, d / "telemetry.parquet")
+    tr = read_track(d)
+    assert len(tr.t) == n0 and np.array_equal(tr.p_G[:, 0], tel["est_x"])
+    back = {k: v.copy() for k, v in tel.items()}
+    back["t"][20] = back["t"][18]
+    write_telemetry_parquet(back, d / "telemetry.parquet")
+    with pytest.raises(RunDirError, match="goes back in time at row 20"):
+        read_track(d)

@@ -15,8 +15,10 @@ from typing import Any
 
 from aeroroof.config.errors import ConfigError
 
-__all__ = ["GLUnavailableError", "make_context"]
+__all__ = ["GLUnavailableError", "make_context", "probe"]
 
+#: Side of the context :func:`probe` makes (pixels).
+PROBE_PX = 16
 #: Backends tried in order when MUJOCO_GL is not set.
 FALLBACK_ORDER = ("egl", "osmesa")
 
@@ -66,3 +68,16 @@ def make_context(width: int, height: int) -> tuple[Any, str]:
         + "; ".join(tried)
         + ". Install Mesa's EGL (libegl1 + libgl1-mesa-dri) or libosmesa6, or set MUJOCO_GL"
     )
+
+
+def probe() -> str:
+    """Make and free a small context: fail now (before a long flight) rather than after.
+
+    Returns
+    -------
+    str
+        The backend that works.
+    """
+    ctx, name = make_context(PROBE_PX, PROBE_PX)
+    ctx.free()
+    return name

@@ -5,9 +5,10 @@ the world drew: :func:`aeroroof.sim.truth.true_mission`), ``fly`` and ``analyze`
 capture when the directory has it, the columns ``x, y, z, roll, pitch, yaw``, else the
 autopilot's estimate ``est_*``; the roof and shingle from the mission file). Without the
 simulator installed (the lean core, which can still write the MCAP) a simulated run's scene is
-its mission file's: the world's drawn truth needs :mod:`aeroroof.sim` to rebuild. Rows whose pose is
-not finite (a log's gaps) are dropped; between rows the pose is interpolated linearly (yaw
-unwrapped), the state and the force are held from the last row.
+its mission file's: the world's drawn truth needs :mod:`aeroroof.sim` to rebuild. Rows whose
+pose is not finite (a log's gaps) are dropped, and of rows with the same time the first is
+kept; between rows the pose is interpolated linearly (yaw unwrapped), the state and the force
+are held from the last row.
 """
 
 from __future__ import annotations
@@ -272,8 +273,16 @@ def track_from_run(run: RunData) -> ReplayTrack:
             f"{run.path / 'telemetry.parquet'}: no flight to replay: needs at least 2 rows with "
             f"finite x, y, z, roll, pitch, yaw (or est_x ... est_yaw), got {int(ok.sum())}"
         )
-    if np.any(np.diff(t[ok]) <= 0.0):
-        raise RunDirError(f"{run.path / 'telemetry.parquet'}: column 't' is not increasing")
+    dt = np.diff(t[ok])
+    if np.any(dt < 0.0):
+        i = int(np.flatnonzero(dt < 0.0)[0])
+        raise RunDirError(
+            f"{run.path / 'telemetry.parquet'}: column 't' goes back in time at row {i + 1} "
+            f"({t[ok][i]!r} -> {t[ok][i + 1]!r} s); a replay needs increasing times"
+        )
+    # a log may repeat a time stamp (two messages in one tick): the first row of each is drawn
+    rows = np.flatnonzero(ok)
+    ok[rows[1:][dt == 0.0]] = False
     mission, truth = _scene_mission(run)
     t_end = float(t[ok][-1])
     nails = tuple(
