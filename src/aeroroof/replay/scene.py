@@ -2,9 +2,10 @@
 
 :func:`build_replay_model` compiles :func:`aeroroof.sim.model.model_spec` of the track's
 mission (the vehicle with its tool slide, the deck, hinge, sawhorses, take-off pad) with
-visual-only geoms added (no collision bits, no mass): the S1000's hub, arms and propeller
-discs, the tool's mount and barrel, the nose piece on the slide, the shingle on the deck with
-its shingle line (red) and tar line (black). The rotor envelope, a collision proxy, is hidden.
+visual-only geoms added (no collision bits, no mass): the S1000's hub, arms, propeller
+discs and landing-gear legs, the tool's mount and barrel, the nose piece on the slide, the
+shingle on the deck with its shingle line (red) and tar line (black). The rotor envelope, a
+collision proxy, is hidden.
 Nothing is simulated: :meth:`ReplayModel.pose` writes a recorded pose into ``qpos`` (the free
 joint from G/V through :mod:`aeroroof.sim.frames`, the slide from the recorded compression)
 and runs the kinematics only. :meth:`ReplayModel.add_markers` adds what changes over the
@@ -32,6 +33,7 @@ from aeroroof.sim.frames import (
 )
 from aeroroof.sim.mixer import octo_x_mixer
 from aeroroof.sim.model import model_spec
+from aeroroof.sim.model_tool import foot_points_V
 
 __all__ = ["ReplayModel", "build_replay_model"]
 
@@ -40,6 +42,7 @@ G = mujoco.mjtGeom
 #: and nose radii, shingle thickness (an asphalt strip shingle is ~3 mm), line half width.
 HUB_HALF_M = (0.09, 0.09, 0.03)
 ARM_RADIUS_M = 0.012
+LEG_RADIUS_M = 0.008
 PROP_HALF_THICKNESS_M = 0.002
 BARREL_RADIUS_M = 0.025
 NOSE_RADIUS_M = 0.008
@@ -191,6 +194,10 @@ def _dress_vehicle(spec: mujoco.MjSpec, mission: MissionConfig) -> None:
             size=[veh.prop_radius_m, PROP_HALF_THICKNESS_M, 0],
             pos=list(p_B),
         )
+    for i, p_V in enumerate(foot_points_V(mission)):  # the landing-gear legs to the feet
+        top = np.array([0.0, np.sign(p_V[1]) * HUB_HALF_M[1], 0.0])
+        _vis(body, f"vis_leg{i}", G.mjGEOM_CAPSULE, FRAME_RGBA, size=[LEG_RADIUS_M, 0, 0],
+             fromto=[*mj_body_from_frd(top), *mj_body_from_frd(p_V)])  # fmt: skip
     d = mission.delta
     axis = tool_axis_in_vehicle(d)
     across = np.array([np.cos(d), 0.0, -np.sin(d)])
