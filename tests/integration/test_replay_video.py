@@ -135,6 +135,7 @@ def test_osmesa_draws_the_same_picture_as_egl(track: ReplayTrack, tmp_path: Path
         f"np.save({str(tmp_path / 'f.npy')!r}, fr.frame(3.0)); print(fr.backend)\n"
     )
     env = dict(os.environ, MUJOCO_GL="osmesa")
+    env.pop("PYOPENGL_PLATFORM", None)  # set to 'egl' in this process by mujoco.egl
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                        timeout=120)  # fmt: skip
     assert r.returncode == 0, r.stderr
