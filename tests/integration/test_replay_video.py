@@ -145,3 +145,13 @@ def test_osmesa_draws_the_same_picture_as_egl(track: ReplayTrack, tmp_path: Path
         here = fr.frame(3.0).astype(int)
     # both rasterise on the CPU with Mesa: the same picture up to rounding at a few edges
     assert np.mean(np.abs(other - here).sum(axis=-1) > 30) < 0.01
+
+
+def test_caption_states_time_state_nail_and_force(track: ReplayTrack) -> None:
+    from aeroroof.replay.overlay import caption_lines
+
+    before = caption_lines(track, track.at(FIRE_T - 0.5))
+    press = caption_lines(track, track.at(FIRE_T + 0.1))
+    assert before[0].split() == ["t", "0.50", "s", "CONTACT", "nail", "0/4"]
+    assert press[0].split() == ["t", "1.10", "s", "FIRED", "nail", "1/4"]
+    assert press[1].startswith("|F|  30.0 N") and "pose: truth" in press[1]
