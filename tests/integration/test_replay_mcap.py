@@ -101,6 +101,12 @@ def test_log_times_are_the_recorded_times(written: tuple[Path, dict[str, list]])
     for topic, rows in msgs.items():
         lts = [lt for lt, _, _ in rows]
         assert lts == sorted(lts), f"{topic}: log times not monotonic"
+    first = msgs["/scene"][0][1]
+    assert {e.id: e.frame_id for e in first.entities} == {
+        "deck": "roof", "shingle": "roof", "vehicle": "vehicle",
+    }  # fmt: skip
+    (veh,) = [e for e in first.entities if e.id == "vehicle"]
+    assert veh.frame_locked and len(veh.cylinders) == 8  # the eight propeller discs
     nail = [(lt, m) for lt, m, _ in msgs["/scene"] if m.entities[0].id == "nail1"]
     assert len(nail) == 1 and nail[0][0] == round(FIRE_T * NS)
     logs = [(lt, m.message) for lt, m, _ in msgs["/log"]]

@@ -9,7 +9,8 @@ own clock: simulation time, or the autopilot's clock of a real flight). Topics:
   ``vehicle`` -> ``tool_tip`` (the tip contact point, moved by the slide's compression along
   the tool axis) at every sample;
 - ``/scene`` (``foxglove.SceneUpdate``): the deck, the shingle with its shingle line (red) and
-  tar line (black) in ``roof`` at the start, and one entity per nail at its fire time;
+  tar line (black) in ``roof`` and the vehicle (propeller discs, arms, tool; locked to
+  ``vehicle``) at the start, and one entity per nail at its fire time;
 - ``/setpoint``, ``/estimate``, ``/truth`` (``foxglove.PoseInFrame`` in ``ground_ned``,
   plottable as ``.pose.position.x`` ...): the position setpoint, the autopilot's estimate and
   the truth (simulation) or motion capture, each only where the run recorded it;
@@ -41,6 +42,11 @@ WORLD, GROUND, ROOF, VEHICLE, TIP = "world", "ground_ned", "roof", "vehicle", "t
 SHINGLE_THICKNESS_M = 0.003
 LINE_WIDTH_M = 0.006
 NAIL_HEAD_M = (0.0095, 0.0095, 0.002)
+#: The vehicle drawn: rotors, disc thickness, arm and tool line widths (m).
+ROTORS = 8
+PROP_DISC_M = 0.004
+ARM_WIDTH_M = 0.02
+TOOL_WIDTH_M = 0.04
 TOOL_SCHEMA_NAME = "aeroroof.Tool"
 TOOL_SCHEMA = {
     "type": "object",
@@ -77,6 +83,40 @@ def _pose(m: Any, p: np.ndarray, R: np.ndarray | None = None) -> Any:
 
 def _colour(m: Any, rgba: tuple[float, float, float, float]) -> Any:
     return m.Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3])
+
+
+def _vehicle_entity(m: Any, track: ReplayTrack) -> Any:
+    """Draw the vehicle in V, frame-locked: propeller discs, arms and the tool (pivot to tip)."""
+    mission = track.mission
+    veh, tool = mission.vehicle, mission.tool
+    mixer_p = _rotor_points_V(veh.arm_radius_m)
+    d = veh.prop_radius_m * 2
+    discs = [
+        m.CylinderPrimitive(pose=_pose(m, p), size=m.Vector3(x=d, y=d, z=PROP_DISC_M),
+                            bottom_scale=1.0, top_scale=1.0, color=_colour(m, (0.1, 0.1, 0.1, 0.4)))
+        for p in mixer_p
+    ]  # fmt: skip
+    arms = [m.Point3(x=0.0, y=0.0, z=0.0) for _ in mixer_p]
+    ends = [m.Point3(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in mixer_p]
+    pts = [q for pair in zip(arms, ends, strict=True) for q in pair]
+    pivot = np.array([0.0, 0.0, tool.h_m])
+    tip = tooltip_in_vehicle(tool.w_m, tool.l_m, tool.h_m, mission.delta)
+    tool_pts = [m.Point3(x=float(a[0]), y=float(a[1]), z=float(a[2])) for a in (pivot, tip)]
+    lines = [
+        m.LinePrimitive(type=m.LinePrimitiveLineType.LineList, pose=_pose(m, np.zeros(3)),
+                        thickness=ARM_WIDTH_M, points=pts, color=_colour(m, (0.15, 0.15, 0.18, 1))),
+        m.LinePrimitive(type=m.LinePrimitiveLineType.LineStrip, pose=_pose(m, np.zeros(3)),
+                        thickness=TOOL_WIDTH_M, points=tool_pts,
+                        color=_colour(m, (0.95, 0.45, 0.05, 1.0))),
+    ]  # fmt: skip
+    return m.SceneEntity(timestamp=_stamp(m, track.t0), frame_id=VEHICLE, id="vehicle",
+                         frame_locked=True, cylinders=discs, lines=lines)  # fmt: skip
+
+
+def _rotor_points_V(arm_radius_m: float) -> list[np.ndarray]:
+    """Rotor centres in V (m): eight arms at 22.5 + k 45 deg (the S1000's octo-X)."""
+    angles = np.radians(22.5 + 45.0 * np.arange(ROTORS))
+    return [arm_radius_m * np.array([np.cos(a), np.sin(a), 0.0]) for a in angles]
 
 
 def _roof_entities(m: Any, track: ReplayTrack) -> list[Any]:
@@ -174,7 +214,8 @@ def write_mcap(track: ReplayTrack, out: Path) -> dict[str, int]:
                 ),
                 t0,
             )
-        log(scene, "/scene", m.SceneUpdate(entities=_roof_entities(m, track)), t0)
+        entities = [*_roof_entities(m, track), _vehicle_entity(m, track)]
+        log(scene, "/scene", m.SceneUpdate(entities=entities), t0)
         events = sorted(
             [(e.t, 1, e) for e in track.events]
             + [(n.t_fire, 0, n) for n in track.nails if np.isfinite(n.t_fire)],
