@@ -61,8 +61,9 @@ def _add_video_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--video",
         action="store_true",
-        help="also render the flight: DIR/replay.mp4 (chase camera, 640x480, 30 fps) and "
-        "DIR/replay_poster.gif (the key moments, 320x240); see `aeroroof replay`",
+        help="also replay the flight: DIR/replay.mp4 (chase camera, 640x480, 30 fps), "
+        "DIR/replay_poster.gif (the key moments, 320x240) and DIR/replay.mcap (for Foxglove); "
+        "see `aeroroof replay`",
     )
 
 
@@ -122,8 +123,9 @@ def _simulate_and_write(
 ) -> int:
     """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary.
 
-    With ``video`` the run directory also gets ``replay.mp4`` and ``replay_poster.gif``
-    (:func:`aeroroof.replay.cli.render_run_media`), rendered before it is renamed into place.
+    With ``video`` the run directory also gets ``replay.mp4``, ``replay_poster.gif`` and
+    ``replay.mcap`` (:func:`aeroroof.replay.cli.render_run_media`), written before it is
+    renamed into place.
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 

@@ -120,7 +120,10 @@ def test_run_media_are_written_under_the_contract_names(tmp_path: Path) -> None:
 
     d = write_hover_run(tmp_path / "run")
     paths = render_run_media(d, Console(quiet=True))
-    assert paths == {"video": d / "replay.mp4", "poster": d / "replay_poster.gif"}
+    assert paths == {
+        "video": d / "replay.mp4", "poster": d / "replay_poster.gif", "mcap": d / "replay.mcap",
+    }  # fmt: skip
+    assert paths["mcap"].read_bytes()[:8] == b"\x89MCAP0\r\n"
     with av.open(str(paths["video"])) as c:
         s = c.streams.video[0]
         assert (s.width, s.height, float(s.average_rate)) == (640, 480, 30.0)
@@ -137,6 +140,7 @@ def test_simulate_video_writes_the_replay_into_the_run_directory(tmp_path: Path)
         n = sum(1 for _ in c.decode(video=0))
     assert abs(n - tr.duration * 30) <= 1
     assert (out / POSTER_FILE).stat().st_size < MAX_POSTER_BYTES
+    assert (out / MCAP_FILE).is_file()
 
 
 def test_lean_core_writes_the_mcap_and_explains_the_video(run_dir: Path, tmp_path: Path) -> None:

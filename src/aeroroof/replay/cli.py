@@ -1,7 +1,8 @@
 """``aeroroof replay RUN_DIR --video OUT.mp4 | --mcap OUT.mcap | --rrd OUT.rrd``.
 
 Also :func:`render_run_media`, what ``simulate --video`` calls at the end of a flight: the
-run directory's ``replay.mp4`` and ``replay_poster.gif`` (:mod:`aeroroof.replay.files`).
+run directory's ``replay.mp4``, ``replay_poster.gif`` and ``replay.mcap``
+(:mod:`aeroroof.replay.files`).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from aeroroof.cliargs import positive_float
 from aeroroof.config.errors import ConfigError
 from aeroroof.outdir import check_output_file
-from aeroroof.replay.files import POSTER_FILE, VIDEO_FILE
+from aeroroof.replay.files import MCAP_FILE, POSTER_FILE, VIDEO_FILE
 from aeroroof.replay.options import CameraName
 
 __all__ = ["add_replay_parser", "render_run_media", "video_size"]
@@ -93,16 +94,17 @@ def _check_run_dir(path: Path) -> None:
 
 
 def render_run_media(run_dir: Path, console: Console) -> dict[str, Path]:
-    """Render ``run_dir``'s ``replay.mp4`` (chase, 30 fps, 640x480) and ``replay_poster.gif``.
+    """Write ``run_dir``'s replay files: the video (chase, 30 fps, 640x480), poster and MCAP.
 
     Returns
     -------
     dict of str to Path
-        ``{"video": ..., "poster": ...}``.
+        ``{"video": .../replay.mp4, "poster": .../replay_poster.gif, "mcap": .../replay.mcap}``.
     """
     from aeroroof.extras import require_simulator
 
     require_simulator()
+    from aeroroof.replay.mcap_writer import write_mcap
     from aeroroof.replay.poster import poster_times, write_poster
     from aeroroof.replay.track import read_track
     from aeroroof.replay.video import VideoOptions, frame_times, write_video
@@ -110,11 +112,16 @@ def render_run_media(run_dir: Path, console: Console) -> dict[str, Path]:
     track = read_track(run_dir)
     opts = VideoOptions()
     n = len(frame_times(track.t0, track.duration, opts.fps, opts.speed))
-    with _progress(console, "rendering replay.mp4") as bar:
+    with _progress(console, f"rendering {VIDEO_FILE}") as bar:
         write_video(track, run_dir / VIDEO_FILE, opts, _bar(bar, n))
-    with _progress(console, "rendering replay_poster.gif") as bar:
+    with _progress(console, f"rendering {POSTER_FILE}") as bar:
         write_poster(track, run_dir / POSTER_FILE, _bar(bar, len(poster_times(track))))
-    return {"video": run_dir / VIDEO_FILE, "poster": run_dir / POSTER_FILE}
+    write_mcap(track, run_dir / MCAP_FILE)
+    return {
+        "video": run_dir / VIDEO_FILE,
+        "poster": run_dir / POSTER_FILE,
+        "mcap": run_dir / MCAP_FILE,
+    }
 
 
 def _cmd_replay(args: argparse.Namespace, console: Console) -> int:

@@ -1,8 +1,8 @@
 """File names the replay writes into a run directory (a contract with the run report).
 
-``aeroroof simulate --video`` writes :data:`VIDEO_FILE` and :data:`POSTER_FILE` into the run
-directory; ``aeroroof replay RUN_DIR --mcap`` with no path given for it would use
-:data:`MCAP_FILE`. The run and campaign reports embed and link these files by these names.
+``aeroroof simulate --video`` (and ``demo --video``) writes :data:`VIDEO_FILE`,
+:data:`POSTER_FILE` and :data:`MCAP_FILE` into the run directory; the run and campaign reports
+embed and link these files by these names.
 """
 
 from __future__ import annotations
