@@ -21,6 +21,7 @@ from aeroroof.analysis.html import (
     html_section,
     html_video,
 )
+from aeroroof.replay.files import MCAP_FILE, POSTER_FILE, RRD_FILE, VIDEO_FILE
 
 __all__ = [
     "MCAP_FILE",
@@ -31,15 +32,6 @@ __all__ = [
     "replay_section",
 ]
 
-# TODO(merge): import these from aeroroof.replay.files, which the replay branch adds.
-VIDEO_FILE = "replay.mp4"
-"""The flight video in a run directory (H.264 MP4)."""
-POSTER_FILE = "replay_poster.gif"
-"""Its animated poster (GIF)."""
-MCAP_FILE = "replay.mcap"
-"""The flight for Foxglove (MCAP)."""
-RRD_FILE = "replay.rrd"
-"""The flight for rerun (the ``rrd`` extra)."""
 POSTER_EMBED_MAX_BYTES = 4_000_000
 """Largest poster embedded in the page (bytes); a bigger one is linked instead, so that a
 report stays a few megabytes at most (a poster is meant to be a few hundred kB)."""
