@@ -51,7 +51,6 @@ def main() -> int:
     ap.add_argument("--flights", type=int, default=1000)
     ap.add_argument("-v", action="store_true")
     a = ap.parse_args()
-    from aeroroof.flight.invariants_sim import flight_invariants  # noqa: F401
     from aeroroof.flight.record import summary_of
 
     for task in tasks_for(a.seeds, a.flights):

@@ -101,7 +101,7 @@ def test_killed_ground_gcs_failsafe_lands() -> None:
 
 
 RELIABILITY_MISSION = Path(aeroroof.campaign.__file__).parent / "data" / "reliability-mission.yaml"
-PRESS_MAX_S = 1.5
+PRESS_TMO_S = 1.0
 
 
 @pytest.mark.slow  # the vehicle flies home on its own after the kill (about 25 s of wall time)
@@ -110,7 +110,8 @@ def test_ground_killed_in_the_press_lands_on_the_ground_not_on_the_roof(slope: f
     """The ground dies the moment the tip touches the deck: its last target lies in the deck.
     Whatever the script and the GCS failsafe do, the vehicle must end landed and disarmed on
     the ground (not on the roof, not fallen), with no strike and no crash; the press watchdog
-    (NAIL_PRESS_MAX) takes it out of GUIDED before the GCS failsafe would."""
+    (NAIL_PRESS_TMO without a ground message) takes it out of GUIDED before the GCS failsafe
+    would."""
     mission = _with_script(load_mission(RELIABILITY_MISSION, slope, "lab"))
     plan = plan_mission(mission)
     world = SimWorld(mission, seed=SEED, gains="set2")
@@ -134,7 +135,7 @@ def test_ground_killed_in_the_press_lands_on_the_ground_not_on_the_roof(slope: f
     left_guided = next(t for t, m in modes if t > t_kill and m is not FlightMode.GUIDED)
     # the press watchdog, not the GCS failsafe (FS_GCS_TIMEOUT 5 s after the last beat), took
     # the vehicle out of GUIDED
-    assert t_kill + PRESS_MAX_S <= left_guided < t_kill + 5.0
+    assert t_kill + PRESS_TMO_S <= left_guided < t_kill + 5.0
     assert link.failsafe_t is None or link.failsafe_t > left_guided
     assert world.crash is None
     assert not world.readout.prop_strike

@@ -64,6 +64,8 @@ def test_matches_brute_force_over_random_poses() -> None:
         ref = brute(c, n, R)
         if ref >= 0.0:
             worst = max(worst, abs(got - ref))
+            if ref < 0.3:  # the default pruning is exact below near_m = 0.3 m
+                worst = max(worst, abs(disc_deck_clearance(c, n, R, L, W) - ref))
         else:  # a disc into the prism never reads clear
             assert got < 1e-3
     assert worst < 1e-3
@@ -83,11 +85,14 @@ def test_uphill_disc_across_the_top_edge_of_a_45_deg_deck() -> None:
     assert got < deep_off - 0.01
 
 
-def test_the_pure_python_fallback_runs_the_same_loops() -> None:
+def test_the_pure_python_fallback_runs_the_same_loops(monkeypatch) -> None:
     """Without numba (a companion computer without the sim extra) the same code runs in
-    Python: it must give the brute-force answer too."""
-    from aeroroof.executive.disc_deck import _clearance_py
+    Python, both loops: it must give the brute-force answer too."""
+    from aeroroof.executive import disc_deck
 
+    monkeypatch.setattr(disc_deck, "_edge_search", disc_deck._edge_search_py)
+    monkeypatch.setattr(disc_deck, "_clearance", disc_deck._clearance_py)
     n = np.array([np.sin(np.pi / 4), 0.0, -np.cos(np.pi / 4)])
     c = np.array([[L + 0.05, 0.6, -0.12], [0.3, 0.6, -0.3]])
-    assert _clearance_py(c, n, R, L, W, 0.3) == pytest.approx(brute(c, n, R), abs=1e-3)
+    got = disc_deck.disc_deck_clearance(c, n, R, L, W)
+    assert got == pytest.approx(brute(c, n, R), abs=1e-3)

@@ -415,91 +415,107 @@ def test_relay_invariants_over_random_inputs(steps: list[Step]) -> None:
                 fired_nails.clear()
 
 
-PRESS_MAX_MS = 1500
-PRESS_GAP_MS = 300
+PRESS_TMO_MS = 1000
+PRESS_GAP_MS = 1000
 RTL = 6
+LOITER = 5
 
 
-def _watchdog_rig() -> tuple[Rig, list[tuple[int, int]]]:
+def _watchdog_rig(accept: bool = True) -> tuple[Rig, list[tuple[int, int]]]:
+    """A rig whose vehicle:set_mode is recorded (and taken when ``accept``)."""
     rig = Rig()
     calls: list[tuple[int, int]] = []
 
     def set_mode(mode: int) -> bool:
         calls.append((rig.v.now_ms, mode))
-        rig.v.mode = mode
-        return True
+        return accept
 
     rig.v.on_set_mode = set_mode
     return rig, calls
 
 
-def test_press_watchdog_switches_to_rtl_once_per_overlong_press() -> None:
-    """A press (the switch closing while armed) held NAIL_PRESS_MAX in GUIDED: one RTL request,
-    at the first update at or after NAIL_PRESS_MAX; none before, none again in that press."""
+def _press(rig: Rig, ms: int, mode_after_rtl: int = RTL, calls=None, supervise_every=None):
+    """Hold the switch ``ms``; the mode reads RTL once the script asked for it (if accepted);
+    the ground sends an OPEN every ``supervise_every`` updates (None: never). Returns the
+    time of the first pressed update."""
+    t0 = None
+    seq = [int(rig.floats.get("NAILSEQ", 0)) + 1000]
+    for k in range(ms // UPDATE_MS):
+        if supervise_every is not None and k % supervise_every == 0:
+            seq[0] += 1
+            rig.send(seq[0], NailRequest.OPEN.value, 0)
+        mode = mode_after_rtl if calls else GUIDED
+        t = rig.step(armed=True, mode=mode, switch=True)
+        t0 = t if t0 is None else t0
+    return t0
+
+
+def test_press_watchdog_rtl_when_a_press_goes_unsupervised() -> None:
+    """No message from the ground for NAIL_PRESS_TMO of a press in GUIDED: one RTL request at
+    the first update at or after it, none while the vehicle is in RTL."""
     rig, calls = _watchdog_rig()
     for _ in range(5):
         rig.step(armed=True, mode=GUIDED, switch=False)
-    t_press = rig.step(armed=True, mode=GUIDED, switch=True)
-    while rig.rt.next_ms < t_press + PRESS_MAX_MS:
-        rig.step(armed=True, mode=GUIDED, switch=True)
-    assert calls == []
-    t = rig.step(armed=True, mode=GUIDED, switch=True)
-    assert calls == [(t, RTL)] and t - t_press == PRESS_MAX_MS
-    assert any("press over 1.5 s: RTL" in s for s in rig.texts)
-    for _ in range(300):  # the press goes on (in GUIDED again, say): no second request
-        rig.step(armed=True, mode=GUIDED, switch=True)
-    assert len(calls) == 1
-    # released longer than the watchdog's gap: a new press, watched afresh
-    for _ in range(PRESS_GAP_MS // UPDATE_MS + 1):
-        rig.step(armed=True, mode=GUIDED, switch=False)
-    t2 = rig.step(armed=True, mode=GUIDED, switch=True)
-    for _ in range(PRESS_MAX_MS // UPDATE_MS):
-        rig.step(armed=True, mode=GUIDED, switch=True)
-    assert [m for _, m in calls] == [RTL, RTL] and calls[1][0] - t2 == PRESS_MAX_MS
+    t0 = _press(rig, 3 * PRESS_TMO_MS, calls=calls)
+    assert [m for _, m in calls] == [RTL] and calls[0][0] - t0 == PRESS_TMO_MS
+    assert any("press unsupervised 1.0 s: RTL" in s for s in rig.texts)
 
 
-def test_press_watchdog_ignores_short_presses_other_modes_and_a_switch_held_from_disarmed() -> None:
+def test_press_watchdog_leaves_a_supervised_press_alone_and_acts_when_the_ground_stops() -> None:
     rig, calls = _watchdog_rig()
-    # nailing presses (1.4 s, under the limit), released between for longer than the gap
-    for _ in range(3):
-        for _ in range((PRESS_MAX_MS - 100) // UPDATE_MS):
-            rig.step(armed=True, mode=GUIDED, switch=True)
-        for _ in range(PRESS_GAP_MS // UPDATE_MS + 1):
-            rig.step(armed=True, mode=GUIDED, switch=False)
+    rig.step(armed=True, mode=GUIDED, switch=False)
+    # the ground re-sends every 100 ms: a long press it steers is its own business
+    _press(rig, 4 * PRESS_TMO_MS, calls=calls, supervise_every=10)
+    assert calls == []
+    # ... then the ground goes silent mid-press: RTL NAIL_PRESS_TMO after its last message
+    seq = 10_000
+    rig.send(seq, NailRequest.OPEN.value, 0)
+    t_last = rig.step(armed=True, mode=GUIDED, switch=True)
+    _press(rig, 2 * PRESS_TMO_MS, calls=calls)
+    assert [m for _, m in calls] == [RTL] and calls[0][0] - t_last == PRESS_TMO_MS
+
+
+def test_press_watchdog_asks_again_each_second_while_refused() -> None:
+    rig, calls = _watchdog_rig(accept=False)
+    t0 = _press(rig, 3500, mode_after_rtl=GUIDED, calls=calls)
+    assert [t - t0 for t, _ in calls] == [1000, 2000, 3000]
+    assert sum("RTL refused" in s for s in rig.texts) == 3
+
+
+def test_press_watchdog_counts_a_chattering_press_as_one() -> None:
+    """A tip chattering or rocking on the deck (released for less than the 1 s gap) is one
+    press: RTL at NAIL_PRESS_TMO after its first touch, at the first pressed update."""
+    rig, calls = _watchdog_rig()
+    rig.step(armed=True, mode=GUIDED, switch=False)
+    t0 = rig.step(armed=True, mode=GUIDED, switch=True)
+    pattern = [(30, False), (20, True), (90, False), (40, True), (50, False), (100, True)]
+    for n, pressed in pattern:  # 300 ms pressed, 1.4 s released (in gaps of 0.3-0.9 s)
+        for _ in range(n):
+            mode = RTL if calls else GUIDED
+            rig.step(armed=True, mode=mode, switch=pressed)
+    assert len(calls) == 1 and calls[0][1] == RTL
+    assert calls[0][0] - t0 >= PRESS_TMO_MS
+
+
+def test_press_watchdog_ignores_other_modes_a_switch_held_from_disarmed_and_tmo_zero() -> None:
+    rig, calls = _watchdog_rig()
     # a long press in LOITER (the pilot's): not ours to end
-    for _ in range(2 * PRESS_MAX_MS // UPDATE_MS):
-        rig.step(armed=True, mode=5, switch=True)
+    for _ in range(3 * PRESS_TMO_MS // UPDATE_MS):
+        rig.step(armed=True, mode=LOITER, switch=True)
     for _ in range(PRESS_GAP_MS // UPDATE_MS + 1):
         rig.step(armed=False, mode=GUIDED, switch=False)
     # a switch pressed while disarmed (stuck) and held through arming: not a press
     for _ in range(10):
         rig.step(armed=False, mode=GUIDED, switch=True)
-    for _ in range(2 * PRESS_MAX_MS // UPDATE_MS):
+    for _ in range(3 * PRESS_TMO_MS // UPDATE_MS):
         rig.step(armed=True, mode=GUIDED, switch=True)
     assert calls == []
-    # NAIL_PRESS_MAX 0 turns the watchdog off
-    rig.step(armed=True, mode=GUIDED, switch=False)
-    rig.v.params.set("NAIL_PRESS_MAX", 0.0)
-    for _ in range(2 * PRESS_MAX_MS // UPDATE_MS):
-        rig.step(armed=True, mode=GUIDED, switch=True)
+    # NAIL_PRESS_TMO 0 turns the watchdog off (a fresh, watched press)
+    for _ in range(PRESS_GAP_MS // UPDATE_MS + 1):
+        rig.step(armed=True, mode=GUIDED, switch=False)
+    rig.v.params.set("NAIL_PRESS_TMO", 0.0)
+    _press(rig, 3 * PRESS_TMO_MS, calls=calls)
     assert calls == []
-
-
-def test_press_watchdog_counts_a_chattering_press_as_one() -> None:
-    """A tip chattering on the deck (released for less than the gap, here 10-290 ms) is one
-    press: RTL at NAIL_PRESS_MAX after its first touch."""
-    rig, calls = _watchdog_rig()
-    rig.step(armed=True, mode=GUIDED, switch=False)
-    t_press = rig.step(armed=True, mode=GUIDED, switch=True)
-    gaps = [1, 29, 5, 12, 29, 3]  # updates released between presses
-    k = 0
-    while not calls:
-        for _ in range(7):
-            rig.step(armed=True, mode=GUIDED, switch=True)
-        if not calls:
-            for _ in range(gaps[k % len(gaps)]):
-                rig.step(armed=True, mode=GUIDED, switch=False)
-            k += 1
-    assert calls[0][1] == RTL
-    assert calls[0][0] - t_press <= PRESS_MAX_MS + PRESS_GAP_MS
-    assert calls[0][0] - t_press >= PRESS_MAX_MS
+    rig.v.params.set("NAIL_PRESS_TMO", 1.0)  # and on again: the same press is now acted on
+    rig.step(armed=True, mode=GUIDED, switch=True)
+    assert [m for _, m in calls] == [RTL]

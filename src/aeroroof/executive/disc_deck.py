@@ -10,9 +10,9 @@ to the prism's side (the outline's edge, and the plane where the point is in fro
 Two parts give it exactly, up to the rim's sampling:
 
 - the rim: the disc's boundary circle at :data:`RIM_SAMPLES` points. Over the outline the
-  smallest ``-z_R`` of a tilted disc is on its rim; off it the distance to a convex prism along
-  a smooth closed curve is smooth, so sampling errs by the second order (under 0.5 mm for a
-  19 cm propeller at 48 points);
+  smallest ``-z_R`` of a tilted disc is on its rim; away from the prism's edges the distance
+  along the rim is smooth, so sampling errs by the second order (0.4 mm for a 19 cm propeller
+  at 48 points); near an edge, where it is not, the edge search below gives the value;
 - the prism's edges: the outline's four sides and the corners' edges into the roof. A disc
   that hangs over an edge can come closer to it with a point of its face than with any rim
   point (a disc tilted across the deck's top edge, as the uphill propellers are on a 45 deg
@@ -32,7 +32,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["EDGE_ROUNDS", "EDGE_SAMPLES", "RAY_M", "RIM_SAMPLES", "disc_deck_clearance"]
+__all__ = [
+    "EDGE_ROUNDS",
+    "EDGE_SAMPLES",
+    "RAY_M",
+    "RIM_SAMPLES",
+    "disc_deck_clearance",
+    "warm_up_disc_deck",
+]
 
 RIM_SAMPLES = 48
 """Rim points per disc (an even count: opposite points pair up)."""
@@ -61,7 +68,7 @@ def disc_deck_clearance(
     centres_R : ndarray, shape (n, 3)
         Disc centres in the roof frame R (m).
     normal_R : ndarray, shape (3,)
-        The discs' common unit normal (the rotor axis) in R.
+        The discs' common normal (the rotor axis) in R; normalised here.
     radius : float
         Disc (propeller) radius (m).
     length, width : float
@@ -78,7 +85,8 @@ def disc_deck_clearance(
         when an edge passes through a disc.
     """
     c = np.ascontiguousarray(centres_R, dtype=np.float64)
-    n = np.ascontiguousarray(normal_R, dtype=np.float64)
+    n = np.asarray(normal_R, dtype=np.float64)
+    n = np.ascontiguousarray(n / np.sqrt(n @ n))
     return float(_clearance(c, n, float(radius), float(length), float(width), float(near_m)))
 
 
@@ -166,6 +174,15 @@ def _edge_search_py(
         lo = max(t_best - step, 0.0)
         span = min(t_best + step, 1.0) - lo
     return math.sqrt(best)
+
+
+def warm_up_disc_deck() -> None:
+    """Compile (or load from numba's cache) both loops now, with a disc at a deck edge.
+
+    The first call otherwise compiles them (about 1.6 s on a cold cache) at the first check
+    near the deck, inside one tick of a flight; the executive builds its deck with this.
+    """
+    disc_deck_clearance(np.array([[1.01, 0.5, -0.01]]), np.array([0.0, 0.0, -1.0]), 0.2, 1.0, 1.0)
 
 
 _edge_search: Callable[..., float] = _edge_search_py

@@ -24,7 +24,7 @@ from functools import cached_property
 import numpy as np
 
 from aeroroof.config.reach import FIRST_ROTOR_DEG
-from aeroroof.executive.disc_deck import disc_deck_clearance
+from aeroroof.executive.disc_deck import disc_deck_clearance, warm_up_disc_deck
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.guidance.plan import MissionPlan
 
@@ -64,6 +64,7 @@ class BelievedDeck:
         ang = np.radians(FIRST_ROTOR_DEG + 360.0 / n * np.arange(n))
         arm = m.vehicle.arm_radius_m
         hubs = np.stack([arm * np.cos(ang), arm * np.sin(ang), np.zeros(n)], axis=1)
+        warm_up_disc_deck()
         return cls(
             np.asarray(plan.T_R2G.R, float).T.copy(),
             np.asarray(plan.T_R2G.t, float).copy(),
@@ -95,7 +96,9 @@ class BelievedDeck:
         Returns
         -------
         float
-            Negative when a disc cuts the deck (m).
+            The exact clearance (m, :func:`~aeroroof.executive.disc_deck.disc_deck_clearance`)
+            when positive; negative when a disc reaches behind the deck's plane over the
+            outline; about 0 when an edge of the deck cuts a disc.
         """
         n_R = self.R_G2R @ np.asarray(R_V2G, float)[:, 2]  # disc normal in R
         c_R = self.to_R(hubs_G(p_G, R_V2G, self.hubs_V))

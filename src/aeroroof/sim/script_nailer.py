@@ -124,7 +124,12 @@ class ScriptLinkNailer:
         return self._reports.get(NailReport.SWITCH.value, 0.0) >= 0.5
 
     def set_relay(self, closed: bool) -> None:
-        """ENABLE (new nail number on a change to closed, re-sent at 10 Hz) or OPEN."""
+        """Send ENABLE or OPEN as the executive commands the relay.
+
+        ENABLE: a new nail number on a change to closed, re-sent at 10 Hz. OPEN: on a change to
+        open, re-sent at 10 Hz while the switch reads pressed (the press watchdog's
+        supervision).
+        """
         t = self._ap.time_s()
         if closed:
             if not self._closed:
@@ -135,6 +140,9 @@ class ScriptLinkNailer:
                 self._send(NailRequest.ENABLE, self._nail)
         elif self._closed:
             self._closed = False
+            self._send(NailRequest.OPEN, 0)
+        elif self.switch_pressed() and t - self._last_send_t >= ENABLE_RESEND_S:
+            # the press is supervised: the script's press watchdog hears from us every 0.1 s
             self._send(NailRequest.OPEN, 0)
 
     def relay_closed(self) -> bool:

@@ -12,28 +12,19 @@ ONLY while all hold:
   in this press (summed over every closure of the press, reset only when the switch releases).
 It opens the relay at the first update after any of them stops holding, and on a ground OPEN.
 
-Press watchdog: a press (the switch closing while armed, then held; releases shorter than
-PRESS_GAP_MS do not end it, so a chattering tip on the deck is one press) that lasts
-NAIL_PRESS_MAX in GUIDED, armed, switches the vehicle to RTL (vehicle:set_mode, once per press). A nailing press
-ends well within it (the tool fires in NAIL_FIRE_T, the ground then retracts); a press that goes
-on means the ground is no longer steering: dead or cut off, its last GUIDED target lies beyond
-the deck (a press is commanded into it), and within seconds the position controller's
-integrator winds the throttle down: the vehicle sits on its tool, the land detector calls it
-landed, and the GCS failsafe then disarms it on the roof. BRAKE or LOITER would hold it there
-(the wound integrator does not unwind with the deck holding the vehicle); RTL's target moves
-away (its climb, with RTL_CLIMB_MIN, then home), so the throttle comes back before the land
-detector's second is up.
-
-Ground -> vehicle: COMMAND_LONG MAV_CMD_DO_SEND_SCRIPT_MESSAGE (217), param1 = NAIL_MSG_ID,
-param2 = sequence number (strictly increasing; a message whose number is not greater than the
-last accepted one is ignored), param3 = request (1 ENABLE, 0 OPEN, 2 TEST), param4 = nail number
-(>= 1 for ENABLE). A ground station's COMMAND_LONG is read with mavlink:receive_chan (ArduPilot
-does not hand a GCS command to mission_receive, which carries DO_SEND_SCRIPT_MESSAGE items of a
-running AUTO mission); mission_receive is read too, so the same message in a mission works.
-TEST: a relay pulse of at most TEST_PULSE_MS, only with NAIL_ENABLE >= 1, disarmed, the switch
-released and no pulse started in the last TEST_GAP_MS (pre-flight function test with the nailer
-unloaded or its tip clear: the nailer fires only with the tip pressed); each refusal is said in
-a STATUSTEXT.
+Press watchdog: a press is supervised by the ground, which re-sends its current request (ENABLE
+or OPEN) every 100 ms while it sees the switch pressed. A press (the switch closing while armed,
+then held; releases shorter than PRESS_GAP_MS do not end it, so a tip chattering or rocking on
+the deck is one press) that goes NAIL_PRESS_TMO in GUIDED without any message accepted from the
+ground means the ground is dead or cut off while the tool is on the deck. Its last GUIDED target
+then lies beyond the deck (a press is commanded into it): the position controller's integrator
+winds the throttle down, the vehicle sits on its tool, the land detector calls it landed, and
+the GCS failsafe then disarms it on the roof (ArduCopter keeps land_complete in the auto modes
+until a take-off, so RTL after that no longer lifts it). So the script asks for RTL
+(vehicle:set_mode) first, at most once a second until the vehicle takes it; RTL's target moves
+off the deck (its climb first: set RTL_CLIMB_MIN). A live ground never lets a press go
+unsupervised, so a long press the ground is still steering (a gated relay, a retry) is left to
+the ground.
 
 Vehicle -> ground: NAMED_VALUE_FLOAT NAILSW, NAILRLY, NAILFIRE, NAILSEQ, NAILNAIL on change
 and at REPORT_HZ; STATUSTEXT for every refusal and every reason the relay opens.
@@ -51,7 +42,8 @@ local COMMAND_LONG_ID = 76
 local UPDATE_MS = 10
 local REPORT_MS = 200
 local TEST_PULSE_MS = 150
-local PRESS_GAP_MS = 300 -- a release shorter than this does not end a press (the watchdog)
+local PRESS_GAP_MS = 1000 -- a release shorter than this does not end a press (the watchdog)
+local RTL_RETRY_MS = 1000 -- a refused RTL is asked again after this long
 local TEST_GAP_MS = 1000 -- at most one TEST pulse per second (a TEST flood cannot hold it closed)
 local MAX_MSGS_PER_UPDATE = 20
 local SEV_CRITICAL = 2
@@ -70,7 +62,7 @@ add_param(5, "HOLD", 0.7)      -- s, most the relay stays closed in one press
 add_param(6, "GCS_TMO", 2.0)   -- s, GCS heartbeat age that counts as link loss (1 Hz beats)
 add_param(7, "MSG_ID", 20033)  -- param1 of our DO_SEND_SCRIPT_MESSAGE
 add_param(8, "FIRE_T", 0.5)    -- s, relay and switch together before the tool fires
-add_param(9, "PRESS_MAX", 1.5) -- s, a press this long in GUIDED switches to RTL (0: off)
+add_param(9, "PRESS_TMO", 1.0) -- s, a press unsupervised this long in GUIDED: RTL (0: off)
 
 local function p(name)
   return param:get(PARAM_PREFIX .. name)
@@ -105,7 +97,8 @@ local fire_this_press = false
 local press_start_ms = -1 -- when the current press began (the press watchdog)
 local last_pressed_ms = -1 -- when the switch last read pressed
 local press_watched = false
-local press_braked = false
+local rtl_asked_ms = -1 -- when the watchdog last asked for RTL in this press (-1: not yet)
+local last_msg_ms = -1 -- when the last message from the ground was accepted
 local refused_told = 0
 local next_report_ms = 0
 local last_sent = {}
@@ -124,6 +117,7 @@ local function handle(now, msg_id, seq, req, nail)
     return
   end
   last_seq = seq
+  last_msg_ms = now
   if req == REQ_OPEN then
     enable_until_ms = -1
     test_until_ms = -1
@@ -258,22 +252,22 @@ local function open_reason(now, armed, sw)
   return nil
 end
 
--- The press watchdog (see the header): RTL once per press that outlasts NAIL_PRESS_MAX.
+-- The press watchdog (see the header): RTL when a press goes NAIL_PRESS_TMO unsupervised.
 local function watch_press(now, armed, sw)
-  local limit = p("PRESS_MAX")
-  if press_braked or not press_watched or limit <= 0 or not armed or not sw then
+  local limit = p("PRESS_TMO")
+  if not press_watched or limit <= 0 or not armed or not sw then
     return
-  elseif now - press_start_ms < limit * 1000 then
+  elseif now - math.max(press_start_ms, last_msg_ms) < limit * 1000 then
     return
   elseif vehicle:get_mode() ~= MODE_GUIDED then
     return
+  elseif rtl_asked_ms >= 0 and now - rtl_asked_ms < RTL_RETRY_MS then
+    return
   end
-  press_braked = true
-  if vehicle:set_mode(MODE_RTL) then
-    text(SEV_CRITICAL, string.format("press over %.1f s: RTL", limit))
-  else
-    text(SEV_CRITICAL, string.format("press over %.1f s: RTL refused", limit))
-  end
+  rtl_asked_ms = now
+  local ok = vehicle:set_mode(MODE_RTL)
+  text(SEV_CRITICAL, string.format("press unsupervised %.1f s: RTL%s", limit,
+    ok and "" or " refused"))
 end
 
 local function update()
@@ -301,7 +295,7 @@ local function update()
       -- switch, which the ground refuses to nail with) is not watched
       press_start_ms = now
       press_watched = armed
-      press_braked = false
+      rtl_asked_ms = -1
     end
     last_pressed_ms = now
   end

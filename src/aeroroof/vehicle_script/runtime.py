@@ -67,7 +67,7 @@ class ScriptRuntime:
             "now_ms": lambda: int(v.now_ms),
             "armed": lambda: bool(v.armed),
             "mode": lambda: int(v.mode),
-            "set_mode": lambda mode: bool(v.on_set_mode(int(mode))),
+            "set_mode": self._set_mode,
             "gpio_read": lambda pin: bool(v.pins.get(int(pin), False)),
             "relay_set": v.relay_set,
             "relay_get": v.relay_get,
@@ -103,6 +103,13 @@ class ScriptRuntime:
         for k in ("load", "loadfile", "dofile", "require", "package", "os", "io", "debug"):
             g[k] = None
         self._fn, self.next_ms = self._call(loader, chunk_name + " (load)")
+
+    def _set_mode(self, mode: int) -> bool:
+        # ArduPilot's vehicle:get_mode() reads the new mode at once after an accepted change.
+        ok = bool(self.vehicle.on_set_mode(int(mode)))
+        if ok:
+            self.vehicle.mode = int(mode)
+        return ok
 
     def _register(self, msgid: int) -> bool:
         return self.vehicle.register_rx_msgid(int(msgid))

@@ -21,7 +21,10 @@ the relay once its enable times out (NAIL_EN_TMO). Both periods are divided by t
 vehicle/wall clock rate (at least 1), so against a simulator at N x real time they hold in
 vehicle seconds, which is how the script times the enable. OPEN is sent on every change to open and
 repeated at the resend period while the executive keeps asking for open and the vehicle reports
-the relay closed. On a link loss the relay is commanded open at once (the script opens it by
+the relay closed, or reports the tooltip switch pressed: a press the executive is steering (its
+last call within ``enable_ttl_s``) is supervised, so the script's press watchdog, which sends
+the vehicle home when a press goes NAIL_PRESS_TMO without a message, never acts while the ground
+is alive. On a link loss the relay is commanded open at once (the script opens it by
 itself on NAIL_GCS_TMO).
 """
 
@@ -119,6 +122,7 @@ class MavlinkNailer:
         self._labels: dict[int, int | None] = {}
         self._last_send_wall = -float("inf")
         self._last_ask_wall = -float("inf")
+        self._last_call_wall = -float("inf")
         self._test_log: list[tuple[str, float]] | None = None
         self.nail: int | None = None
         self.relay_opened_wall: float | None = None
@@ -152,6 +156,10 @@ class MavlinkNailer:
             if now - self._last_ask_wall <= self._ttl_s / rate:
                 self._send_locked(NailRequest.ENABLE, self._cur_nail)
         elif self._reported_relay:
+            self._send_locked(NailRequest.OPEN, 0)
+        elif self._switch and now - self._last_call_wall <= self._ttl_s / rate:
+            # a press the executive is steering is supervised: the script's press watchdog
+            # hears from us every resend period (a hung executive stops it, as the ENABLE)
             self._send_locked(NailRequest.OPEN, 0)
 
     # ------------------------------------------------------------------ receiving
@@ -197,6 +205,7 @@ class MavlinkNailer:
         """Command the relay: ENABLE (a new nail on a change to closed) or OPEN; see module doc."""
         with self._lock:
             now = time.monotonic()
+            self._last_call_wall = now
             if closed:
                 self._last_ask_wall = now
                 if not self._closed:
