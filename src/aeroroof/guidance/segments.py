@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
+from functools import cached_property
 
 import numpy as np
 
@@ -56,7 +57,26 @@ class Piece:
         ndarray, shape (3,)
             The vector in G.
         """
-        return poly_eval(self.coeffs, t - self.t_start, order)
+        if not (isinstance(t, float) and 0 <= order <= 2 and self.coeffs.ndim == 2):
+            return poly_eval(self.coeffs, t - self.t_start, order)
+        # One time (every executive tick): Horner on Python floats with the derivative's
+        # coefficients made once per piece; the same operations in the same order as
+        # poly_eval's, so bit-identical, without its per-call array temporaries.
+        x = float(t) - float(self.t_start)
+        out = [0.0] * self.coeffs.shape[1]
+        for row in self._rows_by_order[order]:
+            out = [o * x + r for o, r in zip(out, row, strict=True)]
+        return np.array(out, dtype=float)
+
+    @cached_property
+    def _rows_by_order(self) -> tuple[tuple[tuple[float, ...], ...], ...]:
+        """Coefficient rows, highest power first, of the value and its first two derivatives."""
+        c = np.asarray(self.coeffs, dtype=float)
+        out = []
+        for _ in range(3):
+            out.append(tuple(tuple(row) for row in c[::-1].tolist()))
+            c = c[1:] * np.arange(1, c.shape[0])[:, None]
+        return tuple(out)
 
 
 @dataclass(frozen=True)
