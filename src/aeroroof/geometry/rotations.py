@@ -317,7 +317,31 @@ def euler_zyx_from_quat(q: ArrayLike) -> EulerZYX:
     yaw, pitch, roll : float or ndarray, shape (...)
         Angles (rad) as :func:`euler_zyx_from_matrix` gives them; floats for one quaternion.
     """
+    qa = np.asarray(q, dtype=float)
+    if qa.shape == (4,):
+        return _euler_zyx_from_one_quat(qa)
     return euler_zyx_from_matrix(matrix_from_quat(q))
+
+
+def _euler_zyx_from_one_quat(qa: np.ndarray) -> tuple[float, float, float]:
+    """:func:`euler_zyx_from_matrix` of :func:`matrix_from_quat` for one quaternion (4,).
+
+    The same floating-point operations in the same order (``np.linalg.norm`` of a vector is
+    ``sqrt(x.dot(x))``; both square roots are correctly rounded), only the matrix entries the
+    angles read, and no array temporaries: bit-identical and several times faster (the
+    estimate's attitude is read every executive tick).
+    """
+    w, x, y, z = (qa / math.sqrt(qa.dot(qa))).tolist()
+    sp = -(2 * (x * z - w * y))
+    sp = min(1.0, max(-1.0, sp))
+    pitch = math.asin(sp)
+    if abs(sp) < 1.0 - GIMBAL_LOCK_TOL:
+        yaw = math.atan2(2 * (x * y + w * z), 1 - 2 * (y * y + z * z))
+        roll = math.atan2(2 * (y * z + w * x), 1 - 2 * (x * x + y * y))
+    else:
+        roll = 0.0
+        yaw = math.atan2(-(2 * (x * y - w * z)), 1 - 2 * (x * x + z * z))
+    return yaw, pitch, roll
 
 
 def quat_wxyz_from_xyzw(q_xyzw: ArrayLike) -> np.ndarray:
