@@ -30,9 +30,11 @@ class FlightMode(str, Enum):
     @property
     def ardupilot_number(self) -> int:
         """ArduCopter custom_mode number."""
-        return {"STABILIZE": 0, "GUIDED": 4, "LOITER": 5, "RTL": 6, "LAND": 9, "BRAKE": 17}[
-            self.value
-        ]
+        return _ARDUPILOT_NUMBERS[self._value_]
+
+
+_ARDUPILOT_NUMBERS = {"STABILIZE": 0, "GUIDED": 4, "LOITER": 5, "RTL": 6, "LAND": 9, "BRAKE": 17}
+"""ArduCopter custom_mode number of each mode (value): one table, not one per call."""
 
 
 @dataclass(frozen=True)

@@ -40,6 +40,9 @@ RTL_ARRIVE_M = 0.05
 
 _Target = Callable[[float], Setpoint]
 
+_LANDING_MODES = (FlightMode.LAND, FlightMode.RTL)
+"""Modes that disarm once landed (looked up once, not every controller tick)."""
+
 
 class SimAutopilot:
     """ArduPilot-like autopilot over a :class:`SimWorld` (implements ``Autopilot``).
@@ -109,7 +112,7 @@ class SimAutopilot:
             w.step(sp)
         if self.ekf_failsafe and w.armed:
             self._check_ekf()
-        if self._mode in (FlightMode.LAND, FlightMode.RTL) and w.armed and w.landed:
+        if self._mode in _LANDING_MODES and w.armed and w.landed:
             if self._mode is FlightMode.LAND or self._rtl_phase == 2:
                 w.disarm()
         for hook in self.tick_hooks:

@@ -139,6 +139,11 @@ class SimWorld:
         )
         init_sensing_state(self._state, self._params, mission, seed)  # --- sensing ---
         self._S = self._state[0]
+        # Views of the flags read every tick: indexing a (1,) view is several times cheaper
+        # than a field of the record (``self._S[name]``); both read the same memory.
+        self._armed_v = self._state["armed"]
+        self._spool_v = self._state["spool"]
+        self._landed_v = self._state["landed"]
         self._sp = np.zeros(SETPOINT_SIZE)
         self._sp[:3] = p0
         self._sp[9] = yaw0
@@ -181,13 +186,13 @@ class SimWorld:
         after arming starts the controller (before it the motors idle at MOT_SPIN_ARM);
         disarmed, the motors are off.
         """
-        S = self._S
         if setpoint is not None:
             if setpoint is not self._sp_obj:
                 self._set_setpoint(setpoint)
-            if S["armed"]:
-                S["spool"] = 1
-        self._refill_noise()
+            if self._armed_v[0]:
+                self._spool_v[0] = 1
+        if self._row == NOISE_BLOCK_TICKS:
+            self._refill_noise()
         faults = self.faults
         fired = tick_and_step(
             self._params,
@@ -329,8 +334,8 @@ class SimWorld:
         """
         self._sp[:] = sp
         self._sp_obj = None
-        if self._S["armed"]:
-            self._S["spool"] = 1
+        if self._armed_v[0]:
+            self._spool_v[0] = 1
         self.step(None)
 
     def run_for(self, duration_s: float, setpoint: Setpoint | None = None) -> None:
@@ -351,12 +356,12 @@ class SimWorld:
     @property
     def armed(self) -> bool:
         """Motors armed."""
-        return bool(self._S["armed"])
+        return bool(self._armed_v[0])
 
     @property
     def landed(self) -> bool:
         """The land detector's state (on the ground with low throttle, or disarmed)."""
-        return bool(self._S["landed"])
+        return bool(self._landed_v[0])
 
     def arming_failure(self) -> str | None:
         """Why :meth:`arm` would refuse now, or None."""
