@@ -43,6 +43,12 @@ class ImuBias(NamedTuple):
     accel_m_s2: np.ndarray
 
 
+_ESTIMATE_FIELDS = (
+    "q_hat", "p_hat", "v_hat", "gyro_f", "armed", "landed", "healthy", "battery", "crashed"
+)  # fmt: skip
+"""State fields :meth:`WorldReadout.estimated_state` reads, in its unpacking order."""
+
+
 class WorldReadout:
     """Readouts of one world's state (see the module docstring).
 
@@ -56,6 +62,11 @@ class WorldReadout:
         self._core = core
         self._P = core.params[0]
         self._S = core.state[0]
+        # (1,)-views of the fields the estimate reads every executive tick: cheaper to index
+        # than the record's fields, the same memory
+        st = core.state
+        self._est_v = tuple(st[name] for name in _ESTIMATE_FIELDS)
+        self._healthy_v = st["healthy"]
         self._qpos, self._qvel = core.data.qpos, core.data.qvel
         self._force6 = np.zeros(6)
 
@@ -97,20 +108,20 @@ class WorldReadout:
             (rad/s, V), and the estimate's health.
         """
         c = self._core
-        S = self._S
-        yaw, pitch, roll = euler_zyx_from_quat(S["q_hat"])
+        q, p, v, gyro, armed, landed, healthy, battery, crashed = self._est_v
+        yaw, pitch, roll = euler_zyx_from_quat(q[0])
         return VehicleState(
             t=c.t,
-            p_G=np.array(S["p_hat"]),
-            v_G=np.array(S["v_hat"]),
+            p_G=np.array(p[0]),
+            v_G=np.array(v[0]),
             euler=np.array([yaw, pitch, roll]),
-            omega_V=np.array(S["gyro_f"]),
-            armed=bool(S["armed"]),
-            landed=bool(S["landed"]),
-            position_healthy=bool(S["healthy"]),
-            battery_fraction=float(S["battery"]),
+            omega_V=np.array(gyro[0]),
+            armed=bool(armed[0]),
+            landed=bool(landed[0]),
+            position_healthy=bool(healthy[0]),
+            battery_fraction=float(battery[0]),
             mode=c.mode,
-            crashed=bool(S["crashed"]),
+            crashed=bool(crashed[0]),
         )
 
     @property
@@ -121,7 +132,7 @@ class WorldReadout:
     @property
     def position_healthy(self) -> bool:
         """Motion capture fresh (the estimate is usable)."""
-        return bool(self._S["healthy"])
+        return bool(self._healthy_v[0])
 
     @property
     def throttle(self) -> float:
