@@ -11,9 +11,11 @@ gains were fitted to. Every bundled set has it; in a user's file it is optional.
 
 from __future__ import annotations
 
+import copy
 import math
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import yaml
 from pydantic import Field, ValidationError, field_validator
@@ -84,12 +86,18 @@ class TunedOn(Frozen):
         return v
 
 
+_BUNDLED_PARSED: dict[str, Any] = {}
+"""Bundled gain files as parsed, by name (a campaign worker loads one per flight)."""
+
+
 def _read_gain_file(name_or_path: str) -> tuple[str, dict]:
     """Read a bundled gain set or a YAML file: its source label and its raw mapping."""
     if name_or_path in BUNDLED_GAIN_SETS:
         source = f"<bundled {name_or_path}.yaml>"
-        text = resources.files("aeroroof.sim.data").joinpath(f"{name_or_path}.yaml").read_text()
-        data = yaml.safe_load(text) or {}
+        if name_or_path not in _BUNDLED_PARSED:  # package data: parsed once per process
+            res = resources.files("aeroroof.sim.data").joinpath(f"{name_or_path}.yaml")
+            _BUNDLED_PARSED[name_or_path] = yaml.safe_load(res.read_text()) or {}
+        data = copy.deepcopy(_BUNDLED_PARSED[name_or_path])  # the caller may change its copy
     else:
         p = Path(name_or_path)
         if not p.is_file():
