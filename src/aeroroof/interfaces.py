@@ -105,7 +105,8 @@ class VehicleState:
     def tilt(self) -> float:
         """Angle between the body z axis and the ground z axis (rad)."""
         _, pitch, roll = self.euler
-        return float(np.arccos(np.clip(np.cos(pitch) * np.cos(roll), -1.0, 1.0)))
+        # min/max clamp as np.clip does (NaN passes through both), without its dispatch
+        return float(np.arccos(min(max(np.cos(pitch) * np.cos(roll), -1.0), 1.0)))
 
 
 @dataclass(frozen=True)
