@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -32,6 +32,14 @@ from aeroroof.config.sim_command import CommandConfig, TargetTime
 from aeroroof.guidance.guided_target import GuidedTarget, reference_time
 from aeroroof.interfaces import Setpoint, VehicleState
 from aeroroof.units import MS_PER_S
+
+_STATE_FIELDS = (
+    "t", "p_G", "v_G", "euler", "omega_V", "armed", "landed", "position_healthy",
+    "battery_fraction", "mode", "crashed",
+)  # fmt: skip
+"""The fields :meth:`TelemetryDownlink.state` builds a VehicleState from, in order."""
+if tuple(f.name for f in fields(VehicleState)) != _STATE_FIELDS:  # a new field must be passed on
+    raise ImportError("VehicleState's fields changed: update TelemetryDownlink.state")
 
 __all__ = [
     "COMMAND_RNG_TAG",
@@ -258,7 +266,20 @@ class TelemetryDownlink:
         while q and q[0][0] <= t + _TIME_EPS_S:
             self._seen = q.popleft()[1]
         s = self._seen
-        return replace(current, t=s.t, p_G=s.p_G, v_G=s.v_G, euler=s.euler, omega_V=s.omega_V)
+        # what dataclasses.replace(current, t=..., ...) builds, without its field walk
+        return VehicleState(
+            t=s.t,
+            p_G=s.p_G,
+            v_G=s.v_G,
+            euler=s.euler,
+            omega_V=s.omega_V,
+            armed=current.armed,
+            landed=current.landed,
+            position_healthy=current.position_healthy,
+            battery_fraction=current.battery_fraction,
+            mode=current.mode,
+            crashed=current.crashed,
+        )
 
 
 class CommandLink:
