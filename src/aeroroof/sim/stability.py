@@ -56,8 +56,9 @@ def instability(data: mujoco.MjData, qvel: np.ndarray, qpos: np.ndarray) -> str 
         The reason (non-finite state, MuJoCo warning, a speed above :data:`MAX_SPEED_M_S`
         or a rate above :data:`MAX_RATE_RAD_S`).
     """
+    counts = data.warning.number  # one read of all counters, not one struct per warning
     for name, w in _BAD_STATE_WARNINGS:
-        if data.warning[w].number > 0:
+        if counts[w] > 0:
             return f"MuJoCo warning {name} (a non-finite or exploding state was reset)"
     if not (np.isfinite(qpos).all() and np.isfinite(qvel).all()):
         return "non-finite position or velocity"
