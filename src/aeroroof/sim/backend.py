@@ -157,11 +157,11 @@ class SimAutopilot:
     # ------------------------------------------------------------------ state, arming
     def state(self) -> VehicleState:
         """Estimated state (what ArduPilot's EKF reports), as the link delivers it when on."""
-        est = self.world.readout.estimated_state()
         link = self.command_link
         if link is None or link.downlink is None:
-            return est
-        return link.downlink.state(self.world.t, est)
+            return self.world.readout.estimated_state()
+        # the delayed kinematics with the current flags: the estimate is not built for them
+        return link.downlink.state_with(self.world.t, *self.world.readout.estimate_flags())
 
     def arm(self) -> bool:
         """Arm when landed, the estimate is healthy and the battery above the threshold."""

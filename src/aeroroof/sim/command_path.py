@@ -30,7 +30,7 @@ import numpy as np
 
 from aeroroof.config.sim_command import CommandConfig, TargetTime
 from aeroroof.guidance.guided_target import GuidedTarget, reference_time
-from aeroroof.interfaces import Setpoint, VehicleState
+from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 from aeroroof.units import MS_PER_S
 
 _STATE_FIELDS = (
@@ -262,6 +262,30 @@ class TelemetryDownlink:
         message that has arrived; armed, landed, health, battery and mode from ``current``
         (HEARTBEAT, SYS_STATUS and EKF status are not delayed here).
         """
+        c = current
+        return self.state_with(
+            t, c.armed, c.landed, c.position_healthy, c.battery_fraction, c.mode, c.crashed
+        )
+
+    def state_with(
+        self,
+        t: float,
+        armed: bool,
+        landed: bool,
+        position_healthy: bool,
+        battery_fraction: float,
+        mode: FlightMode,
+        crashed: bool,
+    ) -> VehicleState:
+        """:meth:`state` with the current flags given one by one (no estimate to build).
+
+        Parameters
+        ----------
+        t : float
+            Vehicle time (s).
+        armed, landed, position_healthy, battery_fraction, mode, crashed
+            The vehicle's flags now (as in :class:`~aeroroof.interfaces.VehicleState`).
+        """
         q = self._queue
         while q and q[0][0] <= t + _TIME_EPS_S:
             self._seen = q.popleft()[1]
@@ -273,12 +297,12 @@ class TelemetryDownlink:
             v_G=s.v_G,
             euler=s.euler,
             omega_V=s.omega_V,
-            armed=current.armed,
-            landed=current.landed,
-            position_healthy=current.position_healthy,
-            battery_fraction=current.battery_fraction,
-            mode=current.mode,
-            crashed=current.crashed,
+            armed=armed,
+            landed=landed,
+            position_healthy=position_healthy,
+            battery_fraction=battery_fraction,
+            mode=mode,
+            crashed=crashed,
         )
 
 

@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 
 from aeroroof.geometry.rotations import euler_zyx_from_quat, matrix_from_quat
-from aeroroof.interfaces import VehicleState
+from aeroroof.interfaces import FlightMode, VehicleState
 from aeroroof.sim.frames import frd_from_mj_body, ned_from_mj, ned_quat_from_mj
 from aeroroof.sim.records import WorldCore
 from aeroroof.sim.rotor import ROTOR_MOTOR
@@ -122,6 +122,24 @@ class WorldReadout:
             battery_fraction=float(battery[0]),
             mode=c.mode,
             crashed=bool(crashed[0]),
+        )
+
+    def estimate_flags(self) -> tuple[bool, bool, bool, float, FlightMode, bool]:
+        """Read the flags of :meth:`estimated_state`, without its kinematics.
+
+        Returns
+        -------
+        tuple
+            ``(armed, landed, position_healthy, battery_fraction, mode, crashed)``.
+        """
+        _, _, _, _, armed, landed, healthy, battery, crashed = self._est_v
+        return (
+            bool(armed[0]),
+            bool(landed[0]),
+            bool(healthy[0]),
+            float(battery[0]),
+            self._core.mode,
+            bool(crashed[0]),
         )
 
     @property
