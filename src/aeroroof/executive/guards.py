@@ -124,7 +124,7 @@ class BelievedDeck:
             & (q[:, 1] > -margin_m)
             & (q[:, 1] < self.width_m + margin_m)
         )
-        return bool(np.any(inside))
+        return bool(inside.any())  # the method: np.any's dispatch is most of the cost here
 
 
 def hubs_G(p_G: np.ndarray, R_V2G: np.ndarray, hubs_V: np.ndarray) -> np.ndarray:

@@ -37,7 +37,8 @@ CLEARANCE_TOL_M = 1e-3
 
 
 def _points(deck: BelievedDeck, p_G: np.ndarray, R_V2G: np.ndarray) -> np.ndarray:
-    return np.vstack([np.asarray(p_G, float)[None, :], hubs_G(p_G, R_V2G, deck.hubs_V)])
+    # np.vstack of two 2-D blocks is their concatenation on axis 0 (without its dispatch)
+    return np.concatenate((np.asarray(p_G, float)[None, :], hubs_G(p_G, R_V2G, deck.hubs_V)))
 
 
 def _far_from_deck(deck: BelievedDeck, p_G: np.ndarray, config: ExecutiveConfig) -> bool:
