@@ -195,7 +195,8 @@ class TelemetryRecorder:
             sp_yaw = np.nan
         else:
             sp_p, sp_v, sp_a, sp_yaw = tuple(sp.p_G), tuple(sp.v_G), tuple(sp.a_G), sp.yaw
-        yaw, pitch, roll = (float(x) for x in est.euler)
+        # tolist gives the same Python floats as float() of each element, in one call
+        yaw, pitch, roll = np.asarray(est.euler, dtype=float).tolist()
         self._rows.append(
             (
                 t,
@@ -207,8 +208,8 @@ class TelemetryRecorder:
                 *sp_v,
                 *sp_a,
                 sp_yaw,
-                *(float(x) for x in est.p_G),
-                *(float(x) for x in est.v_G),
+                *np.asarray(est.p_G, dtype=float).tolist(),
+                *np.asarray(est.v_G, dtype=float).tolist(),
                 roll,
                 pitch,
                 yaw,
