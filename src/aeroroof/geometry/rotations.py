@@ -18,6 +18,7 @@ the last bit differently from ``math``.
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -140,7 +141,22 @@ def matrix_from_euler_zyx(yaw: ArrayLike, pitch: ArrayLike, roll: ArrayLike) -> 
     ndarray, shape (3, 3) or (..., 3, 3)
         The rotation matrix (of the body frame in the reference frame, e.g. ``R_V2G``).
     """
+    if isinstance(yaw, float) and isinstance(pitch, float) and isinstance(roll, float):
+        # One rotation: the executive asks for the same estimate's matrix several times a
+        # tick (hazard horizons, tip estimate); the last one is kept, keyed by the exact bits
+        # of the angles, and a copy returned, so callers still own what they get.
+        key = struct.pack("<3d", yaw, pitch, roll)
+        last = _LAST_EULER_MATRIX[0]
+        if last is not None and last[0] == key:
+            return last[1].copy()
+        R = rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+        _LAST_EULER_MATRIX[0] = (key, R.copy())  # one tuple: a thread sees key and matrix together
+        return R
     return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+
+
+_LAST_EULER_MATRIX: list[tuple[bytes, np.ndarray] | None] = [None]
+"""The last one-rotation :func:`matrix_from_euler_zyx`: (angle bits, matrix)."""
 
 
 def euler_zyx_from_matrix(R: ArrayLike) -> EulerZYX:
