@@ -18,6 +18,7 @@ the last bit differently from ``math``.
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -140,7 +141,22 @@ def matrix_from_euler_zyx(yaw: ArrayLike, pitch: ArrayLike, roll: ArrayLike) -> 
     ndarray, shape (3, 3) or (..., 3, 3)
         The rotation matrix (of the body frame in the reference frame, e.g. ``R_V2G``).
     """
+    if isinstance(yaw, float) and isinstance(pitch, float) and isinstance(roll, float):
+        # One rotation: the executive asks for the same estimate's matrix several times a
+        # tick (hazard horizons, tip estimate); the last one is kept, keyed by the exact bits
+        # of the angles, and a copy returned, so callers still own what they get.
+        key = struct.pack("<3d", yaw, pitch, roll)
+        last = _LAST_EULER_MATRIX[0]
+        if last is not None and last[0] == key:
+            return last[1].copy()
+        R = rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+        _LAST_EULER_MATRIX[0] = (key, R.copy())  # one tuple: a thread sees key and matrix together
+        return R
     return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+
+
+_LAST_EULER_MATRIX: list[tuple[bytes, np.ndarray] | None] = [None]
+"""The last one-rotation :func:`matrix_from_euler_zyx`: (angle bits, matrix)."""
 
 
 def euler_zyx_from_matrix(R: ArrayLike) -> EulerZYX:
@@ -317,7 +333,31 @@ def euler_zyx_from_quat(q: ArrayLike) -> EulerZYX:
     yaw, pitch, roll : float or ndarray, shape (...)
         Angles (rad) as :func:`euler_zyx_from_matrix` gives them; floats for one quaternion.
     """
+    qa = np.asarray(q, dtype=float)
+    if qa.shape == (4,):
+        return _euler_zyx_from_one_quat(qa)
     return euler_zyx_from_matrix(matrix_from_quat(q))
+
+
+def _euler_zyx_from_one_quat(qa: np.ndarray) -> tuple[float, float, float]:
+    """:func:`euler_zyx_from_matrix` of :func:`matrix_from_quat` for one quaternion (4,).
+
+    The same floating-point operations in the same order (``np.linalg.norm`` of a vector is
+    ``sqrt(x.dot(x))``; both square roots are correctly rounded), only the matrix entries the
+    angles read, and no array temporaries: bit-identical and several times faster (the
+    estimate's attitude is read every executive tick).
+    """
+    w, x, y, z = (qa / math.sqrt(qa.dot(qa))).tolist()
+    sp = -(2 * (x * z - w * y))
+    sp = min(1.0, max(-1.0, sp))
+    pitch = math.asin(sp)
+    if abs(sp) < 1.0 - GIMBAL_LOCK_TOL:
+        yaw = math.atan2(2 * (x * y + w * z), 1 - 2 * (y * y + z * z))
+        roll = math.atan2(2 * (y * z + w * x), 1 - 2 * (x * x + y * y))
+    else:
+        roll = 0.0
+        yaw = math.atan2(-(2 * (x * y - w * z)), 1 - 2 * (x * x + z * z))
+    return yaw, pitch, roll
 
 
 def quat_wxyz_from_xyzw(q_xyzw: ArrayLike) -> np.ndarray:

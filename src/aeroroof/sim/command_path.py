@@ -24,14 +24,22 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from aeroroof.config.sim_command import CommandConfig, TargetTime
 from aeroroof.guidance.guided_target import GuidedTarget, reference_time
-from aeroroof.interfaces import Setpoint, VehicleState
+from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 from aeroroof.units import MS_PER_S
+
+_STATE_FIELDS = (
+    "t", "p_G", "v_G", "euler", "omega_V", "armed", "landed", "position_healthy",
+    "battery_fraction", "mode", "crashed",
+)  # fmt: skip
+"""The fields :meth:`TelemetryDownlink.state` builds a VehicleState from, in order."""
+if tuple(f.name for f in fields(VehicleState)) != _STATE_FIELDS:  # a new field must be passed on
+    raise ImportError("VehicleState's fields changed: update TelemetryDownlink.state")
 
 __all__ = [
     "COMMAND_RNG_TAG",
@@ -254,11 +262,48 @@ class TelemetryDownlink:
         message that has arrived; armed, landed, health, battery and mode from ``current``
         (HEARTBEAT, SYS_STATUS and EKF status are not delayed here).
         """
+        c = current
+        return self.state_with(
+            t, c.armed, c.landed, c.position_healthy, c.battery_fraction, c.mode, c.crashed
+        )
+
+    def state_with(
+        self,
+        t: float,
+        armed: bool,
+        landed: bool,
+        position_healthy: bool,
+        battery_fraction: float,
+        mode: FlightMode,
+        crashed: bool,
+    ) -> VehicleState:
+        """:meth:`state` with the current flags given one by one (no estimate to build).
+
+        Parameters
+        ----------
+        t : float
+            Vehicle time (s).
+        armed, landed, position_healthy, battery_fraction, mode, crashed
+            The vehicle's flags now (as in :class:`~aeroroof.interfaces.VehicleState`).
+        """
         q = self._queue
         while q and q[0][0] <= t + _TIME_EPS_S:
             self._seen = q.popleft()[1]
         s = self._seen
-        return replace(current, t=s.t, p_G=s.p_G, v_G=s.v_G, euler=s.euler, omega_V=s.omega_V)
+        # what dataclasses.replace(current, t=..., ...) builds, without its field walk
+        return VehicleState(
+            t=s.t,
+            p_G=s.p_G,
+            v_G=s.v_G,
+            euler=s.euler,
+            omega_V=s.omega_V,
+            armed=armed,
+            landed=landed,
+            position_healthy=position_healthy,
+            battery_fraction=battery_fraction,
+            mode=mode,
+            crashed=crashed,
+        )
 
 
 class CommandLink:
