@@ -55,7 +55,7 @@ td.t{text-align:left;white-space:normal;min-width:8em;max-width:48em;overflow-wr
 caption{text-align:left;font-weight:bold;padding:.3em .4em;caption-side:top}
 tr.bad td{background:#fde2e2}tr.good td{background:#e3f5e1}
 figure{margin:1em 0}figure img,figure video{display:block;max-width:100%;height:auto;
-border:1px solid #ddd}
+border:1px solid #ddd}figure video{width:800px}
 figcaption{font-size:.9em;color:#555}.note{color:#555;font-size:.9em;overflow-wrap:anywhere}
 .files a{margin-right:1.5em}
 """
