@@ -43,6 +43,8 @@ __all__ = [
 
 RIM_SAMPLES = 48
 """Rim points per disc (an even count: opposite points pair up)."""
+_ANG = 2.0 * np.pi * np.arange(RIM_SAMPLES) / RIM_SAMPLES
+_COS, _SIN = np.cos(_ANG), np.sin(_ANG)
 RAY_M = 1.0
 """Length of the prism's corner edges searched behind the deck's plane (m): more than any
 disc of a vehicle in front of the deck reaches behind it."""
@@ -118,8 +120,19 @@ def _clearance_py(
                 zz = min(z, 0.0)
                 v = math.sqrt(dx * dx + dy * dy + zz * zz)
             best = min(best, v)
+    return _edges(c, n, r, length, width, best, near_m)
+
+
+def _edges_py(
+    c: np.ndarray, n: np.ndarray, r: float, length: float, width: float, best: float,
+    near_m: float,
+) -> float:  # fmt: skip
+    """Lower ``best`` (the rim's value) by the prism's edges that come nearer.
+
+    The edges (see the module doc): the outline's sides, then the corners' rays into the roof.
+    """
+    n0, n1, n2 = n[0], n[1], n[2]
     cap = min(best, near_m)
-    # The prism's edges: the outline's sides, then the corners' rays into the roof.
     for j in range(8):
         if j < 4:
             ax = length if j in (1, 2) else 0.0
@@ -141,6 +154,29 @@ def _clearance_py(
                 continue
             best = min(best, _edge_search(w0, w1, w2, dx, dy, dz, n0, n1, n2, r))
     return best
+
+
+def _clearance_np(
+    c: np.ndarray, n: np.ndarray, r: float, length: float, width: float, near_m: float
+) -> float:
+    """Compute :func:`_clearance_py` with the rim in numpy: the fallback without numba.
+
+    A Python loop over 384 rim points costs about a millisecond; this, a tenth of it.
+    """
+    n0, n1, n2 = float(n[0]), float(n[1]), float(n[2])
+    e = np.array([0.0, n2, -n1]) if abs(n0) < 0.9 else np.array([-n2, 0.0, n0])
+    e /= np.sqrt(e @ e)
+    f = np.array([n1 * e[2] - n2 * e[1], n2 * e[0] - n0 * e[2], n0 * e[1] - n1 * e[0]])
+    ring = r * (_COS[:, None] * e + _SIN[:, None] * f)  # (RIM_SAMPLES, 3)
+    x = c[:, 0:1] + ring[:, 0]
+    y = c[:, 1:2] + ring[:, 1]
+    z = c[:, 2:3] + ring[:, 2]
+    dx = np.clip(x, 0.0, length) - x
+    dy = np.clip(y, 0.0, width) - y
+    over = (dx == 0.0) & (dy == 0.0)
+    off = np.sqrt(dx * dx + dy * dy + np.minimum(z, 0.0) ** 2)
+    best = float(np.min(np.where(over, -z, off)))
+    return _edges(c, n, r, length, width, best, near_m)
 
 
 def _edge_search_py(
@@ -186,11 +222,13 @@ def warm_up_disc_deck() -> None:
 
 
 _edge_search: Callable[..., float] = _edge_search_py
-_clearance: Callable[..., float] = _clearance_py
+_edges: Callable[..., float] = _edges_py
+_clearance: Callable[..., float] = _clearance_np
 try:  # the simulator's extra brings numba: compiled, a call costs microseconds
     from numba import njit
 
     _edge_search = njit(cache=True, nogil=True)(_edge_search_py)
+    _edges = njit(cache=True, nogil=True)(_edges_py)
     _clearance = njit(cache=True, nogil=True)(_clearance_py)
-except ImportError:  # a companion computer without it runs the same loops in Python
+except ImportError:  # a companion computer without it: the rim in numpy, the edges in Python
     pass
