@@ -91,10 +91,14 @@ def test_the_pure_python_fallback_runs_the_same_loops(monkeypatch) -> None:
     from aeroroof.executive import disc_deck
 
     monkeypatch.setattr(disc_deck, "_edge_search", disc_deck._edge_search_py)
-    monkeypatch.setattr(disc_deck, "_edges", disc_deck._edges_py)
     n = np.array([np.sin(np.pi / 4), 0.0, -np.cos(np.pi / 4)])
     c = np.array([[L + 0.05, 0.6, -0.12], [0.3, 0.6, -0.3]])
     ref = brute(c, n, R)
-    for rim in (disc_deck._clearance_np, disc_deck._clearance_py):  # the fallback, the loops
+    pairs = [  # the fallback (numpy), and the loops numba compiles, run in Python
+        (disc_deck._clearance_np, disc_deck._edges_np),
+        (disc_deck._clearance_py, disc_deck._edges_py),
+    ]
+    for rim, edges in pairs:
         monkeypatch.setattr(disc_deck, "_clearance", rim)
+        monkeypatch.setattr(disc_deck, "_edges", edges)
         assert disc_deck.disc_deck_clearance(c, n, R, L, W) == pytest.approx(ref, abs=1e-3)

@@ -156,6 +156,40 @@ def _edges_py(
     return best
 
 
+def _edges_np(
+    c: np.ndarray, n: np.ndarray, r: float, length: float, width: float, best: float,
+    near_m: float,
+) -> float:  # fmt: skip
+    """Compute :func:`_edges_py` in numpy: all near (disc, edge) pairs searched at once."""
+    a = np.array([[0, 0, 0], [length, 0, 0], [length, width, 0], [0, width, 0]], float)
+    a = np.vstack([a, a])  # the sides' starts, then the rays' corners
+    d = np.vstack([np.roll(a[:4], -1, axis=0) - a[:4], np.tile([0.0, 0.0, RAY_M], (4, 1))])
+    w0 = a[None, :, :] - c[:, None, :]  # (discs, edges, 3): edge start from the disc centre
+    t = np.clip(-np.einsum("ijk,jk->ij", w0, d) / np.einsum("jk,jk->j", d, d), 0.0, 1.0)
+    q = w0 + t[..., None] * d[None]
+    ci, ej = np.nonzero(np.sqrt(np.einsum("ijk,ijk->ij", q, q)) - r < min(best, near_m))
+    if len(ci) == 0:
+        return best
+    w, dd = w0[ci, ej], d[ej]
+    k = len(ci)
+    rows = np.arange(k)
+    lo, span = np.zeros(k), np.ones(k)
+    g_best = np.inf
+    for _ in range(EDGE_ROUNDS):
+        step = span / (EDGE_SAMPLES - 1)
+        tt = lo[:, None] + step[:, None] * np.arange(EDGE_SAMPLES)[None, :]
+        p = w[:, None, :] + tt[..., None] * dd[:, None, :]
+        h = p @ n
+        rho = np.sqrt(np.maximum(np.einsum("ksi,ksi->ks", p, p) - h * h, 0.0))
+        out = np.maximum(rho - r, 0.0)
+        g = h * h + out * out
+        j = np.argmin(g, axis=1)
+        g_best = min(g_best, float(np.min(g[rows, j])))
+        lo = np.maximum(tt[rows, j] - step, 0.0)
+        span = np.minimum(tt[rows, j] + step, 1.0) - lo
+    return min(best, float(np.sqrt(g_best)))
+
+
 def _clearance_np(
     c: np.ndarray, n: np.ndarray, r: float, length: float, width: float, near_m: float
 ) -> float:
@@ -222,7 +256,7 @@ def warm_up_disc_deck() -> None:
 
 
 _edge_search: Callable[..., float] = _edge_search_py
-_edges: Callable[..., float] = _edges_py
+_edges: Callable[..., float] = _edges_np
 _clearance: Callable[..., float] = _clearance_np
 try:  # the simulator's extra brings numba: compiled, a call costs microseconds
     from numba import njit
@@ -230,5 +264,5 @@ try:  # the simulator's extra brings numba: compiled, a call costs microseconds
     _edge_search = njit(cache=True, nogil=True)(_edge_search_py)
     _edges = njit(cache=True, nogil=True)(_edges_py)
     _clearance = njit(cache=True, nogil=True)(_clearance_py)
-except ImportError:  # a companion computer without it: the rim in numpy, the edges in Python
+except ImportError:  # a companion computer without it: the same search in numpy
     pass
