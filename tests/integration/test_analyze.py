@@ -17,7 +17,7 @@ from aeroroof.analysis.rundir import read_run_dir
 from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.report import add_report_parser
-from support.writers import write_motive_csv, write_ulog
+from support.lagged_flight import write_lagged_flight
 
 OFFSET_S = 40.0  # the autopilot booted 40 s before the Motive take started
 RATE_HZ = 20.0
@@ -29,19 +29,7 @@ def flight(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     d = tmp_path_factory.mktemp("flight")
     mission = load_mission(None, 30.0)
     plan = plan_mission(mission)
-    t_m = np.arange(0.0, plan.duration, 1 / 100.0)
-    flown = plan.sample(np.maximum(t_m - 0.2, 0.0))
-    ypr = np.column_stack([flown.yaw, np.full(t_m.size, -0.035), np.zeros(t_m.size)])
-    mocap = write_motive_csv(d / "take.csv", t_m, flown.p, ypr, body="octo")
-    t = np.round(np.arange(OFFSET_S, OFFSET_S + plan.duration, 1 / RATE_HZ), 6)
-    ref = plan.sample(t - OFFSET_S)
-    est = plan.sample(np.maximum(t - OFFSET_S - 0.2, 0.0))
-    tel = {"t": t, "est_roll": np.zeros(t.size), "est_pitch": np.full(t.size, -0.035),
-           "est_yaw": est.yaw, "sp_yaw": ref.yaw}  # fmt: skip
-    for k, ax in enumerate("xyz"):
-        tel[f"est_{ax}"], tel[f"est_v{ax}"] = est.p[:, k], est.v[:, k]
-        tel[f"sp_{ax}"], tel[f"sp_v{ax}"], tel[f"sp_a{ax}"] = ref.p[:, k], ref.v[:, k], ref.a[:, k]
-    log = write_ulog(d / "flight.ulg", tel, [(OFFSET_S, 14), (OFFSET_S + plan.duration - 5, 18)])
+    log, mocap = write_lagged_flight(d, plan, 100.0, RATE_HZ, OFFSET_S)
     p = mission.shingle.nail_points_R()
     measured = d / "measured.csv"
     measured.write_text(
