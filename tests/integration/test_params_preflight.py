@@ -9,6 +9,8 @@ allowed) and against a pymavlink fake vehicle that implements the script's TEST 
 
 from __future__ import annotations
 
+import re
+
 import pytest
 from tests.support.fake_vehicle import FakeVehicle
 
@@ -19,6 +21,7 @@ from aeroroof.guidance.plan import plan_mission
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
 from aeroroof.mavlink.ground.nailer import MavlinkNailer
+from aeroroof.mavlink.ground.params import ParamClient
 from aeroroof.mavlink.ground.preflight import PreflightOptions, run_preflight
 from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.mavlink.link.param_names import ParamFamily
@@ -27,15 +30,23 @@ from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
 from aeroroof.mavlink.vehicle.params import ParamStore
 from aeroroof.mavlink.vehicle.server import SitlConfig, SitlServer
 from aeroroof.sim.gains import load_gains
+from aeroroof.vehicle_script.site_params import SITE_VEHICLE_PARAMS
 
 M = mavlink2
 SPEEDUP = 2.0
+SCRIPTED = {
+    "NAIL_ENABLE": 1.0, "NAIL_EN_TMO": 0.3, "NAIL_PRESS_TMO": 1.0, "FS_GCS_ENABLE": 1.0,
+    "GUID_TIMEOUT": 0.5,
+}  # fmt: skip
+"""A fake vehicle set up as INSTALL.md says, with the script loaded."""
 
 
-def _sitl(family: ParamFamily, gains: GainsConfig | None = None) -> SitlServer:
+def _sitl(family: ParamFamily, gains: GainsConfig | None = None, site: bool = True) -> SitlServer:
+    """A kinematic sitl vehicle; ``site``: set up as INSTALL.md says (as `aeroroof sitl` boots)."""
     plan = plan_mission(load_mission(None, 30.0, "ideal"))
     veh = KinematicVehicle(plan)
-    params = ParamStore(gains or GainsConfig(), None, None, family)
+    overrides = dict(SITE_VEHICLE_PARAMS) if site else None
+    params = ParamStore(gains or GainsConfig(), None, overrides, family)
     return SitlServer(
         veh, KinematicNailer(veh, plan), parse_url("udpin:127.0.0.1:0"), params,
         SitlConfig(speedup=SPEEDUP),
@@ -97,11 +108,76 @@ def test_preflight_against_sitl_vehicle_with_the_real_script() -> None:
         finally:
             ap.close()
     by = {c.name: c for c in checks}
-    assert list(by) == ["ekf", "prearm", "params", "battery", "mocap", "function_test"]
+    assert list(by) == [
+        "ekf", "prearm", "params", "safety_params", "battery", "mocap", "function_test"
+    ]  # fmt: skip
     assert all(c.passed for c in checks), checks
     assert "NAILRLY 1 then 0" in by["function_test"].detail
     failed = {c.name for c in strict if not c.passed}
     assert failed == {"params"}  # set1 differs from the vehicle's set2; the second TEST passes
+
+
+def test_safety_params_refuse_a_stock_vehicle_and_a_disabled_watchdog() -> None:
+    """Copter's stock GUID_TIMEOUT (3 s) and a press watchdog turned off (NAIL_PRESS_TMO 0)
+    each fail the pre-flight, named with the value and the bound; set up as INSTALL.md says,
+    it passes."""
+    with _sitl(ParamFamily.LEGACY, site=False) as srv:
+        ap = _autopilot(srv.local_address[1])
+        try:
+            stock = run_preflight(ap, PreflightOptions(), MavlinkNailer(ap))
+            client = ParamClient(ap)
+            assert client.write("GUID_TIMEOUT", 0.5) == pytest.approx(0.5)
+            fixed = run_preflight(ap, PreflightOptions(), MavlinkNailer(ap))
+            assert client.write("NAIL_PRESS_TMO", 0.0) == pytest.approx(0.0)
+            no_watchdog = run_preflight(ap, PreflightOptions(), MavlinkNailer(ap))
+        finally:
+            ap.close()
+    check = {c.name: c for c in stock}["safety_params"]
+    pattern = r"GUID_TIMEOUT 3 \(allowed: at most 0\.5 s x the vehicle's clock rate ([\d.]+)\)"
+    got = re.search(pattern, check.detail)
+    assert not check.passed and got is not None, check.detail
+    assert float(got.group(1)) == pytest.approx(SPEEDUP, rel=0.05)  # the sitl's clock, measured
+    assert {c.name: c for c in fixed}["safety_params"].passed
+    check = {c.name: c for c in no_watchdog}["safety_params"]
+    assert not check.passed and "NAIL_PRESS_TMO 0 (allowed: above 0" in check.detail
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "ok"),
+    [
+        ("GUID_TIMEOUT", 3.0, False),  # ArduCopter's default
+        ("GUID_TIMEOUT", 0.5, True),
+        ("GUID_TIMEOUT", 0.0, False),
+        ("FS_GCS_ENABLE", 0.0, False),
+        ("FS_GCS_ENABLE", 1.0, True),
+        ("FS_GCS_ENABLE", 5.0, True),
+        ("FS_GCS_ENABLE", 2.0, False),  # continue the mission: not what the notes allow
+        ("NAIL_PRESS_TMO", 1.0, True),
+        ("NAIL_PRESS_TMO", 1.5, False),  # later than the land detector's 1 s
+        ("NAIL_EN_TMO", 0.3, True),
+        ("NAIL_ENABLE", 0.0, False),
+    ],
+)
+def test_safety_rules_bounds(name: str, value: float, ok: bool) -> None:
+    from aeroroof.vehicle_script.site_params import SAFETY_RULES
+
+    rule = next(r for r in SAFETY_RULES if r.name == name)
+    assert rule.admits(value) is ok
+
+
+def test_guid_timeout_bound_and_sitl_boot_value_follow_the_clock_rate() -> None:
+    """0.5 s per unit of clock rate: a 10x simulator boots with 5 s (Copter's maximum) and
+    passes; 3 s fails on a real-time vehicle and passes at 10x."""
+    from aeroroof.vehicle_script.site_params import SAFETY_RULES, site_params_for
+
+    rule = next(r for r in SAFETY_RULES if r.name == "GUID_TIMEOUT")
+    assert site_params_for(1.0) == {"GUID_TIMEOUT": 0.5}
+    assert site_params_for(0.5) == {"GUID_TIMEOUT": 0.5}  # slower than real time: 0.5 s
+    assert site_params_for(4.0) == {"GUID_TIMEOUT": 2.0}
+    assert site_params_for(10.0) == {"GUID_TIMEOUT": 5.0}
+    assert site_params_for(40.0) == {"GUID_TIMEOUT": 5.0}  # ArduCopter's upper bound
+    assert rule.admits(5.0, 9.6)  # a measured 10x, within the 5 % jitter
+    assert not rule.admits(3.0, 1.0) and rule.admits(3.0, 10.0)
 
 
 @pytest.mark.parametrize(
@@ -113,7 +189,7 @@ def test_preflight_against_sitl_vehicle_with_the_real_script() -> None:
     ],
 )
 def test_function_test_against_a_fake_script(mode: str, passes: bool, needle: str) -> None:
-    with FakeVehicle(params={"NAIL_ENABLE": 1.0}, telemetry=True, test_mode=mode) as veh:
+    with FakeVehicle(params=SCRIPTED, telemetry=True, test_mode=mode) as veh:
         ap = _autopilot(veh.port)
         try:
             checks = run_preflight(ap, PreflightOptions(timeout_s=2.0), MavlinkNailer(ap))
@@ -133,7 +209,7 @@ def test_function_test_against_a_fake_script(mode: str, passes: bool, needle: st
 
 def test_function_test_refused_with_the_tip_pressed() -> None:
     """The TEST closes the relay: with NAILSW pressed no TEST is sent at all."""
-    with FakeVehicle(params={"NAIL_ENABLE": 1.0}, telemetry=True) as veh:
+    with FakeVehicle(params=SCRIPTED, telemetry=True) as veh:
         veh.switch = 1.0
         ap = _autopilot(veh.port)
         try:
@@ -151,7 +227,7 @@ def test_function_test_refused_with_the_tip_pressed() -> None:
 
 def test_preflight_cli_fails_on_unhealthy_prearm_and_names_it(capsys) -> None:
     with FakeVehicle(
-        params={"NAIL_ENABLE": 1.0},
+        params=SCRIPTED,
         telemetry=True,
         sensors_health_mask=M.MAV_SYS_STATUS_PREARM_CHECK,
     ) as veh:
@@ -180,7 +256,9 @@ def test_gain_files_load_without_the_simulator() -> None:
 def test_fly_refuses_to_arm_on_a_failed_preflight(tmp_path, capsys) -> None:
     """`aeroroof fly` runs the pre-flight first: pre-arm failing -> exit 1, never an arm."""
     out = tmp_path / "fly"
-    with FakeVehicle(telemetry=True, sensors_health_mask=M.MAV_SYS_STATUS_PREARM_CHECK) as veh:
+    with FakeVehicle(
+        params=SCRIPTED, telemetry=True, sensors_health_mask=M.MAV_SYS_STATUS_PREARM_CHECK
+    ) as veh:
         rc = main(["fly", "--connect", f"udpout:127.0.0.1:{veh.port}", "-o", str(out)])
         arms = [
             m for m in veh.of_type("COMMAND_LONG")
@@ -194,7 +272,7 @@ def test_fly_refuses_to_arm_on_a_failed_preflight(tmp_path, capsys) -> None:
 
 @pytest.mark.parametrize("operator_presses", [True, False])
 def test_operator_press_and_release_is_followed(operator_presses: bool) -> None:
-    with FakeVehicle(params={"NAIL_ENABLE": 1.0}, telemetry=True) as veh:
+    with FakeVehicle(params=SCRIPTED, telemetry=True) as veh:
         prompts: list[str] = []
 
         def prompt(line: str) -> None:

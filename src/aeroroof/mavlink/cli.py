@@ -88,7 +88,10 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
         raise ConfigError(f"--speedup: got {args.speedup}: must be positive")
     url = parse_url(args.mavlink)
     mission = load_mission(args.mission, args.slope, args.world)
-    overrides = _parse_params(args.param or [])
+    from aeroroof.vehicle_script.site_params import site_params_for
+
+    site = {} if args.stock_params else site_params_for(args.speedup)
+    overrides = {**site, **_parse_params(args.param or [])}
     world = None
     if args.vehicle == "kinematic":
         from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
@@ -224,6 +227,14 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         action="append",
         metavar="NAME=VALUE",
         help="set a parameter at start (repeatable), e.g. FS_GCS_TIMEOUT=2",
+    )
+    p.add_argument(
+        "--stock-params",
+        action="store_true",
+        help="boot with ArduCopter's defaults only; without it the vehicle has the settings "
+        "the vehicle script's INSTALL.md makes (GUID_TIMEOUT 0.5 s instead of 3 s, per unit "
+        "of --speedup: a loaded ground's wall-clock stalls last N times longer in vehicle "
+        "time), which `aeroroof preflight` and `fly` require",
     )
     p.add_argument(
         "--param-names",

@@ -165,10 +165,13 @@ def add_preflight_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Add ``preflight``: the vehicle's readiness and the nailer function test."""
     p = subparsers.add_parser(
         "preflight",
-        help="check EKF, pre-arm, gains, battery, mocap and run the nailer function test",
+        help="check EKF, pre-arm, gains, safety parameters, battery, mocap and run the nailer "
+        "function test",
         description=(
             "On a disarmed vehicle: EKF_STATUS_REPORT flags, the pre-arm state of SYS_STATUS, "
-            "the gain file against the parameters (as `params verify`), battery, mocap (the "
+            "the gain file against the parameters (as `params verify`), the safety parameters the "
+            "vehicle script's INSTALL.md sets (FS_GCS_ENABLE 1 or 5, GUID_TIMEOUT <= 0.5 s, "
+            "NAIL_ENABLE 1, NAIL_EN_TMO <= 0.5 s, 0 < NAIL_PRESS_TMO <= 1 s), battery, mocap (the "
             "vehicle's vision sensor health and the bridge's measured rate from `aeroroof mocap "
             "--stats`), and the relay function test with the nailer UNLOADED or its tip clear "
             "(the switch released, so the gun cannot fire: it fires only with the tip pressed; "

@@ -17,7 +17,6 @@ into the roof frame.
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +34,12 @@ from aeroroof.interfaces import Nailer
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
 from aeroroof.mavlink.ground.config import GcsConfig
 from aeroroof.mavlink.ground.nailer import MavlinkNailer
-from aeroroof.mavlink.ground.preflight import PreflightFailedError, PreflightOptions, run_preflight
+from aeroroof.mavlink.ground.preflight import (
+    PreflightFailedError,
+    PreflightOptions,
+    measured_clock_rate,
+    run_preflight,
+)
 from aeroroof.mavlink.link.signing import SigningKey
 from aeroroof.mavlink.link.url import LinkUrl
 
@@ -49,24 +53,17 @@ the press before the gun's 0.5 s are complete (seen at 10x speed-up on a busy 2-
 LINK_LATENCY_BUDGET_WALL_S = 0.05
 """Link round trip (wall s) the margin covers; on a vehicle clock running N x real time (a
 simulator) that is N times as long in vehicle time, so the margin grows with the clock rate."""
-RATE_WAIT_S = 2.0
-"""Wall time to wait after connecting for the vehicle clock rate to be measured (s)."""
-RATE_POLL_S = 0.05
-"""Poll period while waiting for the clock rate (s, wall)."""
 
 
 def link_fire_margin(ap: MavlinkAutopilot) -> float:
     """Return the relay hold margin for this link (s, vehicle clock).
 
     It is the larger of :data:`LINK_FIRE_HOLD_MARGIN_S` and the clock rate times
-    :data:`LINK_LATENCY_BUDGET_WALL_S`; the rate is waited for up to :data:`RATE_WAIT_S` (s,
+    :data:`LINK_LATENCY_BUDGET_WALL_S`; the rate is waited for up to
+    :data:`~aeroroof.mavlink.ground.preflight.RATE_WAIT_S` (s,
     wall) after connecting, and taken as 1 if still not measured.
     """
-    deadline = time.monotonic() + RATE_WAIT_S
-    rate, known = ap.clock_rate()
-    while not known and time.monotonic() < deadline:
-        time.sleep(RATE_POLL_S)
-        rate, known = ap.clock_rate()
+    rate = measured_clock_rate(ap)
     return max(LINK_FIRE_HOLD_MARGIN_S, rate * LINK_LATENCY_BUDGET_WALL_S)
 
 

@@ -10,6 +10,9 @@ stock ArduPilot Copter sends):
   enabled and sets its health bit while its pre-arm checks pass (GCS_Common.cpp); every
   enabled sensor must also be healthy.
 - ``params``: the gain file read back (:func:`~aeroroof.mavlink.ground.params.verify_gains`).
+- ``safety_params``: the failsafe, GUIDED and vehicle-script parameters INSTALL.md sets, each
+  within its bound (:data:`~aeroroof.vehicle_script.site_params.SAFETY_RULES`; the script's only
+  when the relay is the script's).
 - ``battery``: SYS_STATUS/BATTERY_STATUS remaining against ``min_battery_fraction``.
 - ``mocap``: a stock vehicle does not echo the vision messages it receives, nor their rate;
   what it does expose is the health of the VISION_POSITION sensor bit in SYS_STATUS
@@ -48,6 +51,7 @@ from aeroroof.mavlink.ground.params import (
 )
 from aeroroof.mavlink.link.ardupilot import mavlink2
 from aeroroof.vehicle_script.protocol import NAIL_MSG_ID, NailReport
+from aeroroof.vehicle_script.site_params import SAFETY_RULES
 
 __all__ = [
     "Check",
@@ -66,6 +70,10 @@ OPERATOR_WAIT_FACTOR = 6
 """The operator gets this many ``timeout_s`` for each of the press and the release."""
 NAIL_SCRIPT_PARAM = "NAIL_ENABLE"
 """A parameter the vehicle script adds: absent means no script is running."""
+RATE_WAIT_S = 2.0
+"""Wall time to wait after connecting for the vehicle clock rate to be measured (s)."""
+RATE_POLL_S = 0.05
+"""Poll period while waiting for the clock rate (s, wall)."""
 MOCAP_STATS_MAX_AGE_S = 3.0
 """A bridge stats file older than this (s, wall) is stale: the bridge writes it every second."""
 
@@ -213,6 +221,46 @@ def _params(ap: MavlinkAutopilot, gains: GainsConfig | None) -> Check:
     return Check("params", True, f"{len(rows)} {family.value} parameters match")
 
 
+def measured_clock_rate(ap: MavlinkAutopilot, wait_s: float = RATE_WAIT_S) -> float:
+    """Return the vehicle clock's rate (vehicle s per wall s), waited for up to ``wait_s``.
+
+    Taken as 1 (a real vehicle) when it is still not measured after ``wait_s`` (wall).
+    """
+    deadline = time.monotonic() + wait_s
+    rate, known = ap.clock_rate()
+    while not known and time.monotonic() < deadline:
+        time.sleep(RATE_POLL_S)
+        rate, known = ap.clock_rate()
+    return rate
+
+
+def _safety_params(ap: MavlinkAutopilot, script: bool) -> Check:
+    """Read back the INSTALL.md safety parameters and check each against its rule."""
+    client = ParamClient(ap)
+    rate = measured_clock_rate(ap)
+    problems: list[str] = []
+    read = 0
+    for rule in SAFETY_RULES:
+        if rule.script and not script:
+            continue
+        value = client.read(rule.name, PROBE_ATTEMPTS)
+        if value is None:
+            problems.append(f"{rule.name} not reported (allowed: {rule.allowed})")
+            continue
+        read += 1
+        if not rule.admits(value, rate):
+            at = f" {rate:.3g}" if rule.per_clock_rate else ""
+            problems.append(f"{rule.name} {value:g} (allowed: {rule.allowed}{at})")
+    if problems:
+        return Check(
+            "safety_params",
+            False,
+            "; ".join(problems) + " (vehicle_script/INSTALL.md, aeroroof vehicle-script)",
+        )
+    which = "failsafe, GUIDED and script" if script else "failsafe and GUIDED"
+    return Check("safety_params", True, f"{read} {which} parameters within their bounds")
+
+
 def _battery(ap: MavlinkAutopilot, least: float) -> Check:
     frac = ap.state().battery_fraction
     return Check("battery", frac >= least, f"{frac:.0%} remaining (need {least:.0%})")
@@ -236,6 +284,10 @@ def _mocap(st: M.MAVLink_sys_status_message | None, opts: PreflightOptions) -> C
         return Check("mocap", False, f"bridge stats {age:.1f} s old (> {MOCAP_STATS_MAX_AGE_S} s)")
     ok = rate >= opts.min_mocap_hz
     return Check("mocap", ok, f"bridge {rate:.1f} Hz (need {opts.min_mocap_hz:g} Hz)")
+
+
+def _has_script(ap: MavlinkAutopilot) -> bool:
+    return ParamClient(ap).read(NAIL_SCRIPT_PARAM, PROBE_ATTEMPTS) is not None
 
 
 def _function_test(
@@ -319,7 +371,7 @@ def run_preflight(
     Returns
     -------
     list of Check
-        ekf, prearm, params, battery, mocap, function_test.
+        ekf, prearm, params, safety_params, battery, mocap, function_test.
     """
     nv = NamedValues()
     ap.on_message(nv.on_message)
@@ -331,6 +383,7 @@ def run_preflight(
         _ekf(ap),
         _prearm(st),
         _params(ap, opts.gains),
+        _safety_params(ap, nailer is not None and _has_script(ap)),
         _battery(ap, opts.min_battery_fraction),
         _mocap(st, opts),
         _function_test(ap, nv, opts, nailer),
