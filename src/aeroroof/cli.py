@@ -323,6 +323,7 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.mocap.cli import add_mocap_parser, add_register_parser
     from aeroroof.replay.cli import add_replay_parser
     from aeroroof.report import add_report_parser
+    from aeroroof.roof.cli import add_roof_parser
     from aeroroof.vehicle_script.cli import add_vehicle_script_parser
 
     add_campaign_parser(sub)
@@ -338,6 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_mocap_parser(sub)
     add_register_parser(sub)
     add_vehicle_script_parser(sub)
+    add_roof_parser(sub)
     return parser
 
 

@@ -1,0 +1,1 @@
+"""Bundled roof files (``aeroroof roof plan --builtin NAME``)."""

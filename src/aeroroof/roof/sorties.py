@@ -1,0 +1,276 @@
+"""Split a roof's nails into sorties and order each sortie's nails for the least flight time.
+
+Sorties take shingles in the order the crew lays them (plane by plane, course by course from
+the eave, along +y_R): the vehicle nails only what is laid, so a sortie's shingles on a plane
+lie within ``crew_lead_courses`` courses of its lowest one there. A sortie ends when the next
+shingle would overfill the magazine (``magazine_nails``) or the estimated flight, in the
+course order, would spend more than the usable battery energy (:mod:`aeroroof.roof.energy`).
+Its take-off site is the one with the shortest transfer to its first nail; the hold waypoint
+is ``waypoint_clearance_m`` above the roof's highest point, over the site.
+
+Within a sortie the shingles are re-ordered (and each one's nails run from either end, one end
+to the other as the trade nails a strip) by 2-opt on the planner's segment costs
+(:mod:`aeroroof.roof.costs`), then the site is chosen again for the new first and last nail.
+The course order is the baseline: the result is kept only where its flight time is no longer,
+so the energy bound of the split holds for the flown order too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aeroroof.roof.costs import SegmentCosts
+from aeroroof.roof.params import SortieRules
+
+__all__ = ["NailTable", "Sortie", "plan_sorties", "sortie_time_s"]
+
+
+@dataclass(frozen=True)
+class NailTable:
+    """The nails the vehicle may fly to, in lay order, with their vehicle points.
+
+    Attributes
+    ----------
+    shingle_of : ndarray of int, shape (N,)
+        Index of each nail's shingle in the roof's shingle list.
+    safety_G, beyond_G : ndarray, shape (N, 3)
+        Vehicle positions at each nail's safety and beyond points in G (m).
+    shingles : list of tuple of (int, int, int, int)
+        Per nailable shingle in lay order: (shingle index, plane index, course, first nail
+        row in this table); its nails are the rows up to the next shingle's first row.
+    """
+
+    shingle_of: np.ndarray
+    safety_G: np.ndarray
+    beyond_G: np.ndarray
+    shingles: list[tuple[int, int, int, int]]
+
+
+@dataclass(frozen=True)
+class Sortie:
+    """One flight.
+
+    Attributes
+    ----------
+    number : int
+        From 1.
+    site : int
+        Index of its take-off site.
+    waypoint_G : ndarray, shape (3,)
+        Hold waypoint in G (m).
+    nail_rows : ndarray of int, shape (n,)
+        Rows of the :class:`NailTable` in flight order.
+    shingle_order : list of int
+        Shingle indices in flight order.
+    flight_time_s, baseline_time_s : float
+        Planned flight time in the flown order and in the course order (s).
+    energy_J : float
+        Estimated energy (J) at the hover power.
+    """
+
+    number: int
+    site: int
+    waypoint_G: np.ndarray
+    nail_rows: np.ndarray
+    shingle_order: list[int]
+    flight_time_s: float
+    baseline_time_s: float
+    energy_J: float
+
+
+def sortie_time_s(
+    costs: SegmentCosts, table: NailTable, rows: np.ndarray, site_G: np.ndarray, wp_G: np.ndarray
+) -> float:
+    """Planned flight time of a sortie flying ``rows`` in order (module :mod:`costs`).
+
+    Parameters
+    ----------
+    costs : SegmentCosts
+        The planner's segment costs.
+    table : NailTable
+        The nails.
+    rows : ndarray of int, shape (n,)
+        Nail rows in flight order.
+    site_G, wp_G : ndarray, shape (3,)
+        Take-off site and hold waypoint in G (m).
+
+    Returns
+    -------
+    float
+        Take-off to touchdown (s).
+    """
+    S, B = table.safety_G[rows], table.beyond_G[rows]
+    t = costs.takeoff_land_s(site_G, wp_G)
+    t += float(costs.transfer_s(wp_G, S[0])) + float(costs.transfer_s(S[-1], wp_G))
+    t += len(rows) * costs.per_nail_s + costs.last_retract_s()
+    t += float(np.sum(costs.transfer_s(B[:-1], S[1:])))
+    return t
+
+
+def _rows_of(table: NailTable, k: int) -> np.ndarray:
+    start = table.shingles[k][3]
+    end = table.shingles[k + 1][3] if k + 1 < len(table.shingles) else len(table.shingle_of)
+    return np.arange(start, end)
+
+
+def _two_opt(
+    costs: SegmentCosts, table: NailTable, ks: list[int], wp_G: np.ndarray
+) -> tuple[list[int], list[bool]]:
+    """2-opt over shingles (each a chain of nails, reversible); symmetric endpoint costs."""
+    n = len(ks)
+    rows = [_rows_of(table, k) for k in ks]
+    first = np.array([r[0] for r in rows])
+    last = np.array([r[-1] for r in rows])
+    ends = np.concatenate([first, last])  # endpoint e: 0..n-1 first nails, n..2n-1 last
+    S, B = table.safety_G[ends], table.beyond_G[ends]
+    # c[e, f]: from endpoint e (exit) to endpoint f (entry); index 2n is the waypoint.
+    c = np.empty((2 * n + 1, 2 * n + 1))
+    c[: 2 * n, : 2 * n] = costs.transfer_s(B[:, None, :], S[None, :, :])
+    c[2 * n, : 2 * n] = costs.transfer_s(wp_G[None, :], S)
+    c[: 2 * n, 2 * n] = costs.transfer_s(S, wp_G[None, :])
+    c[2 * n, 2 * n] = 0.0
+    cl = c.tolist()
+    seq = list(range(n))
+    fwd = [True] * n
+    depot = 2 * n
+
+    def entry(p: int) -> int:
+        s = seq[p]
+        return s if fwd[p] else s + n
+
+    def exit_(p: int) -> int:
+        s = seq[p]
+        return s + n if fwd[p] else s
+
+    improved = True
+    passes = 0
+    while improved and passes < 8:
+        improved = False
+        passes += 1
+        for i in range(n):
+            a = exit_(i - 1) if i > 0 else depot
+            ei = entry(i)
+            for j in range(i, n):
+                b = entry(j + 1) if j + 1 < n else depot
+                xj = exit_(j)
+                delta = cl[a][xj] + cl[ei][b] - cl[a][ei] - cl[xj][b]
+                if delta < -1e-9:
+                    seq[i : j + 1] = seq[i : j + 1][::-1]
+                    fwd[i : j + 1] = [not f for f in fwd[i : j + 1][::-1]]
+                    improved = True
+                    ei = entry(i)
+    return [ks[s] for s in seq], fwd
+
+
+def plan_sorties(
+    table: NailTable,
+    costs: SegmentCosts,
+    rules: SortieRules,
+    sites_G: np.ndarray,
+    waypoint_z_G: float,
+    hover_power_W: float,
+    usable_energy_J: float,
+) -> list[Sortie]:
+    """Split and order (module docstring).
+
+    Parameters
+    ----------
+    table : NailTable
+        The nailable nails in lay order.
+    costs : SegmentCosts
+        The planner's segment costs.
+    rules : SortieRules
+        Magazine, crew lead, ordering.
+    sites_G : ndarray, shape (m, 3)
+        Take-off sites in G (m).
+    waypoint_z_G : float
+        Down coordinate of every hold waypoint (m, NED: negative is up).
+    hover_power_W : float
+        Power drawn in flight (W).
+    usable_energy_J : float
+        Energy a sortie may spend (J).
+
+    Returns
+    -------
+    list of Sortie
+        In flight order.
+    """
+    sites = np.asarray(sites_G, float)
+    wps = sites.copy()
+    wps[:, 2] = waypoint_z_G
+    t_max = usable_energy_J / hover_power_W
+    fixed = np.array([costs.takeoff_land_s(s, w) for s, w in zip(sites, wps, strict=True)])
+    per_nail = costs.per_nail_s
+    last = costs.last_retract_s()
+    out: list[Sortie] = []
+    k, n_sh = 0, len(table.shingles)
+    while k < n_sh:
+        rows0 = _rows_of(table, k)
+        to_first = costs.transfer_s(wps, table.safety_G[rows0[0]]) + fixed
+        site = int(np.argmin(to_first))
+        base = float(to_first[site])
+        lowest: dict[int, int] = {}
+        ks: list[int] = []
+        nails = 0
+        path = 0.0
+        prev_exit = -1
+        while k < n_sh:
+            _, plane, course, _ = table.shingles[k]
+            rows = _rows_of(table, k)
+            low = lowest.get(plane, course)
+            if ks and (course - low >= rules.crew_lead_courses):
+                break
+            if ks and nails + len(rows) > rules.magazine_nails:
+                break
+            step = per_nail * len(rows)
+            if len(rows) > 1:
+                step += float(
+                    np.sum(costs.transfer_s(table.beyond_G[rows[:-1]], table.safety_G[rows[1:]]))
+                )
+            if prev_exit >= 0:
+                step += float(costs.transfer_s(table.beyond_G[prev_exit], table.safety_G[rows[0]]))
+            close = last + float(costs.transfer_s(table.safety_G[rows[-1]], wps[site]))
+            if ks and base + path + step + close > t_max:
+                break
+            if not ks and base + step + close > t_max:
+                raise ValueError(
+                    f"one shingle ({len(rows)} nails) needs {base + step + close:.0f} s of "
+                    f"flight, more than the battery's {t_max:.0f} s"
+                )
+            lowest.setdefault(plane, course)
+            ks.append(k)
+            nails += len(rows)
+            path += step
+            prev_exit = int(rows[-1])
+            k += 1
+        base_rows = np.concatenate([_rows_of(table, q) for q in ks])
+        t_base = sortie_time_s(costs, table, base_rows, sites[site], wps[site])
+        best_rows, best_site, best_t = base_rows, site, t_base
+        if rules.improve_order and len(ks) > 1:
+            order, fwd = _two_opt(costs, table, ks, wps[site])
+            rows_opt = np.concatenate(
+                [
+                    _rows_of(table, q) if f else _rows_of(table, q)[::-1]
+                    for q, f in zip(order, fwd, strict=True)
+                ]
+            )
+            for s in range(len(sites)):
+                t_opt = sortie_time_s(costs, table, rows_opt, sites[s], wps[s])
+                if t_opt < best_t - 1e-9:
+                    best_rows, best_site, best_t = rows_opt, s, t_opt
+        sh_order = list(dict.fromkeys(int(table.shingle_of[r]) for r in best_rows))
+        out.append(
+            Sortie(
+                number=len(out) + 1,
+                site=best_site,
+                waypoint_G=wps[best_site],
+                nail_rows=best_rows,
+                shingle_order=sh_order,
+                flight_time_s=best_t,
+                baseline_time_s=t_base,
+                energy_J=best_t * hover_power_W,
+            )
+        )
+    return out
