@@ -32,6 +32,9 @@ from aeroroof.geometry.roof import R_R2G_from_roof
 
 __all__ = ["roof_from_mesh"]
 
+_PROBE_M = 0.05
+"""Step into the neighbouring plane across a shared edge to tell a hip from a valley (m)."""
+
 
 def _load(path: Path) -> Any:
     import trimesh
@@ -173,6 +176,8 @@ def roof_from_mesh(
 
 def _edge_types(k: int, planes: list[dict[str, Any]], frames: list[Any], tol: float) -> list[str]:
     """Type plane ``k``'s outline edges (module docstring, step 4)."""
+    from shapely import Point, Polygon
+
     R, corner, _ = frames[k]
     ring = np.asarray(planes[k]["outline_R_m"], float)
     xmin = ring[:, 0].min()
@@ -180,30 +185,38 @@ def _edge_types(k: int, planes: list[dict[str, Any]], frames: list[Any], tol: fl
     for j, pl in enumerate(planes):
         if j == k:
             continue
-        Rj, cj, cenj = frames[j]
+        Rj, cj, _ = frames[j]
         rj = np.asarray(pl["outline_R_m"], float)
         pts = cj + np.column_stack([rj, np.zeros(len(rj))]) @ Rj.T
-        others.append((pts, cenj))
+        others.append((pts, (Rj, cj, Polygon(rj))))
     types = []
     for i in range(len(ring)):
         a, b = ring[i], ring[(i + 1) % len(ring)]
         mid_G = corner + R @ np.array([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, 0.0])
         horizontal = abs(b[0] - a[0]) <= tol
         shared = None
-        for pts, cen in others:
+        for pts, other in others:
             segs = np.stack([pts, np.roll(pts, -1, axis=0)], axis=1)
             d = segs[:, 1] - segs[:, 0]
             t = np.clip(
                 np.einsum("ij,ij->i", mid_G - segs[:, 0], d) / np.einsum("ij,ij->i", d, d), 0, 1
             )
             if np.min(np.linalg.norm(segs[:, 0] + t[:, None] * d - mid_G, axis=1)) <= tol:
-                shared = cen
+                shared = other
                 break
         if horizontal:
             types.append("eave" if abs(a[0] - xmin) <= tol else "ridge")
         elif shared is None:
             types.append("rake")
         else:
-            below = float((shared - mid_G) @ R[:, 2]) > 0.0
-            types.append("hip" if below else "valley")
+            # Step a little into the other plane, across the shared edge: below this plane's
+            # surface (+z_R, into the roof) the roof folds away (hip), above it folds up (valley).
+            Rj, cj, poly_j = shared
+            d = R @ np.array([b[0] - a[0], b[1] - a[1], 0.0])
+            w = np.cross(Rj[:, 2], d)
+            w *= _PROBE_M / np.linalg.norm(w)
+            q = Rj.T @ (mid_G + w - cj)
+            if not poly_j.contains(Point(q[0], q[1])):
+                w = -w
+            types.append("hip" if float(w @ R[:, 2]) > 0.0 else "valley")
     return types

@@ -1,0 +1,119 @@
+"""Sorties: the battery, the magazine, the crew's lead, the order, the planner's costs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from aeroroof.config.loader import load_mission
+from aeroroof.guidance import plan_mission
+from aeroroof.roof.costs import SegmentCosts
+from aeroroof.roof.energy import G_M_S2, power_model
+from aeroroof.roof.loader import load_roof
+from aeroroof.roof.plan import plan_roof
+from aeroroof.roof.sorties import NailTable, sortie_time_s
+
+
+@pytest.fixture(scope="module")
+def mission():
+    return load_mission()
+
+
+@pytest.fixture(scope="module")
+def plan(mission):
+    return plan_roof(load_roof(builtin="hip-house"), mission)
+
+
+def test_costs_are_the_planners_own(mission):
+    """A one-shingle sortie costs exactly what plan_mission plans for today's mission."""
+    T = mission.roof.T_R2G()
+    nails_R = mission.shingle.nail_points_R()
+    from aeroroof.roof.costs import vehicle_points_G
+
+    S, B = vehicle_points_G(mission, T, mission.roof.psi, mission.roof.alpha, nails_R[:, :2])
+    table = NailTable(np.zeros(len(S), int), S, B, [(0, 0, 1, 0)])
+    g = mission.guidance
+    t = sortie_time_s(
+        SegmentCosts(mission),
+        table,
+        np.arange(len(S)),
+        np.asarray(g.takeoff_G_m),
+        np.asarray(g.hold_waypoint_G_m),
+    )
+    assert t == pytest.approx(plan_mission(mission).duration, rel=1e-9)
+
+
+def test_hover_power_from_first_principles(mission):
+    pm = power_model(mission, 0.2)
+    motor = mission.sim.rotors.motor
+    thrust = mission.vehicle.mass_kg * G_M_S2 / 8
+    # momentum theory over the figure of merit the torque coefficient was derived with (0.65)
+    ideal = thrust**1.5 / math.sqrt(2 * 1.225 * math.pi * 0.1905**2)
+    assert pm.rotor_shaft_power_W == pytest.approx(ideal / 0.65, rel=1e-3)
+    assert motor.thrust_coeff_N_s2 > 0
+    # the simulator's energy battery: 720 s of hover from the same pack, to a 20 % reserve
+    assert pm.endurance_s == pytest.approx(mission.sim.battery.hover_endurance_s, rel=0.05)
+    # a heavier vehicle hovers on more power, as T^1.5
+    heavy = mission.model_copy(
+        update={"vehicle": mission.vehicle.model_copy(update={"mass_kg": 11.0})}
+    )
+    assert power_model(heavy, 0.2).hover_power_W > pm.hover_power_W * (11 / 9.2) ** 1.4
+
+
+def test_sorties_fit_battery_and_magazine_and_cover_every_nail(plan):
+    rules = plan.roof.rules.sorties
+    assert plan.sorties
+    for s in plan.sorties:
+        assert s.energy_J <= plan.power.usable_energy_J + 1e-6
+        assert len(s.nail_rows) <= rules.magazine_nails
+    rows = np.concatenate([s.nail_rows for s in plan.sorties])
+    assert sorted(rows.tolist()) == list(range(len(plan.table.shingle_of)))
+    assert len(rows) == sum(len(s.nails_R) for s in plan.shingles)
+
+
+def test_crew_lead_courses(plan):
+    lead = plan.roof.rules.sorties.crew_lead_courses
+    for s in plan.sorties:
+        by_plane: dict[int, list[int]] = {}
+        for g in s.shingle_order:
+            sh = plan.shingles[g]
+            by_plane.setdefault(sh.plane, []).append(sh.course)
+        for courses in by_plane.values():
+            assert max(courses) - min(courses) < lead
+
+
+def test_order_no_slower_than_course_order_and_each_shingle_end_to_end(plan):
+    gain = 0.0
+    for s in plan.sorties:
+        assert s.flight_time_s <= s.baseline_time_s + 1e-9
+        gain += s.baseline_time_s - s.flight_time_s
+        # each shingle's nails are flown together, from one end to the other
+        sh = plan.table.shingle_of[s.nail_rows]
+        runs = [k for k in range(len(sh)) if k == 0 or sh[k] != sh[k - 1]]
+        assert len(runs) == len(set(sh.tolist()))
+        for a, b in zip(runs, [*runs[1:], len(sh)], strict=True):
+            d = np.diff(s.nail_rows[a:b])
+            assert np.all(d == 1) or np.all(d == -1)
+    assert gain > 0.0  # the ordering does find shorter flights
+    # the order is re-evaluated exactly: the sortie time of its own rows
+    costs = SegmentCosts(plan.mission)
+    s = plan.sorties[3]
+    site = np.asarray(plan.roof.takeoff_sites_G_m[s.site])
+    assert sortie_time_s(costs, plan.table, s.nail_rows, site, s.waypoint_G) == pytest.approx(
+        s.flight_time_s
+    )
+
+
+def test_magazine_limits_a_sortie(mission):
+    roof = load_roof(builtin="hip-house")
+    small = roof.model_copy(
+        update={
+            "rules": roof.rules.model_copy(
+                update={"sorties": roof.rules.sorties.model_copy(update={"magazine_nails": 12})}
+            )
+        }
+    )
+    plan = plan_roof(small, mission)
+    assert max(len(s.nail_rows) for s in plan.sorties) <= 12
