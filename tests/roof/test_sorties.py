@@ -117,3 +117,24 @@ def test_magazine_limits_a_sortie(mission):
     )
     plan = plan_roof(small, mission)
     assert max(len(s.nail_rows) for s in plan.sorties) <= 12
+
+
+def test_waypoint_legs_through_the_roof_are_avoided_or_flagged(mission):
+    roof = load_roof(builtin="gable-house")
+    plan = plan_roof(roof, mission)
+    assert plan.summary()["sorties_crossing_roof"] == []
+    # every flown leg from and to the waypoint misses the roof (checked independently here)
+    from aeroroof.roof.clearance import RoofLegs
+
+    legs = RoofLegs([st.T_R2G for st in plan.status], [p.outline_R_m for p in roof.planes], 0.0)
+    for s in plan.sorties:
+        assert legs(s.waypoint_G, plan.table.safety_G[s.nail_rows[0]])
+        assert legs(plan.table.safety_G[s.nail_rows[-1]], s.waypoint_G)
+    # from the south yard only, the north plane's sorties would fly through the ridge: flagged
+    south = roof.model_copy(update={"takeoff_sites_G_m": roof.takeoff_sites_G_m[:1]})
+    flagged = plan_roof(south, mission).summary()["sorties_crossing_roof"]
+    assert flagged
+    # a leg over the house from the south yard to the north eave does cross
+    a = np.array([0.0, 0.0, -8.0])
+    b = plan.status[1].T_R2G @ np.array([0.5, 8.0, -1.0])
+    assert not legs(a, b)

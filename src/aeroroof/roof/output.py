@@ -209,5 +209,11 @@ def print_summary(plan: RoofPlan, console: Console) -> None:
             f"[red]steep region[/red]: plane {st['plane']} ({st['slope_deg']} deg): "
             f"{st['shingles']} shingles, {st['nails']} nails left to hand nailing: {st['reason']}"
         )
+    if s["sorties_crossing_roof"]:
+        n = s["sorties_crossing_roof"]
+        console.print(
+            f"[red]{len(n)} sorties[/red] (first: {n[:5]}) have no take-off site whose straight "
+            "transfer or return misses the roof: add takeoff_sites_G_m on that side"
+        )
     for note in s["notes"]:
         console.print(f"note: {note}")

@@ -21,6 +21,7 @@ from aeroroof.config.models import MissionConfig
 from aeroroof.config.reach import nailing_prop_clearance_m
 from aeroroof.geometry.transforms import Transform
 from aeroroof.roof.checks import plane_T_R2G
+from aeroroof.roof.clearance import RoofLegs
 from aeroroof.roof.costs import SegmentCosts, vehicle_points_G
 from aeroroof.roof.energy import PowerModel, power_model
 from aeroroof.roof.layout import LaidShingle, PlaneLayout, layout_plane
@@ -144,6 +145,7 @@ class RoofPlan:
             ),
             "roofer_nails_per_hour": [400, 800],
             "steep_regions": steep,
+            "sorties_crossing_roof": [s.number for s in self.sorties if s.crosses_roof],
             "hand_nail_shingles": hand,
             "notes": sorted({n for st in self.status for n in st.notes if not st.steep}),
             "plan_ms": round(self.plan_ms, 1),
@@ -257,6 +259,11 @@ def plan_roof(roof: RoofFile, mission: MissionConfig) -> RoofPlan:
         top_z - roof.rules.sorties.waypoint_clearance_m,
         power.hover_power_W,
         power.usable_energy_J,
+        RoofLegs(
+            [st.T_R2G for st in status],
+            [lay.spec.outline_R_m for lay in layouts],
+            mission.vehicle.arm_radius_m + mission.vehicle.prop_radius_m,
+        ),
     )
     return RoofPlan(
         roof=roof,

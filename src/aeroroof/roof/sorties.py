@@ -6,17 +6,21 @@ lie within ``crew_lead_courses`` courses of its lowest one there. A sortie ends 
 shingle would overfill the magazine (``magazine_nails``) or the estimated flight, in the
 course order, would spend more than the usable battery energy (:mod:`aeroroof.roof.energy`).
 Its take-off site is the one with the shortest transfer to its first nail; the hold waypoint
-is ``waypoint_clearance_m`` above the roof's highest point, over the site.
+is ``waypoint_clearance_m`` above the roof's highest point, over the site. The straight
+transfer from the waypoint to the first nail and the return from the last are checked against
+the roof (``legs_clear``): a site whose legs would cross a plane is not used while another
+serves, and a sortie that no site serves without crossing is flagged (``crosses_roof``).
 
 Within a sortie the shingles are re-ordered (and each one's nails run from either end, one end
 to the other as the trade nails a strip) by 2-opt on the planner's segment costs
 (:mod:`aeroroof.roof.costs`), then the site is chosen again for the new first and last nail.
-The course order is the baseline: the result is kept only where its flight time is no longer,
-so the energy bound of the split holds for the flown order too.
+The course order from the best clear site is the baseline: the result is kept only where its
+flight time is no longer, so the energy bound of the split holds for the flown order too.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,6 +72,8 @@ class Sortie:
         Planned flight time in the flown order and in the course order (s).
     energy_J : float
         Estimated energy (J) at the hover power.
+    crosses_roof : bool
+        No take-off site serves it without a transfer or return leg through the roof.
     """
 
     number: int
@@ -78,6 +84,11 @@ class Sortie:
     flight_time_s: float
     baseline_time_s: float
     energy_J: float
+    crosses_roof: bool = False
+
+
+LegsClear = Callable[[np.ndarray, np.ndarray], bool]
+"""``legs_clear(a_G, b_G)``: the straight leg from a to b (shape (3,), m) misses the roof."""
 
 
 def sortie_time_s(
@@ -172,6 +183,7 @@ def plan_sorties(
     waypoint_z_G: float,
     hover_power_W: float,
     usable_energy_J: float,
+    legs_clear: LegsClear | None = None,
 ) -> list[Sortie]:
     """Split and order (module docstring).
 
@@ -191,6 +203,8 @@ def plan_sorties(
         Power drawn in flight (W).
     usable_energy_J : float
         Energy a sortie may spend (J).
+    legs_clear : callable, optional
+        Checks a waypoint leg against the roof; None: every leg is clear.
 
     Returns
     -------
@@ -209,6 +223,10 @@ def plan_sorties(
     while k < n_sh:
         rows0 = _rows_of(table, k)
         to_first = costs.transfer_s(wps, table.safety_G[rows0[0]]) + fixed
+        if legs_clear is not None:
+            ok = np.array([legs_clear(w, table.safety_G[rows0[0]]) for w in wps])
+            if ok.any():
+                to_first = np.where(ok, to_first, np.inf)
         site = int(np.argmin(to_first))
         base = float(to_first[site])
         lowest: dict[int, int] = {}
@@ -246,20 +264,41 @@ def plan_sorties(
             prev_exit = int(rows[-1])
             k += 1
         base_rows = np.concatenate([_rows_of(table, q) for q in ks])
-        t_base = sortie_time_s(costs, table, base_rows, sites[site], wps[site])
-        best_rows, best_site, best_t = base_rows, site, t_base
+        variants = [base_rows]
         if rules.improve_order and len(ks) > 1:
             order, fwd = _two_opt(costs, table, ks, wps[site])
-            rows_opt = np.concatenate(
-                [
-                    _rows_of(table, q) if f else _rows_of(table, q)[::-1]
-                    for q, f in zip(order, fwd, strict=True)
-                ]
+            variants.append(
+                np.concatenate(
+                    [
+                        _rows_of(table, q) if f else _rows_of(table, q)[::-1]
+                        for q, f in zip(order, fwd, strict=True)
+                    ]
+                )
             )
-            for s in range(len(sites)):
-                t_opt = sortie_time_s(costs, table, rows_opt, sites[s], wps[s])
-                if t_opt < best_t - 1e-9:
-                    best_rows, best_site, best_t = rows_opt, s, t_opt
+
+        def clear(rows: np.ndarray, s: int) -> bool:
+            if legs_clear is None:
+                return True
+            w = wps[s]
+            return legs_clear(w, table.safety_G[rows[0]]) and legs_clear(
+                table.safety_G[rows[-1]], w
+            )
+
+        # (time, variant, site) of every choice; the clear ones within the battery first.
+        choices = [
+            (sortie_time_s(costs, table, rows, sites[s], wps[s]), v, s, clear(rows, s))
+            for v, rows in enumerate(variants)
+            for s in range(len(sites))
+        ]
+        good = [c for c in choices if c[3] and c[0] <= t_max + 1e-9]
+        crosses = not good
+        if crosses:  # flagged; fly the split's own choice, within the battery by construction
+            good = [c for c in choices if c[1] == 0 and c[2] == site]
+        best_t, v, best_site, _ = min(good, key=lambda c: c[0])
+        best_rows = variants[v]
+        # The baseline: the course order from its best clear site (the split's own if none).
+        base_clear = [c[0] for c in choices if c[1] == 0 and c[3]]
+        t_base = min(base_clear) if base_clear else choices[site][0]
         sh_order = list(dict.fromkeys(int(table.shingle_of[r]) for r in best_rows))
         out.append(
             Sortie(
@@ -271,6 +310,7 @@ def plan_sorties(
                 flight_time_s=best_t,
                 baseline_time_s=t_base,
                 energy_J=best_t * hover_power_W,
+                crosses_roof=crosses,
             )
         )
     return out
