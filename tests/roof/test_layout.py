@@ -59,6 +59,7 @@ def test_exposed_area_tiles_the_roof(plans, name):
     double cover): the area of the deck plus overhangs minus obstacles."""
     plan = plans[name]
     e = plan.mission.shingle.exposure_m
+    assert plan.layouts
     for lay in plan.layouts:
         total = 0.0
         for s in lay.shingles:
@@ -67,7 +68,8 @@ def test_exposed_area_tiles_the_roof(plans, name):
             x0, y0 = s.origin_R
             band = shapely.box(x0, y0, x0 + e, y0 + s.length_m)
             total += s.polygon.intersection(band).area
-        assert total == pytest.approx(lay.region.area, rel=1e-6)
+        # slivers under 1 cm^2 that clipping leaves are not laid: a few cm^2 a plane at most
+        assert total == pytest.approx(lay.region.area, abs=5e-4)
         # the pieces laid (shingle area) exceed the region by the headlap only, within cut waste
         area = sum(s.polygon.area for s in lay.shingles if s.kind is not PieceKind.STARTER)
         ratio = area / lay.region.area
@@ -150,3 +152,16 @@ def test_hip_cuts_along_the_hips(plans):
     plan = plans["hip-house"]
     cut = [s for s in plan.shingles if "hip" in s.cut_by]
     assert len(cut) > 100
+
+
+def test_long_roofs_start_at_the_centre(plans, mission):
+    """roofing.md: on roofs longer than 30 ft start at the centre from a vertical chalk line."""
+    lay = plans["gable-house"].layouts[0]  # 53 ft along the eave
+    _, ymin, _, ymax = lay.region.bounds
+    centre = 0.5 * (ymin + ymax)
+    joints = [s.origin_R[1] for s in lay.shingles if s.course == 1]
+    assert min(abs(j - centre) for j in joints) < 1e-9
+    short = shed_roof(width_m=4.0)  # 13 ft: from the left end (the rake, less the overhang)
+    lay = layout_plane(0, short.planes[0], mission.shingle, short.rules.layout, False)
+    first = min(s.origin_R[1] for s in lay.shingles if s.course == 1)
+    assert first == pytest.approx(-short.rules.layout.overhang_m)

@@ -13,7 +13,9 @@ hover attitude (yaw of the plane, the mission's hover pitch and roll, delta from
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -22,7 +24,11 @@ from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.geometry.tool import tooltip_in_vehicle
 from aeroroof.geometry.transforms import Transform
 from aeroroof.guidance.profile import ConstantVelocityProfile
-from aeroroof.guidance.quintic import PEAK_ACCEL_FACTOR, PEAK_SPEED_FACTOR
+from aeroroof.guidance.quintic import (
+    PEAK_ACCEL_FACTOR,
+    PEAK_SPEED_FACTOR,
+    rest_to_rest_duration,
+)
 
 __all__ = ["SegmentCosts", "rest_to_rest_s", "vehicle_points_G"]
 
@@ -93,7 +99,7 @@ class SegmentCosts:
 
     mission: MissionConfig
 
-    @property
+    @cached_property
     def per_nail_s(self) -> float:
         """Hold at the safety point plus the approach to the beyond point (s)."""
         g = self.mission.guidance
@@ -116,6 +122,24 @@ class SegmentCosts:
         g = self.mission.guidance
         d = np.linalg.norm(np.asarray(b, float) - np.asarray(a, float), axis=-1)
         return rest_to_rest_s(d, g.transfer_v_max_m_s, g.transfer_a_max_m_s2, g.min_segment_s)
+
+    def transfer_one_s(self, a: np.ndarray, b: np.ndarray) -> float:
+        """One rest-to-rest transfer (s), :func:`rest_to_rest_duration` itself.
+
+        Parameters
+        ----------
+        a, b : ndarray, shape (3,)
+            Start and end points in G (m).
+
+        Returns
+        -------
+        float
+            The duration (s).
+        """
+        g = self.mission.guidance
+        return rest_to_rest_duration(
+            math.dist(a, b), g.transfer_v_max_m_s, g.transfer_a_max_m_s2, g.min_segment_s
+        )
 
     def takeoff_land_s(self, site_G: np.ndarray, waypoint_G: np.ndarray) -> float:
         """Take-off (landed -> waypoint), waypoint hold and landing together (s).

@@ -5,6 +5,8 @@ mission's ``shingle`` section):
 
 - the deck outline is grown past its eaves and rakes by the overhangs (hips, ridges and
   valleys are cut at the line); obstacles are cut out;
+- rows are aligned on a vertical chalk line: at the plane's centre when it is longer than
+  ``centre_start_length_m`` along the eave (30 ft), else at its left end;
 - a starter strip along the eave (the strip with its tabs cut off: height ``height -
   exposure``, past the eave by ``starter_overhang_m``), then courses 1, 2, ... with their butts
   at ``-overhang_m + (k - 1) exposure`` from the eave, each course's joints shifted by
@@ -234,9 +236,13 @@ def layout_plane(
     obstacles = union_all([Polygon(o.outline_R_m) for o in spec.obstacles])
     grown = _grown(deck, spec, rules.overhang_m, rules.overhang_m)
     region = grown.difference(obstacles) if spec.obstacles else grown
-    nail_ok = grown.buffer(-rules.cut_edge_margin_m)
+    # Mitred offsets contain the round ones: a nail inside is at least the margin away, where
+    # the chords of a round offset would let one come a fraction of a millimetre closer.
+    nail_ok = grown.buffer(-rules.cut_edge_margin_m, join_style="mitre")
     if spec.obstacles:
-        nail_ok = nail_ok.difference(obstacles.buffer(rules.obstacle_clearance_m))
+        nail_ok = nail_ok.difference(
+            obstacles.buffer(rules.obstacle_clearance_m, join_style="mitre")
+        )
     edges = _edge_lines(spec)
     obstacle_ring = obstacles.boundary if spec.obstacles else None
 
@@ -244,6 +250,10 @@ def layout_plane(
     offsets = nail_offsets_y(shingle, six_nails)
     xmin, _, xmax, _ = deck.bounds
     _, ymin, _, ymax = grown.bounds
+    # Long roofs start at the centre from a vertical chalk line (a joint of course 1 there),
+    # short ones at the left rake.
+    long_roof = (ymax - ymin) > rules.centre_start_length_m
+    y_ref = 0.5 * (ymin + ymax) if long_roof else ymin
 
     rows: list[tuple[int, float, float, float]] = []  # course, butt x, height, row offset
     if rules.starter_strip:
@@ -265,8 +275,10 @@ def layout_plane(
 
     cx, cy0, ch, ck = [], [], [], []
     for course, xb, h, off in rows:
-        n = int(np.ceil((ymax - (ymin - off)) / L - 1e-12))
-        y0 = ymin - off + L * np.arange(max(n, 0))
+        # The first joint of the row at or left of the grown outline's left end.
+        first = y_ref - off - L * np.ceil((y_ref - off - ymin) / L - 1e-12)
+        n = int(np.ceil((ymax - first) / L - 1e-12))
+        y0 = first + L * np.arange(max(n, 0))
         cx += [xb] * len(y0)
         cy0 += list(y0)
         ch += [h] * len(y0)

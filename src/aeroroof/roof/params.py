@@ -46,6 +46,13 @@ class LayoutRules(Frozen):
         le=1.0,
         description="joint offset between courses (m): 6 in (half tab) or 5 in; 4 in is too little",
     )
+    centre_start_length_m: float = Field(
+        30.0 * 12 * _IN,
+        gt=0.0,
+        le=1000.0,
+        description="planes longer than this along the eave (m) start at the centre from a "
+        "vertical chalk line: 30 ft (roofing.md, Laying pattern)",
+    )
     cut_edge_margin_m: float = Field(
         1.0 * _IN,
         gt=0.0,

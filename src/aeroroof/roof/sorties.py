@@ -220,6 +220,11 @@ def plan_sorties(
     last = costs.last_retract_s()
     out: list[Sortie] = []
     k, n_sh = 0, len(table.shingles)
+    starts = [e[3] for e in table.shingles] + [len(table.shingle_of)]
+    # cum_next[r]: the retracts from row i to row i + 1 for i < r, summed: in the course
+    # order the path from row a to row b costs cum_next[b] - cum_next[a].
+    steps = costs.transfer_s(table.beyond_G[:-1], table.safety_G[1:])
+    cum_next = np.concatenate([[0.0], np.cumsum(steps)]).tolist()
     while k < n_sh:
         rows0 = _rows_of(table, k)
         to_first = costs.transfer_s(wps, table.safety_G[rows0[0]]) + fixed
@@ -233,35 +238,29 @@ def plan_sorties(
         ks: list[int] = []
         nails = 0
         path = 0.0
-        prev_exit = -1
+        wp = wps[site]
         while k < n_sh:
-            _, plane, course, _ = table.shingles[k]
-            rows = _rows_of(table, k)
+            _, plane, course, r0 = table.shingles[k]
+            r1 = starts[k + 1]
             low = lowest.get(plane, course)
             if ks and (course - low >= rules.crew_lead_courses):
                 break
-            if ks and nails + len(rows) > rules.magazine_nails:
+            if ks and nails + (r1 - r0) > rules.magazine_nails:
                 break
-            step = per_nail * len(rows)
-            if len(rows) > 1:
-                step += float(
-                    np.sum(costs.transfer_s(table.beyond_G[rows[:-1]], table.safety_G[rows[1:]]))
-                )
-            if prev_exit >= 0:
-                step += float(costs.transfer_s(table.beyond_G[prev_exit], table.safety_G[rows[0]]))
-            close = last + float(costs.transfer_s(table.safety_G[rows[-1]], wps[site]))
+            # In course order the rows are consecutive: the retracts are cum_next's steps.
+            step = per_nail * (r1 - r0) + cum_next[r1 - 1] - cum_next[r0 - 1 if ks else r0]
+            close = last + costs.transfer_one_s(table.safety_G[r1 - 1], wp)
             if ks and base + path + step + close > t_max:
                 break
             if not ks and base + step + close > t_max:
                 raise ValueError(
-                    f"one shingle ({len(rows)} nails) needs {base + step + close:.0f} s of "
+                    f"one shingle ({r1 - r0} nails) needs {base + step + close:.0f} s of "
                     f"flight, more than the battery's {t_max:.0f} s"
                 )
             lowest.setdefault(plane, course)
             ks.append(k)
-            nails += len(rows)
+            nails += r1 - r0
             path += step
-            prev_exit = int(rows[-1])
             k += 1
         base_rows = np.concatenate([_rows_of(table, q) for q in ks])
         variants = [base_rows]
@@ -284,12 +283,19 @@ def plan_sorties(
                 table.safety_G[rows[-1]], w
             )
 
-        # (time, variant, site) of every choice; the clear ones within the battery first.
-        choices = [
-            (sortie_time_s(costs, table, rows, sites[s], wps[s]), v, s, clear(rows, s))
-            for v, rows in enumerate(variants)
-            for s in range(len(sites))
-        ]
+        # (time, variant, site, clear) of every choice, as sortie_time_s sums it: the path
+        # is the same from every site.
+        choices = []
+        for v, rows in enumerate(variants):
+            inner = per_nail * len(rows) + last
+            if len(rows) > 1:
+                inner += float(
+                    np.sum(costs.transfer_s(table.beyond_G[rows[:-1]], table.safety_G[rows[1:]]))
+                )
+            s0, s1 = table.safety_G[rows[0]], table.safety_G[rows[-1]]
+            for q in range(len(sites)):
+                legs = costs.transfer_one_s(wps[q], s0) + costs.transfer_one_s(s1, wps[q])
+                choices.append((float(fixed[q]) + legs + inner, v, q, clear(rows, q)))
         good = [c for c in choices if c[3] and c[0] <= t_max + 1e-9]
         crosses = not good
         if crosses:  # flagged; fly the split's own choice, within the battery by construction
