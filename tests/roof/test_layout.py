@@ -165,3 +165,15 @@ def test_long_roofs_start_at_the_centre(plans, mission):
     lay = layout_plane(0, short.planes[0], mission.shingle, short.rules.layout, False)
     first = min(s.origin_R[1] for s in lay.shingles if s.course == 1)
     assert first == pytest.approx(-short.rules.layout.overhang_m)
+
+
+def test_low_pitch_note_and_short_pieces_flagged(mission):
+    plan = plan_roof(shed_roof(pitch="3/12"), mission)
+    assert any("double underlayment" in n for n in plan.summary()["notes"])
+    rules = plan.roof.rules.layout
+    for s in plan.shingles:
+        if s.kind is PieceKind.CUT:
+            assert s.hand_nail == (len(s.nails_R) < rules.min_nails_per_piece)
+    assert plan.summary()["hand_nail_shingles"] == [
+        i + 1 for i, s in enumerate(plan.shingles) if s.hand_nail
+    ]

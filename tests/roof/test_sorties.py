@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 
 from aeroroof.config.loader import load_mission
 from aeroroof.guidance import plan_mission
@@ -138,3 +139,24 @@ def test_waypoint_legs_through_the_roof_are_avoided_or_flagged(mission):
     a = np.array([0.0, 0.0, -8.0])
     b = plan.status[1].T_R2G @ np.array([0.5, 8.0, -1.0])
     assert not legs(a, b)
+
+
+def test_multi_plane_sortie_file_round_trips(mission):
+    from aeroroof.roof.output import sortie_file
+    from aeroroof.roof.sortie_file import SortieFile, dump_sortie
+
+    plan = plan_roof(load_roof(builtin="gable-house"), mission)
+    multi = [s for s in plan.sorties if len({plan.shingles[g].plane for g in s.shingle_order}) > 1]
+    assert multi  # the sortie that finishes the south plane starts the north one
+    sf = sortie_file(plan, multi[0])
+    assert len(sf.planes) == 2
+    back = SortieFile.model_validate(yaml.safe_load(dump_sortie(sf)))
+    assert back == sf
+    # nail points in each plane's R map back to the layout's nails
+    by_number = {g + 1: plan.shingles[g] for g in multi[0].shingle_order}
+    for sh in back.shingles:
+        laid = by_number[sh.number]
+        got = sorted(tuple(n.p_R_m) for n in sh.nails)
+        want = sorted(tuple(np.round(p, 4)) for p in laid.nails_R)
+        assert np.allclose(got, want)
+        assert sh.plane == plan.layouts[laid.plane].spec.id
