@@ -50,8 +50,8 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
     guidance = m.guidance.model_copy(
         update={"takeoff_G_m": list(site), "hold_waypoint_G_m": _r(sortie.waypoint_G)}
     )
-    order_of = {int(r): k + 1 for k, r in enumerate(sortie.nail_rows)}
-    row_of_number = {int(n): r for r, n in enumerate(plan.table_nail_numbers)}
+    numbers = plan.table_nail_numbers[sortie.nail_rows]
+    order_of = {int(n): k + 1 for k, n in enumerate(numbers)}
     used: dict[int, None] = {}
     shingles = []
     for g in sortie.shingle_order:
@@ -61,7 +61,7 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
         nails = [
             {
                 "nail": first + j,
-                "order": order_of[row_of_number[first + j]],
+                "order": order_of[first + j],
                 "p_R_m": _r(p),
             }
             for j, p in enumerate(s.nails_R)

@@ -150,4 +150,7 @@ def dump_sortie(sortie: SortieFile) -> str:
         "files (issue 14, item 5).\n# Format: src/aeroroof/roof/sortie_file.py. Frames: G NED, "
         "each plane's R as a mission's roof.\n"
     )
-    return head + yaml.safe_dump(data, sort_keys=False, width=100)
+    # libyaml's emitter when PyYAML has it: the pure-Python one took 60 ms a sortie file.
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+    text = yaml.dump(data, Dumper=dumper, sort_keys=False, width=100, default_flow_style=None)
+    return head + text
