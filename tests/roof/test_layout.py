@@ -132,7 +132,7 @@ def test_course_offsets_and_numbering(plans):
             starts.setdefault(s.course, s.origin_R[1])
     for k in range(1, 10):
         shift = (starts[k] - starts[k + 1]) % STRIP
-        assert shift == pytest.approx(off % STRIP) or shift == pytest.approx(off - STRIP + STRIP)
+        assert shift == pytest.approx(off % STRIP)
     # nails numbered 1..N in lay order, each shingle's consecutively
     counts = [len(s.nails_R) for s in plan.shingles]
     assert plan.first_nail[0] == 1
