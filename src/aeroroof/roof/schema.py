@@ -7,6 +7,7 @@ A roof file (YAML) describes a whole roof as users measure it::
     takeoff_sites_G_m: [[-6.0, 8.0, 0.0]]   # NED, m: where the vehicle may take off and land
     planes:
       - id: south
+        kind: gable             # gable | hip | shed | dormer | other (informational)
         pitch: 6/12             # rise/12 as text, or pitch_deg: 26.57
         corner_G_m: [0.0, 0.0, -3.0]   # R's origin (the plane's lower-left eave corner), NED
         yaw_deg: 0.0            # psi_R: the plane faces -x_R's horizontal direction
@@ -37,6 +38,7 @@ __all__ = [
     "EdgeType",
     "Obstacle",
     "ObstacleKind",
+    "PlaneKind",
     "PlaneSpec",
     "RoofFile",
     "pitch_deg_from_rise",
@@ -74,6 +76,16 @@ class EdgeType(StrEnum):
 
 OVERHANG_EDGES = frozenset({EdgeType.EAVE, EdgeType.RAKE})
 """Edges the shingles overhang (roofing.md, Laying pattern); the rest are cut at the line."""
+
+
+class PlaneKind(StrEnum):
+    """What roof a plane belongs to (for people and drawings; the layout reads the edges)."""
+
+    GABLE = "gable"
+    HIP = "hip"
+    SHED = "shed"
+    DORMER = "dormer"
+    OTHER = "other"
 
 
 class ObstacleKind(StrEnum):
@@ -118,6 +130,7 @@ class PlaneSpec(Frozen):
     """One planar roof face (gable, hip, shed or dormer face) with its own frame R."""
 
     id: str = Field(min_length=1, max_length=64, description="name, for messages and files")
+    kind: PlaneKind = Field(PlaneKind.OTHER, description="gable, hip, shed, dormer or other")
     pitch: str | None = Field(
         None, description="pitch as rise/12 text ('6/12'); give this or pitch_deg"
     )

@@ -11,6 +11,7 @@ takeoff_sites_G_m:
   - [22.1064, 0.0, 0.0]    # north yard
 planes:
   - id: south
+    kind: gable
     pitch: 6/12
     corner_G_m: [5.0, -8.0772, -3.0]
     yaw_deg: 0.0          # slopes up to the north, faces south
@@ -19,6 +20,7 @@ planes:
     obstacles:
       - {id: plumbing-vent, kind: vent, outline_R_m: [[2.0, 5.0], [2.0, 5.15], [2.15, 5.15], [2.15, 5.0]]}
   - id: north
+    kind: gable
     pitch: 6/12
     corner_G_m: [18.1064, 8.0772, -3.0]
     yaw_deg: 180.0        # slopes up to the south, faces north

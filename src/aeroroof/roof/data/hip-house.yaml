@@ -11,6 +11,7 @@ takeoff_sites_G_m:
   - [19.0584, 0.0, 0.0]
 planes:
   - id: south
+    kind: hip
     pitch: 6/12
     corner_G_m: [5.0, -6.5532, -3.0]
     yaw_deg: 0.0
@@ -19,18 +20,21 @@ planes:
     obstacles:
       - {id: skylight, kind: skylight, outline_R_m: [[1.5, 6.0], [1.5, 6.6], [2.7, 6.6], [2.7, 6.0]]}
   - id: north
+    kind: hip
     pitch: 6/12
     corner_G_m: [15.0584, 6.5532, -3.0]
     yaw_deg: 180.0
     outline_R_m: [[0.0, 0.0], [0.0, 13.1064], [5.6228, 8.0772], [5.6228, 5.0292]]
     edges: [eave, hip, ridge, hip]
   - id: east
+    kind: hip
     pitch: 6/12
     corner_G_m: [5.0, 6.5532, -3.0]
     yaw_deg: -90.0        # slopes up to the west
     outline_R_m: [[0.0, 0.0], [0.0, 10.0584], [5.6228, 5.0292]]
     edges: [eave, hip, hip]
   - id: west
+    kind: hip
     pitch: 6/12
     corner_G_m: [15.0584, -6.5532, -3.0]
     yaw_deg: 90.0         # slopes up to the east
