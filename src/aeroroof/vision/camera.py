@@ -1,0 +1,220 @@
+"""The onboard camera: a global-shutter module's intrinsics, lens distortion, exposure, noise.
+
+:class:`CameraConfig` holds the figures of an OmniVision OV9281 module (1280 x 800 pixels of
+3 um, global shutter, up to 120 fps: OmniVision's OV9281 product brief) behind a wide M12
+lens, and the camera's mount on the vehicle (C in V). The camera frame C is OpenCV's: x right,
+y down, z along the optical axis; pixels (u, v) from the top-left pixel's centre.
+
+The lens model is Brown-Conrady (OpenCV's ``k1, k2, p1, p2, k3``): for normalised pinhole
+coordinates ``(x, y)``, ``r^2 = x^2 + y^2``,
+``x_d = x (1 + k1 r^2 + k2 r^4 + k3 r^6) + 2 p1 x y + p2 (r^2 + 2 x^2)`` and
+``y_d = y (1 + k1 r^2 + k2 r^4 + k3 r^6) + p1 (r^2 + 2 y^2) + 2 p2 x y``; then
+``u = fx x_d + cx``, ``v = fy y_d + cy``. :func:`distort_normalized` is that closed form and
+:func:`undistort_normalized` its fixed-point inverse.
+
+Noise (:func:`add_sensor_noise`): shot noise (Poisson in electrons of a full well) and read
+noise (Gaussian, electrons), then 8-bit quantisation; seeded.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from aeroroof.config.base import Frozen
+from aeroroof.geometry.rotations import matrix_from_euler_zyx
+
+__all__ = [
+    "CameraConfig",
+    "R_C2V_BASE",
+    "add_sensor_noise",
+    "distort_normalized",
+    "project_points",
+    "undistort_normalized",
+]
+
+#: C's axes in V with the mount at zero angles: optical axis forward (x_V), image right = y_V
+#: (right), image down = z_V (down). Columns: x_C, y_C, z_C in V.
+R_C2V_BASE = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+#: Fixed-point iterations of :func:`undistort_normalized` (converges to < 1e-12 in the field
+#: of view of the default lens).
+UNDISTORT_ITERATIONS = 40
+
+
+class CameraConfig(Frozen):
+    """A global-shutter camera on the vehicle (default: OV9281 behind a 1.8 mm M12 lens)."""
+
+    width_px: int = Field(
+        1280, ge=16, le=8192, description="image width (px); OV9281: 1280 (product brief)"
+    )
+    height_px: int = Field(
+        800, ge=16, le=8192, description="image height (px); OV9281: 800 (product brief)"
+    )
+    pixel_size_m: float = Field(
+        3.0e-6, gt=0.0, le=1e-4, description="pixel pitch (m); OV9281: 3 um (product brief)"
+    )
+    focal_length_m: float = Field(
+        1.8e-3,
+        gt=0.0,
+        le=0.1,
+        description="lens focal length (m); a wide M12 lens, 1.8 mm (assumed, ~94 deg HFOV as a pinhole)",
+    )
+    principal_offset_px: tuple[float, float] = Field(
+        (3.5, -2.0),
+        description="principal point minus the image centre (u, v) (px); assumed assembly error",
+    )
+    distortion: tuple[float, float, float, float, float] = Field(
+        (-0.12, 0.02, 0.0004, -0.0003, 0.0),
+        description="Brown-Conrady k1, k2, p1, p2, k3 (OpenCV order); typical of a calibrated "
+        "wide M12 lens (assumed, not a published figure)",
+    )
+    frame_rate_hz: float = Field(
+        60.0, gt=0.0, le=120.0, description="frame rate (Hz); OV9281: up to 120 at 1280x800"
+    )
+    exposure_s: float = Field(
+        2.0e-3, gt=0.0, le=0.05, description="exposure time (s), global shutter"
+    )
+    full_well_e: float = Field(
+        6000.0, gt=0.0, le=1e6, description="electrons at full scale (e-); assumed"
+    )
+    read_noise_e: float = Field(3.0, ge=0.0, le=100.0, description="read noise (e- rms); assumed")
+    blur_subframes_max: int = Field(
+        6, ge=1, le=32, description="most sub-frame renders averaged for motion blur"
+    )
+    mount_pos_V_m: tuple[float, float, float] = Field(
+        (0.18, 0.0, 0.06), description="camera centre in V (m), forward-right-down"
+    )
+    mount_ypr_deg: tuple[float, float, float] = Field(
+        (0.0, -25.0, 0.0),
+        description="mount yaw, pitch, roll (deg, ZYX about V) applied to the forward-looking "
+        "camera; negative pitch looks down",
+    )
+
+    @property
+    def f_px(self) -> float:
+        """Focal length in pixels."""
+        return self.focal_length_m / self.pixel_size_m
+
+    def K(self) -> np.ndarray:
+        """Camera matrix, shape (3, 3)."""
+        cx = (self.width_px - 1) / 2 + self.principal_offset_px[0]
+        cy = (self.height_px - 1) / 2 + self.principal_offset_px[1]
+        return np.array([[self.f_px, 0.0, cx], [0.0, self.f_px, cy], [0.0, 0.0, 1.0]])
+
+    def dist(self) -> np.ndarray:
+        """Distortion coefficients ``k1, k2, p1, p2, k3``, shape (5,)."""
+        return np.asarray(self.distortion, float)
+
+    def R_C2V(self) -> np.ndarray:
+        """Camera axes in V, shape (3, 3)."""
+        y, p, r = np.radians(self.mount_ypr_deg)
+        return matrix_from_euler_zyx(y, p, r) @ R_C2V_BASE
+
+    def binned(self, factor: int) -> CameraConfig:
+        """The same camera at ``1/factor`` resolution (pixels ``factor`` times larger): tests.
+
+        The field of view, the lens and the noise per pixel are kept.
+        """
+        off = self.principal_offset_px
+        return self.model_copy(
+            update={
+                "width_px": self.width_px // factor,
+                "height_px": self.height_px // factor,
+                "pixel_size_m": self.pixel_size_m * factor,
+                "principal_offset_px": (off[0] / factor, off[1] / factor),
+            }
+        )
+
+
+def distort_normalized(xy: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Apply Brown-Conrady distortion to normalised coordinates.
+
+    Parameters
+    ----------
+    xy : ndarray, shape (N, 2)
+        Pinhole coordinates ``(X/Z, Y/Z)``.
+    dist : ndarray, shape (5,)
+        ``k1, k2, p1, p2, k3``.
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+        Distorted normalised coordinates.
+    """
+    k1, k2, p1, p2, k3 = np.asarray(dist, float)
+    x, y = np.asarray(xy, float).T
+    r2 = x * x + y * y
+    radial = 1 + k1 * r2 + k2 * r2**2 + k3 * r2**3
+    xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x)
+    yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y
+    return np.column_stack([xd, yd])
+
+
+def undistort_normalized(xy_d: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Invert :func:`distort_normalized` by fixed-point iteration.
+
+    Parameters
+    ----------
+    xy_d : ndarray, shape (N, 2)
+        Distorted normalised coordinates.
+    dist : ndarray, shape (5,)
+        ``k1, k2, p1, p2, k3``.
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+        Pinhole coordinates.
+    """
+    k1, k2, p1, p2, k3 = np.asarray(dist, float)
+    xd, yd = np.asarray(xy_d, float).T
+    x, y = xd.copy(), yd.copy()
+    for _ in range(UNDISTORT_ITERATIONS):
+        r2 = x * x + y * y
+        radial = 1 + k1 * r2 + k2 * r2**2 + k3 * r2**3
+        dx = 2 * p1 * x * y + p2 * (r2 + 2 * x * x)
+        dy = p1 * (r2 + 2 * y * y) + 2 * p2 * x * y
+        x, y = (xd - dx) / radial, (yd - dy) / radial
+    return np.column_stack([x, y])
+
+
+def project_points(cam: CameraConfig, p_C: np.ndarray) -> np.ndarray:
+    """Project points given in C to distorted pixels (the closed form of the module doc).
+
+    Parameters
+    ----------
+    cam : CameraConfig
+        Intrinsics and distortion.
+    p_C : ndarray, shape (N, 3)
+        Points in C (m), in front of the camera (z > 0).
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+        Pixel coordinates (u, v).
+    """
+    p = np.asarray(p_C, float).reshape(-1, 3)
+    xy = distort_normalized(p[:, :2] / p[:, 2:3], cam.dist())
+    K = cam.K()
+    return np.column_stack([K[0, 0] * xy[:, 0] + K[0, 2], K[1, 1] * xy[:, 1] + K[1, 2]])
+
+
+def add_sensor_noise(img: np.ndarray, cam: CameraConfig, seed: int) -> np.ndarray:
+    """Shot and read noise on an 8-bit image, quantised back to 8 bits.
+
+    Parameters
+    ----------
+    img : ndarray, shape (H, W) or (H, W, 3), float or uint8
+        Exposure as digital numbers 0..255 (255 = full well).
+    cam : CameraConfig
+        Full well and read noise.
+    seed : int
+        Seed of the draws.
+
+    Returns
+    -------
+    ndarray of uint8, same shape
+    """
+    rng = np.random.default_rng(seed)
+    e = np.clip(np.asarray(img, float), 0.0, 255.0) * (cam.full_well_e / 255.0)
+    noisy = rng.poisson(e).astype(float) + rng.normal(0.0, cam.read_noise_e, e.shape)
+    return np.clip(np.rint(noisy * (255.0 / cam.full_well_e)), 0, 255).astype(np.uint8)
