@@ -1,0 +1,361 @@
+"""Find the target shingle in a camera image and its pose in C, or say why not.
+
+Classical mode (:func:`detect_shingle`): the shingle is the dark asphalt on the lighter deck.
+The image is blurred and thresholded (Otsu's level, then a few darker levels); each large
+dark region's outline is undistorted and simplified to a polygon, which must have the
+shingle's ``4 + 4 (tabs - 1)`` vertices (butt edge, cutouts, side edges, top edge:
+:mod:`aeroroof.vision.shingle`); the polygon's vertices are matched to the model's by the
+cyclic shift whose homography fits best (the orientation fixed by the polygons' signed
+areas); each corner is then refined as the intersection of the lines fitted to the outline
+points of its two edges; PnP with refinement gives the pose
+(:func:`aeroroof.vision.pose.solve_pose`). The sealant strip is then looked for along the
+slope in the shingle's headlap (a dark band, :func:`_find_sealant`).
+
+Fiducial mode (:func:`detect_tags`): AprilTags 36h11 (``cv2.aruco``) at known places on the
+deck (:func:`aeroroof.vision.scene.tag_corners_R`); every tag seen adds its four corners.
+
+Either returns a :class:`Detection`; ``ok`` False with a :class:`NoFix` reason when unsure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+from aeroroof.vision.camera import CameraConfig, distort_normalized, undistort_normalized
+from aeroroof.vision.pose import PnPResult, solve_pose
+from aeroroof.vision.shingle import ShingleModel
+
+__all__ = ["Detection", "NoFix", "detect_shingle", "detect_tags"]
+
+#: Smallest dark region considered, as a fraction of the image.
+MIN_AREA_FRACTION = 0.01
+#: A region touching the border by less than this (px) is clipped: no fix.
+BORDER_PX = 2
+#: Hull simplification tolerances tried (percent of its perimeter): the first giving a
+#: quadrilateral wins.
+APPROX_EPS_PX = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
+#: Band about an edge whose outline points its line is fitted to (px); a notch point is
+#: between these depths inside the butt edge (px); notch points further apart than this
+#: (fraction of the edge) are two notches; a notch is this close to its place (fraction).
+LINE_BAND_PX = 2.0
+NOTCH_DEPTH_PX = (2.0, 6.0)
+NOTCH_GAP = 0.02
+NOTCH_TOL = 0.05
+#: Sub-pixel edges: profiles across each edge at this many places over this range of the edge
+#: (fractions; the notches of the butt are found by the plateau test), half length and step (px),
+#: least step between the plateaus (grey levels).
+EDGE_SAMPLES = 60
+EDGE_S_RANGE = (0.12, 0.88)
+EDGE_HALF_PX = 5.0
+EDGE_STEP_PX = 0.25
+EDGE_MIN_STEP = 12.0
+#: Darker thresholds tried after Otsu's, as fractions of the way from Otsu's to the darkest.
+THRESHOLD_STEPS = (0.0, 0.25, 0.5)
+#: Largest reprojection after PnP (px) and translation standard deviation (m) of a fix.
+MAX_POSE_RMS_PX = 1.5
+MAX_SIGMA_T_M = 0.02
+#: Outline points this close to a vertex (fraction of the edge) are left out of its line fit.
+CORNER_TRIM = 0.15
+#: Sealant search: samples along the slope and across (count), the margin from the ends (m),
+#: and the least contrast against the headlap's median (grey levels).
+SEALANT_SAMPLES = (200, 40)
+SEALANT_END_MARGIN_M = 0.05
+SEALANT_MIN_CONTRAST = 6.0
+
+
+class NoFix(Enum):
+    """Why a detection gave no pose."""
+
+    NO_CANDIDATE = "no dark region large enough to be a shingle"
+    CLIPPED = "the shingle runs off the image"
+    SHAPE = "no outline with the shingle's corners and cutouts"
+    POSE = "the pose does not fit the corners well enough"
+    NO_TAGS = "no AprilTag of the deck seen"
+
+
+@dataclass(frozen=True)
+class Detection:
+    """A detection: the pose of S in C, or the reason there is none.
+
+    Attributes
+    ----------
+    ok : bool
+    reason : NoFix or None
+    mode : str
+        ``classical`` or ``tags``.
+    pose : PnPResult or None
+        S in C with covariance.
+    points_px : ndarray, shape (N, 2)
+        Image points used (outline vertices or tag corners), distorted pixels.
+    sealant_x_m : tuple of float or None
+        Sealant strip's lower and upper edge found (x_S, m); None when not seen.
+    tag_ids : list of int
+        Tags used (fiducial mode).
+    """
+
+    ok: bool
+    reason: NoFix | None
+    mode: str
+    pose: PnPResult | None = None
+    points_px: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    sealant_x_m: tuple[float, float] | None = None
+    tag_ids: list[int] = field(default_factory=list)
+
+
+def _gray(img: np.ndarray) -> np.ndarray:
+    import cv2
+
+    return img if img.ndim == 2 else cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
+
+
+def _signed_area(p: np.ndarray) -> float:
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def _fit_line(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Line (point, unit direction) through the outline points along ``a`` -> ``b``."""
+    import cv2
+
+    ab = b - a
+    n = float(np.linalg.norm(ab))
+    s = (pts - a) @ ab / max(n * n, 1e-12)
+    d = np.abs((pts - a) @ np.array([-ab[1], ab[0]])) / max(n, 1e-12)
+    sel = pts[(s > CORNER_TRIM) & (s < 1 - CORNER_TRIM) & (d < LINE_BAND_PX)]
+    if len(sel) < 4:
+        return a, ab / max(n, 1e-12)
+    vx, vy, x0, y0 = cv2.fitLine(sel.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01)
+    return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
+
+
+def _edge_subpixel(
+    gray: np.ndarray, line: tuple, a: np.ndarray, b: np.ndarray, cam: CameraConfig
+) -> tuple[np.ndarray, np.ndarray]:
+    """Refit an edge's line to its 50 % crossings between the dark and light sides.
+
+    Profiles across the line (undistorted pixels) are sampled in the distorted image; the
+    crossing of the mid level between the two plateaus is unbiased by a symmetric blur.
+    """
+    import cv2
+
+    p0, d = line
+    nrm = np.array([-d[1], d[0]])
+    s = np.linspace(EDGE_S_RANGE[0], EDGE_S_RANGE[1], EDGE_SAMPLES)
+    base = a + np.outer(s, b - a)
+    base = p0 + np.outer((base - p0) @ d, d)  # onto the fitted line
+    off = np.arange(-EDGE_HALF_PX, EDGE_HALF_PX + 1e-9, EDGE_STEP_PX)
+    pts = base[:, None, :] + off[None, :, None] * nrm
+    K = cam.K()
+    xy = distort_normalized((pts.reshape(-1, 2) - K[:2, 2]) / [K[0, 0], K[1, 1]], cam.dist())
+    uv = (xy * [K[0, 0], K[1, 1]] + K[:2, 2]).reshape(pts.shape).astype(np.float32)
+    prof = cv2.remap(gray, uv[..., 0], uv[..., 1], cv2.INTER_LINEAR)
+    q = max(2, len(off) // 5)
+    lo_side, hi_side = prof[:, :q].mean(axis=1), prof[:, -q:].mean(axis=1)
+    mid = (lo_side + hi_side) / 2
+    out = []
+    for i in range(len(s)):
+        if abs(hi_side[i] - lo_side[i]) < EDGE_MIN_STEP:
+            continue
+        sign = np.sign(prof[i] - mid[i])
+        cross = np.flatnonzero(np.diff(sign) != 0)
+        if len(cross) != 1:
+            continue
+        j = cross[0]
+        f = (mid[i] - prof[i, j]) / (prof[i, j + 1] - prof[i, j])
+        out.append(base[i] + (off[j] + f * EDGE_STEP_PX) * nrm)
+    if len(out) < 4:
+        return line
+    vx, vy, x0, y0 = cv2.fitLine(np.array(out, np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01)
+    return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
+
+
+def _intersect(l1: tuple, l2: tuple) -> np.ndarray | None:
+    (p1, d1), (p2, d2) = l1, l2
+    A = np.column_stack([d1, -d2])
+    if abs(np.linalg.det(A)) < 1e-6:
+        return None
+    s, _ = np.linalg.solve(A, p2 - p1)
+    return p1 + s * d1
+
+
+def _notches(pts: np.ndarray, a: np.ndarray, b: np.ndarray, inward: np.ndarray) -> list[float]:
+    """Positions (fraction of a -> b) of the notches (cutouts) opening on edge a -> b."""
+    ab = b - a
+    n = float(np.linalg.norm(ab))
+    s = (pts - a) @ ab / (n * n)
+    depth = (pts - a) @ inward
+    sel = (s > 0.03) & (s < 0.97) & (depth > NOTCH_DEPTH_PX[0]) & (depth < NOTCH_DEPTH_PX[1])
+    ss = np.sort(s[sel])
+    if len(ss) == 0:
+        return []
+    groups = np.split(ss, np.flatnonzero(np.diff(ss) > NOTCH_GAP) + 1)
+    return [float((g.min() + g.max()) / 2) for g in groups if len(g) >= 2]
+
+
+def _candidates(gray: np.ndarray) -> list[np.ndarray]:
+    """Dark regions' outlines (pixel points, (N, 2)), largest first, at each threshold."""
+    import cv2
+
+    blur = cv2.GaussianBlur(gray, (5, 5), 0)
+    otsu, _ = cv2.threshold(blur, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    lo = float(np.percentile(blur, 1))
+    min_area = MIN_AREA_FRACTION * gray.size
+    out = []
+    for step in THRESHOLD_STEPS:
+        level = otsu - step * (otsu - lo)
+        mask = (blur < level).astype(np.uint8)
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        big = [c for c in contours if cv2.contourArea(c) > min_area]
+        out += sorted(big, key=cv2.contourArea, reverse=True)[:3]
+    return [c.reshape(-1, 2).astype(float) for c in out]
+
+
+def _find_sealant(
+    gray: np.ndarray, pose: PnPResult, cam: CameraConfig, sm: ShingleModel
+) -> tuple[float, float] | None:
+    """The sealant strip's edges (x_S, m) from the brightness profile up the headlap."""
+    import cv2
+
+    e = sm.cutouts_S[0, 1, 0] if len(sm.cutouts_S) else 0.0
+    H, L = sm.corners_S[2, 0], sm.corners_S[2, 1]
+    xs = np.linspace(e + 0.005, H - 0.01, SEALANT_SAMPLES[0])
+    ys = np.linspace(SEALANT_END_MARGIN_M, L - SEALANT_END_MARGIN_M, SEALANT_SAMPLES[1])
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    pts = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
+    rvec, _ = cv2.Rodrigues(pose.R_M2C)
+    uv, _ = cv2.projectPoints(pts, rvec, pose.t_M2C, cam.K(), cam.dist())
+    uv = uv.reshape(X.shape + (2,)).astype(np.float32)
+    vals = cv2.remap(gray.astype(np.float32), uv[..., 0], uv[..., 1], cv2.INTER_LINEAR)
+    profile = np.median(vals, axis=1)
+    dev = np.median(profile) - profile  # the strip is darker than the granules
+    k = int(np.argmax(dev))
+    if dev[k] < SEALANT_MIN_CONTRAST:
+        return None
+    inside = dev > dev[k] / 2
+    lo, hi = k, k
+    while lo > 0 and inside[lo - 1]:
+        lo -= 1
+    while hi < len(xs) - 1 and inside[hi + 1]:
+        hi += 1
+    return float(xs[lo]), float(xs[hi])
+
+
+def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
+    """The classical detector (module doc).
+
+    Parameters
+    ----------
+    img : ndarray of uint8, shape (H, W) or (H, W, 3)
+        The camera image (BGR when colour), of ``cam``'s size.
+    cam : CameraConfig
+        Intrinsics and distortion.
+    sm : ShingleModel
+        The target shingle.
+    """
+    import cv2
+
+    gray = _gray(img)
+    grayf = gray.astype(np.float32)
+    h, w = gray.shape
+    K, dist = cam.K(), cam.dist()
+    L = sm.corners_S[1, 1]
+    expected_s = np.array([c[0, 1] + c[2, 1] for c in sm.cutouts_S]) / 2 / L
+    model_pts = np.vstack([sm.corners_S, *[[0.0, e * L, 0.0] for e in expected_s]])
+    reason = NoFix.NO_CANDIDATE
+    for contour in _candidates(gray):
+        x, y = contour[:, 0], contour[:, 1]
+        if x.min() < BORDER_PX or y.min() < BORDER_PX or x.max() > w - 1 - BORDER_PX or (
+            y.max() > h - 1 - BORDER_PX
+        ):
+            reason = NoFix.CLIPPED if reason is NoFix.NO_CANDIDATE else reason
+            continue
+        xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
+        und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
+        hull = cv2.convexHull(und.astype(np.float32)).reshape(-1, 1, 2)
+        quad = None
+        for eps in APPROX_EPS_PX:
+            approx = cv2.approxPolyDP(hull, eps * cv2.arcLength(hull, True) / 100.0, True)
+            if len(approx) == 4:
+                quad = approx.reshape(4, 2).astype(float)
+                break
+        if quad is None:
+            reason = NoFix.SHAPE
+            continue
+        if _signed_area(quad) > 0:  # S's corner order (BL, BR, TR, TL) has negative area
+            quad = quad[::-1]
+        lines = [_fit_line(und, quad[i], quad[(i + 1) % 4]) for i in range(4)]
+        lines = [_edge_subpixel(grayf, ln, quad[i], quad[(i + 1) % 4], cam) for i, ln in enumerate(lines)]
+        refined = [_intersect(lines[i - 1], lines[i]) for i in range(4)]
+        if any(r is None for r in refined):
+            reason = NoFix.SHAPE
+            continue
+        quad = np.array(refined)
+        centroid = quad.mean(axis=0)
+        found = None
+        for k in range(4):  # the butt: a long edge with the cutouts at their places
+            a, b = quad[k], quad[(k + 1) % 4]
+            normal = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a)
+            inward = normal if (centroid - a) @ normal > 0 else -normal
+            pos = _notches(und, a, b, inward)
+            if len(pos) == len(expected_s) and np.all(np.abs(np.array(pos) - expected_s) < NOTCH_TOL):
+                found = (k, pos)
+                break
+        if found is None:
+            reason = NoFix.SHAPE
+            continue
+        k, pos = found
+        quad = np.roll(quad, -k, axis=0)
+        notch_px = [quad[0] + p * (quad[1] - quad[0]) for p in pos]
+        corners = np.vstack([quad, *notch_px]) if notch_px else quad
+        pose = solve_pose(model_pts, corners, K, np.zeros(5))
+        if (
+            pose is None
+            or pose.rms_px > MAX_POSE_RMS_PX
+            or pose.R_M2C[2, 2] <= 0.0  # z_S (into the roof) must point away from the camera
+            or float(pose.sigma_t_m().max()) > MAX_SIGMA_T_M
+        ):
+            reason = NoFix.POSE
+            continue
+        rvec, _ = cv2.Rodrigues(pose.R_M2C)
+        uv, _ = cv2.projectPoints(sm.outline_S, rvec, pose.t_M2C, K, dist)
+        return Detection(
+            True,
+            None,
+            "classical",
+            pose,
+            uv.reshape(-1, 2),
+            _find_sealant(gray, pose, cam, sm),
+        )
+    return Detection(False, reason, "classical")
+
+
+def detect_tags(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
+    """The fiducial detector: AprilTags of the marked deck (module doc)."""
+    import cv2
+
+    from aeroroof.vision.scene import TAG_IDS, tag_corners_R
+
+    gray = _gray(img)
+    params = cv2.aruco.DetectorParameters()
+    params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+    det = cv2.aruco.ArucoDetector(
+        cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_APRILTAG_36h11), params
+    )
+    corners, ids, _ = det.detectMarkers(gray)
+    obj, uv, used = [], [], []
+    for c, i in zip(corners, [] if ids is None else ids.ravel(), strict=False):
+        if int(i) not in TAG_IDS:
+            continue
+        obj.append(tag_corners_R(TAG_IDS.index(int(i))) - sm.origin_R)
+        uv.append(np.asarray(c, float).reshape(4, 2))
+        used.append(int(i))
+    if not used:
+        return Detection(False, NoFix.NO_TAGS, "tags")
+    p_S, px = np.concatenate(obj), np.concatenate(uv)
+    pose = solve_pose(p_S, px, cam.K(), cam.dist())
+    if pose is None or pose.rms_px > MAX_POSE_RMS_PX or pose.R_M2C[2, 2] <= 0.0:
+        return Detection(False, NoFix.POSE, "tags", points_px=px, tag_ids=used)
+    return Detection(True, None, "tags", pose, px, None, used)
