@@ -324,6 +324,7 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.replay.cli import add_replay_parser
     from aeroroof.report import add_report_parser
     from aeroroof.vehicle_script.cli import add_vehicle_script_parser
+    from aeroroof.vision.cli import add_vision_parsers
 
     add_campaign_parser(sub)
     add_budget_parser(sub)
@@ -338,6 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_mocap_parser(sub)
     add_register_parser(sub)
     add_vehicle_script_parser(sub)
+    add_vision_parsers(sub)
     return parser
 
 

@@ -57,7 +57,7 @@ class CameraConfig(Frozen):
         1.8e-3,
         gt=0.0,
         le=0.1,
-        description="lens focal length (m); a wide M12 lens, 1.8 mm (assumed, ~94 deg HFOV as a pinhole)",
+        description="lens focal length (m); a wide M12 lens, 1.8 mm (assumed; 94 deg HFOV)",
     )
     principal_offset_px: tuple[float, float] = Field(
         (3.5, -2.0),
@@ -111,7 +111,7 @@ class CameraConfig(Frozen):
         return matrix_from_euler_zyx(y, p, r) @ R_C2V_BASE
 
     def binned(self, factor: int) -> CameraConfig:
-        """The same camera at ``1/factor`` resolution (pixels ``factor`` times larger): tests.
+        """Return this camera at ``1/factor`` resolution (pixels ``factor`` times larger).
 
         The field of view, the lens and the noise per pixel are kept.
         """

@@ -39,11 +39,11 @@ BORDER_PX = 2
 APPROX_EPS_PX = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
 #: Band about an edge whose outline points its line is fitted to (px); a notch point is
 #: between these depths inside the butt edge (px); notch points further apart than this
-#: (fraction of the edge) are two notches; a notch is this close to its place (fraction).
+#: (fraction of the edge) are two notches; a notch is this close to its place in S (m).
 LINE_BAND_PX = 2.0
 NOTCH_DEPTH_PX = (2.0, 6.0)
 NOTCH_GAP = 0.02
-NOTCH_TOL = 0.05
+NOTCH_TOL_M = 0.03
 #: Sub-pixel edges: profiles across each edge at this many places over this range of the edge
 #: (fractions; the notches of the butt are found by the plateau test), half length and step (px),
 #: least step between the plateaus (grey levels).
@@ -216,7 +216,7 @@ def _candidates(gray: np.ndarray) -> list[np.ndarray]:
 def _find_sealant(
     gray: np.ndarray, pose: PnPResult, cam: CameraConfig, sm: ShingleModel
 ) -> tuple[float, float] | None:
-    """The sealant strip's edges (x_S, m) from the brightness profile up the headlap."""
+    """Find the sealant strip's edges (x_S, m) in the brightness profile up the headlap."""
     import cv2
 
     e = sm.cutouts_S[0, 1, 0] if len(sm.cutouts_S) else 0.0
@@ -227,7 +227,7 @@ def _find_sealant(
     pts = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
     rvec, _ = cv2.Rodrigues(pose.R_M2C)
     uv, _ = cv2.projectPoints(pts, rvec, pose.t_M2C, cam.K(), cam.dist())
-    uv = uv.reshape(X.shape + (2,)).astype(np.float32)
+    uv = uv.reshape((*X.shape, 2)).astype(np.float32)
     vals = cv2.remap(gray.astype(np.float32), uv[..., 0], uv[..., 1], cv2.INTER_LINEAR)
     profile = np.median(vals, axis=1)
     dev = np.median(profile) - profile  # the strip is darker than the granules
@@ -244,7 +244,7 @@ def _find_sealant(
 
 
 def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
-    """The classical detector (module doc).
+    """Find the shingle and its pose, the classical way (module doc).
 
     Parameters
     ----------
@@ -261,14 +261,17 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
     grayf = gray.astype(np.float32)
     h, w = gray.shape
     K, dist = cam.K(), cam.dist()
-    L = sm.corners_S[1, 1]
-    expected_s = np.array([c[0, 1] + c[2, 1] for c in sm.cutouts_S]) / 2 / L
-    model_pts = np.vstack([sm.corners_S, *[[0.0, e * L, 0.0] for e in expected_s]])
+    expected_y = np.array([c[0, 1] + c[2, 1] for c in sm.cutouts_S]) / 2
+    corners_xy = sm.corners_S[:, :2].astype(np.float32)
+    model_pts = np.vstack([sm.corners_S, *[[0.0, y, 0.0] for y in expected_y]])
     reason = NoFix.NO_CANDIDATE
     for contour in _candidates(gray):
         x, y = contour[:, 0], contour[:, 1]
-        if x.min() < BORDER_PX or y.min() < BORDER_PX or x.max() > w - 1 - BORDER_PX or (
-            y.max() > h - 1 - BORDER_PX
+        if (
+            x.min() < BORDER_PX
+            or y.min() < BORDER_PX
+            or x.max() > w - 1 - BORDER_PX
+            or (y.max() > h - 1 - BORDER_PX)
         ):
             reason = NoFix.CLIPPED if reason is NoFix.NO_CANDIDATE else reason
             continue
@@ -287,7 +290,9 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
         if _signed_area(quad) > 0:  # S's corner order (BL, BR, TR, TL) has negative area
             quad = quad[::-1]
         lines = [_fit_line(und, quad[i], quad[(i + 1) % 4]) for i in range(4)]
-        lines = [_edge_subpixel(grayf, ln, quad[i], quad[(i + 1) % 4], cam) for i, ln in enumerate(lines)]
+        lines = [
+            _edge_subpixel(grayf, ln, quad[i], quad[(i + 1) % 4], cam) for i, ln in enumerate(lines)
+        ]
         refined = [_intersect(lines[i - 1], lines[i]) for i in range(4)]
         if any(r is None for r in refined):
             reason = NoFix.SHAPE
@@ -295,21 +300,25 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
         quad = np.array(refined)
         centroid = quad.mean(axis=0)
         found = None
-        for k in range(4):  # the butt: a long edge with the cutouts at their places
-            a, b = quad[k], quad[(k + 1) % 4]
+        for k in range(4):  # the butt: the edge with the cutouts at their places (in S)
+            q = np.roll(quad, -k, axis=0)
+            a, b = q[0], q[1]
             normal = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a)
             inward = normal if (centroid - a) @ normal > 0 else -normal
             pos = _notches(und, a, b, inward)
-            if len(pos) == len(expected_s) and np.all(np.abs(np.array(pos) - expected_s) < NOTCH_TOL):
-                found = (k, pos)
+            if len(pos) != len(expected_y):
+                continue
+            H = cv2.getPerspectiveTransform(q.astype(np.float32), corners_xy)
+            pts = np.array([a + p * (b - a) for p in pos], np.float32).reshape(-1, 1, 2)
+            y_S = cv2.perspectiveTransform(pts, H).reshape(-1, 2)[:, 1]
+            if np.all(np.abs(y_S - expected_y) < NOTCH_TOL_M):
+                found = (q, pts.reshape(-1, 2).astype(float))
                 break
         if found is None:
             reason = NoFix.SHAPE
             continue
-        k, pos = found
-        quad = np.roll(quad, -k, axis=0)
-        notch_px = [quad[0] + p * (quad[1] - quad[0]) for p in pos]
-        corners = np.vstack([quad, *notch_px]) if notch_px else quad
+        quad, notch_px = found
+        corners = np.vstack([quad, notch_px])
         pose = solve_pose(model_pts, corners, K, np.zeros(5))
         if (
             pose is None
@@ -333,7 +342,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
 
 
 def detect_tags(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
-    """The fiducial detector: AprilTags of the marked deck (module doc)."""
+    """Find the shingle's pose from the AprilTags of the marked deck (module doc)."""
     import cv2
 
     from aeroroof.vision.scene import TAG_IDS, tag_corners_R

@@ -40,14 +40,14 @@ class PnPResult:
     rms_px: float
 
     def sigma_t_m(self) -> np.ndarray:
-        """Standard deviation of the translation (m), shape (3,)."""
+        """Return the standard deviation of the translation (m), shape (3,)."""
         return np.sqrt(np.clip(np.diag(self.cov)[3:], 0.0, None))
 
 
 def solve_pose(
     p_M: np.ndarray, uv: np.ndarray, K: np.ndarray, dist: np.ndarray
 ) -> PnPResult | None:
-    """The pose of model points ``p_M`` seen at pixels ``uv``; None when PnP fails.
+    """Solve the pose of model points ``p_M`` seen at pixels ``uv``; None when PnP fails.
 
     Parameters
     ----------

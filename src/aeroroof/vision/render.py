@@ -44,8 +44,8 @@ def distortion_map(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray, int, int]
     xy_d = np.column_stack([(u.ravel() - K[0, 2]) / K[0, 0], (v.ravel() - K[1, 2]) / K[1, 1]])
     xy = undistort_normalized(xy_d, cam.dist())
     f = cam.f_px
-    half_w = int(math.ceil(np.abs(xy[:, 0]).max() * f)) + CANVAS_MARGIN_PX
-    half_h = int(math.ceil(np.abs(xy[:, 1]).max() * f)) + CANVAS_MARGIN_PX
+    half_w = math.ceil(np.abs(xy[:, 0]).max() * f) + CANVAS_MARGIN_PX
+    half_h = math.ceil(np.abs(xy[:, 1]).max() * f) + CANVAS_MARGIN_PX
     cw, ch = 2 * half_w, 2 * half_h
     map_x = (xy[:, 0] * f + (cw - 1) / 2).reshape(u.shape).astype(np.float32)
     map_y = (xy[:, 1] * f + (ch - 1) / 2).reshape(u.shape).astype(np.float32)
@@ -92,13 +92,17 @@ class CameraRenderer:
     def close(self) -> None:
         """Free the GL context."""
         if self._gl is not None:
+            self._gl.make_current()
+            self._ctx.free()
             self._gl.free()
             self._gl = None
 
     def __enter__(self) -> CameraRenderer:
+        """Enter: the renderer."""
         return self
 
     def __exit__(self, *exc: Any) -> None:
+        """Exit: free the context."""
         self.close()
 
     def set_lighting(self, case: Lighting) -> None:
@@ -107,7 +111,7 @@ class CameraRenderer:
         self.lighting = case
 
     def pinhole(self, R_C2G: np.ndarray, p_C_G: np.ndarray) -> np.ndarray:
-        """The undistorted canvas seen from C (rotation (3, 3), centre (3,) in G), (ch, cw, 3)."""
+        """Render the undistorted canvas from C (axes (3, 3), centre (3,) in G): (ch, cw, 3)."""
         import mujoco
 
         pos, quat = mj_cam_pose(R_C2G, p_C_G)
@@ -145,7 +149,7 @@ class CameraRenderer:
         seed: int | None = 0,
         gray: bool = True,
     ) -> np.ndarray:
-        """A camera image: exposure with motion blur, distortion, then noise.
+        """Render a camera image: exposure with motion blur, distortion, then noise.
 
         Parameters
         ----------

@@ -46,6 +46,7 @@ TAG_CELLS = 8
 TAG_IDS = (0, 1, 2)
 TAG_CENTRES_R_M = ((0.49, 0.25), (0.49, 0.61), (0.49, 0.97))
 TAG_HALF_THICKNESS_M = 0.0003
+TAG_BLACK = [0.05, 0.05, 0.05, 1.0]
 #: Material colours (RGB) and texture sizes (texels); texrepeat is per metre (texuniform).
 ASPHALT_RGB, ASPHALT_MARK_RGB, ASPHALT_RANDOM = (0.17, 0.17, 0.18), (0.34, 0.33, 0.31), 0.3
 OSB_RGB, OSB_MARK_RGB, OSB_RANDOM = (0.72, 0.58, 0.38), (0.52, 0.4, 0.24), 0.35
@@ -125,13 +126,11 @@ def mj_cam_pose(R_C2G: np.ndarray, p_C_G: np.ndarray) -> tuple[np.ndarray, np.nd
     from aeroroof.sim.frames import mj_frame_rot_from_ned, mj_from_ned
 
     R_mjcam2G = np.asarray(R_C2G, float) @ np.diag([1.0, -1.0, -1.0])
-    return mj_from_ned(np.asarray(p_C_G, float)), quat_from_matrix(
-        mj_frame_rot_from_ned(R_mjcam2G)
-    )
+    return mj_from_ned(np.asarray(p_C_G, float)), quat_from_matrix(mj_frame_rot_from_ned(R_mjcam2G))
 
 
 def _box(body: Any, mission: MissionConfig, name: str, lo_R: Any, hi_R: Any, **attrs: Any) -> None:
-    """A visual-only box spanning ``lo_R`` .. ``hi_R`` (corners in R, m)."""
+    """Add a visual-only box spanning ``lo_R`` .. ``hi_R`` (corners in R, m)."""
     import mujoco
 
     from aeroroof.geometry.rotations import quat_from_matrix
@@ -169,7 +168,9 @@ def _material(spec: Any, name: str, rgb: tuple, mark: tuple, random: float, rep:
 def _dress(spec: Any, mission: MissionConfig, tags: bool) -> None:
     import mujoco
 
-    _material(spec, "asphalt", ASPHALT_RGB, ASPHALT_MARK_RGB, ASPHALT_RANDOM, ASPHALT_TEXREPEAT_PER_M)
+    _material(
+        spec, "asphalt", ASPHALT_RGB, ASPHALT_MARK_RGB, ASPHALT_RANDOM, ASPHALT_TEXREPEAT_PER_M
+    )
     _material(spec, "osb", OSB_RGB, OSB_MARK_RGB, OSB_RANDOM, OSB_TEXREPEAT_PER_M)
     asphalt = spec.material("asphalt")
     asphalt.specular, asphalt.shininess = ASPHALT_SPECULAR, ASPHALT_SHININESS
@@ -212,8 +213,8 @@ def _add_tags(world: Any, mission: MissionConfig) -> None:
                 if img[r, c] > 127:
                     continue
                 xa, ya = top - (r + 1) * TAG_CELL_M, left + c * TAG_CELL_M
-                _box(world, mission, f"tag{tag_id}_{r}_{c}", [xa, ya, -4 * t],
-                     [xa + TAG_CELL_M, ya + TAG_CELL_M, -2 * t], rgba=[0.05, 0.05, 0.05, 1.0])  # fmt: skip
+                hi = [xa + TAG_CELL_M, ya + TAG_CELL_M, -2 * t]
+                _box(world, mission, f"tag{tag_id}_{r}_{c}", [xa, ya, -4 * t], hi, rgba=TAG_BLACK)
 
 
 def build_vision_model(

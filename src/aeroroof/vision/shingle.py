@@ -65,7 +65,7 @@ def shingle_model(s: ShingleConfig) -> ShingleModel:
 
     def lift(pts: list) -> np.ndarray:
         a = np.asarray(pts, float)
-        return np.concatenate([a, np.zeros(a.shape[:-1] + (1,))], axis=-1)
+        return np.concatenate([a, np.zeros((*a.shape[:-1], 1))], axis=-1)
 
     nails = s.nail_points_R()
     centre = np.array([nails[:, 0].mean() - x0, nails[:, 1].mean() - y0, 0.0])

@@ -66,7 +66,7 @@ def view_pose(
     aim_offset_S_m: tuple[float, float] = (0.0, 0.0),
     v_C_G: np.ndarray | None = None,
 ) -> View:
-    """The view of the module doc.
+    """Build the view of the module doc.
 
     Parameters
     ----------
@@ -107,10 +107,13 @@ def view_pose(
 def sample_view(
     mission: MissionConfig, cam: CameraConfig, distance_m: float, rng: np.random.Generator
 ) -> View:
-    """A view at ``distance_m`` with tilt, roll, aim offset and speed drawn from ``rng``."""
+    """Draw a view at ``distance_m`` with tilt, roll, aim offset and speed drawn from ``rng``."""
     tx, ty = rng.uniform(-TILT_MAX_DEG, TILT_MAX_DEG, 2)
     roll = rng.uniform(-ROLL_MAX_DEG, ROLL_MAX_DEG)
-    off = (rng.uniform(-AIM_OFFSET_M[0], AIM_OFFSET_M[0]), rng.uniform(-AIM_OFFSET_M[1], AIM_OFFSET_M[1]))
+    off = (
+        rng.uniform(-AIM_OFFSET_M[0], AIM_OFFSET_M[0]),
+        rng.uniform(-AIM_OFFSET_M[1], AIM_OFFSET_M[1]),
+    )
     d = rng.normal(size=3)
     v = d / np.linalg.norm(d) * rng.uniform(0.0, SPEED_MAX_M_S)
     return view_pose(mission, cam, distance_m, tx, ty, roll, off, v)
