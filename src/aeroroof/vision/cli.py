@@ -139,7 +139,7 @@ def _cmd_detect(args: argparse.Namespace, console: Console) -> int:
     if args.output is not None:
         cv2.imwrite(str(args.output), draw_detection(img, det, sm, cam))
         console.print(f"aeroroof detect: drew {args.output}")
-    return 0 if det.ok else 1
+    return 0
 
 
 def add_vision_parsers(subparsers: Any) -> None:
@@ -174,7 +174,7 @@ def add_vision_parsers(subparsers: Any) -> None:
             "Run the classical shingle detector (or --tags: the AprilTag mode) on IMAGE, a "
             "camera image of the default camera's size or a dataset render (its index.json "
             "gives the camera). Prints the shingle's pose in the camera frame with its "
-            "standard deviations, or 'no fix' with the reason (exit 1). Bad input: exit 2."
+            "standard deviations, or 'no fix' with the reason (both exit 0). Bad input: exit 2."
         ),
     )
     p.add_argument("image", type=Path, metavar="IMAGE", help="image file")

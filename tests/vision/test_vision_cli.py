@@ -1,0 +1,31 @@
+"""``aeroroof dataset`` and ``aeroroof detect``: labels that match the image, bad input."""
+
+import json
+
+import pytest
+
+from aeroroof.cli import main
+
+
+def test_dataset_writes_labelled_renders_and_detect_reads_them(tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    out = tmp_path / "ds"
+    assert main(["dataset", "-o", str(out), "--count", "2", "--binning", "4", "--seed", "5"]) == 0
+    lab = json.loads((out / "000000.json").read_text())
+    assert lab["camera"]["width_px"] == 320 and len(lab["corners_px"]["uv"]) == 4
+    assert len(lab["cutouts_px"]) == 2 and len(lab["corners_px"]["inside"]) == 4
+    assert lab["distance_m"] == 0.5  # sample 0: the nearest view (a corner may be outside)
+    assert json.loads((out / "index.json").read_text())["samples"] == ["000000", "000001"]
+    drawn = tmp_path / "det.png"
+    assert main(["detect", str(out / "000000.png"), "-o", str(drawn)]) == 0
+    assert drawn.stat().st_size > 0
+    assert "aeroroof detect:" in capsys.readouterr().out
+
+
+def test_detect_refuses_bad_input_with_exit_2(tmp_path, capsys):
+    bad = tmp_path / "x.png"
+    bad.write_text("not an image")
+    assert main(["detect", str(bad)]) == 2
+    assert main(["detect", str(tmp_path / "missing.png")]) == 2
+    err = capsys.readouterr()
+    assert "not a readable 8-bit image" in err.out + err.err
