@@ -38,7 +38,7 @@ __all__ = [
 R_C2V_BASE = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 #: Fixed-point iterations of :func:`undistort_normalized` (converges to < 1e-12 in the field
 #: of view of the default lens).
-UNDISTORT_ITERATIONS = 40
+UNDISTORT_ITERATIONS = 20
 
 
 class CameraConfig(Frozen):

@@ -19,6 +19,7 @@ Either returns a :class:`Detection`; ``ok`` False with a :class:`NoFix` reason w
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from enum import Enum
 
@@ -53,7 +54,11 @@ EDGE_HALF_PX = 5.0
 EDGE_STEP_PX = 0.25
 EDGE_MIN_STEP = 12.0
 #: Darker thresholds tried after Otsu's, as fractions of the way from Otsu's to the darkest.
-THRESHOLD_STEPS = (0.0, 0.25, 0.5)
+THRESHOLD_STEPS = (0.0, 0.15, 0.3, 0.45, 0.6)
+#: "The darkest" of the thresholds: this quantile of the blurred image; largest regions
+#: tried per threshold.
+DARKEST_FRACTION = 0.01
+CANDIDATES_PER_LEVEL = 3
 #: Largest reprojection after PnP (px) and translation standard deviation (m) of a fix.
 MAX_POSE_RMS_PX = 1.5
 MAX_SIGMA_T_M = 0.02
@@ -61,7 +66,7 @@ MAX_SIGMA_T_M = 0.02
 CORNER_TRIM = 0.15
 #: Sealant search: samples along the slope and across (count), the margin from the ends (m),
 #: and the least contrast against the headlap's median (grey levels).
-SEALANT_SAMPLES = (200, 40)
+SEALANT_SAMPLES = (160, 12)
 SEALANT_END_MARGIN_M = 0.05
 SEALANT_MIN_CONTRAST = 6.0
 
@@ -195,22 +200,23 @@ def _notches(pts: np.ndarray, a: np.ndarray, b: np.ndarray, inward: np.ndarray) 
     return [float((g.min() + g.max()) / 2) for g in groups if len(g) >= 2]
 
 
-def _candidates(gray: np.ndarray) -> list[np.ndarray]:
-    """Dark regions' outlines (pixel points, (N, 2)), largest first, at each threshold."""
+def _candidates(gray: np.ndarray) -> Iterator[np.ndarray]:
+    """Dark regions' outlines (pixel points, (N, 2)), largest first, Otsu's level first."""
     import cv2
 
     blur = cv2.GaussianBlur(gray, (5, 5), 0)
     otsu, _ = cv2.threshold(blur, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
-    lo = float(np.percentile(blur, 1))
+    hist = cv2.calcHist([blur], [0], None, [256], [0, 256]).ravel()
+    cdf = np.cumsum(hist)
+    lo = float(np.searchsorted(cdf, DARKEST_FRACTION * cdf[-1]))
     min_area = MIN_AREA_FRACTION * gray.size
-    out = []
     for step in THRESHOLD_STEPS:
         level = otsu - step * (otsu - lo)
-        mask = (blur < level).astype(np.uint8)
+        _, mask = cv2.threshold(blur, level, 1, cv2.THRESH_BINARY_INV)
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
         big = [c for c in contours if cv2.contourArea(c) > min_area]
-        out += sorted(big, key=cv2.contourArea, reverse=True)[:3]
-    return [c.reshape(-1, 2).astype(float) for c in out]
+        for c in sorted(big, key=cv2.contourArea, reverse=True)[:CANDIDATES_PER_LEVEL]:
+            yield c.reshape(-1, 2).astype(float)
 
 
 def _find_sealant(

@@ -10,6 +10,7 @@ with visual-only geoms (no collision, no mass), like :mod:`aeroroof.replay.scene
 - the sealant strip: a thin near-black band with a high specular and shininess (glossy);
 - with ``tags=True``, AprilTags (36h11, ids 0..2) above the shingle, each drawn as boxes, one
   per black cell, on a white square: exact corners (:data:`TAG_CELL_M`, :func:`tag_corners_R`);
+- a gradient sky (a skybox), bright like a real one;
 - a camera on a mocap body (OpenCV's C turned to MuJoCo's camera axes by :func:`mj_cam_pose`).
 
 The vehicle is drawn nowhere: its geoms are made invisible (the camera looks ahead of the
@@ -57,6 +58,10 @@ SEALANT_RGBA = (0.04, 0.04, 0.045, 1.0)
 SEALANT_SPECULAR, SEALANT_SHININESS = 1.0, 0.9
 ASPHALT_SPECULAR, ASPHALT_SHININESS = 0.05, 0.1
 SEALANT_HALF_THICKNESS_M = 0.0002
+#: Sky: a gradient skybox (RGB, top and horizon) and its texture size (px), as the replay's.
+SKY_TOP_RGB = (0.55, 0.7, 0.9)
+SKY_BOTTOM_RGB = (0.9, 0.92, 0.95)
+SKY_TEXTURE_PX = 64
 
 
 class Lighting(Enum):
@@ -252,6 +257,11 @@ def build_vision_model(
     sun = spec.worldbody.add_light(name="sun")
     sun.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
     sun.castshadow = False
+    sky = spec.add_texture(name="sky")
+    sky.type = mujoco.mjtTexture.mjTEXTURE_SKYBOX
+    sky.builtin = mujoco.mjtBuiltin.mjBUILTIN_GRADIENT
+    sky.rgb1, sky.rgb2 = list(SKY_TOP_RGB), list(SKY_BOTTOM_RGB)
+    sky.width = sky.height = SKY_TEXTURE_PX
     cam_body = spec.worldbody.add_body(name="vision_cam", mocap=True)
     cam = cam_body.add_camera(name="vision")
     cam.fovy = float(fovy_deg)
