@@ -58,6 +58,8 @@ THRESHOLD_STEPS = (0.0, 0.15, 0.3, 0.45, 0.6)
 #: "The darkest" of the thresholds: this quantile of the blurred image; largest regions
 #: tried per threshold.
 DARKEST_FRACTION = 0.01
+#: Least spread (grey levels) from the darkest to Otsu's level: below it the image is flat.
+MIN_CONTRAST = 20.0
 CANDIDATES_PER_LEVEL = 3
 #: Largest reprojection after PnP (px) and translation standard deviation (m) of a fix.
 MAX_POSE_RMS_PX = 1.5
@@ -210,6 +212,8 @@ def _candidates(gray: np.ndarray) -> Iterator[np.ndarray]:
     cdf = np.cumsum(hist)
     lo = float(np.searchsorted(cdf, DARKEST_FRACTION * cdf[-1]))
     min_area = MIN_AREA_FRACTION * gray.size
+    if otsu - lo < MIN_CONTRAST:
+        return
     for step in THRESHOLD_STEPS:
         level = otsu - step * (otsu - lo)
         _, mask = cv2.threshold(blur, level, 1, cv2.THRESH_BINARY_INV)
@@ -270,7 +274,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
     expected_y = np.array([c[0, 1] + c[2, 1] for c in sm.cutouts_S]) / 2
     corners_xy = sm.corners_S[:, :2].astype(np.float32)
     model_pts = np.vstack([sm.corners_S, *[[0.0, y, 0.0] for y in expected_y]])
-    reason = NoFix.NO_CANDIDATE
+    reasons: list[NoFix] = []  # the first: the largest region at Otsu's level, likeliest
     for contour in _candidates(gray):
         x, y = contour[:, 0], contour[:, 1]
         if (
@@ -279,7 +283,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
             or x.max() > w - 1 - BORDER_PX
             or (y.max() > h - 1 - BORDER_PX)
         ):
-            reason = NoFix.CLIPPED if reason is NoFix.NO_CANDIDATE else reason
+            reasons.append(NoFix.CLIPPED)
             continue
         xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
         und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
@@ -291,7 +295,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
                 quad = approx.reshape(4, 2).astype(float)
                 break
         if quad is None:
-            reason = NoFix.SHAPE
+            reasons.append(NoFix.SHAPE)
             continue
         if _signed_area(quad) > 0:  # S's corner order (BL, BR, TR, TL) has negative area
             quad = quad[::-1]
@@ -301,7 +305,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
         ]
         refined = [_intersect(lines[i - 1], lines[i]) for i in range(4)]
         if any(r is None for r in refined):
-            reason = NoFix.SHAPE
+            reasons.append(NoFix.SHAPE)
             continue
         quad = np.array(refined)
         centroid = quad.mean(axis=0)
@@ -321,7 +325,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
                 found = (q, pts.reshape(-1, 2).astype(float))
                 break
         if found is None:
-            reason = NoFix.SHAPE
+            reasons.append(NoFix.SHAPE)
             continue
         quad, notch_px = found
         corners = np.vstack([quad, notch_px])
@@ -332,7 +336,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
             or pose.R_M2C[2, 2] <= 0.0  # z_S (into the roof) must point away from the camera
             or float(pose.sigma_t_m().max()) > MAX_SIGMA_T_M
         ):
-            reason = NoFix.POSE
+            reasons.append(NoFix.POSE)
             continue
         rvec, _ = cv2.Rodrigues(pose.R_M2C)
         uv, _ = cv2.projectPoints(sm.outline_S, rvec, pose.t_M2C, K, dist)
@@ -344,7 +348,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
             uv.reshape(-1, 2),
             _find_sealant(gray, pose, cam, sm),
         )
-    return Detection(False, reason, "classical")
+    return Detection(False, reasons[0] if reasons else NoFix.NO_CANDIDATE, "classical")
 
 
 def detect_tags(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
