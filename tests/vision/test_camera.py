@@ -63,3 +63,12 @@ def test_noise_is_seeded_and_has_the_shot_noise_variance():
     e = 128.0 / 255.0 * cam.full_well_e
     sigma_dn = np.sqrt(e + cam.read_noise_e**2) * 255.0 / cam.full_well_e
     assert a.astype(float).std() == pytest.approx(np.sqrt(sigma_dn**2 + 1 / 12), rel=0.1)
+
+
+def test_a_lens_that_folds_back_inside_the_image_is_refused():
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match="folds back"):
+        CameraConfig(distortion=(-0.28, 0.075, 0.0, 0.0, -0.008))
+    with pytest.raises(ValidationError, match="principal_offset_px"):
+        CameraConfig(principal_offset_px=(500.0, 0.0))

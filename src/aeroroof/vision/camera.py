@@ -19,7 +19,7 @@ noise (Gaussian, electrons), then 8-bit quantisation; seeded.
 from __future__ import annotations
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from aeroroof.config.base import Frozen
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
@@ -39,6 +39,14 @@ R_C2V_BASE = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 #: Fixed-point iterations of :func:`undistort_normalized` (converges to < 1e-12 in the field
 #: of view of the default lens).
 UNDISTORT_ITERATIONS = 20
+#: Checks of a camera: largest principal point offset (px), mount distance from the vehicle's
+#: centre (m), least slope of the lens's radial mapping, how far past the image corners it must
+#: hold (factor), and how far out (undistorted, factor of the corners) it is searched.
+PRINCIPAL_OFFSET_MAX_PX = 100.0
+MOUNT_REACH_MAX_M = 1.0
+LENS_MIN_SLOPE = 0.3
+LENS_CHECK_REACH = 1.05
+LENS_SEARCH_REACH = 3.0
 
 
 class CameraConfig(Frozen):
@@ -89,6 +97,39 @@ class CameraConfig(Frozen):
         description="mount yaw, pitch, roll (deg, ZYX about V) applied to the forward-looking "
         "camera; negative pitch looks down",
     )
+
+    @model_validator(mode="after")
+    def _check(self) -> CameraConfig:
+        if max(abs(v) for v in self.principal_offset_px) > PRINCIPAL_OFFSET_MAX_PX:
+            raise ValueError(
+                f"principal_offset_px must be within +-{PRINCIPAL_OFFSET_MAX_PX} px, got "
+                f"{self.principal_offset_px}"
+            )
+        if max(abs(v) for v in self.mount_pos_V_m) > MOUNT_REACH_MAX_M:
+            raise ValueError(
+                f"mount_pos_V_m must be within {MOUNT_REACH_MAX_M} m of the vehicle's centre, "
+                f"got {self.mount_pos_V_m}"
+            )
+        if any(abs(v) > 180.0 for v in self.mount_ypr_deg) or abs(self.mount_ypr_deg[1]) > 90:
+            raise ValueError(f"mount_ypr_deg: yaw, roll within +-180, pitch +-90, got "
+                             f"{self.mount_ypr_deg}")  # fmt: skip
+        # the lens must map radius to radius one to one until the distorted radius reaches
+        # past the image's corners (else the image cannot be undistorted):
+        # r_d = r (1 + k1 r^2 + k2 r^4 + k3 r^6) rising with r
+        k1, k2, _, _, k3 = self.distortion
+        half = np.hypot(self.width_px, self.height_px) / 2 / self.f_px
+        r = np.linspace(0.0, LENS_SEARCH_REACH * half, 2000)
+        r_d = r * (1 + k1 * r**2 + k2 * r**4 + k3 * r**6)
+        slope = 1 + 3 * k1 * r**2 + 5 * k2 * r**4 + 7 * k3 * r**6
+        folds = np.flatnonzero(slope <= LENS_MIN_SLOPE)
+        reach = r_d[folds[0]] if len(folds) else r_d[-1]
+        if reach < LENS_CHECK_REACH * half:
+            raise ValueError(
+                f"distortion {self.distortion}: the lens folds back at a distorted radius of "
+                f"{reach:.2f} (normalised), inside the image's corners ({half:.2f}); use "
+                "smaller k1, k2, k3"
+            )
+        return self
 
     @property
     def f_px(self) -> float:
