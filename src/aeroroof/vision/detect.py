@@ -53,8 +53,10 @@ EDGE_S_RANGE = (0.12, 0.88)
 EDGE_HALF_PX = 5.0
 EDGE_STEP_PX = 0.25
 EDGE_MIN_STEP = 12.0
-#: Darker thresholds tried after Otsu's, as fractions of the way from Otsu's to the darkest.
-THRESHOLD_STEPS = (0.0, 0.15, 0.3, 0.45, 0.6)
+#: Thresholds: Otsu's level, then Otsu's within the darker class, this deep; between two
+#: levels (and below the last, toward the darkest) these fractions of the way down.
+OTSU_DEPTH = 3
+THRESHOLD_STEPS = (0.0, 0.33, 0.66)
 #: "The darkest" of the thresholds: this quantile of the blurred image; largest regions
 #: tried per threshold.
 DARKEST_FRACTION = 0.01
@@ -202,20 +204,45 @@ def _notches(pts: np.ndarray, a: np.ndarray, b: np.ndarray, inward: np.ndarray) 
     return [float((g.min() + g.max()) / 2) for g in groups if len(g) >= 2]
 
 
+def _otsu(hist: np.ndarray, top: int) -> int:
+    """Otsu's level of the histogram's bins below ``top`` (grey level)."""
+    h = hist[:top].astype(float)
+    g = np.arange(top, dtype=float)
+    w0 = np.cumsum(h)
+    m0 = np.cumsum(h * g)
+    total, mean_all = w0[-1], m0[-1]
+    w1 = total - w0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        between = (mean_all * w0 - total * m0) ** 2 / (w0 * w1)
+    between[~np.isfinite(between)] = 0.0
+    return int(np.argmax(between)) + 1
+
+
+def _levels(hist: np.ndarray) -> list[float]:
+    """Thresholds to try: Otsu's, then Otsu's again within each darker class, and between."""
+    cdf = np.cumsum(hist)
+    lo = float(np.searchsorted(cdf, DARKEST_FRACTION * cdf[-1]))
+    levels = [float(_otsu(hist, 256))]
+    for _ in range(OTSU_DEPTH - 1):
+        if levels[-1] - lo < MIN_CONTRAST:
+            break
+        levels.append(float(_otsu(hist, int(levels[-1]))))
+    if levels[0] - lo < MIN_CONTRAST:
+        return []
+    out = []
+    for a, b in zip(levels, [*levels[1:], lo], strict=True):
+        out += [a + f * (b - a) for f in THRESHOLD_STEPS]
+    return out
+
+
 def _candidates(gray: np.ndarray) -> Iterator[np.ndarray]:
     """Dark regions' outlines (pixel points, (N, 2)), largest first, Otsu's level first."""
     import cv2
 
     blur = cv2.GaussianBlur(gray, (5, 5), 0)
-    otsu, _ = cv2.threshold(blur, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     hist = cv2.calcHist([blur], [0], None, [256], [0, 256]).ravel()
-    cdf = np.cumsum(hist)
-    lo = float(np.searchsorted(cdf, DARKEST_FRACTION * cdf[-1]))
     min_area = MIN_AREA_FRACTION * gray.size
-    if otsu - lo < MIN_CONTRAST:
-        return
-    for step in THRESHOLD_STEPS:
-        level = otsu - step * (otsu - lo)
+    for level in _levels(hist):
         _, mask = cv2.threshold(blur, level, 1, cv2.THRESH_BINARY_INV)
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
         big = [c for c in contours if cv2.contourArea(c) > min_area]
