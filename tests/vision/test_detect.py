@@ -6,7 +6,9 @@ distance d a pixel covers ``d / f`` on the roof (3.3 mm at 1 m). Tolerances:
 - the detected outline, reprojected, is within 0.5 px of the labelled (true) corners;
 - the pose of the middle of the nail line is within 2 pixel footprints (6.7 mm at 1 m): a
   depth error of ``e`` px on an edge ~270 px long moves the depth by ``e / 270`` of it;
-- the AprilTag pose (three 80 mm tags, ~25 px each at 1 m) within 5 footprints.
+- the AprilTag pose (three 80 mm tags, ~25 px each at 1 m) within 5 footprints;
+- a shingle whose ends are off the image, from its cutouts alone, within 4 footprints (six
+  points over 0.3 x 0.13 m, the slots 6 px wide here; see bench/RESULTS.md at full size).
 """
 
 import numpy as np
@@ -74,9 +76,29 @@ def test_no_fix_without_a_shingle(renderer, mission30, small_cam):
     assert not det.ok and det.reason is not None
 
 
-def test_a_clipped_shingle_is_no_fix(renderer, mission30, small_cam):
+def test_a_clipped_shingle_is_found_by_its_cutouts_or_is_no_fix(renderer, mission30, small_cam):
     sm = shingle_model(mission30.shingle)
-    view = view_pose(mission30, small_cam, 0.5, aim_offset_S_m=(0.0, 0.3))
-    img = renderer.render(view.R_C2G, view.p_C_G, None, 0.5, seed=2)
+    renderer.set_lighting(Lighting.SUN_HIGH)
+    d = 0.5
+    # one end off the image, both cutouts in it: the pose from the cutouts alone
+    view = view_pose(mission30, small_cam, d, aim_offset_S_m=(0.0, 0.3))
+    img = renderer.render(view.R_C2G, view.p_C_G, None, d, seed=2)
+    det = detect_shingle(img, small_cam, sm)
+    assert det.ok, det.reason
+    assert _centre_error_m(det, view, sm) < 4 * d / small_cam.f_px
+    # a cutout off the image too: no fix
+    view = view_pose(mission30, small_cam, d, aim_offset_S_m=(0.0, 0.45))
+    img = renderer.render(view.R_C2G, view.p_C_G, None, d, seed=2)
     det = detect_shingle(img, small_cam, sm)
     assert not det.ok and det.reason is NoFix.CLIPPED
+
+
+def test_motion_blur_smears_the_edges_at_flight_speed(renderer, mission30, small_cam):
+    view = view_pose(mission30, small_cam, 1.0)
+    fast = np.array([0.0, 3.0, 0.0])  # 3 m/s across the image's long axis, 2 ms: 3 px at 1 m
+    assert renderer.subframes(view.p_C_G, fast, 1.0) > 1
+    renderer.set_lighting(Lighting.OVERCAST)
+    sharp = renderer.render(view.R_C2G, view.p_C_G, None, 1.0, seed=None).astype(float)
+    smeared = renderer.render(view.R_C2G, view.p_C_G, fast, 1.0, seed=None).astype(float)
+    grad = lambda im: np.abs(np.diff(im, axis=1)).mean()  # noqa: E731
+    assert grad(smeared) < 0.9 * grad(sharp)

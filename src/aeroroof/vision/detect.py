@@ -26,6 +26,7 @@ from enum import Enum
 import numpy as np
 
 from aeroroof.vision.camera import CameraConfig, distort_normalized, undistort_normalized
+from aeroroof.vision.cutouts import cutout_points
 from aeroroof.vision.pose import PnPResult, solve_pose
 from aeroroof.vision.shingle import ShingleModel
 
@@ -280,6 +281,25 @@ def _find_sealant(
     return float(xs[lo]), float(xs[hi])
 
 
+def _pose_ok(pose: PnPResult) -> bool:
+    """Accept a pose that fits, faces the camera (z_S into the roof, away) and is certain."""
+    return (
+        pose.rms_px <= MAX_POSE_RMS_PX
+        and pose.R_M2C[2, 2] > 0.0
+        and float(pose.sigma_t_m().max()) <= MAX_SIGMA_T_M
+    )
+
+
+def _found(pose: PnPResult, gray: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
+    import cv2
+
+    rvec, _ = cv2.Rodrigues(pose.R_M2C)
+    uv, _ = cv2.projectPoints(sm.outline_S, rvec, pose.t_M2C, cam.K(), cam.dist())
+    return Detection(
+        True, None, "classical", pose, uv.reshape(-1, 2), _find_sealant(gray, pose, cam, sm)
+    )
+
+
 def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
     """Find the shingle and its pose, the classical way (module doc).
 
@@ -310,8 +330,14 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
             or x.max() > w - 1 - BORDER_PX
             or (y.max() > h - 1 - BORDER_PX)
         ):
-            reasons.append(NoFix.CLIPPED)
-            continue
+            xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
+            und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
+            part = cutout_points(contour, und, sm)  # the ends are out: the cutouts alone
+            pose = None if part is None else solve_pose(part[0], part[1], K, np.zeros(5))
+            if pose is None or not _pose_ok(pose):
+                reasons.append(NoFix.CLIPPED)
+                continue
+            return _found(pose, gray, cam, sm)
         xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
         und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
         hull = cv2.convexHull(und.astype(np.float32)).reshape(-1, 1, 2)
@@ -357,24 +383,10 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
         quad, notch_px = found
         corners = np.vstack([quad, notch_px])
         pose = solve_pose(model_pts, corners, K, np.zeros(5))
-        if (
-            pose is None
-            or pose.rms_px > MAX_POSE_RMS_PX
-            or pose.R_M2C[2, 2] <= 0.0  # z_S (into the roof) must point away from the camera
-            or float(pose.sigma_t_m().max()) > MAX_SIGMA_T_M
-        ):
+        if pose is None or not _pose_ok(pose):
             reasons.append(NoFix.POSE)
             continue
-        rvec, _ = cv2.Rodrigues(pose.R_M2C)
-        uv, _ = cv2.projectPoints(sm.outline_S, rvec, pose.t_M2C, K, dist)
-        return Detection(
-            True,
-            None,
-            "classical",
-            pose,
-            uv.reshape(-1, 2),
-            _find_sealant(gray, pose, cam, sm),
-        )
+        return _found(pose, gray, cam, sm)
     return Detection(False, reasons[0] if reasons else NoFix.NO_CANDIDATE, "classical")
 
 
