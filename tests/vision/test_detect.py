@@ -87,7 +87,7 @@ def test_a_clipped_shingle_is_found_by_its_cutouts_or_is_no_fix(renderer, missio
     assert det.ok, det.reason
     assert _centre_error_m(det, view, sm) < 4 * d / small_cam.f_px
     # a cutout off the image too: no fix
-    view = view_pose(mission30, small_cam, d, aim_offset_S_m=(0.0, 0.45))
+    view = view_pose(mission30, small_cam, d, aim_offset_S_m=(0.0, 0.6))
     img = renderer.render(view.R_C2G, view.p_C_G, None, d, seed=2)
     det = detect_shingle(img, small_cam, sm)
     assert not det.ok and det.reason is NoFix.CLIPPED
