@@ -11,7 +11,9 @@ thread). The last line::
     detect_rate= pose_err_mm_1m= detect_ms= render_ms=
 
 is the classical mode's: detection rate over all views, the 95th percentile of the pose error
-of the views at 1.0 m, the median detection time and the median render time per frame.
+of the views at 1.0 m, the median detection time per frame (CPU time of this process, OpenCV
+on one thread: a busy shared machine stretches wall time, not CPU time) and the median render
+time (wall: the renderer's threads run outside this thread).
 
     PYTHONPATH=src python bench/vision.py [--count N] [--seed S] [--binning B]
 
@@ -39,11 +41,11 @@ from aeroroof.vision.views import sample_view
 P95 = 95.0
 
 
-def _med(x: np.ndarray) -> float:
+def _med(x: np.ndarray | list) -> float:
     return float(np.median(x)) if len(x) else float("nan")
 
 
-def _p95(x: np.ndarray) -> float:
+def _p95(x: np.ndarray | list) -> float:
     return float(np.percentile(x, P95)) if len(x) else float("nan")
 
 
@@ -66,7 +68,7 @@ def main() -> None:
     cv2.setNumThreads(1)
     cam = CameraConfig() if args.binning == 1 else CameraConfig().binned(args.binning)
     rows = defaultdict(list)  # (mode, key) -> list of (ok, err_mm, err_deg)
-    render_ms, detect_ms = [], []
+    render_ms, detect_ms, detect_wall_ms = [], [], []
     reasons = defaultdict(int)
     i = 0
     for slope in SLOPES_DEG:
@@ -82,10 +84,11 @@ def main() -> None:
                     img = r.render(view.R_C2G, view.p_C_G, view.v_C_G, d, seed=args.seed + i)
                     render_ms.append((time.perf_counter() - t0) * 1e3)
                     for mode, fn in (("classical", detect_shingle), ("tags", detect_tags)):
-                        t0 = time.perf_counter()
+                        t0, c0 = time.perf_counter(), time.process_time()
                         det = fn(img, cam, sm)
                         if mode == "classical":
-                            detect_ms.append((time.perf_counter() - t0) * 1e3)
+                            detect_ms.append((time.process_time() - c0) * 1e3)
+                            detect_wall_ms.append((time.perf_counter() - t0) * 1e3)
                         res = (det.ok, *(_errors(det, view, sm) if det.ok else (np.nan,) * 2))
                         if not det.ok:
                             reasons[(mode, det.reason.name)] += 1
@@ -109,8 +112,9 @@ def main() -> None:
     e1 = a[a[:, 0] > 0, 1]
     rate = np.mean(np.array(rows[("classical", "all")], float)[:, 0])
     err = float(np.percentile(e1, P95)) if len(e1) else float("nan")
-    print(f"render_ms median {np.median(render_ms):.0f}, detect_ms median "
-          f"{np.median(detect_ms):.1f} p95 {np.percentile(detect_ms, P95):.1f}")  # fmt: skip
+    print(f"render_ms median {np.median(render_ms):.0f} (wall); detect_ms (CPU, one thread) "
+          f"median {np.median(detect_ms):.1f} p95 {np.percentile(detect_ms, P95):.1f}; wall "
+          f"median {_med(detect_wall_ms):.1f} p95 {_p95(detect_wall_ms):.1f}")  # fmt: skip
     print(
         f"detect_rate={rate:.3f} pose_err_mm_1m={err:.2f} "
         f"detect_ms={np.median(detect_ms):.1f} render_ms={np.median(render_ms):.0f}"
