@@ -29,3 +29,14 @@ def test_detect_refuses_bad_input_with_exit_2(tmp_path, capsys):
     assert main(["detect", str(tmp_path / "missing.png")]) == 2
     err = capsys.readouterr()
     assert "not a readable 8-bit image" in err.out + err.err
+
+
+def test_detect_takes_a_photograph_of_another_size(tmp_path, capsys):
+    cv2 = pytest.importorskip("cv2")
+    import numpy as np
+
+    photo = tmp_path / "p.jpg"
+    cv2.imwrite(str(photo), np.full((300, 500, 3), 128, np.uint8))
+    assert main(["detect", str(photo), "--hfov-deg", "70"]) == 0
+    out = capsys.readouterr().out
+    assert "pinhole of 70 deg" in out and "no fix" in out

@@ -16,7 +16,12 @@ from rich.console import Console
 
 from aeroroof.config.errors import ConfigError
 
-__all__ = ["add_vision_parsers", "draw_detection"]
+__all__ = ["add_vision_parsers", "draw_detection", "photo_camera"]
+
+#: Smallest image side ``detect`` takes (px).
+MIN_PHOTO_PX = 64
+#: The default camera's horizontal field of view as a pinhole (deg): 2 atan(640 / 600).
+DEFAULT_HFOV_DEG = 93.7
 
 
 def _positive_int(text: str) -> int:
@@ -27,6 +32,16 @@ def _positive_int(text: str) -> int:
     if n < 1:
         raise argparse.ArgumentTypeError(f"got {text[:50]!r}: expected a whole number >= 1")
     return n
+
+
+def _hfov(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not 10.0 <= v <= 170.0:
+        raise argparse.ArgumentTypeError(f"got {text[:50]!r}: expected degrees, 10 to 170")
+    return v
 
 
 def _camera(binning: int) -> Any:
@@ -97,6 +112,25 @@ def draw_detection(img: Any, det: Any, sm: Any, cam: Any) -> Any:
     return out
 
 
+def photo_camera(width: int, height: int, hfov_deg: float) -> Any:
+    """Return an ideal pinhole camera of ``width x height`` px and ``hfov_deg`` across."""
+    import math
+
+    from aeroroof.vision.camera import CameraConfig
+
+    base = CameraConfig()
+    f_px = width / 2 / math.tan(math.radians(hfov_deg) / 2)
+    return base.model_copy(
+        update={
+            "width_px": width,
+            "height_px": height,
+            "pixel_size_m": base.focal_length_m / f_px,
+            "principal_offset_px": (0.0, 0.0),
+            "distortion": (0.0, 0.0, 0.0, 0.0, 0.0),
+        }
+    )
+
+
 def _cmd_detect(args: argparse.Namespace, console: Console) -> int:
     import cv2
     import numpy as np
@@ -120,9 +154,12 @@ def _cmd_detect(args: argparse.Namespace, console: Console) -> int:
         if index.is_file():
             cam = CameraConfig.model_validate(json.loads(index.read_text())["camera"])
     if img.shape[:2] != (cam.height_px, cam.width_px):
-        raise ConfigError(
-            f"{path}: {img.shape[1]}x{img.shape[0]} px, but the camera is "
-            f"{cam.width_px}x{cam.height_px} (use --binning, or a dataset render)"
+        if min(img.shape[:2]) < MIN_PHOTO_PX:
+            raise ConfigError(f"{path}: {img.shape[1]}x{img.shape[0]} px is too small")
+        cam = photo_camera(img.shape[1], img.shape[0], args.hfov_deg)
+        console.print(
+            f"aeroroof detect: {img.shape[1]}x{img.shape[0]} px is not the camera's size: an "
+            f"ideal pinhole of {args.hfov_deg:g} deg across, no distortion, is assumed"
         )
     sm = shingle_model(load_mission(args.mission).shingle)
     det = (detect_tags if args.tags else detect_shingle)(img, cam, sm)
@@ -172,9 +209,10 @@ def add_vision_parsers(subparsers: Any) -> None:
         help="find the shingle in an image and its pose; draw what was found",
         description=(
             "Run the classical shingle detector (or --tags: the AprilTag mode) on IMAGE, a "
-            "camera image of the default camera's size or a dataset render (its index.json "
-            "gives the camera). Prints the shingle's pose in the camera frame with its "
-            "standard deviations, or 'no fix' with the reason (both exit 0). Bad input: exit 2."
+            "camera image of the default camera's size, a dataset render (its index.json "
+            "gives the camera) or a photograph (an undistorted pinhole of --hfov-deg). Prints "
+            "the shingle's pose in the camera frame with its standard deviations, or 'no fix' "
+            "with the reason (both exit 0). Bad input: exit 2."
         ),
     )
     p.add_argument("image", type=Path, metavar="IMAGE", help="image file")
@@ -183,6 +221,9 @@ def add_vision_parsers(subparsers: Any) -> None:
     p.add_argument("--tags", action="store_true", help="AprilTag (fiducial) mode")
     p.add_argument("--binning", type=_positive_int, default=1, metavar="B",
                    help="the image is the camera at 1/B resolution (default 1)")  # fmt: skip
+    p.add_argument("--hfov-deg", type=_hfov, default=DEFAULT_HFOV_DEG, metavar="DEG",
+                   help="an image of another size (a photograph): its horizontal field of view "
+                   f"as an undistorted pinhole (deg, default {DEFAULT_HFOV_DEG})")  # fmt: skip
     p.add_argument("--mission", default=None, metavar="MISSION.yaml",
                    help="mission file with the shingle (default: the bundled one)")  # fmt: skip
     p.set_defaults(func=_cmd_detect)
