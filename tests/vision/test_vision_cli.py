@@ -40,3 +40,14 @@ def test_detect_takes_a_photograph_of_another_size(tmp_path, capsys):
     assert main(["detect", str(photo), "--hfov-deg", "70"]) == 0
     out = capsys.readouterr().out
     assert "pinhole of 70 deg" in out and "no fix" in out
+
+
+def test_detect_without_opencv_says_what_to_install(tmp_path, monkeypatch, capsys):
+    import sys
+
+    img = tmp_path / "x.png"
+    img.write_bytes(b"")
+    monkeypatch.setitem(sys.modules, "cv2", None)  # as if not installed
+    assert main(["detect", str(img)]) == 2
+    err = capsys.readouterr()
+    assert "aeroroof[vision]" in err.out + err.err

@@ -34,6 +34,28 @@ def _positive_int(text: str) -> int:
     return n
 
 
+VISION_INSTALL = "pip install 'aeroroof[vision]'"
+"""The command that installs the camera's renderer and the detector."""
+
+
+def _require_vision(simulator: bool) -> None:
+    """Import OpenCV (and the simulator), or say which extra installs them (exit 2)."""
+    import importlib
+
+    if simulator:
+        from aeroroof.extras import require_simulator
+
+        require_simulator()
+    try:
+        importlib.import_module("cv2")
+    except ModuleNotFoundError as err:
+        if err.name != "cv2":
+            raise
+        raise ConfigError(
+            f"OpenCV is not installed (no module named 'cv2'); install it with: {VISION_INSTALL}"
+        ) from None
+
+
 def _hfov(text: str) -> float:
     try:
         v = float(text)
@@ -56,6 +78,7 @@ def _cmd_dataset(args: argparse.Namespace, console: Console) -> int:
 
     from aeroroof.vision.dataset import write_dataset
 
+    _require_vision(simulator=True)
     out: Path = args.output
     if out.exists() and any(out.iterdir()) and not args.force:
         raise ConfigError(f"{out}: exists and is not empty (use --force to write into it)")
@@ -132,6 +155,7 @@ def photo_camera(width: int, height: int, hfov_deg: float) -> Any:
 
 
 def _cmd_detect(args: argparse.Namespace, console: Console) -> int:
+    _require_vision(simulator=False)
     import cv2
     import numpy as np
 
