@@ -14,7 +14,7 @@ def test_dataset_writes_labelled_renders_and_detect_reads_them(tmp_path, capsys)
     lab = json.loads((out / "000000.json").read_text())
     assert lab["camera"]["width_px"] == 320 and len(lab["corners_px"]["uv"]) == 4
     assert len(lab["cutouts_px"]) == 2 and len(lab["corners_px"]["inside"]) == 4
-    assert lab["distance_m"] == 0.5  # sample 0: the nearest view (a corner may be outside)
+    assert 0.5 <= lab["distance_m"] <= 1.5  # (a corner may be outside the image)
     assert json.loads((out / "index.json").read_text())["samples"] == ["000000", "000001"]
     drawn = tmp_path / "det.png"
     assert main(["detect", str(out / "000000.png"), "-o", str(drawn)]) == 0

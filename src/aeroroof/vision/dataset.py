@@ -77,9 +77,9 @@ def write_dataset(
 ) -> list[str]:
     """Render ``count`` labelled samples into ``out``; the names written.
 
-    Slopes cycle through :data:`SLOPES_DEG` (a renderer per slope), distances through
-    :data:`DISTANCES_M`, lighting through :class:`Lighting`; the rest of the view is drawn
-    by :func:`aeroroof.vision.views.sample_view`.
+    Slopes cycle through :data:`SLOPES_DEG` (a renderer per slope), lighting through
+    :class:`Lighting`; the distance is drawn between the first and last of
+    :data:`DISTANCES_M`, the rest of the view by :func:`aeroroof.vision.views.sample_view`.
     """
     import cv2
 
@@ -100,7 +100,7 @@ def write_dataset(
             for i in idx:
                 rng = np.random.default_rng(seed + i)
                 light = cases[(i // len(SLOPES_DEG)) % len(cases)]
-                d = DISTANCES_M[(i // (len(SLOPES_DEG) * len(cases))) % len(DISTANCES_M)]
+                d = float(rng.uniform(DISTANCES_M[0], DISTANCES_M[-1]))
                 view = sample_view(mission, cam, d, rng)
                 r.set_lighting(light)
                 img = r.render(view.R_C2G, view.p_C_G, view.v_C_G, d, seed=seed + i)
