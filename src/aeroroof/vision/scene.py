@@ -171,8 +171,6 @@ def _material(spec: Any, name: str, rgb: tuple, mark: tuple, random: float, rep:
 
 
 def _dress(spec: Any, mission: MissionConfig, tags: bool) -> None:
-    import mujoco
-
     _material(
         spec, "asphalt", ASPHALT_RGB, ASPHALT_MARK_RGB, ASPHALT_RANDOM, ASPHALT_TEXREPEAT_PER_M
     )
@@ -198,7 +196,6 @@ def _dress(spec: Any, mission: MissionConfig, tags: bool) -> None:
          y0 + s.length_m - 0.01, z], rgba=list(SEALANT_RGBA), material="sealant")  # fmt: skip
     if tags:
         _add_tags(world, mission)
-    del mujoco
 
 
 def _add_tags(world: Any, mission: MissionConfig) -> None:
