@@ -325,6 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
     from aeroroof.report import add_report_parser
     from aeroroof.roof.cli import add_roof_parser
     from aeroroof.vehicle_script.cli import add_vehicle_script_parser
+    from aeroroof.vision.cli import add_vision_parsers
 
     add_campaign_parser(sub)
     add_budget_parser(sub)
@@ -340,6 +341,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_register_parser(sub)
     add_vehicle_script_parser(sub)
     add_roof_parser(sub)
+    add_vision_parsers(sub)
     return parser
 
 
