@@ -15,6 +15,7 @@ import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor
+from aeroroof.executive.degraded import SinkMonitor, away_target
 from aeroroof.executive.faults import FaultOutcome, detect_fault
 from aeroroof.executive.guards import BelievedDeck
 from aeroroof.executive.hazards import detect_hazard
@@ -29,6 +30,7 @@ from aeroroof.interfaces import Autopilot, FlightMode, Setpoint, VehicleState
 __all__ = ["NEAR_ROOF", "AbortHandler"]
 
 S = MissionState
+TILT_HOLD = Next(S.ABORT_HOLD, None, HoldPurpose.TILT)
 
 NEAR_ROOF = frozenset({S.APPROACH, S.CONTACT, S.FIRED, S.RETRACT})
 """States in which an abort retracts to the safety point rather than stopping."""
@@ -90,6 +92,7 @@ class AbortHandler:
         self._lost_land = False
         self.last_good_p: np.ndarray | None = None
         self.deck: BelievedDeck | None = None
+        self._sink = SinkMonitor(config)
 
     # ----------------------------------------------------------------------------- faults
     def check(self, t: float, st: VehicleState, switch: bool) -> None:
@@ -107,7 +110,15 @@ class AbortHandler:
                 self.abort_away(hazard.reason, hazard.detail, st)
                 return
         if fault is None:
+            sink = self._sink.check(s, t, st, self.cursor.last_sp)
+            if sink is not None and self.abort_degraded(sink.reason, sink.detail, st, TILT_HOLD):
+                return
+        if fault is None:
             return
+        if fault.reason is Reason.LOW_BATTERY and self.config.degraded_monitor and s in NEAR_ROOF:
+            # a sagging pack cannot climb to the safety point: away horizontally, then home
+            if self.abort_degraded(fault.reason, fault.detail, st, Next(S.ABORT_RETURN)):
+                return
         outcome = fault.outcome
         if outcome is FaultOutcome.HOLD_THEN_LAND_MODE:
             self._lost(fault.reason, fault.detail, st)
@@ -165,6 +176,29 @@ class AbortHandler:
         nxt = Next(S.ABORT_HOLD, None, HoldPurpose.TILT)
         detail += f"; setpoint stepped {self.config.path_backoff_m} m away from the roof"
         cur.start_local(SegmentKind.RETRACT, step, target, S.ABORT_RETRACT, reason, detail, nxt)
+
+    def abort_degraded(self, reason: Reason, detail: str, st: VehicleState, nxt: Next) -> bool:
+        """Lost thrust authority: relay open, nailing disabled, step away horizontally.
+
+        The setpoint steps ``degraded_backoff_m`` horizontally away from the roof at the
+        estimated height (:func:`~aeroroof.executive.degraded.away_target`: no climb asked),
+        then ``nxt``. False (nothing done) on a roof too flat for a horizontal way out.
+        """
+        target = away_target(st.p_G, self.roof_n_G, self.config.degraded_backoff_m)
+        if target is None:
+            return False
+        m = self.machine
+        m.nailing_enabled = False
+        m.note_abort(reason)
+        step = replace(st, p_G=target, v_G=np.zeros(3))
+        detail += (
+            f"; setpoint stepped {self.config.degraded_backoff_m} m horizontally away from the "
+            "roof at the present height"
+        )
+        self.cursor.start_local(
+            SegmentKind.RETRACT, step, target, S.ABORT_RETRACT, reason, detail, nxt
+        )
+        return True
 
     def start_return(self, st: VehicleState, reason: Reason, detail: str) -> Setpoint:
         """ABORT_RETURN from the estimated state to the hold waypoint, then ABORT_LAND."""

@@ -305,6 +305,58 @@ class ExecutiveConfig(Frozen):
         ),
     )
 
+    # --- degraded ---
+    degraded_monitor: bool = Field(
+        True,
+        description=(
+            "watch for a loss of thrust authority (aeroroof.executive.degraded): a sink below "
+            "the setpoint that lasts aborts horizontally away from the roof at the height the "
+            "vehicle has, and so does a low battery near the roof"
+        ),
+    )
+    degraded_sink_m_s: float = Field(
+        0.15,
+        gt=0.0,
+        le=5.0,
+        description=(
+            "vertical velocity below the setpoint's (m/s, down) that counts as a sink: an "
+            "S1000 losing one of eight rotors at hover loses ~1/8 of its thrust, 1.2 m/s^2, "
+            "and reaches 0.15 m/s in ~0.15 s; a healthy vehicle tracks the vertical velocity "
+            "to a few cm/s (the gust check's 0.5 m/s is for the whole vector)"
+        ),
+    )
+    degraded_low_m: float = Field(
+        0.05,
+        gt=0.0,
+        le=5.0,
+        description=(
+            "... while the estimate is at least this far below the setpoint (m): 5 cm, above "
+            "the 1-2 cm the vertical loop leaves in calm or windy flight, below the ~10 cm a "
+            "rotor may lose before the prop-clearance monitor's 2 cm margin at 45 deg"
+        ),
+    )
+    degraded_persist_s: float = Field(
+        0.15,
+        ge=0.0,
+        le=5.0,
+        description=(
+            "both must last this long (s): 0.15 s, longer than a tip-contact bounce or a "
+            "gust's first jolt, short against the ~1 s a sinking vehicle takes to lose 30 cm"
+        ),
+    )
+    degraded_backoff_m: float = Field(
+        1.2,
+        gt=0.0,
+        le=5.0,
+        description=(
+            "how far the degraded abort steps the setpoint horizontally away from the roof "
+            "(m), asking for no climb: at 45 deg 1.2 m adds 0.85 m of clearance from the "
+            "deck's plane; far enough that the vehicle brakes (nose down, front discs toward "
+            "the roof) only once it is clear: the position loop's sqrt controller brakes "
+            "v^2 / (2 WPNAV_ACCEL) = 0.2 m before the target from 1 m/s"
+        ),
+    )
+
     @model_validator(mode="after")
     def _check_battery(self) -> ExecutiveConfig:
         if self.takeoff_battery_fraction < self.min_battery_fraction:

@@ -153,6 +153,10 @@ class Reason(str, Enum):
     # --- safe ---
     ESTIMATE_BACK = "estimate_back"
     """After an estimate or link loss: a healthy, fresh estimate again (abort from there)."""
+    # --- degraded ---
+    LOST_AUTHORITY = "lost_authority"
+    """The estimate sinks below the setpoint for a while: thrust is missing (a lost motor, a
+    sagging battery); abort horizontally away from the roof (aeroroof.executive.degraded)."""
 
 
 class ExitReason(str, Enum):
