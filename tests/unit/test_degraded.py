@@ -116,6 +116,7 @@ def test_a_lasting_sink_below_the_setpoint_is_lost_authority() -> None:
         (S.CONTACT, 0.40, 0.2),  # pressed: the deck pushes back
         (S.TAKEOFF, 0.40, 0.2),  # leaving the ground
         (S.ABORT_RETRACT, 0.40, 0.2),  # already the way out
+        (S.RETRACT, 0.40, 0.2),  # after a press the wound-down integrator sags
     ],
 )
 def test_no_lost_authority_outside_its_conditions(state, sink, low) -> None:

@@ -107,15 +107,17 @@ class AbortHandler:
         if self.deck is not None and not lost:
             hazard = detect_hazard(s, st, self.deck, self.config)
             if hazard is not None:
-                self.abort_away(hazard.reason, hazard.detail, st)
+                # sinking as well: the step along the roof normal asks for a climb
+                sinking = self._sink.sinking(st, self.cursor.last_sp)
+                if not (sinking and self.abort_degraded(hazard.reason, hazard.detail, st)):
+                    self.abort_away(hazard.reason, hazard.detail, st)
                 return
         if fault is None:
             sink = self._sink.check(s, t, st, self.cursor.last_sp)
-            if sink is not None and self.abort_degraded(sink.reason, sink.detail, st, TILT_HOLD):
-                return
-        if fault is None:
+            if sink is not None:
+                self.abort_degraded(sink.reason, sink.detail, st)
             return
-        if fault.reason is Reason.LOW_BATTERY and self.config.degraded_monitor and s in NEAR_ROOF:
+        if fault.reason is Reason.LOW_BATTERY and self.config.degraded_monitor:
             # a sagging pack cannot climb to the safety point: away horizontally, then home
             if self.abort_degraded(fault.reason, fault.detail, st, Next(S.ABORT_RETURN)):
                 return
@@ -177,7 +179,9 @@ class AbortHandler:
         detail += f"; setpoint stepped {self.config.path_backoff_m} m away from the roof"
         cur.start_local(SegmentKind.RETRACT, step, target, S.ABORT_RETRACT, reason, detail, nxt)
 
-    def abort_degraded(self, reason: Reason, detail: str, st: VehicleState, nxt: Next) -> bool:
+    def abort_degraded(
+        self, reason: Reason, detail: str, st: VehicleState, nxt: Next = TILT_HOLD
+    ) -> bool:
         """Lost thrust authority: relay open, nailing disabled, step away horizontally.
 
         The setpoint steps ``degraded_backoff_m`` horizontally away from the roof at the
@@ -190,6 +194,9 @@ class AbortHandler:
         m = self.machine
         m.nailing_enabled = False
         m.note_abort(reason)
+        # a step, not a quintic from the state: at the transfer's 0.3 m/s^2 (or even 1 m/s^2)
+        # a path leaves a sinking vehicle near the deck for too long (tuning slice: 7 strikes
+        # of 29 with a path of 1 m/s, 1 m/s^2, against 5 with the step)
         step = replace(st, p_G=target, v_G=np.zeros(3))
         detail += (
             f"; setpoint stepped {self.config.degraded_backoff_m} m horizontally away from the "

@@ -350,10 +350,10 @@ class ExecutiveConfig(Frozen):
         le=5.0,
         description=(
             "how far the degraded abort steps the setpoint horizontally away from the roof "
-            "(m), asking for no climb: at 45 deg 1.2 m adds 0.85 m of clearance from the "
-            "deck's plane; far enough that the vehicle brakes (nose down, front discs toward "
-            "the roof) only once it is clear: the position loop's sqrt controller brakes "
-            "v^2 / (2 WPNAV_ACCEL) = 0.2 m before the target from 1 m/s"
+            "(m), asking "
+            "for no climb: at 45 deg 1.2 m adds 0.85 m of clearance from the deck's plane, "
+            "and the vehicle brakes (nose down, front discs toward the roof) only once it is "
+            "clear (a 0.6 m step braked 0.2 m from the deck and put a disc on it)"
         ),
     )
 

@@ -31,14 +31,26 @@ from aeroroof.executive.faults import Fault
 from aeroroof.executive.states import MissionState, Reason
 from aeroroof.interfaces import Setpoint, VehicleState
 
-__all__ = ["SINK_SCOPE", "MIN_HORIZONTAL_NORMAL", "SinkMonitor", "away_target"]
+__all__ = [
+    "MAX_DEGRADED_ABORTS",
+    "MIN_HORIZONTAL_NORMAL",
+    "SINK_SCOPE",
+    "SinkMonitor",
+    "away_target",
+]
 
 S = MissionState
 
-SINK_SCOPE = frozenset({S.HOLD, S.TRANSFER, S.APPROACH, S.RETRACT, S.RETURN})
+SINK_SCOPE = frozenset({S.HOLD, S.TRANSFER, S.APPROACH, S.RETURN, S.ABORT_RETURN})
 """States in which a sink below the setpoint is a loss of authority. Not TAKEOFF (ground
 effect and the gear leaving the ground), not CONTACT or FIRED (the deck pushes back on the
-tip), not the abort states (they are already the way out)."""
+tip), not RETRACT (after a press the vertical integrator, wound down against the deck, lets
+a healthy vehicle sag ~10 cm below the retract: ideal world, set2, 30 deg, seed 0), not the
+abort retract and hold (they are already the way out); the abort return is
+watched (a sagging pack fails on the climb home), at most :data:`MAX_DEGRADED_ABORTS` times."""
+
+MAX_DEGRADED_ABORTS = 2
+"""Lost-authority faults per flight: each steps further away; more would never reach home."""
 
 MIN_HORIZONTAL_NORMAL = math.sin(math.radians(10.0))
 """Below this horizontal share of the roof normal (a roof flatter than 10 deg) a horizontal
@@ -87,6 +99,14 @@ class SinkMonitor:
     def __init__(self, config: ExecutiveConfig) -> None:
         self.config = config
         self._since: float | None = None
+        self._count = 0
+
+    def sinking(self, est: VehicleState, last_sp: Setpoint | None) -> bool:
+        """Whether the estimate sinks faster than the setpoint by ``degraded_sink_m_s`` now."""
+        c = self.config
+        if not c.degraded_monitor or last_sp is None or not est.position_healthy:
+            return False
+        return float(est.v_G[2] - last_sp.v_G[2]) > c.degraded_sink_m_s
 
     def check(
         self, state: MissionState, t: float, est: VehicleState, last_sp: Setpoint | None
@@ -108,6 +128,7 @@ class SinkMonitor:
         if (
             not c.degraded_monitor
             or state not in SINK_SCOPE
+            or self._count >= MAX_DEGRADED_ABORTS
             or last_sp is None
             or not est.position_healthy
         ):
@@ -128,4 +149,5 @@ class SinkMonitor:
             f"and {low:.3f} m below it (limit {c.degraded_low_m}) for {t - self._since:.2f} s"
         )
         self._since = None
+        self._count += 1
         return Fault(Reason.LOST_AUTHORITY, detail)
