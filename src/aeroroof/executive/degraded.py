@@ -41,13 +41,14 @@ __all__ = [
 
 S = MissionState
 
-SINK_SCOPE = frozenset({S.HOLD, S.TRANSFER, S.APPROACH, S.RETURN, S.ABORT_RETURN})
+SINK_SCOPE = frozenset({S.HOLD, S.TRANSFER, S.APPROACH, S.RETURN})
 """States in which a sink below the setpoint is a loss of authority. Not TAKEOFF (ground
 effect and the gear leaving the ground), not CONTACT or FIRED (the deck pushes back on the
 tip), not RETRACT (after a press the vertical integrator, wound down against the deck, lets
 a healthy vehicle sag ~10 cm below the retract: ideal world, set2, 30 deg, seed 0), not the
-abort retract and hold (they are already the way out); the abort return is
-watched (a sagging pack fails on the climb home), at most :data:`MAX_DEGRADED_ABORTS` times."""
+abort states (already the way out; watching the abort return changed the ideal world's
+estimate_loss flight, whose return follows a reacquired estimate, not a lost thrust).
+A low battery takes the degraded way out from every nominal state (aborts.py)."""
 
 MAX_DEGRADED_ABORTS = 2
 """Lost-authority faults per flight: each steps further away; more would never reach home."""
