@@ -20,6 +20,7 @@ from aeroroof.config.sim_compliance import ComplianceConfig
 from aeroroof.config.sim_crash import CrashConfig
 from aeroroof.config.sim_nailer import NailerConfig
 from aeroroof.config.sim_rotor import RotorsConfig
+from aeroroof.config.sim_rtl import RtlConfig
 from aeroroof.config.sim_sensing import SensingConfig
 from aeroroof.config.sim_truth import TruthSpreadConfig
 from aeroroof.config.worlds import SOURCES, World
@@ -357,6 +358,13 @@ class SimConfig(Frozen):
     compliance: ComplianceConfig = ComplianceConfig()
     # --- crash ---
     crash: CrashConfig = CrashConfig()
+    # --- rtl ---
+    rtl: RtlConfig = Field(
+        RtlConfig(),
+        description="the simulated vehicle's RTL: ArduCopter's (RTL_ALT, RTL_CLIMB_MIN, "
+        "RTL_CONE_SLOPE, RTL_LOIT_TIME; config/sim_rtl.py) or, off, the ideal world's "
+        "simplified one",
+    )
     # --- worlds ---
     world: World = Field(
         World.IDEAL,

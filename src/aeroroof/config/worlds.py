@@ -77,8 +77,9 @@ ERROR_SOURCES: tuple[str, ...] = (
     "wind",
 )
 """Error sources, one fragment each, in merge order; ``aeroroof budget`` switches them off."""
-SAFETY_SOURCES: tuple[str, ...] = ("crash",)
-"""Fragments that model safety (what ends a flight), not error; never left out."""
+SAFETY_SOURCES: tuple[str, ...] = ("crash", "autopilot")
+"""Fragments that model safety (what ends a flight; the vehicle's own RTL), not error; never
+left out."""
 SOURCES: tuple[str, ...] = ERROR_SOURCES + SAFETY_SOURCES
 """Every fragment name a world may hold, in merge order."""
 

@@ -293,7 +293,7 @@ def simulate_mission(
     world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)
     timed = inject_faults(world, faults)
     if link_faults is None:
-        link_faults = link_faults_of(faults)
+        link_faults = link_faults_of(faults, mission.sim.rtl.fs_gcs_timeout_s)
     vehicle = SimAutopilot(world)
     link = GroundLinkAutopilot(vehicle, link_faults) if link_faults is not None else None
     pilot = pilot_switches(faults)

@@ -5,7 +5,8 @@
 
 Modes follow ArduCopter: GUIDED follows the last setpoint; BRAKE and LOITER hold the position
 where they were entered; LAND descends at LAND_SPEED holding x/y and disarms once the land
-detector triggers; RTL climbs to the hold altitude, flies above the take-off point and lands.
+detector triggers; RTL climbs to the hold altitude, flies above the take-off point and lands
+(with ``sim.rtl.enabled``: ArduCopter's RTL of :mod:`aeroroof.sim.rtl`, RTL_ALT and all).
 As in ArduPilot (FS_EKF_ACTION = 1) an unhealthy position estimate for FS_EKF_DELAY_S switches
 to LAND.
 
@@ -27,6 +28,7 @@ from aeroroof.interfaces import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.sim.command_path import CommandLink
 from aeroroof.sim.gains import CM_PER_M
 from aeroroof.sim.ramp import LineRamp
+from aeroroof.sim.rtl import RtlFlight, RtlPhase
 from aeroroof.sim.world import SimWorld
 
 __all__ = ["SimAutopilot", "SimNailer", "FS_EKF_DELAY_S"]
@@ -82,6 +84,7 @@ class SimAutopilot:
         self._unhealthy_since: float | None = None
         self._rtl_phase = 0
         self._rtl_ramp: LineRamp | None = None
+        self._rtl: RtlFlight | None = None
         self._land: _Target | None = None
         self.tick_hooks: list[Callable[[float], None]] = []
         """Called with the sim time after every controller tick (the vehicle script, the GCS
@@ -113,7 +116,7 @@ class SimAutopilot:
         if self.ekf_failsafe and w.armed:
             self._check_ekf()
         if self._mode in _LANDING_MODES and w.armed and w.landed:
-            if self._mode is FlightMode.LAND or self._rtl_phase == 2:
+            if self._mode is FlightMode.LAND or self._rtl_landing():
                 w.disarm()
         for hook in self.tick_hooks:
             hook(w.t)
@@ -202,6 +205,9 @@ class SimAutopilot:
             self._rtl_phase = 0
             self._rtl_ramp = None
             self._target = self._rtl_target
+            if w.mission.sim.rtl.enabled:
+                self._rtl = self._ardu_rtl()
+                self._target = self._rtl.target
         self._mode = mode
         w.mode = mode
         return True
@@ -221,6 +227,31 @@ class SimAutopilot:
             )
 
         return target
+
+    def _rtl_landing(self) -> bool:
+        """Whether RTL has reached its final descent (the land detector may disarm)."""
+        if self.world.mission.sim.rtl.enabled:
+            return self._rtl is not None and self._rtl.phase is RtlPhase.LAND
+        return self._rtl_phase == 2
+
+    def _ardu_rtl(self) -> RtlFlight:
+        """ArduCopter's RTL from the estimate (``sim.rtl``, :mod:`aeroroof.sim.rtl`).
+
+        Home is where the vehicle armed: resting on its gear above the take-off point.
+        """
+        w = self.world
+        g = w.gains
+        home = w.readout.takeoff_G - np.array([0.0, 0.0, w.mission.vehicle.landed_height_m])
+        return RtlFlight(
+            w.readout.p_est_G,
+            home,
+            w.readout.yaw0,
+            w.mission.sim.rtl,
+            (g.WPNAV_SPEED_UP / CM_PER_M, g.WPNAV_ACCEL_Z / CM_PER_M),
+            (g.WPNAV_SPEED / CM_PER_M, g.WPNAV_ACCEL / CM_PER_M),
+            self._land_target,
+            w.t,
+        )
 
     def _rtl_target(self, t: float) -> Setpoint:
         w = self.world

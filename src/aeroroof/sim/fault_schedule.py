@@ -116,12 +116,13 @@ def inject_faults(world: SimWorld, faults: Sequence[Fault]) -> list[TimedFault]:
     return sorted(timed, key=lambda a: a.t_s)
 
 
-def link_faults_of(faults: Sequence[Fault]) -> LinkFaults | None:
+def link_faults_of(faults: Sequence[Fault], fs_gcs_timeout_s: float = 5.0) -> LinkFaults | None:
     """Collect the link faults (:class:`~aeroroof.sim.ground_link.LinkFaults`) of ``faults``.
 
     ``link_loss`` faults become outages ``[t_s, t_s + duration_s)``, the earliest
-    ``ground_killed`` the kill time; the vehicle's GCS failsafe keeps ArduPilot's defaults
-    (FS_GCS_ENABLE 1: RTL, FS_GCS_TIMEOUT 5 s). None when there are none.
+    ``ground_killed`` the kill time; the vehicle's GCS failsafe is FS_GCS_ENABLE 1 (RTL) after
+    ``fs_gcs_timeout_s`` (FS_GCS_TIMEOUT, s; ArduPilot's default 5 s, the mission's
+    ``sim.rtl.fs_gcs_timeout_s``). None when there are none.
 
     Raises
     ------
@@ -139,4 +140,6 @@ def link_faults_of(faults: Sequence[Fault]) -> LinkFaults | None:
             killed = f.t_s if killed is None else min(killed, f.t_s)
     if not outages and killed is None:
         return None
-    return LinkFaults(outages=tuple(outages), ground_killed_at_s=killed)
+    return LinkFaults(
+        outages=tuple(outages), ground_killed_at_s=killed, fs_gcs_timeout_s=fs_gcs_timeout_s
+    )
