@@ -15,6 +15,13 @@ import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor
+from aeroroof.executive.deck_footprint import (
+    FOOTPRINT_MARGIN_M,
+    FOOTPRINT_WAIT_S,
+    HOLD_OUT_MARGIN_M,
+    clear_point,
+    over_footprint,
+)
 from aeroroof.executive.faults import FaultOutcome, detect_fault
 from aeroroof.executive.guards import BelievedDeck
 from aeroroof.executive.hazards import detect_hazard
@@ -190,7 +197,14 @@ class AbortHandler:
         else:
             self.hold_p = np.array(st.p_G, float)
         self.hold_purpose = HoldPurpose.ESTIMATE
-        m.transition(S.ABORT_HOLD, reason, detail + "; hold the last good position")
+        detail += "; hold the last good position"
+        if self.deck is not None and over_footprint(self.hold_p, self.deck, FOOTPRINT_MARGIN_M):
+            # The hold may end in LAND (ours or the vehicle's EKF failsafe, FS_EKF_ACTION 1,
+            # after about 1 s), which descends vertically: hold off the deck's footprint, down
+            # the slope at the same altitude, so that the LAND comes down beside the deck.
+            self.hold_p = clear_point(self.hold_p, self.deck, HOLD_OUT_MARGIN_M)
+            detail += ", moved off the deck's footprint"
+        m.transition(S.ABORT_HOLD, reason, detail)
 
     # ----------------------------------------------------------------------------- holding
     def enter_hold(self, p_G: np.ndarray, purpose: HoldPurpose | None) -> None:
@@ -222,6 +236,14 @@ class AbortHandler:
             if self.recovered(t, st):
                 return self.abort_after_loss(st, f"after a hold of {held:.2f} s")
             if held >= c.estimate_loss_hold_s:
+                if (
+                    held < c.estimate_loss_hold_s + FOOTPRINT_WAIT_S
+                    and self.deck is not None
+                    and over_footprint(st.p_G, self.deck, FOOTPRINT_MARGIN_M)
+                ):
+                    # LAND here would come down on the deck: go on towards the hold point
+                    # off the footprint a while (the vehicle's EKF failsafe may LAND anyway).
+                    return sp
                 if t - st.t > c.max_state_age_s:
                     # Link down: a LAND command would not arrive, and when it did it would
                     # land in place next to the roof. Hold on; the vehicle's GCS failsafe
@@ -324,6 +346,21 @@ class AbortHandler:
         if st.mode is not FlightMode.GUIDED:
             self.autopilot.set_mode(FlightMode.GUIDED)
             detail += f"; {st.mode.value} -> GUIDED"
+        if self.deck is not None and over_footprint(st.p_G, self.deck, FOOTPRINT_MARGIN_M):
+            # Over the deck's footprint (a LAND or a hold beside the deck): leave it first,
+            # then return. The setpoint steps path_backoff_m along the roof normal away from
+            # the roof (a path from the state would keep a LAND's descent for most of a
+            # second, as abort_away says), then goes down the slope off the footprint.
+            up = np.asarray(st.p_G, float) - self.deck.R_G2R[2, :] * self.config.path_backoff_m
+            return self.cursor.start_local(
+                SegmentKind.RETRACT,
+                replace(st, p_G=up, v_G=np.zeros(3)),
+                clear_point(up, self.deck),
+                S.ABORT_RETRACT,
+                Reason.ESTIMATE_BACK,
+                detail + "; off the deck's footprint first, then return and land at home",
+                Next(S.ABORT_RETURN),
+            )
         return self.start_return(st, Reason.ESTIMATE_BACK, detail + "; return and land at home")
 
     def land_tick(self, t: float, st: VehicleState) -> Setpoint | None:
