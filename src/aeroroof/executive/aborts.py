@@ -5,6 +5,13 @@ carries out its :class:`FaultOutcome` (the table in :mod:`aeroroof.executive.exe
 an abort retract (away from the roof, or a stop), an ABORT_HOLD whose end depends on its
 :class:`HoldPurpose`, a return to the hold waypoint, and a landing, either the plan's
 descent or, when the estimate is lost or touchdown does not come, the autopilot's LAND mode.
+
+LAND descends vertically, so an estimate-loss hold steps off the deck's footprint first
+(:mod:`aeroroof.executive.deck_footprint`) and the last-resort LAND waits while the estimate
+still puts the vehicle over it; with no estimate at all (nor its return) the vehicle's own EKF
+failsafe (FS_EKF_ACTION 1) lands it where it has got to, and with the link down the GCS
+failsafe's RTL (FS_GCS_TIMEOUT) climbs first. The way back after a loss leaves the footprint
+before the return.
 """
 
 from __future__ import annotations
