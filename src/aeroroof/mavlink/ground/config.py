@@ -57,10 +57,12 @@ class GcsConfig(Frozen):
         description="SYS_STATUS, BATTERY_STATUS, EXTENDED_SYS_STATE, EKF_STATUS_REPORT (Hz)",
     )
     heartbeat_hz: float = Field(
-        1.0,
+        2.0,
         gt=0.0,
         le=10.0,
-        description="our HEARTBEAT rate (Hz, on the faster of wall and vehicle clock)",
+        description="our HEARTBEAT rate (Hz, on the faster of wall and vehicle clock): 2 Hz so "
+        "that the FS_GCS_TIMEOUT of 2 s the vehicle script's INSTALL.md sets survives one lost "
+        "heartbeat (a GCS's usual 1 Hz would trip it)",
     )
     connect_timeout_s: float = Field(
         30.0, gt=0.0, le=600.0, description="wait this long for the vehicle (s, wall)"
