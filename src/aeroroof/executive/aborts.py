@@ -17,6 +17,7 @@ from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor
 from aeroroof.executive.faults import FaultOutcome, detect_fault
 from aeroroof.executive.guards import BelievedDeck
+from aeroroof.executive.gust_hold import GustHold
 from aeroroof.executive.hazards import detect_hazard
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
@@ -90,6 +91,8 @@ class AbortHandler:
         self._lost_land = False
         self.last_good_p: np.ndarray | None = None
         self.deck: BelievedDeck | None = None
+        # The gust hold at a standoff above the deck (None: the hold at the retract's end).
+        self.gust: GustHold | None = None
 
     # ----------------------------------------------------------------------------- faults
     def check(self, t: float, st: VehicleState, switch: bool) -> None:
@@ -107,6 +110,14 @@ class AbortHandler:
                 self.abort_away(hazard.reason, hazard.detail, st)
                 return
         if fault is None:
+            if self.gust is not None:
+                purpose = self.hold_purpose
+                if s is S.ABORT_RETRACT:
+                    purpose = self.cursor.next.hold if self.cursor.next is not None else None
+                blown = self.gust.escalation(t, st, s, purpose, self.cursor.last_sp)
+                if blown is not None:  # the abort under way meets a gust: no more nailing
+                    self.machine.nailing_enabled = False
+                    self.gust.abort(blown.reason, blown.detail, st)
             return
         outcome = fault.outcome
         if outcome is FaultOutcome.HOLD_THEN_LAND_MODE:
@@ -126,6 +137,9 @@ class AbortHandler:
     def abort(self, reason: Reason, detail: str, st: VehicleState, nxt: Next) -> None:
         """Leave nominal flight: retract or stop from the actual state, then ``nxt``."""
         m, cur = self.machine, self.cursor
+        if nxt.hold is HoldPurpose.GUST and self.gust is not None:
+            self.gust.abort(reason, detail, st)
+            return
         if nxt.hold is not HoldPurpose.GUST:
             m.nailing_enabled = False
         m.note_abort(reason)
@@ -238,6 +252,9 @@ class AbortHandler:
             if held >= c.abort_hold_s:
                 return self.start_return(st, Reason.HOLD_DONE, f"held {held:.2f} s")
             return sp
+        if self.gust is not None:
+            out, self.hold_p = self.gust.hold(t, st, self.hold_p, held)
+            return out
         ep, ev = tracking_error(sp, st)
         calm = (
             ep <= c.settle_position_tol_m

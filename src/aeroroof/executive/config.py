@@ -304,6 +304,44 @@ class ExecutiveConfig(Frozen):
             "switch can close against the edge, never fires"
         ),
     )
+    # --- gust --- (the gust hold at a standoff above the deck, aeroroof.executive.gust_hold)
+    gust_standoff_m: float | None = Field(
+        0.5,
+        gt=0.0,
+        le=10.0,
+        description=(
+            "a gust abort steps the setpoint out along the roof normal until the lowest point "
+            "of a rotor disc (tilted gust_tilt_deg) is this far above the believed deck's "
+            "highest point, and holds there (m): the gusts are horizontal, so a drift of any "
+            "length then passes over the deck, and a drop of this much stays off it. 0.5 m: "
+            "on tuning seeds 20000-28999 (gust flights, 30 and 45 deg) it took the strikes "
+            "from 31 to 2, the vehicle falling back from a post-gust climb at up to 4 m/s; "
+"null: off, the gust hold waits at the abort retract's end (25 cm off the deck)"
+        ),
+    )
+    gust_tilt_deg: float = Field(
+        30.0,
+        ge=0.0,
+        lt=90.0,
+        description=(
+            "tilt the gust standoff allows for (deg): a disc's rim dips span * sin(tilt) below "
+            "the vehicle's origin. 30: ArduPilot's ANGLE_MAX default (3000 cdeg; "
+            "shared/reference/ardupilot.md, default gains), the most a gust leans the vehicle "
+            "while the autopilot holds it"
+        ),
+    )
+    gust_leash_m: float = Field(
+        0.5,
+        gt=0.0,
+        le=10.0,
+        description=(
+            "the gust hold's anchor gives way to a vehicle blown off it (m): it follows to "
+            "within this horizontally once the vehicle is at the standoff height (where a "
+            "horizontal move cannot reach the deck), and upwards, never down; so the autopilot "
+            "is never sent back metres at full tilt when the gust stops. 0.5 = "
+            "max_position_error_m's default, the error that counts as a gust"
+        ),
+    )
 
     @model_validator(mode="after")
     def _check_battery(self) -> ExecutiveConfig:

@@ -189,6 +189,18 @@ class PlanCursor:
         m.transition(state, reason, detail)
         return self.setpoint(self.local, m.t)
 
+    def start_path(
+        self, seg: Segment, state: MissionState, reason: Reason, detail: str, nxt: Next
+    ) -> Setpoint:
+        """Begin the re-planned path ``seg`` that the caller planned (starting now).
+
+        As :meth:`start_local` otherwise; returns the path's first setpoint.
+        """
+        self.local = seg
+        self.next = nxt
+        self.machine.transition(state, reason, detail)
+        return self.setpoint(seg, self.machine.t)
+
     def local_end(self) -> np.ndarray:
         """End position of the re-planned path under way.
 

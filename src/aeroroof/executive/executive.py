@@ -56,6 +56,8 @@ from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
 from aeroroof.executive.ground import GroundSteps
 from aeroroof.executive.guards import BelievedDeck
+from aeroroof.executive.gust_hold import GustHold
+from aeroroof.executive.gust_standoff import GustStandoff
 from aeroroof.executive.interlock import Interlock
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
@@ -163,6 +165,11 @@ class NailingExecutive:
             deck = BelievedDeck.from_plan(plan)
             self._aborts.deck = deck
             self._cursor.guard = PathGuard(deck, c)
+            if c.gust_standoff_m is not None:
+                standoff = GustStandoff(deck, c)
+                self._aborts.gust = GustHold(
+                    standoff, self.index, c, self._machine, self._cursor, self._ledger
+                )
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
