@@ -316,7 +316,7 @@ class ExecutiveConfig(Frozen):
             "length then passes over the deck, and a drop of this much stays off it. 0.5 m: "
             "on tuning seeds 20000-28999 (gust flights, 30 and 45 deg) it took the strikes "
             "from 31 to 2, the vehicle falling back from a post-gust climb at up to 4 m/s; "
-"null: off, the gust hold waits at the abort retract's end (25 cm off the deck)"
+            "null: off, the gust hold waits at the abort retract's end (25 cm off the deck)"
         ),
     )
     gust_tilt_deg: float = Field(
