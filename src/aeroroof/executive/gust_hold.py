@@ -46,10 +46,11 @@ __all__ = ["ESCALATION_SCOPE", "GustHold"]
 
 S = MissionState
 
-ESCALATION_SCOPE = frozenset({S.ABORT_RETRACT, S.ABORT_HOLD, S.ABORT_RETURN})
+ESCALATION_SCOPE = frozenset({S.ABORT_HOLD, S.ABORT_RETURN})
 """Abort states in which a gust turns the abort's hover (or return) into the gust hold: the
-timed hover (HoldPurpose.TILT, after excessive tilt or a predicted strike), its retract, and
-every abort return; not the loss hold (HoldPurpose.ESTIMATE) or the gust hold's own step."""
+timed hover (HoldPurpose.TILT, after excessive tilt or a predicted strike) and every abort
+return; not the loss hold (HoldPurpose.ESTIMATE), and not a retract: one from a tilted, moving
+vehicle lags its path without any wind (set1 at 15 deg in the ideal world, 0.67 m/s)."""
 
 
 class GustHold:
@@ -112,7 +113,7 @@ class GustHold:
             Executive state before this tick's step.
         purpose : HoldPurpose or None
             What the hover of the abort under way is for (the retract's next hold, or the
-            hold's purpose); None on an abort return.
+            hold's purpose); ignored on an abort return.
         last_sp : Setpoint or None
             Setpoint sent on the previous tick.
 
