@@ -33,9 +33,15 @@ lost                   until a fresh, healthy estimate is back: ABORT_RETURN (pa
                        link down, hold on (the vehicle's GCS failsafe, RTL, climbs first)
 low battery            nailing disabled; ABORT_RETRACT if near the roof; ABORT_RETURN,
                        ABORT_LAND
-gust (tracking error   relay opens; ABORT_RETRACT (or stop), ABORT_HOLD until calm for
-beyond limits)         ``calm_s``, then continue with the first unfinished nail; if not calm
-                       within ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN
+gust (tracking error   relay opens; ABORT_RETRACT: setpoint stepped out along the roof
+beyond limits)         normal to ``gust_standoff_m`` above the deck's top (rims tilted
+                       ``gust_tilt_deg``), ABORT_HOLD there (the anchor gives way to the
+                       blown vehicle) until calm for ``calm_s``, then continue with the first
+                       unfinished nail via its standoff point; if not calm within
+                       ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN via the
+                       waypoint's standoff point (:mod:`aeroroof.executive.gust_hold`; a gust
+                       in the timed hover or an abort return of another abort escalates to
+                       this hold, without resuming)
 predicted strike or    relay opens, nailing disabled; setpoint stepped ``path_backoff_m``
 geofence entry         away from the roof; ABORT_HOLD, ABORT_RETURN, ABORT_LAND
 pilot override (a      relay opens, nailing disabled, no setpoints or mode commands; PILOT
