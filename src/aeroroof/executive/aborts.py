@@ -111,7 +111,10 @@ class AbortHandler:
                 return
         if fault is None:
             if self.gust is not None:
-                blown = self.gust.escalation(t, st, s, self.hold_purpose, self.cursor.last_sp)
+                purpose = self.hold_purpose
+                if s is S.ABORT_RETRACT:
+                    purpose = self.cursor.next.hold if self.cursor.next is not None else None
+                blown = self.gust.escalation(t, st, s, purpose, self.cursor.last_sp)
                 if blown is not None:  # the abort under way meets a gust: no more nailing
                     self.machine.nailing_enabled = False
                     self.gust.abort(blown.reason, blown.detail, st)

@@ -24,6 +24,7 @@ nailing (those aborts disabled it) and ends in ABORT_RETURN via the standoff poi
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -46,11 +47,13 @@ __all__ = ["ESCALATION_SCOPE", "GustHold"]
 
 S = MissionState
 
-ESCALATION_SCOPE = frozenset({S.ABORT_HOLD, S.ABORT_RETURN})
+ESCALATION_SCOPE = frozenset({S.ABORT_RETRACT, S.ABORT_HOLD, S.ABORT_RETURN})
 """Abort states in which a gust turns the abort's hover (or return) into the gust hold: the
-timed hover (HoldPurpose.TILT, after excessive tilt or a predicted strike) and every abort
-return; not the loss hold (HoldPurpose.ESTIMATE), and not a retract: one from a tilted, moving
-vehicle lags its path without any wind (set1 at 15 deg in the ideal world, 0.67 m/s)."""
+timed hover (HoldPurpose.TILT, after excessive tilt or a predicted strike), its retract, and
+every abort return; not the loss hold (HoldPurpose.ESTIMATE) or the gust hold's own step. In
+the retract only the position error counts: a retract from a tilted, moving vehicle lags its
+path in velocity without any wind (set1 at 15 deg in the ideal world: 0.19 m, 0.67 m/s), a
+blown one leaves it by metres."""
 
 
 class GustHold:
@@ -130,7 +133,8 @@ class GustHold:
             self._blown_since = None
             return None
         ep, ev = tracking_error(last_sp, st)
-        if ep <= c.max_position_error_m and ev <= c.max_velocity_error_m_s:
+        v_limit = math.inf if state is S.ABORT_RETRACT else c.max_velocity_error_m_s
+        if ep <= c.max_position_error_m and ev <= v_limit:
             self._blown_since = None
             return None
         if self._blown_since is None:
