@@ -32,6 +32,7 @@ from aeroroof.executive.deck_footprint import (
 from aeroroof.executive.degraded import SinkMonitor, away_target
 from aeroroof.executive.faults import FaultOutcome, detect_fault
 from aeroroof.executive.guards import BelievedDeck
+from aeroroof.executive.gust_hold import GustHold
 from aeroroof.executive.hazards import detect_hazard
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
@@ -107,6 +108,12 @@ class AbortHandler:
         self.last_good_p: np.ndarray | None = None
         self.deck: BelievedDeck | None = None
         self._sink = SinkMonitor(config)
+        # Set by the first loss-of-authority abort, for the rest of the flight (a lost motor
+        # or a sagged pack does not come back): the gust escalation, which climbs to a
+        # standoff, is then not used, and its step away (metres) is no gust.
+        self.degraded = False
+        # The gust hold at a standoff above the deck (None: the hold at the retract's end).
+        self.gust: GustHold | None = None
 
     # ----------------------------------------------------------------------------- faults
     def check(self, t: float, st: VehicleState, switch: bool) -> None:
@@ -128,8 +135,16 @@ class AbortHandler:
                 return
         if fault is None:
             sink = self._sink.check(s, t, st, self.cursor.last_sp)
-            if sink is not None:
-                self.abort_degraded(sink.reason, sink.detail, st)
+            if sink is not None and self.abort_degraded(sink.reason, sink.detail, st):
+                return
+            if self.gust is not None and not self.degraded:
+                purpose = self.hold_purpose
+                if s is S.ABORT_RETRACT:
+                    purpose = self.cursor.next.hold if self.cursor.next is not None else None
+                blown = self.gust.escalation(t, st, s, purpose, self.cursor.last_sp)
+                if blown is not None:  # the abort under way meets a gust: no more nailing
+                    self.machine.nailing_enabled = False
+                    self.gust.abort(blown.reason, blown.detail, st)
             return
         if fault.reason is Reason.LOW_BATTERY and self.config.degraded_monitor:
             # a sagging pack cannot climb to the safety point: away horizontally, then home
@@ -153,6 +168,9 @@ class AbortHandler:
     def abort(self, reason: Reason, detail: str, st: VehicleState, nxt: Next) -> None:
         """Leave nominal flight: retract or stop from the actual state, then ``nxt``."""
         m, cur = self.machine, self.cursor
+        if nxt.hold is HoldPurpose.GUST and self.gust is not None:
+            self.gust.abort(reason, detail, st)
+            return
         if nxt.hold is not HoldPurpose.GUST:
             m.nailing_enabled = False
         m.note_abort(reason)
@@ -208,6 +226,7 @@ class AbortHandler:
         m = self.machine
         m.nailing_enabled = False
         m.note_abort(reason)
+        self.degraded = True
         # a step, not a quintic from the state: at the transfer's 0.3 m/s^2 (or even 1 m/s^2)
         # a path leaves a sinking vehicle near the deck for too long (tuning slice: 7 strikes
         # of 29 with a path of 1 m/s, 1 m/s^2, against 5 with the step)
@@ -308,6 +327,9 @@ class AbortHandler:
             if held >= c.abort_hold_s:
                 return self.start_return(st, Reason.HOLD_DONE, f"held {held:.2f} s")
             return sp
+        if self.gust is not None:
+            out, self.hold_p = self.gust.hold(t, st, self.hold_p, held)
+            return out
         ep, ev = tracking_error(sp, st)
         calm = (
             ep <= c.settle_position_tol_m

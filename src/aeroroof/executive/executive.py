@@ -33,9 +33,15 @@ lost                   until a fresh, healthy estimate is back: ABORT_RETURN (pa
                        link down, hold on (the vehicle's GCS failsafe, RTL, climbs first)
 low battery            nailing disabled; ABORT_RETRACT if near the roof; ABORT_RETURN,
                        ABORT_LAND
-gust (tracking error   relay opens; ABORT_RETRACT (or stop), ABORT_HOLD until calm for
-beyond limits)         ``calm_s``, then continue with the first unfinished nail; if not calm
-                       within ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN
+gust (tracking error   relay opens; ABORT_RETRACT: setpoint stepped out along the roof
+beyond limits)         normal to ``gust_standoff_m`` above the deck's top (rims tilted
+                       ``gust_tilt_deg``), ABORT_HOLD there (the anchor gives way to the
+                       blown vehicle) until calm for ``calm_s``, then continue with the first
+                       unfinished nail via its standoff point; if not calm within
+                       ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN via the
+                       waypoint's standoff point (:mod:`aeroroof.executive.gust_hold`; a gust
+                       in the timed hover or an abort return of another abort escalates to
+                       this hold, without resuming)
 predicted strike or    relay opens, nailing disabled; setpoint stepped ``path_backoff_m``
 geofence entry         away from the roof; ABORT_HOLD, ABORT_RETURN, ABORT_LAND
 pilot override (a      relay opens, nailing disabled, no setpoints or mode commands; PILOT
@@ -56,6 +62,8 @@ from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
 from aeroroof.executive.ground import GroundSteps
 from aeroroof.executive.guards import BelievedDeck
+from aeroroof.executive.gust_hold import GustHold
+from aeroroof.executive.gust_standoff import GustStandoff
 from aeroroof.executive.interlock import Interlock
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
@@ -163,6 +171,11 @@ class NailingExecutive:
             deck = BelievedDeck.from_plan(plan)
             self._aborts.deck = deck
             self._cursor.guard = PathGuard(deck, c)
+            if c.gust_standoff_m is not None:
+                standoff = GustStandoff(deck, c)
+                self._aborts.gust = GustHold(
+                    standoff, self.index, c, self._machine, self._cursor, self._ledger
+                )
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
