@@ -112,6 +112,10 @@ class AbortHandler:
         # or a sagged pack does not come back): the gust escalation, which climbs to a
         # standoff, is then not used, and its step away (metres) is no gust.
         self.degraded = False
+        # Set once the way home after an estimate or link loss has begun: that return starts
+        # from a LAND descent or a mode switch, and its lag (0.58 m in calm air, ideal world)
+        # is no gust, so the gust escalation leaves it alone.
+        self.after_loss = False
         # The gust hold at a standoff above the deck (None: the hold at the retract's end).
         self.gust: GustHold | None = None
 
@@ -137,7 +141,7 @@ class AbortHandler:
             sink = self._sink.check(s, t, st, self.cursor.last_sp)
             if sink is not None and self.abort_degraded(sink.reason, sink.detail, st):
                 return
-            if self.gust is not None and not self.degraded:
+            if self.gust is not None and not (self.degraded or self.after_loss):
                 purpose = self.hold_purpose
                 if s is S.ABORT_RETRACT:
                     purpose = self.cursor.next.hold if self.cursor.next is not None else None
@@ -413,6 +417,7 @@ class AbortHandler:
         self.land_by_mode = False
         self._lost_land = False
         self._land_mode_sent = False
+        self.after_loss = True
         if st.mode is not FlightMode.GUIDED:
             self.autopilot.set_mode(FlightMode.GUIDED)
             detail += f"; {st.mode.value} -> GUIDED"

@@ -95,6 +95,12 @@ class GustHold:
         self.resumes = 0
         self._calm_since: float | None = None
         self._blown_since: float | None = None
+        # The path the escalation watches and whether the vehicle has tracked it within the
+        # gust limits yet: a gust blows a vehicle off a path it was following; a deliberate
+        # setpoint step (the way out after an estimate loss) starts beyond the limits and is
+        # no gust until it has once been caught up with.
+        self._watched_path: object | None = None
+        self._acquired = False
 
     def escalation(
         self,
@@ -132,10 +138,15 @@ class GustHold:
         if not watched or last_sp is None:
             self._blown_since = None
             return None
+        if self.cursor.local is not self._watched_path:
+            self._watched_path, self._acquired = self.cursor.local, False
         ep, ev = tracking_error(last_sp, st)
         v_limit = math.inf if state is S.ABORT_RETRACT else c.max_velocity_error_m_s
         if ep <= c.max_position_error_m and ev <= v_limit:
             self._blown_since = None
+            self._acquired = True
+            return None
+        if not self._acquired:
             return None
         if self._blown_since is None:
             self._blown_since = t
