@@ -31,8 +31,13 @@ lost                   until a fresh, healthy estimate is back: ABORT_RETURN (pa
                        ``estimate_loss_hold_s``: with the link up, LAND mode as the last
                        resort (left for the return if the estimate comes back); with the
                        link down, hold on (the vehicle's GCS failsafe, RTL, climbs first)
-low battery            nailing disabled; ABORT_RETRACT if near the roof; ABORT_RETURN,
-                       ABORT_LAND
+low battery            nailing disabled; setpoint stepped ``degraded_backoff_m``
+                       horizontally away from the roof at the present height (a sagged pack
+                       cannot climb; roofs under 10 deg: ABORT_RETRACT near the roof);
+                       ABORT_RETURN, ABORT_LAND
+lost authority (a      as low battery, then ABORT_HOLD, ABORT_RETURN, ABORT_LAND
+lasting sink below the (:mod:`aeroroof.executive.degraded`: a lost motor); a predicted
+setpoint)              strike while sinking takes this way out too
 gust (tracking error   relay opens; ABORT_RETRACT: setpoint stepped out along the roof
 beyond limits)         normal to ``gust_standoff_m`` above the deck's top (rims tilted
                        ``gust_tilt_deg``), ABORT_HOLD there (the anchor gives way to the
