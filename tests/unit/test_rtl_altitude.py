@@ -7,6 +7,7 @@ with a cone (slope >= 0.5) target = min(target, max(dist * slope, min_alt)); nev
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from aeroroof.config.sim_rtl import RtlConfig
@@ -55,3 +56,20 @@ def test_bad_values_are_refused() -> None:
         RtlConfig(fs_gcs_timeout_s=1.0)  # ArduPilot's FS_GCS_TIMEOUT range is 2-120 s
     with pytest.raises(ValueError, match="rtl_cone_slope"):
         RtlConfig(rtl_cone_slope=-1.0)
+
+
+def test_stopping_distance_is_the_sqrt_controllers_inverse() -> None:
+    """AP_Math stopping_distance by hand: linear below accel/p, then a/(2p^2) + v^2/(2a)."""
+    from aeroroof.sim.rtl import stopping_distance, stopping_offset
+
+    p, a = 1.0, 2.5  # PSC_POSXY_P 1, WPNAV_ACCEL 250 cm/s^2
+    assert stopping_distance(1.9, p, a) == pytest.approx(1.9)  # 1.9 < a/p = 2.5: v / p
+    assert stopping_distance(4.0, p, a) == pytest.approx(2.5 / 2 + 16.0 / 5.0)
+    # continuous at the cross-over: v / p = a/(2p^2) + v^2/(2a) at v = a / p
+    assert stopping_distance(2.5, p, a) == pytest.approx(2.5)
+    assert stopping_distance(2.0, 0.0, a) == pytest.approx(4.0 / 5.0)  # no P: v^2 / (2a)
+    off = stopping_offset(np.array([-1.9, 0.0]), p, a, 5.0)
+    assert off == pytest.approx([-1.9, 0.0])  # along the velocity
+    off = stopping_offset(np.array([3.0, 4.0]), p, a, 1.0)  # 5 m/s capped at 1 m/s
+    assert off == pytest.approx(np.array([0.6, 0.8]) * 1.0)
+    assert stopping_offset(np.zeros(2), p, a, 5.0) == pytest.approx([0.0, 0.0])

@@ -28,7 +28,7 @@ from aeroroof.interfaces import FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.sim.command_path import CommandLink
 from aeroroof.sim.gains import CM_PER_M
 from aeroroof.sim.ramp import LineRamp
-from aeroroof.sim.rtl import RtlFlight, RtlPhase
+from aeroroof.sim.rtl import RtlFlight, RtlPhase, stopping_offset
 from aeroroof.sim.world import SimWorld
 
 __all__ = ["SimAutopilot", "SimNailer", "FS_EKF_DELAY_S"]
@@ -216,6 +216,12 @@ class SimAutopilot:
         w = self.world
         hold = self._hold_here()
         xy = hold.p_G[:2].copy()
+        if w.mission.sim.rtl.land_at_stopping_point:
+            g = w.gains
+            v = np.asarray(w.readout.estimated_state().v_G, float)[:2]
+            xy = xy + stopping_offset(
+                v, g.PSC_POSXY_P, g.WPNAV_ACCEL / CM_PER_M, g.WPNAV_SPEED / CM_PER_M
+            )
         yaw = hold.yaw
         speed = w.gains.LAND_SPEED / CM_PER_M
 

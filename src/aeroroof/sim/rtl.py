@@ -28,7 +28,7 @@ from aeroroof.config.sim_rtl import RTL_ALT_MIN_M, RTL_MIN_CONE_SLOPE, RtlConfig
 from aeroroof.interfaces import Setpoint
 from aeroroof.sim.ramp import LineRamp
 
-__all__ = ["RtlPhase", "RtlFlight", "return_altitude"]
+__all__ = ["RtlPhase", "RtlFlight", "return_altitude", "stopping_distance", "stopping_offset"]
 
 
 class RtlPhase(IntEnum):
@@ -137,3 +137,53 @@ class RtlFlight:
             return self._land(t)
         p, v, a = self._ramp.at(t)
         return Setpoint(p_G=p, v_G=v, a_G=a, yaw=self.yaw)
+
+
+def stopping_distance(speed: float, p: float, accel_max: float) -> float:
+    """Distance to stop from ``speed`` under a sqrt controller (AP_Math ``stopping_distance``).
+
+    Below ``accel_max / p`` the controller is linear (``speed / p``); above it the distance is
+    ``accel_max / (2 p^2) + speed^2 / (2 accel_max)``.
+
+    Parameters
+    ----------
+    speed : float
+        Horizontal speed (m/s, >= 0).
+    p : float
+        Position gain PSC_POSXY_P (1/s).
+    accel_max : float
+        Horizontal acceleration limit (m/s^2).
+
+    Returns
+    -------
+    float
+        Stopping distance (m); ``speed^2 / (2 accel_max)`` when ``p`` is 0.
+    """
+    if accel_max <= 0.0:
+        return 0.0
+    if p <= 0.0:
+        return speed * speed / (2.0 * accel_max)
+    if speed < accel_max / p:
+        return speed / p
+    return accel_max / (2.0 * p * p) + speed * speed / (2.0 * accel_max)
+
+
+def stopping_offset(v_xy: np.ndarray, p: float, accel_max: float, v_max: float) -> np.ndarray:
+    """Offset of AC_PosControl's stopping point from the position (m), shape (2,).
+
+    ``get_stopping_point_xy_cm``: the stopping distance of the speed (capped at ``v_max``)
+    along the velocity.
+
+    Parameters
+    ----------
+    v_xy : ndarray, shape (2,)
+        Horizontal velocity in G (m/s).
+    p, accel_max, v_max : float
+        PSC_POSXY_P (1/s), acceleration limit (m/s^2), speed limit (m/s).
+    """
+    v = np.asarray(v_xy, float)
+    speed = float(np.hypot(v[0], v[1]))
+    if speed <= 0.0:
+        return np.zeros(2)
+    d = stopping_distance(min(speed, v_max), p, accel_max)
+    return v * (d / speed)
