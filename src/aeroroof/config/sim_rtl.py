@@ -80,10 +80,11 @@ class RtlConfig(Frozen):
         description="RTL_LOIT_TIME (s; ArduPilot: ms, default 5000): hover above home before "
         "the final descent",
     )
-    land_at_stopping_point: bool = Field(
+    hold_stopping_point: bool = Field(
         False,
-        description="LAND holds the position controller's stopping point, as ArduCopter's "
-        "ModeLand::init does (loiter_nav->get_stopping_point_xy, AC_PosControl's "
+        description="LAND and LOITER hold the position controller's stopping point, as "
+        "ArduCopter's ModeLand::init and AC_Loiter::init_target do (get_stopping_point_xy, "
+        "AC_PosControl's "
         "stopping_distance with PSC_POSXY_P, WPNAV_ACCEL and WPNAV_SPEED), not the position "
         "where LAND was taken: a pilot's LAND at 1.9 m/s away from the deck otherwise comes "
         "back 0.9 m onto it (false keeps the older entry-point hold)",

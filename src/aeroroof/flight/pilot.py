@@ -109,7 +109,8 @@ def pilot_mode(mode: FlightMode, p_G: np.ndarray, mission: MissionConfig) -> Fli
     mode
         The mode the pilot means.
     p_G : ndarray, shape (3,)
-        True vehicle position in G (m): what the pilot sees.
+        Where a LAND taken now would come down, as the pilot sees it (true, G, m): the
+        vehicle's position, or the stopping point where LAND holds it.
     mission
         The true mission (roof pose, deck, vehicle).
 

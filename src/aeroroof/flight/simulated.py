@@ -45,9 +45,11 @@ from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.fault_schedule import TimedFault, inject_faults, link_faults_of
 from aeroroof.sim.ground_link import GroundLinkAutopilot, LinkFaults
 from aeroroof.sim.records import NailHit
+from aeroroof.sim.rtl import stopping_offset
 from aeroroof.sim.script_nailer import ScriptLinkNailer
 from aeroroof.sim.truth import believed_from_true_R
 from aeroroof.sim.world import SimWorld
+from aeroroof.units import CM_PER_M
 
 __all__ = ["TRUTH_COLUMNS", "simulate_mission"]
 
@@ -131,6 +133,24 @@ class _RecordingAutopilot:
         p = rows[:, [ix["tip_xr"], ix["tip_yr"], ix["tip_zr"]]]
         return tip_on_deck(p, rows[:, ix["tip_contact"]] > 0.5, *self._deck)
 
+    def _landing_point(self) -> np.ndarray:
+        """Where a LAND taken now comes down, as the pilot judges it (true state, G, m).
+
+        The vehicle's position, or, where the simulated LAND holds the stopping point
+        (``sim.rtl.hold_stopping_point``, as ArduCopter's), that point: a pilot who sees the
+        vehicle moving towards the deck does not land it there.
+        """
+        w = self._world
+        st = w.readout.true_state()
+        p = np.array(st.p_G, float)
+        if w.mission.sim.rtl.hold_stopping_point:
+            g = w.gains
+            p[:2] += stopping_offset(
+                np.asarray(st.v_G, float)[:2], g.PSC_POSXY_P, g.WPNAV_ACCEL / CM_PER_M,
+                g.WPNAV_SPEED / CM_PER_M,
+            )  # fmt: skip
+        return p
+
     # -- Autopilot protocol --------------------------------------------------------------
     def time_s(self) -> float:
         return self._inner.time_s()
@@ -142,8 +162,7 @@ class _RecordingAutopilot:
             # As from the radio: the autopilot takes the mode, nobody asked the executive;
             # a pilot next to the roof takes RTL (climb first) rather than LAND over the deck.
             mode = self._pilot.pop()[1]
-            p_G = self._world.readout.true_state().p_G
-            self._inner.set_mode(pilot_mode(mode, p_G, self._world.true_mission))
+            self._inner.set_mode(pilot_mode(mode, self._landing_point(), self._world.true_mission))
         self._inner.wait_until(t_s)
         self._record()
         if self._progress is not None:

@@ -199,6 +199,9 @@ class SimAutopilot:
                 self._cmd = self._hold_target(self._hold_here())
         elif mode in (FlightMode.BRAKE, FlightMode.LOITER):
             self._guided = self._hold_here()
+            if mode is FlightMode.LOITER and w.mission.sim.rtl.hold_stopping_point:
+                # AC_Loiter::init_target: the stopping point (as LAND, _land_target)
+                self._guided.p_G[:2] += self._stopping_offset()
         elif mode is FlightMode.LAND:
             self._target = self._land_target()
         elif mode is FlightMode.RTL:
@@ -212,16 +215,19 @@ class SimAutopilot:
         w.mode = mode
         return True
 
+    def _stopping_offset(self) -> np.ndarray:
+        """AC_PosControl's stopping point from the estimate, less the position (m), shape (2,)."""
+        w = self.world
+        g = w.gains
+        v = np.asarray(w.readout.estimated_state().v_G, float)[:2]
+        return stopping_offset(v, g.PSC_POSXY_P, g.WPNAV_ACCEL / CM_PER_M, g.WPNAV_SPEED / CM_PER_M)
+
     def _land_target(self) -> _Target:
         w = self.world
         hold = self._hold_here()
         xy = hold.p_G[:2].copy()
-        if w.mission.sim.rtl.land_at_stopping_point:
-            g = w.gains
-            v = np.asarray(w.readout.estimated_state().v_G, float)[:2]
-            xy = xy + stopping_offset(
-                v, g.PSC_POSXY_P, g.WPNAV_ACCEL / CM_PER_M, g.WPNAV_SPEED / CM_PER_M
-            )
+        if w.mission.sim.rtl.hold_stopping_point:
+            xy = xy + self._stopping_offset()
         yaw = hold.yaw
         speed = w.gains.LAND_SPEED / CM_PER_M
 

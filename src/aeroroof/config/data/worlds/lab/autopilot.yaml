@@ -23,4 +23,4 @@ sim:
                            # on the deck with its switch open (no press watchdog) and the last
                            # target in the deck pitches the vehicle onto the deck's top edge
                            # ~3 s after the ground goes silent (45 deg); the 5 s default is late
-    land_at_stopping_point: true  # LAND holds the stopping point, as ArduCopter's ModeLand::init
+    hold_stopping_point: true  # LAND and LOITER hold the stopping point (ModeLand::init, AC_Loiter)
