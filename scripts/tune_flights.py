@@ -67,12 +67,14 @@ def main() -> int:
                     tot[k] += int(s.get(k) or 0)
                 tot["crashed"] += int(bool(s.get("crashed")))
                 tot["landed"] += int(bool(s.get("landed_safe")))
-                if s.get("crashed") or s.get("strikes") or s.get("unsafe_fires") or s.get("air_shots"):
+                keys = ("crashed", "strikes", "unsafe_fires", "air_shots")
+                if any(s.get(k) for k in keys):
                     print(seed, label, fl, s, flush=True)
     n = max(tot["flights"], 1)
     print(
-        f"flights={tot['flights']} unsafe_fires={tot['unsafe_fires']} air_shots={tot['air_shots']} "
-        f"strikes={tot['strikes']} crashed={tot['crashed']} landed_safe_rate={tot['landed'] / n:.4f}"
+        f"flights={tot['flights']} unsafe_fires={tot['unsafe_fires']} "
+        f"air_shots={tot['air_shots']} strikes={tot['strikes']} crashed={tot['crashed']} "
+        f"landed_safe_rate={tot['landed'] / n:.4f}"
     )
     return 0
 
