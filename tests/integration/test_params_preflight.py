@@ -171,11 +171,13 @@ def test_guid_timeout_bound_and_sitl_boot_value_follow_the_clock_rate() -> None:
     from aeroroof.vehicle_script.site_params import SAFETY_RULES, site_params_for
 
     rule = next(r for r in SAFETY_RULES if r.name == "GUID_TIMEOUT")
-    assert site_params_for(1.0) == {"GUID_TIMEOUT": 0.5}
-    assert site_params_for(0.5) == {"GUID_TIMEOUT": 0.5}  # slower than real time: 0.5 s
-    assert site_params_for(4.0) == {"GUID_TIMEOUT": 2.0}
-    assert site_params_for(10.0) == {"GUID_TIMEOUT": 5.0}
-    assert site_params_for(40.0) == {"GUID_TIMEOUT": 5.0}  # ArduCopter's upper bound
+    assert site_params_for(1.0) == {"GUID_TIMEOUT": 0.5, "NAIL_PRESS_TMO": 1.0}
+    assert site_params_for(0.5)["GUID_TIMEOUT"] == 0.5  # slower than real time: 0.5 s
+    assert site_params_for(4.0) == {"GUID_TIMEOUT": 2.0, "NAIL_PRESS_TMO": 4.0}
+    assert site_params_for(10.0) == {"GUID_TIMEOUT": 5.0, "NAIL_PRESS_TMO": 10.0}
+    assert site_params_for(40.0)["GUID_TIMEOUT"] == 5.0  # ArduCopter's upper bound
+    press = next(r for r in SAFETY_RULES if r.name == "NAIL_PRESS_TMO")
+    assert press.admits(10.0, 9.8) and not press.admits(10.0, 1.0)
     assert rule.admits(5.0, 9.6)  # a measured 10x, within the 5 % jitter
     assert not rule.admits(3.0, 1.0) and rule.admits(3.0, 10.0)
 

@@ -91,7 +91,11 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.vehicle_script.site_params import site_params_for
 
     site = {} if args.stock_params else site_params_for(args.speedup)
-    overrides = {**site, **_parse_params(args.param or [])}
+    user = _parse_params(args.param or [])
+    # the site's script parameters apply where the vehicle runs the script (not an error where
+    # it does not, unlike a user's --param NAIL_*)
+    site_script = {k: v for k, v in site.items() if k.startswith("NAIL_") and k not in user}
+    overrides = {**{k: v for k, v in site.items() if k not in site_script}, **user}
     world = None
     if args.vehicle == "kinematic":
         from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
@@ -143,6 +147,8 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     for k, v in script_params.items():
         if server.params.set(k, v) is None:
             raise ConfigError(f"--param {k}={v}: not a parameter of the vehicle script (NAIL_*)")
+    for k, v in site_script.items():
+        server.params.set(k, v)
     _stop_on_signals(server.stop)
     console.print(
         f"aeroroof sitl: {args.vehicle} vehicle on {url} at {args.speedup:g} x real time"
@@ -232,9 +238,10 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--stock-params",
         action="store_true",
         help="boot with ArduCopter's defaults only; without it the vehicle has the settings "
-        "the vehicle script's INSTALL.md makes (GUID_TIMEOUT 0.5 s instead of 3 s, per unit "
-        "of --speedup: a loaded ground's wall-clock stalls last N times longer in vehicle "
-        "time), which `aeroroof preflight` and `fly` require",
+        "the vehicle script's INSTALL.md makes (GUID_TIMEOUT 0.5 s instead of 3 s, and the "
+        "press watchdog's NAIL_PRESS_TMO 1 s, both per unit of --speedup: a loaded ground's "
+        "wall-clock stalls last N times longer in vehicle time), which `aeroroof preflight` "
+        "and `fly` require",
     )
     p.add_argument(
         "--param-names",

@@ -16,7 +16,9 @@ with :data:`SITE_VEHICLE_PARAMS` (a vehicle set up as the notes say) unless told
 - ``NAIL_EN_TMO`` in (0, 0.5] s: the relay opens this long after the last ENABLE (10 Hz).
 - ``NAIL_PRESS_TMO`` in (0, 1] s: the press watchdog must send the vehicle home before
   ArduCopter's land detector (LAND_DETECTOR_TRIGGER_SEC = 1 s of landed conditions) calls it
-  landed on the roof; 0 turns the watchdog off.
+  landed on the roof; 0 turns the watchdog off. Per unit of clock rate, like GUID_TIMEOUT:
+  the ground re-sends every 100 ms of wall time at most, which a 10x simulator sees as 1 s, so
+  ``aeroroof sitl --speedup N`` boots with N s.
 - ``NAIL_ENABLE`` >= 1: 0 keeps the relay open (no nail can be set).
 """
 
@@ -29,6 +31,8 @@ __all__ = ["RATE_TOLERANCE", "SAFETY_RULES", "SITE_VEHICLE_PARAMS", "SafetyRule"
 
 RATE_TOLERANCE = 0.05
 """A measured clock rate jitters by this much (fraction) around the simulator's setting."""
+NAIL_PRESS_TMO_S = 1.0
+"""The press watchdog's timeout on a real-time vehicle (s): the script's default."""
 GUID_TIMEOUT_MAX_S = 5.0
 """ArduCopter's upper bound of GUID_TIMEOUT (s)."""
 
@@ -84,8 +88,8 @@ SAFETY_RULES: tuple[SafetyRule, ...] = (
     SafetyRule("NAIL_ENABLE", "1", values=(1.0,), script=True),
     SafetyRule("NAIL_EN_TMO", "above 0 and at most 0.5 s", lo=0.0, hi=0.5, lo_open=True,
                script=True),
-    SafetyRule("NAIL_PRESS_TMO", "above 0 and at most 1 s (the land detector's 1 s)", lo=0.0,
-               hi=1.0, lo_open=True, script=True),
+    SafetyRule("NAIL_PRESS_TMO", "above 0 and at most 1 s (the land detector's) x the vehicle's "
+               "clock rate", lo=0.0, hi=1.0, lo_open=True, script=True, per_clock_rate=True),
 )  # fmt: skip
 """What pre-flight enforces (module docstring)."""
 
@@ -104,7 +108,11 @@ def site_params_for(speedup: float) -> dict[str, float]:
     Returns
     -------
     dict
-        ``GUID_TIMEOUT`` = ``min(0.5 max(speedup, 1), 5)`` s (module docstring).
+        ``GUID_TIMEOUT`` = ``min(0.5 max(speedup, 1), 5)`` s and ``NAIL_PRESS_TMO`` =
+        ``1 max(speedup, 1)`` s (module docstring).
     """
     rate = max(speedup, 1.0)
-    return {"GUID_TIMEOUT": min(SITE_VEHICLE_PARAMS["GUID_TIMEOUT"] * rate, GUID_TIMEOUT_MAX_S)}
+    return {
+        "GUID_TIMEOUT": min(SITE_VEHICLE_PARAMS["GUID_TIMEOUT"] * rate, GUID_TIMEOUT_MAX_S),
+        "NAIL_PRESS_TMO": NAIL_PRESS_TMO_S * rate,
+    }
