@@ -40,7 +40,8 @@ def _line(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
 
 
-def _meet(l1: tuple, l2: tuple) -> np.ndarray | None:
+def line_intersection(l1: tuple, l2: tuple) -> np.ndarray | None:
+    """Return where two lines ``(point, direction)`` in the image meet (px), or None if parallel."""
     (p1, d1), (p2, d2) = l1, l2
     A = np.column_stack([d1, -d2])
     if abs(np.linalg.det(A)) < 1e-6:
@@ -117,7 +118,7 @@ def cutout_points(
         return None
     p_S, uv = [], []
     for (_, top, l1, l2), cut in zip(slots, sm.cutouts_S, strict=True):
-        a, b = _meet(butt, l1), _meet(butt, l2)
+        a, b = line_intersection(butt, l1), line_intersection(butt, l2)
         if a is None or b is None:
             return None
         lo, hi = (a, b) if a @ y_dir < b @ y_dir else (b, a)

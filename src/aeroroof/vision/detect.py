@@ -26,7 +26,7 @@ from enum import Enum
 import numpy as np
 
 from aeroroof.vision.camera import CameraConfig, distort_normalized, undistort_normalized
-from aeroroof.vision.cutouts import cutout_points
+from aeroroof.vision.cutouts import cutout_points, line_intersection
 from aeroroof.vision.pose import PnPResult, solve_pose
 from aeroroof.vision.shingle import ShingleModel
 
@@ -180,15 +180,6 @@ def _edge_subpixel(
         return line
     vx, vy, x0, y0 = cv2.fitLine(np.array(out, np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01)
     return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
-
-
-def _intersect(l1: tuple, l2: tuple) -> np.ndarray | None:
-    (p1, d1), (p2, d2) = l1, l2
-    A = np.column_stack([d1, -d2])
-    if abs(np.linalg.det(A)) < 1e-6:
-        return None
-    s, _ = np.linalg.solve(A, p2 - p1)
-    return p1 + s * d1
 
 
 def _notches(pts: np.ndarray, a: np.ndarray, b: np.ndarray, inward: np.ndarray) -> list[float]:
@@ -356,7 +347,7 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
         lines = [
             _edge_subpixel(grayf, ln, quad[i], quad[(i + 1) % 4], cam) for i, ln in enumerate(lines)
         ]
-        refined = [_intersect(lines[i - 1], lines[i]) for i in range(4)]
+        refined = [line_intersection(lines[i - 1], lines[i]) for i in range(4)]
         if any(r is None for r in refined):
             reasons.append(NoFix.SHAPE)
             continue
