@@ -36,7 +36,7 @@ M = mavlink2
 SPEEDUP = 2.0
 SCRIPTED = {
     "NAIL_ENABLE": 1.0, "NAIL_EN_TMO": 0.3, "NAIL_PRESS_TMO": 1.0, "FS_GCS_ENABLE": 1.0,
-    "GUID_TIMEOUT": 0.5,
+    "FS_GCS_TIMEOUT": 2.0, "GUID_TIMEOUT": 0.5,
 }  # fmt: skip
 """A fake vehicle set up as INSTALL.md says, with the script loaded."""
 
@@ -118,15 +118,16 @@ def test_preflight_against_sitl_vehicle_with_the_real_script() -> None:
 
 
 def test_safety_params_refuse_a_stock_vehicle_and_a_disabled_watchdog() -> None:
-    """Copter's stock GUID_TIMEOUT (3 s) and a press watchdog turned off (NAIL_PRESS_TMO 0)
-    each fail the pre-flight, named with the value and the bound; set up as INSTALL.md says,
-    it passes."""
+    """Copter's stock GUID_TIMEOUT (3 s) and FS_GCS_TIMEOUT (5 s), and a press watchdog turned
+    off (NAIL_PRESS_TMO 0) each fail the pre-flight, named with the value and the bound; set up
+    as INSTALL.md says, it passes."""
     with _sitl(ParamFamily.LEGACY, site=False) as srv:
         ap = _autopilot(srv.local_address[1])
         try:
             stock = run_preflight(ap, PreflightOptions(), MavlinkNailer(ap))
             client = ParamClient(ap)
             assert client.write("GUID_TIMEOUT", 0.5) == pytest.approx(0.5)
+            assert client.write("FS_GCS_TIMEOUT", 2.0) == pytest.approx(2.0)
             fixed = run_preflight(ap, PreflightOptions(), MavlinkNailer(ap))
             assert client.write("NAIL_PRESS_TMO", 0.0) == pytest.approx(0.0)
             no_watchdog = run_preflight(ap, PreflightOptions(), MavlinkNailer(ap))
@@ -137,6 +138,7 @@ def test_safety_params_refuse_a_stock_vehicle_and_a_disabled_watchdog() -> None:
     got = re.search(pattern, check.detail)
     assert not check.passed and got is not None, check.detail
     assert float(got.group(1)) == pytest.approx(SPEEDUP, rel=0.05)  # the sitl's clock, measured
+    assert "FS_GCS_TIMEOUT 5 (allowed: above 0 and at most 2 s x" in check.detail
     assert {c.name: c for c in fixed}["safety_params"].passed
     check = {c.name: c for c in no_watchdog}["safety_params"]
     assert not check.passed and "NAIL_PRESS_TMO 0 (allowed: above 0" in check.detail
@@ -152,6 +154,8 @@ def test_safety_params_refuse_a_stock_vehicle_and_a_disabled_watchdog() -> None:
         ("FS_GCS_ENABLE", 1.0, True),
         ("FS_GCS_ENABLE", 5.0, True),
         ("FS_GCS_ENABLE", 2.0, False),  # continue the mission: not what the notes allow
+        ("FS_GCS_TIMEOUT", 5.0, False),  # ArduCopter's default: too late (INSTALL.md)
+        ("FS_GCS_TIMEOUT", 2.0, True),
         ("NAIL_PRESS_TMO", 1.0, True),
         ("NAIL_PRESS_TMO", 1.5, False),  # later than the land detector's 1 s
         ("NAIL_EN_TMO", 0.3, True),
@@ -171,10 +175,17 @@ def test_guid_timeout_bound_and_sitl_boot_value_follow_the_clock_rate() -> None:
     from aeroroof.vehicle_script.site_params import SAFETY_RULES, site_params_for
 
     rule = next(r for r in SAFETY_RULES if r.name == "GUID_TIMEOUT")
-    assert site_params_for(1.0) == {"GUID_TIMEOUT": 0.5, "NAIL_PRESS_TMO": 1.0}
+    assert site_params_for(1.0) == {
+        "FS_GCS_TIMEOUT": 2.0, "GUID_TIMEOUT": 0.5, "NAIL_PRESS_TMO": 1.0,
+    }  # fmt: skip
     assert site_params_for(0.5)["GUID_TIMEOUT"] == 0.5  # slower than real time: 0.5 s
-    assert site_params_for(4.0) == {"GUID_TIMEOUT": 2.0, "NAIL_PRESS_TMO": 4.0}
-    assert site_params_for(10.0) == {"GUID_TIMEOUT": 5.0, "NAIL_PRESS_TMO": 10.0}
+    assert site_params_for(4.0) == {
+        "FS_GCS_TIMEOUT": 8.0, "GUID_TIMEOUT": 2.0, "NAIL_PRESS_TMO": 4.0,
+    }  # fmt: skip
+    assert site_params_for(10.0) == {
+        "FS_GCS_TIMEOUT": 20.0, "GUID_TIMEOUT": 5.0, "NAIL_PRESS_TMO": 10.0,
+    }  # fmt: skip
+    assert site_params_for(100.0)["FS_GCS_TIMEOUT"] == 120.0  # ArduCopter's upper bound
     assert site_params_for(40.0)["GUID_TIMEOUT"] == 5.0  # ArduCopter's upper bound
     press = next(r for r in SAFETY_RULES if r.name == "NAIL_PRESS_TMO")
     assert press.admits(10.0, 9.8) and not press.admits(10.0, 1.0)

@@ -7,7 +7,7 @@ import pytest
 
 from aeroroof.config.loader import load_mission
 from aeroroof.flight.faults import Fault
-from aeroroof.flight.pilot import over_deck, pilot_mode, pilot_switches
+from aeroroof.flight.pilot import PILOT_LAND_MARGIN_M, over_deck, pilot_mode, pilot_switches
 from aeroroof.interfaces import FlightMode
 
 
@@ -43,7 +43,14 @@ def test_the_rotor_span_counts_and_far_away_land_stays_land(mission):
     outside_span = edge - y_G * (span + 0.02) + up
     assert over_deck(inside_span, mission)
     assert not over_deck(outside_span, mission)
-    assert pilot_mode(FlightMode.LAND, outside_span, mission) is FlightMode.LAND
+    # The pilot wants the margin too: just outside the span is still too near for a LAND,
+    # just outside span + margin is not.
+    assert pilot_mode(FlightMode.LAND, outside_span, mission) is FlightMode.RTL
+    m = PILOT_LAND_MARGIN_M
+    assert over_deck(edge - y_G * (span + m - 0.02) + up, mission, m)
+    clear = edge - y_G * (span + m + 0.02) + up
+    assert not over_deck(clear, mission, m)
+    assert pilot_mode(FlightMode.LAND, clear, mission) is FlightMode.LAND
 
 
 def test_below_the_deck_is_not_over_it(mission):

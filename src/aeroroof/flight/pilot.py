@@ -3,11 +3,11 @@
 A pilot who takes over next to a roof flies away from it before coming down: LAND descends
 vertically, and next to a sloped roof the deck is below the vehicle (a propeller strike).
 The model: at ``t_s`` the pilot selects the fault's ``mode`` (LOITER, BRAKE, LAND or RTL); a
-LAND is taken only where the vehicle is clear of the deck (no part of its rotor span above
-the deck's outline), else the pilot takes RTL instead (ArduCopter's RTL climbs to RTL_ALT
-first, then returns and lands at home). With ``duration_s`` > 0 the pilot then ends the
-take-over with RTL (climb, return, land) ``duration_s`` later, or with LAND where clear of
-the deck, as before.
+LAND is taken only where the vehicle is well clear of the deck (no part of its rotor span,
+plus :data:`PILOT_LAND_MARGIN_M`, above the deck's outline), else the pilot takes RTL
+instead (ArduCopter's RTL climbs to RTL_ALT first, then returns and lands at home). With
+``duration_s`` > 0 the pilot then ends the take-over ``duration_s`` later with LAND where
+well clear of the deck, else with RTL (climb, return, land), by the same rule.
 
 Frames: G = NED ground, R = roof (x_R up the slope, y_R along the eave, z_R into the roof).
 """
@@ -23,7 +23,17 @@ from aeroroof.config.models import MissionConfig
 from aeroroof.flight.faults import Fault, FaultKind
 from aeroroof.interfaces import FlightMode
 
-__all__ = ["PILOT_MODES", "over_deck", "pilot_mode", "pilot_switches"]
+__all__ = ["PILOT_LAND_MARGIN_M", "PILOT_MODES", "over_deck", "pilot_mode", "pilot_switches"]
+
+PILOT_LAND_MARGIN_M = 0.5
+"""How far (m) beyond the rotor span from the deck's outline a pilot wants a LAND to come
+down before taking it rather than RTL. A pilot judges the landing point by eye from the
+ground, several metres away, with the vehicle still moving; the deck's supports (the
+sawhorses, 9 cm deep, centred on the hinge) stand out of its outline, and LAND's
+position hold drifts with the estimate and the controller's tracking while it descends.
+Half a metre is a pilot's judgement of "well clear", not a figure from a source; without
+it a LAND judged clear by 1 cm of the outline came down on a sawhorse (reliability seed 760,
+issue 12)."""
 
 PILOT_MODES = (FlightMode.LOITER, FlightMode.BRAKE, FlightMode.LAND, FlightMode.RTL)
 """Modes a simulated pilot may select: those the in-process autopilot flies by itself (it
@@ -59,8 +69,8 @@ def _cross(a: np.ndarray, b: np.ndarray) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
 
 
-def over_deck(p_G: np.ndarray, mission: MissionConfig) -> bool:
-    """Whether any part of the vehicle's rotor span is above the deck's outline.
+def over_deck(p_G: np.ndarray, mission: MissionConfig, margin_m: float = 0.0) -> bool:
+    """Whether any part of the vehicle's rotor span (plus ``margin_m``) is above the deck.
 
     Parameters
     ----------
@@ -68,19 +78,21 @@ def over_deck(p_G: np.ndarray, mission: MissionConfig) -> bool:
         Vehicle position in G (m).
     mission
         Its roof pose and deck outline, and the vehicle's arm and propeller radii.
+    margin_m
+        Added to the rotor span (m, >= 0).
 
     Returns
     -------
     bool
         The vertical line through some point of the disc of radius ``arm_radius_m +
-        prop_radius_m`` around ``p_G`` (horizontal) meets the deck's top face below the
+        prop_radius_m + margin_m`` around ``p_G`` (horizontal) meets the deck's top face below the
         vehicle: the horizontal offset of ``p_G`` from the deck's outline, projected to the
         horizontal plane, is at most that radius, and the deck there is below (+z_G).
     """
     T = mission.roof.T_R2G()
     R, c = np.asarray(T.R, float), np.asarray(T.t, float)
     L, W = float(mission.roof.deck_length_m), float(mission.roof.deck_width_m)
-    span = float(mission.vehicle.arm_radius_m + mission.vehicle.prop_radius_m)
+    span = float(mission.vehicle.arm_radius_m + mission.vehicle.prop_radius_m) + margin_m
     corners_G = c + np.array([[0.0, 0.0, 0.0], [L, 0.0, 0.0], [L, W, 0.0], [0.0, W, 0.0]]) @ R.T
     p = np.asarray(p_G, float)
     # Deck outline projected to the horizontal plane (a convex quadrilateral).
@@ -102,7 +114,9 @@ def over_deck(p_G: np.ndarray, mission: MissionConfig) -> bool:
 
 
 def pilot_mode(mode: FlightMode, p_G: np.ndarray, mission: MissionConfig) -> FlightMode:
-    """Return the mode the pilot selects: ``mode``, but RTL instead of a LAND over the deck.
+    """Return the mode the pilot selects: ``mode``, but RTL instead of a LAND near the deck.
+
+    "Near": :func:`over_deck` with :data:`PILOT_LAND_MARGIN_M` beyond the rotor span.
 
     Parameters
     ----------
@@ -119,6 +133,6 @@ def pilot_mode(mode: FlightMode, p_G: np.ndarray, mission: MissionConfig) -> Fli
     FlightMode
         The mode switched to.
     """
-    if mode is FlightMode.LAND and over_deck(p_G, mission):
+    if mode is FlightMode.LAND and over_deck(p_G, mission, PILOT_LAND_MARGIN_M):
         return FlightMode.RTL
     return mode

@@ -238,8 +238,9 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--stock-params",
         action="store_true",
         help="boot with ArduCopter's defaults only; without it the vehicle has the settings "
-        "the vehicle script's INSTALL.md makes (GUID_TIMEOUT 0.5 s instead of 3 s, and the "
-        "press watchdog's NAIL_PRESS_TMO 1 s, both per unit of --speedup: a loaded ground's "
+        "the vehicle script's INSTALL.md makes (FS_GCS_TIMEOUT 2 s instead of 5 s, "
+        "GUID_TIMEOUT 0.5 s instead of 3 s, and the press watchdog's NAIL_PRESS_TMO 1 s, each "
+        "per unit of --speedup: a loaded ground's "
         "wall-clock stalls last N times longer in vehicle time), which `aeroroof preflight` "
         "and `fly` require",
     )

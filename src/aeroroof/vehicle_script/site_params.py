@@ -7,6 +7,11 @@ with :data:`SITE_VEHICLE_PARAMS` (a vehicle set up as the notes say) unless told
 
 - ``FS_GCS_ENABLE`` 1 (RTL) or 5 (LAND): the stock GCS failsafe moves the vehicle when the
   ground goes silent; the script only opens the relay.
+- ``FS_GCS_TIMEOUT`` <= 2 s (ArduPilot's minimum; INSTALL.md's table says why: a tip resting
+  on the deck with a silent ground meets a front propeller with the deck ~3 s after, so
+  Copter's 5 s comes too late). Per unit of clock rate like GUID_TIMEOUT, since the ground's
+  heartbeats come at 2 Hz of wall time: ``aeroroof sitl --speedup N`` boots with
+  ``min(2 N, 120)`` s (ArduPilot's upper bound).
 - ``GUID_TIMEOUT`` <= 0.5 s: a silent ground's last approach target runs on at its velocity
   for this long, 15 cm/s x 3 s (Copter's default) = 45 cm into the deck, 0.5 s = 7.5 cm. The
   bound is 0.5 s per unit of the vehicle's clock rate (1 on a real vehicle): a simulated
@@ -35,6 +40,8 @@ NAIL_PRESS_TMO_S = 1.0
 """The press watchdog's timeout on a real-time vehicle (s): the script's default."""
 GUID_TIMEOUT_MAX_S = 5.0
 """ArduCopter's upper bound of GUID_TIMEOUT (s)."""
+FS_GCS_TIMEOUT_MAX_S = 120.0
+"""ArduCopter's upper bound of FS_GCS_TIMEOUT (s)."""
 
 
 @dataclass(frozen=True)
@@ -83,6 +90,8 @@ class SafetyRule:
 
 SAFETY_RULES: tuple[SafetyRule, ...] = (
     SafetyRule("FS_GCS_ENABLE", "1 (RTL) or 5 (LAND)", values=(1.0, 5.0)),
+    SafetyRule("FS_GCS_TIMEOUT", "above 0 and at most 2 s x the vehicle's clock rate", lo=0.0,
+               hi=2.0, lo_open=True, per_clock_rate=True),
     SafetyRule("GUID_TIMEOUT", "at most 0.5 s x the vehicle's clock rate", hi=0.5, lo=0.0,
                lo_open=True, per_clock_rate=True),
     SafetyRule("NAIL_ENABLE", "1", values=(1.0,), script=True),
@@ -93,7 +102,7 @@ SAFETY_RULES: tuple[SafetyRule, ...] = (
 )  # fmt: skip
 """What pre-flight enforces (module docstring)."""
 
-SITE_VEHICLE_PARAMS: dict[str, float] = {"GUID_TIMEOUT": 0.5}
+SITE_VEHICLE_PARAMS: dict[str, float] = {"FS_GCS_TIMEOUT": 2.0, "GUID_TIMEOUT": 0.5}
 """What INSTALL.md changes from a stock Copter's defaults (the others are Copter's own)."""
 
 
@@ -108,11 +117,13 @@ def site_params_for(speedup: float) -> dict[str, float]:
     Returns
     -------
     dict
-        ``GUID_TIMEOUT`` = ``min(0.5 max(speedup, 1), 5)`` s and ``NAIL_PRESS_TMO`` =
-        ``1 max(speedup, 1)`` s (module docstring).
+        ``FS_GCS_TIMEOUT`` = ``min(2 max(speedup, 1), 120)`` s, ``GUID_TIMEOUT`` =
+        ``min(0.5 max(speedup, 1), 5)`` s and ``NAIL_PRESS_TMO`` = ``1 max(speedup, 1)`` s
+        (module docstring).
     """
     rate = max(speedup, 1.0)
     return {
+        "FS_GCS_TIMEOUT": min(SITE_VEHICLE_PARAMS["FS_GCS_TIMEOUT"] * rate, FS_GCS_TIMEOUT_MAX_S),
         "GUID_TIMEOUT": min(SITE_VEHICLE_PARAMS["GUID_TIMEOUT"] * rate, GUID_TIMEOUT_MAX_S),
         "NAIL_PRESS_TMO": NAIL_PRESS_TMO_S * rate,
     }
