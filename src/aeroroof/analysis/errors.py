@@ -21,6 +21,7 @@ from typing import NotRequired, TypedDict
 import numpy as np
 
 from aeroroof.config.models import ShingleConfig
+from aeroroof.config.targets import TargetShingle
 
 __all__ = [
     "NAILS_COLUMNS",
@@ -132,14 +133,14 @@ class NailResult:
         )
 
 
-def on_shingle(x_R: float, y_R: float, shingle: ShingleConfig) -> bool:
+def on_shingle(x_R: float, y_R: float, shingle: ShingleConfig | TargetShingle) -> bool:
     """Whether the point ``(x_R, y_R)`` (m, R) lies on the shingle (edges included).
 
     Parameters
     ----------
     x_R, y_R : float
         A point on the deck in R (m).
-    shingle : ShingleConfig
+    shingle : ShingleConfig or TargetShingle
         The shingle: butt-left corner ``origin_R_m``, ``height_m`` up the slope and
         ``length_m`` along the eave.
 
@@ -157,6 +158,7 @@ def nail_results(
     hits: Iterable[NailHitR],
     shingle: ShingleConfig,
     air_shots: Iterable[int] = (),
+    lines_x_m: Sequence[tuple[float, float]] | None = None,
 ) -> list[NailResult]:
     """Match planned nails with the hits recorded for them; the first hit for a nail counts.
 
@@ -171,6 +173,10 @@ def nail_results(
     air_shots
         Nails (from 1) the gun fired for with the tip not on the shingle; their ``air_shot``
         is True. An air shot is not a hit: pass only the good fires in ``hits``.
+    lines_x_m
+        Per planned nail, its own ``(shingle line, tar line)`` x_R (m), for a mission of
+        several shingles (:meth:`~aeroroof.config.models.MissionConfig.nail_lines_x_m`);
+        None: ``shingle``'s for every nail.
 
     Returns
     -------
@@ -184,6 +190,11 @@ def nail_results(
     out = []
     for i, p in enumerate(np.asarray(planned_R, float), start=1):
         x_d, y_d = float(p[0]), float(p[1])
+        line_x, tar_x = (
+            (shingle.shingle_line_x_m, shingle.tar_line_x_m)
+            if lines_x_m is None
+            else lines_x_m[i - 1]
+        )
         h = by_nail.get(i)
         if h is None:
             out.append(NailResult(i, x_d, y_d, False, air_shot=i in air))
@@ -199,8 +210,8 @@ def nail_results(
                 y_a=h.y_R,
                 e_h=y_d - h.y_R,
                 e_v=x_d - h.x_R,
-                above_shingle_line=h.x_R > shingle.shingle_line_x_m,
-                below_tar_line=h.x_R < shingle.tar_line_x_m,
+                above_shingle_line=h.x_R > line_x,
+                below_tar_line=h.x_R < tar_x,
                 air_shot=i in air,
             )
         )

@@ -206,7 +206,10 @@ def read_events_jsonl(path: Path) -> list[dict[str, Any]]:
 
 
 FIRE_CONFIRMED_COLUMN = "fire_confirmed"
-"""nails.csv's last column when the run's nailer reports fires (issue 12)."""
+"""nails.csv's column after ``air_shot`` when the run's nailer reports fires (issue 12)."""
+NAILS_TARGET_COLUMNS = ("shingle", "plane")
+"""nails.csv's last columns for a mission of several shingles (a sortie): the nail's roof-wide
+shingle number and its plane's id."""
 
 
 def _cell(name: str, v: Any) -> str:
@@ -220,23 +223,33 @@ def _cell(name: str, v: Any) -> str:
 
 
 def write_nails_csv(
-    results: Sequence[NailResult], path: Path, fire_confirmed: Mapping[int, bool] | None = None
+    results: Sequence[NailResult],
+    path: Path,
+    fire_confirmed: Mapping[int, bool] | None = None,
+    targets: Sequence[tuple[int, str]] | None = None,
 ) -> Path:
     """Write nails.csv: columns :data:`NAILS_COLUMNS` then ``air_shot``, a row per planned nail.
 
-    With ``fire_confirmed`` (nail -> the vehicle's report confirmed the fire) a last column
-    ``fire_confirmed`` follows: true/false, empty for a nail not in it.
+    With ``fire_confirmed`` (nail -> the vehicle's report confirmed the fire) a column
+    ``fire_confirmed`` follows: true/false, empty for a nail not in it. With ``targets`` (a
+    mission of several shingles: per planned nail its roof-wide shingle number and plane id)
+    the last columns are :data:`NAILS_TARGET_COLUMNS`, ``shingle`` and ``plane``.
     """
     cols = NAILS_COLUMNS + NAILS_EXTRA_COLUMNS
+    head = cols if fire_confirmed is None else (*cols, FIRE_CONFIRMED_COLUMN)
+    if targets is not None:
+        head = (*head, *NAILS_TARGET_COLUMNS)
     with Path(path).open("w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
-        w.writerow(cols if fire_confirmed is None else (*cols, FIRE_CONFIRMED_COLUMN))
-        for r in results:
+        w.writerow(head)
+        for k, r in enumerate(results):
             row = r.as_row()
             cells = [_cell(c, row[c]) for c in cols]
             if fire_confirmed is not None:
                 ok = fire_confirmed.get(r.nail)
                 cells.append("" if ok is None else (_TRUE if ok else _FALSE))
+            if targets is not None:
+                cells += [str(int(targets[k][0])), targets[k][1]]
             w.writerow(cells)
     return Path(path)
 

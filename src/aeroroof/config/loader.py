@@ -15,10 +15,12 @@ from typing import Any
 from pydantic import ValidationError
 
 from aeroroof.config.errors import ConfigError
+from aeroroof.config.messages import format_validation_error
 from aeroroof.config.models import MissionConfig, RoofConfig
 from aeroroof.config.reach import flyability_problem
+from aeroroof.config.sortie_mission import is_sortie, mission_data_from_sortie
 from aeroroof.config.worlds import World, apply_world
-from aeroroof.config.yamlsafe import parse_yaml, read_yaml_file, shorten
+from aeroroof.config.yamlsafe import parse_yaml, read_yaml_file
 
 __all__ = [
     "DEFAULT_MISSION_NAME",
@@ -39,23 +41,6 @@ EMPTY_MISSION_MESSAGE = "empty mission file; omit the argument to use the bundle
 def default_mission_text() -> str:
     """Text of the bundled default mission (the paper's setup)."""
     return resources.files("aeroroof.config.data").joinpath(DEFAULT_MISSION_NAME).read_text()
-
-
-def format_validation_error(err: ValidationError, source: str) -> str:
-    """One line per problem: ``source: field 'a.b': got <value>: <what is allowed>``."""
-    lines = []
-    for e in err.errors():
-        loc = ".".join(str(p) for p in e["loc"])
-        msg = e["msg"].removeprefix("Value error, ")
-        if not loc:  # whole-mission checks name their fields in the message
-            lines.append(f"{source}: {msg}")
-            continue
-        if e["type"] == "extra_forbidden":
-            msg = "unknown field (check the spelling; see `aeroroof init` for all fields)"
-        value = e.get("input")
-        shown = shorten(repr(value)) if not isinstance(value, dict) else "{...}"
-        lines.append(f"{source}: field '{loc}': got {shown}: {msg}")
-    return "\n".join(lines)
 
 
 def _apply_overrides(data: dict[str, Any], slope_deg: float | None) -> dict[str, Any]:
@@ -90,7 +75,8 @@ def mission_from_dict(
     Parameters
     ----------
     data : dict
-        The mission file's mapping.
+        The mission file's mapping, or a sortie file's (``format: aeroroof-sortie/1``,
+        converted by :func:`aeroroof.config.sortie_mission.mission_data_from_sortie`).
     source : str
         Where it came from, for messages.
     slope_deg : float, optional
@@ -113,6 +99,13 @@ def mission_from_dict(
         raise ConfigError(
             f"{source}: expected a mapping of sections at the top level, got {type(data).__name__}"
         )
+    if is_sortie(data):
+        if slope_deg is not None:
+            raise ConfigError(
+                f"--slope: got {slope_deg:g}: {source} is a sortie file, whose planes fix their "
+                "slopes; omit --slope"
+            )
+        data = mission_data_from_sortie(data, source)
     data = apply_world(data, world, without, fragments, source)
     if slope_deg is not None:
         _check_slope_option(slope_deg)

@@ -12,10 +12,11 @@ import math
 from enum import Enum
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, model_validator
 
 from aeroroof.config.base import Frozen, Vec2, Vec3
 from aeroroof.config.sim import SimConfig
+from aeroroof.config.targets import MissionTargets, PlaneFrame, TargetShingle
 from aeroroof.geometry import roof as roof_geometry
 from aeroroof.geometry.transforms import Transform
 
@@ -312,9 +313,25 @@ class MissionConfig(Frozen):
     shingle: ShingleConfig = ShingleConfig()
     guidance: GuidanceConfig = GuidanceConfig()
     sim: SimConfig = SimConfig()
+    targets: MissionTargets | None = Field(
+        None,
+        description="multi-shingle, multi-plane missions (a sortie file): the planes and the "
+        "shingles in flight order (aeroroof.config.targets); null: the one shingle of `shingle` "
+        "on the deck of `roof`",
+    )
+
+    @model_serializer(mode="wrap")
+    def _drop_no_targets(self, handler: SerializerFunctionWrapHandler) -> dict:
+        # a one-shingle mission dumps as it did before targets existed (config hashes, files)
+        data = handler(self)
+        if isinstance(data, dict) and data.get("targets", 0) is None:
+            del data["targets"]
+        return data
 
     @model_validator(mode="after")
     def _check_layout(self) -> MissionConfig:
+        if self.targets is not None:
+            return self._check_targets(self.targets)
         s, r = self.shingle, self.roof
         x0, y0 = s.origin_R_m
         if (
@@ -342,7 +359,93 @@ class MissionConfig(Frozen):
             )
         return self
 
+    def _check_targets(self, tg: MissionTargets) -> MissionConfig:
+        first = tg.plane(tg.shingles[0].plane)
+        r = self.roof
+        mine = (list(r.corner_G_m), r.yaw_deg, r.slope_deg, r.roll_deg)
+        theirs = (list(first.corner_G_m), first.yaw_deg, first.slope_deg, first.roll_deg)
+        if mine != theirs or (r.deck_length_m, r.deck_width_m) != (first.length_m, first.width_m):
+            raise ValueError(
+                f"roof: with targets, roof must be the plane of the first shingle "
+                f"({first.id!r}: corner {first.corner_G_m}, yaw {first.yaw_deg}, slope "
+                f"{first.slope_deg}, roll {first.roll_deg} deg, {first.length_m} x "
+                f"{first.width_m} m)"
+            )
+        if self.tool.follows_slope:
+            slopes = sorted({p.slope_deg for p in tg.planes})
+            if len(slopes) > 1:
+                raise ValueError(
+                    f"targets.planes: slopes {slopes} deg differ and tool.mount_angle_deg is "
+                    "null (the mount follows the slope): one flight has one mount angle; fix "
+                    "tool.mount_angle_deg or fly the planes in separate sorties"
+                )
+        if self.vehicle.mass_kg <= self.tool.mass_kg:
+            raise ValueError(
+                f"vehicle.mass_kg: got {self.vehicle.mass_kg} (total mass): must exceed "
+                f"tool.mass_kg ({self.tool.mass_kg})"
+            )
+        return self
+
     @property
     def delta(self) -> float:
         """Mount angle delta (rad) for this roof."""
         return self.tool.delta(self.roof.alpha)
+
+    def nail_points_R(self) -> np.ndarray:
+        """Every nail point of the mission in flight order, each in the R of its plane.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            ``shingle.nail_points_R()`` for a one-shingle mission, else the targets' (m).
+        """
+        if self.targets is None:
+            return self.shingle.nail_points_R()
+        return self.targets.nail_points_R()
+
+    def plane_frames(self) -> list[PlaneFrame]:
+        """Return the deck planes: ``[roof]`` for a one-shingle mission, else every target plane.
+
+        Returns
+        -------
+        list of PlaneFrame
+            In the order of ``targets.planes`` (index 0 is ``roof`` for a one-shingle mission).
+        """
+        if self.targets is None:
+            r = self.roof
+            return [PlaneFrame("roof", r.T_R2G(), r.deck_length_m, r.deck_width_m, r.psi)]
+        return [
+            PlaneFrame(p.id, p.T_R2G(), p.length_m, p.width_m, p.psi) for p in self.targets.planes
+        ]
+
+    def nail_planes(self) -> list[int]:
+        """Index into :meth:`plane_frames` of each nail's plane, in flight order (length N)."""
+        if self.targets is None:
+            return [0] * len(self.shingle.nail_points_R())
+        return self.targets.nail_planes()
+
+    def nail_lines_x_m(self) -> list[tuple[float, float]]:
+        """Return the shingle line and tar line (x_R, m) that judge each nail, in flight order.
+
+        Returns
+        -------
+        list of (float, float)
+            One ``(shingle_line_x_m, tar_line_x_m)`` per nail: the ``shingle`` section's for
+            a one-shingle mission; for targets, measured from each target's own butt with the
+            ``shingle`` template's exposure and band; a starter strip (no tabs, no
+            cutouts) has no shingle line, and its band is ``band_m`` centred on its planned
+            nail line.
+        """
+        s = self.shingle
+        if self.targets is None:
+            return [(s.shingle_line_x_m, s.tar_line_x_m)] * len(s.nail_points_R())
+        return [_lines(t, s) for t in self.targets.nail_shingles()]
+
+
+def _lines(t: TargetShingle, template: ShingleConfig) -> tuple[float, float]:
+    """Shingle and tar line (x_R, m) of target ``t`` with the template's exposure and band."""
+    if t.kind == "starter":
+        x_nail = t.nails[0].p_R_m[0]
+        return (x_nail - template.band_m / 2.0, x_nail + template.band_m / 2.0)
+    line = t.origin_R_m[0] + template.exposure_m
+    return (line, line + template.band_m)

@@ -11,6 +11,9 @@ load with the reason, not by the planner, a propeller strike or a physics instab
   rotor discs stay clear of the deck's plane by more than the tooltip's travel (the vehicle
   comes that much closer while pressing). Steep roofs with the mount angle following the slope
   fail this beyond about 50 deg for the paper's vehicle.
+- **One plane per flight.** A sortie (``targets``) whose shingles lie on several roof planes
+  is planned (:mod:`aeroroof.guidance.targets_plan`) but not flown: the executive's monitors
+  and the simulator's contact readouts are per deck.
 - **Tool stiffness.** The tooltip slide (``sim.airframe.tip_mass_kg`` on
   ``tool.spring_k_N_m``) oscillates at ``omega = sqrt(k / m_tip)``; explicit integration at
   ``sim.rates.physics_hz`` needs ``omega dt <= MAX_OMEGA_DT``.
@@ -42,13 +45,15 @@ FIRST_ROTOR_DEG = 22.5
 
 
 def _range_problem(m: MissionConfig) -> str | None:
-    r, g = m.roof, m.guidance
-    T = r.T_R2G()
-    corners = {
-        f"roof deck corner (x_R, y_R) = ({x:g}, {y:g})": T @ np.array([x, y, 0.0])
-        for x in (0.0, r.deck_length_m)
-        for y in (0.0, r.deck_width_m)
-    }
+    g = m.guidance
+    corners = {}
+    for pl in m.plane_frames():
+        name = "roof deck" if m.targets is None else f"plane {pl.id!r}"
+        for x in (0.0, pl.length_m):
+            for y in (0.0, pl.width_m):
+                corners[f"{name} corner (x_R, y_R) = ({x:g}, {y:g})"] = pl.T_R2G @ np.array(
+                    [x, y, 0.0]
+                )
     points = {"guidance.hold_waypoint_G_m": np.asarray(g.hold_waypoint_G_m), **corners}
     p0 = np.asarray(g.takeoff_G_m)
     for name, p in points.items():
@@ -78,19 +83,21 @@ def nailing_prop_clearance_m(m: MissionConfig) -> float:
         Over all nail points, at the planned hover attitude; negative when a disc cuts the
         plane.
     """
-    T = m.roof.T_R2G()
-    R_G2R = T.R.T
-    R_V2G = matrix_from_euler_zyx(m.roof.psi, m.vehicle.hover_pitch, m.vehicle.hover_roll)
+    planes = m.plane_frames()
     t = m.tool
     p_tip_V = tooltip_in_vehicle(t.w_m, t.l_m, t.h_m, m.delta)
     n = m.vehicle.rotor_count
     ang = np.radians(FIRST_ROTOR_DEG + 360.0 / n * np.arange(n))
     arm = m.vehicle.arm_radius_m
     hubs_V = np.stack([arm * np.cos(ang), arm * np.sin(ang), np.zeros(n)], axis=1)
-    normal_z_R = float((R_G2R @ R_V2G[:, 2])[2])
-    reach = m.vehicle.prop_radius_m * math.sqrt(max(0.0, 1.0 - normal_z_R**2))
     best = math.inf
-    for p_nail_R in m.shingle.nail_points_R():
+    for p_nail_R, k in zip(m.nail_points_R(), m.nail_planes(), strict=True):
+        # each nail on its own plane, the vehicle facing it (one plane: the deck)
+        T, psi = planes[k].T_R2G, planes[k].psi
+        R_G2R = T.R.T
+        R_V2G = matrix_from_euler_zyx(psi, m.vehicle.hover_pitch, m.vehicle.hover_roll)
+        normal_z_R = float((R_G2R @ R_V2G[:, 2])[2])
+        reach = m.vehicle.prop_radius_m * math.sqrt(max(0.0, 1.0 - normal_z_R**2))
         p_V_G = T @ p_nail_R - R_V2G @ p_tip_V
         hubs_R = (R_G2R @ (p_V_G + hubs_V @ R_V2G.T - T.t).T).T
         best = min(best, float(-(hubs_R[:, 2].max() + reach)))
@@ -113,6 +120,17 @@ def flyability_problem(m: MissionConfig) -> str | None:
     problem = _range_problem(m)
     if problem is not None:
         return problem
+    if m.targets is not None and len(m.targets.planes) > 1:
+        # The planner, the MuJoCo house and the loader carry several planes; the executive's
+        # monitors (believed deck, disc clearance, tip face, deck footprint, no-go volume) and
+        # the simulator's truth readouts (tip contact and force, strike clearance) still hold
+        # one plane: refused rather than flown with the wrong geometry (issue 14, item 5).
+        return (
+            f"targets.planes: got {len(m.targets.planes)} planes "
+            f"({', '.join(p.id for p in m.targets.planes)}): a flight nails on one plane (the "
+            "executive's monitors and the simulator's contact readouts are per deck); fly one "
+            "sortie per plane"
+        )
     k, m_tip = m.tool.spring_k_N_m, m.sim.airframe.tip_mass_kg
     k_max = m_tip * (MAX_OMEGA_DT * m.sim.rates.physics_hz) ** 2
     if k > k_max:

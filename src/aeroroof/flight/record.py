@@ -46,6 +46,7 @@ from aeroroof.flight.crash import CrashDict, CrashRecord
 from aeroroof.flight.events import LinkEvent, run_events
 from aeroroof.flight.faults import Fault
 from aeroroof.flight.invariants import Invariants
+from aeroroof.flight.shingles import ShingleRow, nail_targets, shingle_rows
 from aeroroof.guidance.export import plan_to_dict
 from aeroroof.guidance.plan import MissionPlan
 
@@ -303,6 +304,8 @@ class RunSummary(TypedDict):
     crashed: NotRequired[bool]
     landed_safe: NotRequired[bool]
     unsafe_fire_reasons: NotRequired[list[str]]
+    # --- multi --- (a sortie of several shingles, aeroroof.flight.shingles)
+    shingles: NotRequired[list[ShingleRow]]
 
 
 def _time_per_nail_s(run: RunRecord) -> float:
@@ -393,6 +396,9 @@ def summary_of(run: RunRecord) -> RunSummary:
         summary["relay"] = link.relay
         summary["signed"] = link.signed
         summary["tlog"] = TLOG_NAME if link.tlog_path is not None else None
+    shingles = shingle_rows(run.plan, run.nails)
+    if shingles is not None:  # a sortie (several shingles): nails per shingle
+        summary["shingles"] = shingles
     return summary
 
 
@@ -420,7 +426,9 @@ def write_run(run: RunRecord, out: Path, plots: bool = True) -> dict[RunFile, Pa
     link_events = () if run.link is None else run.link.events
     crash = None if run.sim is None else run.sim.crash
     write_events_jsonl(run_events(run.result, link_events, crash), paths[RunFile.EVENTS])
-    write_nails_csv(run.nails, paths[RunFile.NAILS], run.result.fire_confirmed)
+    write_nails_csv(
+        run.nails, paths[RunFile.NAILS], run.result.fire_confirmed, nail_targets(run.plan)
+    )
     summary = json.dumps(json_ready(summary_of(run)), indent=2) + "\n"
     paths[RunFile.SUMMARY].write_text(summary)
     mission = yaml.safe_dump(run.mission.model_dump(mode="json"), sort_keys=False)

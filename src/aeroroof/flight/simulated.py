@@ -219,12 +219,16 @@ def _nails_hit(
     A misfire set no nail: that nail counts as not deployed (and is no air shot).
     """
     hits, air = [], []
+    per_nail = None if mission.targets is None else mission.targets.nail_shingles()
     for nail, h in _attributed(world, result):
         if h.misfire:
             continue
-        p_R = believed_from_true_R(world.mission, world.truth, h.p_R)
+        # a sortie: the nail's own shingle (each laid with the drawn error about its corner)
+        target = None if per_nail is None or nail is None else per_nail[nail - 1]
+        origin = None if target is None else target.origin_R_m
+        p_R = believed_from_true_R(world.mission, world.truth, h.p_R, origin)
         x_R, y_R = float(p_R[0]), float(p_R[1])
-        if not (h.in_contact and on_shingle(x_R, y_R, mission.shingle)):
+        if not (h.in_contact and on_shingle(x_R, y_R, target or mission.shingle)):
             air.append(-1 if nail is None else nail)
         elif nail is not None:
             hits.append(NailHitR(nail, float(h.t), x_R, y_R))
@@ -338,7 +342,8 @@ def simulate_mission(
         len(air),
         (exec_config or ExecutiveConfig()).window_grace_s,
     )
-    nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air)
+    lines = None if mission.targets is None else mission.nail_lines_x_m()
+    nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air, lines)
     truth = SimTruth(
         seed=seed,
         gains=gain_set,

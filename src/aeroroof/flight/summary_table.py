@@ -14,6 +14,7 @@ from rich.table import Table
 
 from aeroroof.analysis.errors import NailResult
 from aeroroof.flight.record import RunSummary
+from aeroroof.flight.shingles import ShingleRow
 from aeroroof.units import CM_PER_M
 
 __all__ = ["run_tables", "print_run_summary"]
@@ -103,5 +104,48 @@ def print_run_summary(
 ) -> None:
     """Print both tables of :func:`run_tables` to ``console`` (a new one when None)."""
     console = console or Console()
-    for t in run_tables(summary, nails):
-        console.print(t)
+    per, tot = run_tables(summary, nails)
+    console.print(per)
+    shingles = summary.get("shingles")
+    if shingles is not None:
+        console.print(shingle_table(shingles))
+    console.print(tot)
+
+
+def shingle_table(shingles: Sequence[ShingleRow]) -> Table:
+    """Tabulate the nails per shingle of a sortie: in band / placed / planned, air shots.
+
+    Parameters
+    ----------
+    shingles : sequence of ShingleRow
+        summary.json's ``shingles``.
+
+    Returns
+    -------
+    Table
+        One row per shingle in flight order, and a total.
+    """
+    t = Table(title="nails per shingle (in band / placed / planned)")
+    for c in ("shingle", "plane", "course", "kind", "in band", "placed", "planned", "air shots"):
+        t.add_column(c, justify="left" if c in ("plane", "kind") else "right")
+    tot = {"in_band": 0, "placed": 0, "planned": 0, "air_shots": 0}
+    for r in shingles:
+        tot["in_band"] += r["in_band"]
+        tot["placed"] += r["placed"]
+        tot["planned"] += r["planned"]
+        tot["air_shots"] += r["air_shots"]
+        t.add_row(
+            str(r["shingle"]),
+            r["plane"],
+            str(r["course"]),
+            r["kind"],
+            str(r["in_band"]),
+            str(r["placed"]),
+            str(r["planned"]),
+            _red_if(r["air_shots"]),
+        )
+    t.add_row(
+        "all", "", "", "", *(str(tot[k]) for k in ("in_band", "placed", "planned")),
+        _red_if(tot["air_shots"]),
+    )  # fmt: skip
+    return t

@@ -29,7 +29,7 @@ from pydantic import Field, ValidationError, model_validator
 
 from aeroroof.config.base import Frozen, Vec2, Vec3
 from aeroroof.config.errors import ConfigError
-from aeroroof.config.loader import format_validation_error
+from aeroroof.config.messages import format_validation_error
 from aeroroof.config.models import GuidanceConfig, ShingleConfig, ToolConfig, VehicleConfig
 from aeroroof.config.yamlsafe import read_yaml_file
 

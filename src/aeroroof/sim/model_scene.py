@@ -33,6 +33,7 @@ from aeroroof.sim.model_common import (
     add_geom,
     dec,
 )
+from aeroroof.sim.model_house import add_house
 
 __all__ = ["SAWHORSE_Y_FRACTIONS", "add_scene"]
 
@@ -122,6 +123,10 @@ def add_scene(world: mujoco.MjsBody, mission: MissionConfig, solref: list[float]
         pos=dec(mj_from_ned(takeoff)),
         rgba=PAD_RGBA,
     )
+    if mission.targets is not None:
+        # a house, not a deck on sawhorses (aeroroof.sim.model_house)
+        add_house(world, mission, solref, friction_deck)
+        return
     yaw_quat = dec(quat_from_matrix(mj_frame_rot_from_ned(_rz(roof.psi))))
     for j, frac in enumerate(SAWHORSE_Y_FRACTIONS):
         top_G = T_R2G @ np.array([0.0, frac * roof.deck_width_m, r_h])

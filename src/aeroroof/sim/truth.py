@@ -329,7 +329,12 @@ def _T_shingle2R(origin_R: tuple[float, ...] | list[float], rotation_deg: float)
     return Transform(R, np.array([origin_R[0], origin_R[1], 0.0]))
 
 
-def believed_from_true_R(mission: MissionConfig, truth: Truth, p_true_R: np.ndarray) -> np.ndarray:
+def believed_from_true_R(
+    mission: MissionConfig,
+    truth: Truth,
+    p_true_R: np.ndarray,
+    origin_R: list[float] | None = None,
+) -> np.ndarray:
     """Map a point of the true roof frame to the believed one, keeping its place on the shingle.
 
     ``p_believed_R = T_S2R_believed (T_S2R_true)^-1 p_true_R``: the point's coordinates
@@ -345,6 +350,11 @@ def believed_from_true_R(mission: MissionConfig, truth: Truth, p_true_R: np.ndar
         The drawn values (the true shingle origin and rotation).
     p_true_R : ndarray, shape (3,)
         A point in the true roof frame R (m).
+    origin_R : list of float, optional
+        The believed butt-left corner of the point's shingle for a mission of several shingles
+        (``targets``): that shingle is displaced by the drawn error of the ``shingle``
+        section's origin and turned by the drawn rotation about its own corner (every shingle
+        of a sortie laid with the same error: a limitation). None: ``mission.shingle``.
 
     Returns
     -------
@@ -356,6 +366,11 @@ def believed_from_true_R(mission: MissionConfig, truth: Truth, p_true_R: np.ndar
         mission.shingle.origin_R_m
     ):
         return p
-    T_true = _T_shingle2R(truth.shingle_origin_R_m, truth.shingle_rotation_deg)
-    T_bel = _T_shingle2R(mission.shingle.origin_R_m, 0.0)
+    if origin_R is None:
+        T_true = _T_shingle2R(truth.shingle_origin_R_m, truth.shingle_rotation_deg)
+        T_bel = _T_shingle2R(mission.shingle.origin_R_m, 0.0)
+        return T_bel @ (T_true.inverse() @ p)
+    e = np.asarray(truth.shingle_origin_R_m, float) - np.asarray(mission.shingle.origin_R_m, float)
+    T_true = _T_shingle2R(list(np.asarray(origin_R, float) + e), truth.shingle_rotation_deg)
+    T_bel = _T_shingle2R(origin_R, 0.0)
     return T_bel @ (T_true.inverse() @ p)

@@ -1,0 +1,324 @@
+"""The mission plan's containers: nail windows, trajectory samples, the plan itself.
+
+:func:`aeroroof.guidance.plan.plan_mission` builds a :class:`MissionPlan`. A one-shingle
+mission's plan has one deck plane and one hover attitude; a multi-shingle, multi-plane one
+(:mod:`aeroroof.guidance.targets_plan`) carries every plane and, per segment, the yaw that
+faces its plane and the plane the tip is measured in (``segment_yaw``, ``segment_plane``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from aeroroof.config.models import MissionConfig
+from aeroroof.config.targets import PlaneFrame
+from aeroroof.geometry.rotations import matrix_from_euler_zyx
+from aeroroof.geometry.transforms import Transform
+from aeroroof.guidance.segments import Segment, SegmentKind
+
+__all__ = ["MissionPlan", "NailWindow", "TrajectorySamples"]
+
+
+@dataclass(frozen=True)
+class NailWindow:
+    """When and where nail ``nail`` (from 1) may be fired.
+
+    Attributes
+    ----------
+    nail : int
+        Nail index from 1.
+    t_open, t_contact, t_close : float
+        The window opens when the planned tip is ``window_lead_m`` from the surface, the planned
+        tip crosses the nail point at ``t_contact``, the window closes at the end of the
+        approach (s).
+    p_nail_R, p_nail_G : ndarray, shape (3,)
+        Nail point in R and G (m).
+    p_safety_R, p_beyond_R : ndarray, shape (3,)
+        Tooltip safety and beyond points in R (m).
+    plane : int
+        Index of the nail's plane in :attr:`MissionPlan.planes` (0 for a one-shingle mission);
+        ``p_*_R`` are in that plane's R.
+    shingle : int
+        Roof-wide number of the nail's shingle (0: the one shingle of a one-shingle mission).
+    roof_nail : int
+        Roof-wide nail number (the layout's; ``nail`` for a one-shingle mission).
+    """
+
+    nail: int
+    t_open: float
+    t_contact: float
+    t_close: float
+    p_nail_R: np.ndarray
+    p_nail_G: np.ndarray
+    p_safety_R: np.ndarray
+    p_beyond_R: np.ndarray
+    plane: int = 0
+    shingle: int = 0
+    roof_nail: int = 0
+
+
+@dataclass(frozen=True)
+class TrajectorySamples:
+    """The plan sampled at n times: vehicle state in G and the tooltip in G and R.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Times (s).
+    p, v, a : ndarray, shape (n, 3)
+        Vehicle position (m), velocity (m/s) and acceleration (m/s^2) in G.
+    yaw : ndarray, shape (n,)
+        Vehicle yaw (rad), the hover attitude's.
+    p_tip_G, p_tip_R : ndarray, shape (n, 3)
+        Planned tooltip position in G and in R (m).
+    segment_index : ndarray of int, shape (n,)
+        Index into :attr:`MissionPlan.segments` of the segment active at each time.
+    """
+
+    t: np.ndarray
+    p: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    yaw: np.ndarray
+    p_tip_G: np.ndarray
+    p_tip_R: np.ndarray
+    segment_index: np.ndarray
+
+
+class MissionPlan:
+    """Ordered segments, nail windows and the frames they were planned with.
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        The mission planned.
+    segments : list of Segment
+        The segments in time order, tiling [0, duration].
+    windows : list of NailWindow
+        One per nail, in nail order.
+    T_R2G : Transform
+        Roof frame R to ground frame G.
+    R_V2G : ndarray, shape (3, 3)
+        Hover attitude: vehicle frame V to G.
+    p_tip_V : ndarray, shape (3,)
+        Tooltip in V (m).
+    yaw : float
+        Hover yaw (rad).
+    planes : sequence of PlaneFrame, optional
+        Every deck plane (multi-plane plans); None: the one plane ``T_R2G``.
+    segment_yaw : sequence of float, optional
+        Per segment, the yaw held on it (rad); None: ``yaw`` throughout.
+    segment_plane : sequence of int, optional
+        Per segment, the index of the plane its tip is measured in; None: plane 0.
+
+    With ``planes`` the attributes ``T_R2G``, ``R_V2G`` and ``yaw`` are those of the first
+    nail's plane; :meth:`yaw_at`, :meth:`plane_at` and :meth:`sample` give the segment's.
+    """
+
+    def __init__(
+        self,
+        mission: MissionConfig,
+        segments: list[Segment],
+        windows: list[NailWindow],
+        T_R2G: Transform,
+        R_V2G: np.ndarray,
+        p_tip_V: np.ndarray,
+        yaw: float,
+        planes: Sequence[PlaneFrame] | None = None,
+        segment_yaw: Sequence[float] | None = None,
+        segment_plane: Sequence[int] | None = None,
+    ) -> None:
+        self.mission = mission
+        self.segments = tuple(segments)
+        self.windows = tuple(windows)
+        self.T_R2G = T_R2G
+        self.R_V2G = np.asarray(R_V2G, float)
+        self.p_tip_V = np.asarray(p_tip_V, float)
+        self.yaw = float(yaw)
+        self._pitch_roll = (
+            float(mission.vehicle.hover_pitch),
+            float(mission.vehicle.hover_roll),
+        )
+        pieces = [pc for seg in self.segments for pc in seg.pieces]
+        self._starts = np.array([pc.t_start for pc in pieces])
+        self._durs = np.array([pc.t_end - pc.t_start for pc in pieces])
+        self._coeffs = np.stack([pc.coeffs for pc in pieces])
+        self._seg_of_piece = np.array(
+            [k for k, seg in enumerate(self.segments) for _ in seg.pieces], dtype=int
+        )
+        self._tip_offset_G = self.R_V2G @ self.p_tip_V
+        self._T_G2R = T_R2G.inverse()
+        self.multi = segment_yaw is not None
+        self.planes: tuple[PlaneFrame, ...] = (
+            tuple(planes)
+            if planes is not None
+            else (PlaneFrame("roof", T_R2G, float("nan"), float("nan"), self.yaw),)
+        )
+        n_seg = len(self.segments)
+        self.segment_yaw = np.asarray(
+            segment_yaw if segment_yaw is not None else [self.yaw] * n_seg, float
+        )
+        self.segment_plane = np.asarray(
+            segment_plane if segment_plane is not None else [0] * n_seg, int
+        )
+        # per segment: the tip's offset from the vehicle in G under that segment's hover yaw
+        self._seg_tip_offset_G = np.stack(
+            [
+                matrix_from_euler_zyx(float(y), self._pitch_roll[0], self._pitch_roll[1])
+                @ self.p_tip_V
+                for y in self.segment_yaw
+            ]
+        )
+
+    @property
+    def duration(self) -> float:
+        """Total planned time from take-off to touchdown (s)."""
+        return self.segments[-1].t_end
+
+    @property
+    def nail_count(self) -> int:
+        """Number of nails."""
+        return len(self.windows)
+
+    @property
+    def time_per_nail(self) -> float:
+        """From the first hold at safety_1 to the end of the last retract, per nail (s)."""
+        first = next(k for k, s in enumerate(self.segments) if s.kind is SegmentKind.APPROACH)
+        t0 = self.segments[first - 1].t_start if first > 0 else self.segments[first].t_start
+        t1 = max(s.t_end for s in self.segments if s.kind is SegmentKind.RETRACT)
+        return (t1 - t0) / max(1, self.nail_count)
+
+    def tip_from_vehicle(self, p_G: np.ndarray) -> np.ndarray:
+        """Planned tooltip position for vehicle positions, under the hover attitude.
+
+        Parameters
+        ----------
+        p_G : ndarray, shape (3,) or (n, 3)
+            Vehicle positions in G (m).
+
+        Returns
+        -------
+        ndarray, shape of ``p_G``
+            Tooltip positions in G (m).
+        """
+        return np.asarray(p_G, float) + self._tip_offset_G
+
+    def vehicle_from_tip(self, p_tip_G: np.ndarray) -> np.ndarray:
+        """Vehicle position that puts the tooltip at ``p_tip_G``, under the hover attitude.
+
+        Parameters
+        ----------
+        p_tip_G : ndarray, shape (3,) or (n, 3)
+            Tooltip positions in G (m).
+
+        Returns
+        -------
+        ndarray, shape of ``p_tip_G``
+            Vehicle positions in G (m).
+        """
+        return np.asarray(p_tip_G, float) - self._tip_offset_G
+
+    def segment_index_at(self, t: float) -> int:
+        """Index of the segment active at time ``t`` (s): the first before 0, the last after."""
+        k = int(np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, None))
+        return int(self._seg_of_piece[k])
+
+    def yaw_at(self, t: float) -> float:
+        """Planned yaw at time ``t`` (rad): the hover yaw of the plane of the segment."""
+        return float(self.segment_yaw[self.segment_index_at(t)]) if self.multi else self.yaw
+
+    def yaw_of(self, seg: Segment) -> float:
+        """Planned yaw on plan segment ``seg`` (rad); ``yaw`` for a segment not of the plan."""
+        if not self.multi:
+            return self.yaw
+        for k, s in enumerate(self.segments):
+            if s is seg:
+                return float(self.segment_yaw[k])
+        return self.yaw
+
+    def plane_at(self, t: float) -> PlaneFrame:
+        """Return the plane the tip is measured in at time ``t`` (s)."""
+        return self.planes[int(self.segment_plane[self.segment_index_at(t)])]
+
+    def segment_at(self, t: float) -> Segment:
+        """Return the segment active at time ``t`` (s): the first before 0, the last after."""
+        k = int(np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, None))
+        return self.segments[self._seg_of_piece[k]]
+
+    def sample(self, t: npt.ArrayLike) -> TrajectorySamples:
+        """Sample the plan, held at its ends.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (n,)
+            Times (s), in any order.
+
+        Returns
+        -------
+        TrajectorySamples
+            The samples in the order of ``t`` (n = 1 for a scalar).
+        """
+        t = np.atleast_1d(np.asarray(t, float))
+        order = None if np.all(np.diff(t) >= 0) else np.argsort(t, kind="stable")
+        ts = t if order is None else t[order]
+        k = np.clip(np.searchsorted(self._starts, ts, side="right") - 1, 0, len(self._starts) - 1)
+        p = np.empty((t.size, 3))
+        v = np.empty((t.size, 3))
+        a = np.empty((t.size, 3))
+        # Times are sorted, so each piece owns one contiguous slice: evaluate slice by slice.
+        bounds = np.searchsorted(k, np.arange(len(self._starts) + 1))
+        for j in range(len(self._starts)):
+            lo, hi = bounds[j], bounds[j + 1]
+            if lo == hi:
+                continue
+            c = self._coeffs[j]
+            tau = np.clip(ts[lo:hi] - self._starts[j], 0.0, self._durs[j])[:, None]
+            p[lo:hi] = ((((c[5] * tau + c[4]) * tau + c[3]) * tau + c[2]) * tau + c[1]) * tau + c[0]
+            v[lo:hi] = (((5 * c[5] * tau + 4 * c[4]) * tau + 3 * c[3]) * tau + 2 * c[2]) * tau + c[
+                1
+            ]
+            a[lo:hi] = ((20 * c[5] * tau + 12 * c[4]) * tau + 6 * c[3]) * tau + 2 * c[2]
+        seg = self._seg_of_piece[k]
+        if order is not None:
+            inv = np.empty_like(order)
+            inv[order] = np.arange(order.size)
+            p, v, a, seg = p[inv], v[inv], a[inv], seg[inv]
+        if self.multi:
+            return self._sample_multi(t, p, v, a, seg)
+        p_tip_G = p + self._tip_offset_G
+        return TrajectorySamples(
+            t=t,
+            p=p,
+            v=v,
+            a=a,
+            yaw=np.full(t.size, self.yaw),
+            p_tip_G=p_tip_G,
+            p_tip_R=self._T_G2R @ p_tip_G,
+            segment_index=seg,
+        )
+
+    def _sample_multi(
+        self, t: np.ndarray, p: np.ndarray, v: np.ndarray, a: np.ndarray, seg: np.ndarray
+    ) -> TrajectorySamples:
+        """Sample a multi-plane plan: yaw and tip offset per segment, tip in its plane's R."""
+        p_tip_G = p + self._seg_tip_offset_G[seg]
+        p_tip_R = np.empty_like(p_tip_G)
+        planes = self.segment_plane[seg]
+        for j, pl in enumerate(self.planes):
+            sel = planes == j
+            if np.any(sel):
+                p_tip_R[sel] = pl.T_R2G.inverse() @ p_tip_G[sel]
+        return TrajectorySamples(
+            t=t,
+            p=p,
+            v=v,
+            a=a,
+            yaw=self.segment_yaw[seg],
+            p_tip_G=p_tip_G,
+            p_tip_R=p_tip_R,
+            segment_index=seg,
+        )

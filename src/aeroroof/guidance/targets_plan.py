@@ -1,0 +1,214 @@
+"""The plan of a multi-shingle, multi-plane mission (a sortie): every nail on its own plane.
+
+The sequence is today's (:mod:`aeroroof.guidance.plan`) with the nails of every target in
+flight order, each with the safety, beyond and nail points of its own plane and the hover
+attitude that faces that plane, ``R_V2G = Rz(psi_R) Ry(theta_V) Rx(phi_V)``:
+
+- nails of one shingle: approach, then the retract straight to the next nail's safety point
+  (the paper's pattern, as for a one-shingle mission);
+- to the next shingle on the same plane: the retract back out along the plane's normal to
+  the nail's own safety point, then a transfer to the next safety point: both lie ``d_s``
+  off the plane, so the straight transfer stays ``d_s`` off it (the plane is flat);
+- to a shingle on another plane: the retract to the safety point, a vertical climb to the
+  transit height (the highest point of every plane of the mission plus the vehicle's reach
+  below its origin and :data:`RIDGE_MARGIN_M`), a hover in which the yaw turns to face the
+  new plane (``|dpsi| / PLAN_YAW_RATE_RAD_S``, at least ``guidance.hold_s``), a level
+  transfer to above the next safety point and a vertical descent to it. Roof planes of a house
+  do not overlap in plan view, so the column above a safety point (which lies ``d_s`` off its
+  own plane, over that plane) meets no other plane;
+- the take-off, hold waypoint and first transfer face the first nail's plane, the return and
+  landing the last nail's.
+
+One flight has one mount angle (the tool is bolted on): :class:`~aeroroof.config.models.
+MissionConfig` refuses planes of different slopes when the mount follows the slope.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from aeroroof.config.models import MissionConfig
+from aeroroof.geometry.rotations import matrix_from_euler_zyx
+from aeroroof.geometry.tool import tooltip_in_vehicle
+from aeroroof.guidance.mission_plan import MissionPlan, NailWindow
+from aeroroof.guidance.segments import (
+    Segment,
+    SegmentKind,
+    hold_segment,
+    line_segment,
+    quintic_segment,
+)
+
+__all__ = ["PLAN_YAW_RATE_RAD_S", "RIDGE_MARGIN_M", "plan_targets", "transit_height_G"]
+
+RIDGE_MARGIN_M = 0.5
+"""Clearance of the vehicle's lowest reach (tooltip, rotor discs) over the highest point of the
+roof on a transfer between planes (m): a margin for the 1-3 cm EKF/mocap position error
+(realism.md sec. 1) and the position tracking of a quintic transfer (a few cm) that is large
+enough for an operator to see from the ground."""
+
+PLAN_YAW_RATE_RAD_S = math.radians(30.0)
+"""Yaw rate planned for the turn between planes (rad/s): half of ArduPilot's default
+ATC_SLEW_YAW 6000 cdeg/s (sim.gains), so the turn ends within the hover planned for it."""
+
+
+def _reach_below_m(mission: MissionConfig, p_tip_V: np.ndarray) -> float:
+    """Farthest any part of the vehicle (tip, rotor discs) reaches from its origin (m)."""
+    v = mission.vehicle
+    # every hub is arm_radius_m from the centre (octo-X ring), a disc reaches prop_radius_m more
+    return max(float(np.linalg.norm(p_tip_V)), v.arm_radius_m + v.prop_radius_m)
+
+
+def transit_height_G(mission: MissionConfig) -> float:
+    """z_G (NED, m) of the vehicle origin on a transfer between planes (module docstring).
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        The mission; every plane of :meth:`~aeroroof.config.models.MissionConfig.plane_frames`
+        counts, with the outline's extent as its rectangle.
+
+    Returns
+    -------
+    float
+        The highest plane corner's z_G minus the vehicle's reach and :data:`RIDGE_MARGIN_M`.
+    """
+    p_tip_V = tooltip_in_vehicle(
+        mission.tool.w_m, mission.tool.l_m, mission.tool.h_m, mission.delta
+    )
+    top = math.inf
+    for pl in mission.plane_frames():
+        for x in (0.0, pl.length_m):
+            for y in (0.0, pl.width_m):
+                top = min(top, float((pl.T_R2G @ np.array([x, y, 0.0]))[2]))
+    return top - _reach_below_m(mission, p_tip_V) - RIDGE_MARGIN_M
+
+
+def _wrap(a: float) -> float:
+    """Angle wrapped to (-pi, pi] (rad)."""
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+def plan_targets(mission: MissionConfig) -> MissionPlan:
+    """Plan a mission with ``targets`` (module docstring).
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        A mission whose ``targets`` is set.
+
+    Returns
+    -------
+    MissionPlan
+        With ``planes``, ``segment_yaw`` and ``segment_plane``; the windows carry each nail's
+        plane, shingle and roof-wide number.
+    """
+    tg = mission.targets
+    assert tg is not None
+    g, veh, tool = mission.guidance, mission.vehicle, mission.tool
+    planes = mission.plane_frames()
+    p_tip_V = tooltip_in_vehicle(tool.w_m, tool.l_m, tool.h_m, mission.delta)
+    R_V2G_of = [matrix_from_euler_zyx(pl.psi, veh.hover_pitch, veh.hover_roll) for pl in planes]
+    p_nails_R = mission.nail_points_R()
+    plane_of = mission.nail_planes()
+    shingle_of = tg.nail_shingles()
+    numbers = [n.nail for s in tg.shingles for n in s.nails]
+    z_R = np.array([0.0, 0.0, 1.0])
+    safety_R = p_nails_R - g.d_s_m * z_R
+    beyond_R = p_nails_R + g.d_b_m * z_R
+    safety_V = np.stack(
+        [planes[k].T_R2G @ safety_R[i] - R_V2G_of[k] @ p_tip_V for i, k in enumerate(plane_of)]
+    )
+    beyond_V = np.stack(
+        [planes[k].T_R2G @ beyond_R[i] - R_V2G_of[k] @ p_tip_V for i, k in enumerate(plane_of)]
+    )
+    z_transit = transit_height_G(mission)
+
+    takeoff = np.asarray(g.takeoff_G_m, float)
+    landed = takeoff - np.array([0.0, 0.0, veh.landed_height_m])
+    waypoint = np.asarray(g.hold_waypoint_G_m, float)
+    vq, aq, tmin = g.transfer_v_max_m_s, g.transfer_a_max_m_s2, g.min_segment_s
+
+    segs: list[Segment] = []
+    seg_yaw: list[float] = []
+    seg_plane: list[int] = []
+    windows: list[NailWindow] = []
+
+    def add(seg: Segment, k: int) -> float:
+        segs.append(seg)
+        seg_yaw.append(planes[k].psi)
+        seg_plane.append(k)
+        return seg.t_end
+
+    k0 = plane_of[0]
+    t = add(
+        quintic_segment(SegmentKind.TAKEOFF, 0.0, landed, waypoint, g.land_v_max_m_s, aq, tmin), k0
+    )
+    if g.waypoint_hold_s > 0:
+        t = add(hold_segment(t, waypoint, g.waypoint_hold_s), k0)
+    t = add(quintic_segment(SegmentKind.TRANSFER, t, waypoint, safety_V[0], vq, aq, tmin), k0)
+    n = len(p_nails_R)
+    for i in range(n):
+        k = plane_of[i]
+        if g.hold_s > 0:
+            t = add(hold_segment(t, safety_V[i], g.hold_s), k)
+        appr = line_segment(
+            SegmentKind.APPROACH, t, safety_V[i], beyond_V[i], g.v_f_m_s, g.a_max_m_s2, i + 1
+        )
+        prof = appr.profile
+        assert prof is not None
+        windows.append(
+            NailWindow(
+                nail=i + 1,
+                t_open=t + prof.time_at(g.d_s_m - min(g.window_lead_m, g.d_s_m)),
+                t_contact=t + prof.time_at(g.d_s_m),
+                t_close=appr.t_end,
+                p_nail_R=p_nails_R[i],
+                p_nail_G=planes[k].T_R2G @ p_nails_R[i],
+                p_safety_R=safety_R[i],
+                p_beyond_R=beyond_R[i],
+                plane=k,
+                shingle=shingle_of[i].number,
+                roof_nail=numbers[i],
+            )
+        )
+        t = add(appr, k)
+        last = i == n - 1
+        same_shingle = not last and shingle_of[i + 1] is shingle_of[i]
+        nxt = safety_V[i + 1] if same_shingle else safety_V[i]
+        t = add(quintic_segment(SegmentKind.RETRACT, t, beyond_V[i], nxt, vq, aq, tmin, i + 1), k)
+        if last or same_shingle:
+            continue
+        k1 = plane_of[i + 1]
+        if k1 == k:
+            t = add(
+                quintic_segment(
+                    SegmentKind.TRANSFER, t, safety_V[i], safety_V[i + 1], vq, aq, tmin
+                ),
+                k,
+            )
+            continue
+        up0 = np.array([safety_V[i][0], safety_V[i][1], min(z_transit, safety_V[i][2])])
+        up1 = np.array([safety_V[i + 1][0], safety_V[i + 1][1], min(z_transit, safety_V[i + 1][2])])
+        t = add(quintic_segment(SegmentKind.TRANSFER, t, safety_V[i], up0, vq, aq, tmin), k)
+        turn_s = max(g.hold_s, abs(_wrap(planes[k1].psi - planes[k].psi)) / PLAN_YAW_RATE_RAD_S)
+        t = add(hold_segment(t, up0, turn_s), k1)
+        t = add(quintic_segment(SegmentKind.TRANSFER, t, up0, up1, vq, aq, tmin), k1)
+        t = add(quintic_segment(SegmentKind.TRANSFER, t, up1, safety_V[i + 1], vq, aq, tmin), k1)
+    k_last = plane_of[-1]
+    t = add(quintic_segment(SegmentKind.RETURN, t, safety_V[-1], waypoint, vq, aq, tmin), k_last)
+    add(quintic_segment(SegmentKind.LAND, t, waypoint, landed, g.land_v_max_m_s, aq, tmin), k_last)
+    return MissionPlan(
+        mission,
+        segs,
+        windows,
+        planes[k0].T_R2G,
+        R_V2G_of[k0],
+        p_tip_V,
+        planes[k0].psi,
+        planes=planes,
+        segment_yaw=seg_yaw,
+        segment_plane=seg_plane,
+    )
