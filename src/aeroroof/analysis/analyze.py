@@ -104,7 +104,7 @@ def read_measured_nails(path: Path, mission: MissionConfig) -> list[NailResult]:
             f"{','.join(MEASURED_REQUIRED)}[,x_d,y_d][,t_fire] (R frame, metres)"
         )
     col = {c: header.index(c) for c in (*MEASURED_REQUIRED, *MEASURED_OPTIONAL) if c in header}
-    planned = [list(p[:2]) for p in mission.shingle.nail_points_R()]
+    planned = [list(p[:2]) for p in mission.nail_points_R()]
     hits: list[NailHitR] = []
     t_fire: dict[int, float | None] = {}
     seen: set[int] = set()
@@ -144,7 +144,10 @@ def read_measured_nails(path: Path, mission: MissionConfig) -> list[NailResult]:
     if any(math.isnan(p[0]) for p in planned):
         missing = [i + 1 for i, p in enumerate(planned) if math.isnan(p[0])]
         raise MeasuredNailsError(f"{path}: nails {missing} have no commanded point (x_d, y_d)")
-    results = nail_results(np.asarray(planned), hits, mission.shingle)
+    lines = mission.nail_lines_x_m() if mission.targets is not None else None
+    if lines is not None and len(lines) != len(planned):
+        lines = None  # nails beyond the sortie's: judged by the template shingle's lines
+    results = nail_results(np.asarray(planned), hits, mission.shingle, (), lines)
     return [replace(r, t_fire=t_fire.get(r.nail)) if r.fired else r for r in results]
 
 

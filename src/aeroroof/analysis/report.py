@@ -125,6 +125,16 @@ def run_sections(run: RunData) -> list[str]:
     if not run.nails:
         table = '<p class="note">No nail results: the run directory has no nails.csv (a flight '
         table += "analysed without measured nails, aeroroof analyze without --nails).</p>"
+    shingles = run.summary.get("shingles")
+    if shingles:  # a sortie: each shingle judged by its own lines
+        lines = (
+            f"A sortie of {len(shingles)} shingles. Each nail is judged by its own shingle's "
+            f"lines: the shingle line {s.exposure_m:.4f} m above the shingle's butt, the tar "
+            f"line {s.band_m:.4f} m above it (a starter strip: a {s.band_m:.4f} m band centred "
+            "on its nail line); x_R, y_R in the R of the nail's plane."
+        )
+        cols = ["shingle", "plane", "course", "kind", "in_band", "placed", "planned", "air_shots"]
+        out.append(html_section("Nails per shingle", html_table(list(shingles), cols)))
     out.append(html_section("Nails (roof frame R)", f'<p class="note">{lines}</p>\n{table}'))
     figs = [html_image(run.plots[k], k, cap) for k, cap in PLOT_ORDER if k in run.plots]
     figs += [html_image(p, k, k) for k, p in run.plots.items() if k not in dict(PLOT_ORDER)]

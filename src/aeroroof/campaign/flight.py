@@ -19,6 +19,7 @@ from aeroroof.campaign.records import (
     MissionData,
     RecordNailRow,
 )
+from aeroroof.config.errors import ConfigError
 from aeroroof.config.loader import mission_from_dict
 from aeroroof.config.models import MissionConfig, NailPattern
 from aeroroof.executive.states import MissionState
@@ -28,6 +29,10 @@ if TYPE_CHECKING:
     from aeroroof.flight.record import RunRecord
 
 __all__ = ["mission_for", "fly_task", "result_path"]
+
+SORTIE_SLOPE_TOL_DEG = 1e-6
+"""A campaign condition's slope names a sortie's plane slope when within this (deg): the
+sortie file writes the slope to 4 decimals (26.5651), a user copies it."""
 
 
 def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.ndarray]:
@@ -53,14 +58,28 @@ def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.
     """
     cond = task["condition"]
     data = json.loads(json.dumps(base))
-    data.setdefault("roof", {})["slope_deg"] = cond["slope_deg"]
+    if data.get("targets") is not None:
+        # a sortie: its planes fix the slope, the condition must name the same one
+        fixed = float(data["roof"]["slope_deg"])
+        if abs(float(cond["slope_deg"]) - fixed) > SORTIE_SLOPE_TOL_DEG:
+            raise ConfigError(
+                f"matrix.slope_deg: got {cond['slope_deg']:g}: the mission is a sortie whose "
+                f"plane fixes the slope at {fixed:g} deg; set matrix.slope_deg: [{fixed}]"
+            )
+    else:
+        data.setdefault("roof", {})["slope_deg"] = cond["slope_deg"]
     data.setdefault("tool", {})["mount_angle_deg"] = cond["mount_angle_deg"]
     data.setdefault("guidance", {}).update(cond["guidance"])
     unshifted = mission_from_dict(data, source=f"campaign flight {task['flight_id']}")
-    targets = unshifted.shingle.nail_points_R()[:, :2]
+    targets = unshifted.nail_points_R()[:, :2]
     dx, dy = task["shift_R"]
     if dx == 0.0 and dy == 0.0:
         return unshifted, targets
+    if data.get("targets") is not None:
+        for s in data["targets"]["shingles"]:
+            for n in s["nails"]:
+                n["p_R_m"] = [float(n["p_R_m"][0] + dx), float(n["p_R_m"][1] + dy)]
+        return mission_from_dict(data, source=f"campaign flight {task['flight_id']}"), targets
     shingle = dict(data.get("shingle") or {})
     shingle["nail_pattern"] = NailPattern.EXPLICIT.value
     shingle["nail_points_R_m"] = [[float(x + dx), float(y + dy)] for x, y in targets]
@@ -184,7 +203,7 @@ def fly_task(task: FlightTask) -> FlightRecord:
         )
     )
     summary["crash_cause"] = crash_cause(run, flight["fault"])
-    cmd = mission.shingle.nail_points_R()
+    cmd = mission.nail_points_R()
     nails = [
         RecordNailRow(**n.as_row(), x_cmd=float(c[0]), y_cmd=float(c[1]))
         for n, c in zip(run.nails, cmd, strict=True)

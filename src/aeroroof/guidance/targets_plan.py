@@ -16,6 +16,9 @@ attitude that faces that plane, ``R_V2G = Rz(psi_R) Ry(theta_V) Rx(phi_V)``:
   transfer to above the next safety point and a vertical descent to it. Roof planes of a house
   do not overlap in plan view, so the column above a safety point (which lies ``d_s`` off its
   own plane, over that plane) meets no other plane;
+- the first transfer (hold waypoint to the first safety point) and the return go the same way
+  over the roof: up (or level) to the transit height, level, then vertically down (or up to
+  the waypoint), never straight through a plane of the house;
 - the take-off, hold waypoint and first transfer face the first nail's plane, the return and
   landing the last nail's.
 
@@ -25,6 +28,7 @@ MissionConfig` refuses planes of different slopes when the mount follows the slo
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -48,6 +52,9 @@ RIDGE_MARGIN_M = 0.5
 roof on a transfer between planes (m): a margin for the 1-3 cm EKF/mocap position error
 (realism.md sec. 1) and the position tracking of a quintic transfer (a few cm) that is large
 enough for an operator to see from the ground."""
+
+SAME_POINT_M = 1e-6
+"""Via points closer than this to the previous point are dropped (m): no zero-length quintic."""
 
 PLAN_YAW_RATE_RAD_S = math.radians(30.0)
 """Yaw rate planned for the turn between planes (rad/s): half of ArduPilot's default
@@ -84,6 +91,28 @@ def transit_height_G(mission: MissionConfig) -> float:
             for y in (0.0, pl.width_m):
                 top = min(top, float((pl.T_R2G @ np.array([x, y, 0.0]))[2]))
     return top - _reach_below_m(mission, p_tip_V) - RIDGE_MARGIN_M
+
+
+def _over_roof(a: np.ndarray, b: np.ndarray, z_transit: float) -> list[np.ndarray]:
+    """Return the via points after ``a`` of a path from ``a`` to ``b`` (G, m) over the roof.
+
+    Straight up (or nowhere) from ``a`` to the transit height, level to above ``b``, straight
+    down to ``b``: off the verticals through ``a`` and ``b`` the path is at or above the
+    transit height. Points that coincide with the one before are dropped.
+    """
+    up_a = np.array([a[0], a[1], min(z_transit, a[2])])
+    up_b = np.array([b[0], b[1], min(z_transit, b[2])])
+    out: list[np.ndarray] = []
+    for p in (up_a, up_b, np.asarray(b, float)):
+        prev = out[-1] if out else np.asarray(a, float)
+        if np.linalg.norm(p - prev) > SAME_POINT_M:
+            out.append(p)
+    return out
+
+
+def _pairs(points: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Return the consecutive pairs of ``points``."""
+    return list(itertools.pairwise(points))
 
 
 def _wrap(a: float) -> float:
@@ -148,7 +177,9 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
     )
     if g.waypoint_hold_s > 0:
         t = add(hold_segment(t, waypoint, g.waypoint_hold_s), k0)
-    t = add(quintic_segment(SegmentKind.TRANSFER, t, waypoint, safety_V[0], vq, aq, tmin), k0)
+    # from the hold waypoint over the roof (never through it) down to the first safety point
+    for a, b in _pairs([waypoint, *_over_roof(waypoint, safety_V[0], z_transit)]):
+        t = add(quintic_segment(SegmentKind.TRANSFER, t, a, b, vq, aq, tmin), k0)
     n = len(p_nails_R)
     for i in range(n):
         k = plane_of[i]
@@ -190,15 +221,17 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
                 k,
             )
             continue
+        down = safety_V[i + 1]
         up0 = np.array([safety_V[i][0], safety_V[i][1], min(z_transit, safety_V[i][2])])
-        up1 = np.array([safety_V[i + 1][0], safety_V[i + 1][1], min(z_transit, safety_V[i + 1][2])])
+        up1 = np.array([down[0], down[1], min(z_transit, down[2])])
         t = add(quintic_segment(SegmentKind.TRANSFER, t, safety_V[i], up0, vq, aq, tmin), k)
         turn_s = max(g.hold_s, abs(_wrap(planes[k1].psi - planes[k].psi)) / PLAN_YAW_RATE_RAD_S)
         t = add(hold_segment(t, up0, turn_s), k1)
         t = add(quintic_segment(SegmentKind.TRANSFER, t, up0, up1, vq, aq, tmin), k1)
-        t = add(quintic_segment(SegmentKind.TRANSFER, t, up1, safety_V[i + 1], vq, aq, tmin), k1)
+        t = add(quintic_segment(SegmentKind.TRANSFER, t, up1, down, vq, aq, tmin), k1)
     k_last = plane_of[-1]
-    t = add(quintic_segment(SegmentKind.RETURN, t, safety_V[-1], waypoint, vq, aq, tmin), k_last)
+    for a, b in _pairs([safety_V[-1], *_over_roof(safety_V[-1], waypoint, z_transit)]):
+        t = add(quintic_segment(SegmentKind.RETURN, t, a, b, vq, aq, tmin), k_last)
     add(quintic_segment(SegmentKind.LAND, t, waypoint, landed, g.land_v_max_m_s, aq, tmin), k_last)
     return MissionPlan(
         mission,

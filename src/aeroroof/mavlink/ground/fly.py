@@ -175,7 +175,8 @@ def fly_mission(
     finally:
         ap.close()
     targets = np.array([w.p_nail_R[:2] for w in plan.windows])
-    nails = nail_results(targets, nail_hits_from_estimate(result, plan), mission.shingle)
+    lines = None if mission.targets is None else mission.nail_lines_x_m()  # a sortie's own
+    nails = nail_results(targets, nail_hits_from_estimate(result, plan), mission.shingle, (), lines)
     link = LinkInfo(
         connect=str(ap.url),
         relay=relay,
