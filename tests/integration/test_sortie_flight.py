@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
 import socket
 import subprocess
@@ -21,7 +22,7 @@ import yaml
 
 import aeroroof
 from aeroroof.cli import main
-from support.sorties import plan_builtin, trimmed
+from support.sorties import across_planes, multi_plane_sorties, plan_builtin, trimmed
 
 SEED = 771_203  # a seed no tuning looked at
 FLY_SPEEDUP = 10.0
@@ -74,6 +75,36 @@ def test_simulate_flies_a_two_shingle_sortie_safely(two_shingles, tmp_path, caps
         per[int(n["shingle"])] = per.get(int(n["shingle"]), 0) + 1
         assert n["plane"] == "south"
     assert per == expected
+
+
+@pytest.mark.slow
+def test_simulate_flies_over_the_ridge_to_the_other_plane(tmp_path, capsys):
+    """Two shingles on either side of the gable's ridge: nail, climb over, turn, nail."""
+    roof = plan_builtin("gable-house", tmp_path / "roof")
+    path = across_planes(multi_plane_sorties(roof)[0], tmp_path / "ridge.yaml")
+    raw = yaml.safe_load(path.read_text())
+    assert [s["plane"] for s in raw["shingles"]] == ["south", "north"]
+    out = tmp_path / "run"
+    code = main(["simulate", str(path), "--world", "lab", "--seed", str(SEED + 2), "-o", str(out)])
+    capsys.readouterr()
+    assert code == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["strikes"] == 0 and summary["crash"] is None
+    assert summary["air_shots"] == 0 and summary["landed_safe"]
+    assert summary["nails_attempted"] == raw["estimate"]["nails"]
+    rows = {r["plane"]: r for r in summary["shingles"]}
+    assert set(rows) == {"south", "north"}
+    assert sum(r["placed"] for r in rows.values()) == summary["nails_deployed"]
+    nails = _nails_csv(out / "nails.csv")
+    assert [n["plane"] for n in nails] == [s["plane"] for s in raw["shingles"] for _ in s["nails"]]
+    # the vehicle turned to face the north plane (yaw 180 deg) for its nails
+    import pandas as pd
+
+    tel = pd.read_parquet(out / "telemetry.parquet")
+    north = tel[tel["nail"] > len(raw["shingles"][0]["nails"])]
+    north = north[north["state"].isin(["contact", "fired"])]
+    assert len(north) > 0
+    assert (abs(abs(north["yaw"]) - math.pi) < math.radians(5)).all()
 
 
 @pytest.mark.slow

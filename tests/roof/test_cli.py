@@ -51,7 +51,7 @@ def test_plan_writes_every_output_and_sortie_files_load_back(tmp_path, capsys):
     seen = set()
     for row in sorties:
         s = load_sortie(out / row["file"])
-        assert s.sortie == row["sortie"] and "does not fly" in s.note
+        assert s.sortie == row["sortie"] and "aeroroof simulate" in s.note
         assert s.estimate.nails == row["nails"]
         assert s.guidance.takeoff_G_m == row["takeoff_G_m"]
         assert {p.id for p in s.planes} == {"shed"}

@@ -127,14 +127,20 @@ def test_slope_option_is_refused_for_a_sortie(gable):
         load_mission(gable / "sortie_001.yaml", slope_deg=30.0)
 
 
-def test_multi_plane_sortie_is_planned_but_refused_for_flight(gable):
+def test_multi_plane_sortie_loads_with_every_plane(gable):
     path = multi_plane_sorties(gable)[0]
-    with pytest.raises(ConfigError, match="planes"):
-        load_mission(path, world="ideal")
-    data, source = read_mission_mapping(path)
-    m = mission_from_dict(data, source, world="ideal")
+    m = load_mission(path, world="ideal")
     assert m.targets is not None and len(m.targets.planes) == 2
     assert {w.plane for w in plan_mission(m).windows} == {0, 1}
+
+
+def test_planes_of_different_slopes_need_a_fixed_mount(gable, tmp_path):
+    def steeper(d):
+        d["planes"][1]["slope_deg"] = 35.0
+
+    bad = _edit(multi_plane_sorties(gable)[0], tmp_path / "bad.yaml", steeper)
+    with pytest.raises(ConfigError, match="mount_angle_deg"):
+        load_mission(bad, world="ideal")
 
 
 # --------------------------------------------------------------------- plan against geometry
@@ -181,7 +187,7 @@ def _check_clear_of_roof(raw, m, plan, margin_m):
     within ``margin_m`` of any plane's surface over its outline, nor into a house block."""
     planes = [_plane_geometry(p) for p in raw["planes"]]
     rims_V = _rim_points_V(m.vehicle.arm_radius_m, m.vehicle.prop_radius_m)
-    t = np.arange(0.0, plan.duration, 0.1)
+    t = np.arange(0.0, plan.duration, 0.2)  # 10 cm at the 0.5 m/s transfer speed
     s = plan.sample(t)
     kinds = [plan.segments[k].kind for k in s.segment_index]
     ground_z = m.guidance.takeoff_G_m[2]
@@ -213,7 +219,7 @@ def _check_clear_of_roof(raw, m, plan, margin_m):
 
 def test_one_plane_sortie_plan_stays_clear_of_the_roof(gable):
     raw, m, plan = _sortie_plan(gable / "sortie_001.yaml")
-    assert _check_clear_of_roof(raw, m, plan, margin_m=0.3) > 1000
+    assert _check_clear_of_roof(raw, m, plan, margin_m=0.3) > 500
 
 
 @pytest.mark.parametrize("roof", ["gable", "hip"])
@@ -221,7 +227,7 @@ def test_multi_plane_transfers_stay_clear_of_every_plane(roof, request):
     paths = multi_plane_sorties(request.getfixturevalue(roof))
     assert paths, "the bundled roof has a sortie spanning two planes"
     raw, m, plan = _sortie_plan(paths[0])
-    assert _check_clear_of_roof(raw, m, plan, margin_m=0.3) > 1000
+    assert _check_clear_of_roof(raw, m, plan, margin_m=0.3) > 500
     # every nail is approached facing its own plane, the tip on the nail at contact
     ids = [p["id"] for p in raw["planes"]]
     for w in plan.windows:

@@ -11,9 +11,6 @@ load with the reason, not by the planner, a propeller strike or a physics instab
   rotor discs stay clear of the deck's plane by more than the tooltip's travel (the vehicle
   comes that much closer while pressing). Steep roofs with the mount angle following the slope
   fail this beyond about 50 deg for the paper's vehicle.
-- **One plane per flight.** A sortie (``targets``) whose shingles lie on several roof planes
-  is planned (:mod:`aeroroof.guidance.targets_plan`) but not flown: the executive's monitors
-  and the simulator's contact readouts are per deck.
 - **Tool stiffness.** The tooltip slide (``sim.airframe.tip_mass_kg`` on
   ``tool.spring_k_N_m``) oscillates at ``omega = sqrt(k / m_tip)``; explicit integration at
   ``sim.rates.physics_hz`` needs ``omega dt <= MAX_OMEGA_DT``.
@@ -120,17 +117,6 @@ def flyability_problem(m: MissionConfig) -> str | None:
     problem = _range_problem(m)
     if problem is not None:
         return problem
-    if m.targets is not None and len(m.targets.planes) > 1:
-        # The planner, the MuJoCo house and the loader carry several planes; the executive's
-        # monitors (believed deck, disc clearance, tip face, deck footprint, no-go volume) and
-        # the simulator's truth readouts (tip contact and force, strike clearance) still hold
-        # one plane: refused rather than flown with the wrong geometry (issue 14, item 5).
-        return (
-            f"targets.planes: got {len(m.targets.planes)} planes "
-            f"({', '.join(p.id for p in m.targets.planes)}): a flight nails on one plane (the "
-            "executive's monitors and the simulator's contact readouts are per deck); fly one "
-            "sortie per plane"
-        )
     k, m_tip = m.tool.spring_k_N_m, m.sim.airframe.tip_mass_kg
     k_max = m_tip * (MAX_OMEGA_DT * m.sim.rates.physics_hz) ** 2
     if k > k_max:

@@ -298,7 +298,7 @@ class AbortHandler:
         m = self.machine
         assert self.hold_p is not None and m.t_enter is not None
         c = self.config
-        sp = Setpoint(self.hold_p.copy(), np.zeros(3), np.zeros(3), self.cursor.plan.yaw)
+        sp = Setpoint(self.hold_p.copy(), np.zeros(3), np.zeros(3), self.cursor.yaw)
         held = t - m.t_enter
         if self.hold_purpose is HoldPurpose.ESTIMATE:
             if st.landed:  # the vehicle's own EKF failsafe LAND came down during the hold

@@ -112,11 +112,22 @@ class PlanCursor:
         self.last_sp: Setpoint | None = None
         self.guard: PathGuard | None = None
 
+    @property
+    def yaw(self) -> float:
+        """Yaw of the plan segment under way (rad): the one that faces its plane."""
+        if not self.plan.multi:
+            return self.plan.yaw
+        return float(self.plan.segment_yaw[self.k])
+
     def setpoint(self, seg: Segment, t: float) -> Setpoint:
-        """``seg`` at time ``t`` (clamped to the segment) with the plan's yaw."""
+        """``seg`` at time ``t`` (clamped to the segment) with the plan's yaw.
+
+        A multi-plane plan's segment has the yaw facing its plane; a re-planned path keeps the
+        yaw of the plan segment under way.
+        """
         tc = min(max(t, seg.t_start), seg.t_end)
         p, v, a = seg.state(tc)
-        return Setpoint(p, v, a, self.plan.yaw)
+        return Setpoint(p, v, a, self.plan.yaw_of(seg, tc, self.yaw))
 
     def plan_setpoint(self, seg: Segment, tau: float) -> Setpoint:
         """Return the plan's setpoint at plan time ``tau`` (s), which becomes :attr:`tau`."""

@@ -181,9 +181,34 @@ class NailingExecutive:
                 self._aborts.gust = GustHold(
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
+        self._plane = 0  # the plane of the plan segment under way (multi-plane plans)
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
+
+    def _use_plane(self, k: int) -> None:
+        """Point every per-deck part at plane ``k`` of a multi-plane plan (the segment's).
+
+        The nail steps (roof normal, tip-on-face deck), the aborts' roof normal, believed deck
+        (hazards, deck footprint) and the path guard and gust standoff check the plane of the
+        plan segment under way: the nail's own plane while nailing, the next plane from the
+        turn above the roof on (:mod:`aeroroof.guidance.targets_plan`).
+        """
+        if k == self._plane:
+            return
+        self._plane = k
+        pl, c = self.plan.planes[k], self.config
+        n_G = np.asarray(pl.T_R2G.R[:, 2], float)
+        nailing = self._nailing
+        nailing.roof_n_G, nailing.T_R2G = n_G, pl.T_R2G
+        nailing.deck_length_m, nailing.deck_width_m = float(pl.length_m), float(pl.width_m)
+        self._aborts.roof_n_G = n_G
+        if self._aborts.deck is not None:
+            deck = BelievedDeck.from_plan(self.plan, k)
+            self._aborts.deck = deck
+            self._cursor.guard = PathGuard(deck, c)
+            if self._aborts.gust is not None:
+                self._aborts.gust.standoff = GustStandoff(deck, c)
 
     # ----------------------------------------------------------------------------- running
     def run(self, max_time_s: float) -> ExecutiveResult:
@@ -244,6 +269,8 @@ class NailingExecutive:
             land_expected = aborts.land_by_mode or aborts.hold_purpose is HoldPurpose.ESTIMATE
             if self._modes.overridden(st.mode, land_expected and m.state in ABORT_STATES):
                 return self._take_over(t, st, switch)
+        if self.plan.multi:
+            self._use_plane(int(self.plan.segment_plane[cur.k]))
         if m.state in FLYING_STATES:
             self._aborts.check(t, st, switch)
         sp = self._step(t, st, switch)

@@ -57,9 +57,27 @@ class BelievedDeck:
     prop_radius_m: float
 
     @classmethod
-    def from_plan(cls, plan: MissionPlan) -> BelievedDeck:
-        """Build the believed deck and rotors of ``plan``'s mission."""
+    def from_plan(cls, plan: MissionPlan, plane: int | None = None) -> BelievedDeck:
+        """Build the believed deck and rotors of ``plan``'s mission.
+
+        ``plane``: the index of a multi-plane plan's plane (:attr:`MissionPlan.planes`) to
+        build the deck of; None: the mission's ``roof`` (the first nail's plane).
+        """
         m = plan.mission
+        if plane is not None and plan.multi:
+            pl = plan.planes[plane]
+            n = m.vehicle.rotor_count
+            ang = np.radians(FIRST_ROTOR_DEG + 360.0 / n * np.arange(n))
+            arm = m.vehicle.arm_radius_m
+            hubs = np.stack([arm * np.cos(ang), arm * np.sin(ang), np.zeros(n)], axis=1)
+            return cls(
+                np.asarray(pl.T_R2G.R, float).T.copy(),
+                np.asarray(pl.T_R2G.t, float).copy(),
+                float(pl.length_m),
+                float(pl.width_m),
+                hubs,
+                float(m.vehicle.prop_radius_m),
+            )
         n = m.vehicle.rotor_count
         ang = np.radians(FIRST_ROTOR_DEG + 360.0 / n * np.arange(n))
         arm = m.vehicle.arm_radius_m

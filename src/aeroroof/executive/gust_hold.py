@@ -198,7 +198,7 @@ class GustHold:
         """
         c = self.config
         anchor = leash_anchor(anchor_G, np.asarray(st.p_G, float), self.standoff, c.gust_leash_m)
-        sp = Setpoint(anchor.copy(), np.zeros(3), np.zeros(3), self.cursor.plan.yaw)
+        sp = Setpoint(anchor.copy(), np.zeros(3), np.zeros(3), self.cursor.yaw)
         ep, ev = tracking_error(sp, st)
         calm = (
             ep <= c.settle_position_tol_m

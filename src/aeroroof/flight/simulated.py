@@ -88,6 +88,10 @@ class _RecordingAutopilot:
         self._full = full
         roof = world.true_mission.roof
         self._deck = (roof.deck_length_m, roof.deck_width_m)
+        tg = world.true_mission.targets
+        # a house of several planes: the tip is judged on the deck the world's readouts use
+        # at each sample (aeroroof.sim.active_plane)
+        self._per_sample_deck = tg is not None and len(tg.planes) > 1
         self.rows: list[tuple[float, ...]] = []
         self.times: list[float] = []
         self.relay_phys: list[bool] = []
@@ -99,13 +103,16 @@ class _RecordingAutopilot:
         closed = w.nailgun.relay_closed
         self.times.append(w.t)
         self.relay_phys.append(closed)
-        if not self._full:
+        if not self._full or self._per_sample_deck:
             on = True  # only read where the relay is closed
             if closed:
                 p = w.readout.p_tip_R.reshape(1, 3)
-                on = bool(tip_on_deck(p, np.array([w.readout.tip_in_contact]), *self._deck)[0])
+                on = bool(
+                    tip_on_deck(p, np.array([w.readout.tip_in_contact]), *self._deck_now())[0]
+                )
             self.on_deck.append(on)
-            return
+            if not self._full:
+                return
         s = w.readout.true_state()
         yaw, pitch, roll = (float(a) for a in s.euler)
         f, p = w.readout.tip_force_R, w.readout.p_tip_R
@@ -124,9 +131,15 @@ class _RecordingAutopilot:
             )
         )
 
+    def _deck_now(self) -> tuple[float, float]:
+        """Extent (x_R, y_R) of the deck the world's readouts use now (m)."""
+        if not self._per_sample_deck:
+            return self._deck
+        return self._world.readout.deck_extent_m
+
     def tip_on_deck(self) -> np.ndarray:
         """Whether the tip was on the deck at each sample (``on_deck``, or from the rows)."""
-        if not self._full:
+        if not self._full or self._per_sample_deck:
             return np.asarray(self.on_deck, bool)
         rows = np.asarray(self.rows, float).reshape(-1, len(TRUTH_COLUMNS))
         ix = {name: i for i, name in enumerate(TRUTH_COLUMNS)}

@@ -8,6 +8,7 @@ faces its plane and the plane the tip is measured in (``segment_yaw``, ``segment
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -111,7 +112,11 @@ class MissionPlan:
     planes : sequence of PlaneFrame, optional
         Every deck plane (multi-plane plans); None: the one plane ``T_R2G``.
     segment_yaw : sequence of float, optional
-        Per segment, the yaw held on it (rad); None: ``yaw`` throughout.
+        Per segment, the yaw held on it (rad), at its end; None: ``yaw`` throughout.
+    segment_yaw_start : sequence of float, optional
+        Per segment, the yaw at its start (rad); a segment whose start and end yaw differ (the
+        turn between planes) turns smoothly, ``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`` of the
+        wrapped difference over its duration. None: ``segment_yaw``.
     segment_plane : sequence of int, optional
         Per segment, the index of the plane its tip is measured in; None: plane 0.
 
@@ -131,6 +136,7 @@ class MissionPlan:
         planes: Sequence[PlaneFrame] | None = None,
         segment_yaw: Sequence[float] | None = None,
         segment_plane: Sequence[int] | None = None,
+        segment_yaw_start: Sequence[float] | None = None,
     ) -> None:
         self.mission = mission
         self.segments = tuple(segments)
@@ -162,9 +168,13 @@ class MissionPlan:
         self.segment_yaw = np.asarray(
             segment_yaw if segment_yaw is not None else [self.yaw] * n_seg, float
         )
+        self.segment_yaw_start = np.asarray(
+            segment_yaw_start if segment_yaw_start is not None else self.segment_yaw, float
+        )
         self.segment_plane = np.asarray(
             segment_plane if segment_plane is not None else [0] * n_seg, int
         )
+        self._seg_index = {id(seg): k for k, seg in enumerate(self.segments)}
         # per segment: the tip's offset from the vehicle in G under that segment's hover yaw
         self._seg_tip_offset_G = np.stack(
             [
@@ -229,16 +239,32 @@ class MissionPlan:
 
     def yaw_at(self, t: float) -> float:
         """Planned yaw at time ``t`` (rad): the hover yaw of the plane of the segment."""
-        return float(self.segment_yaw[self.segment_index_at(t)]) if self.multi else self.yaw
-
-    def yaw_of(self, seg: Segment) -> float:
-        """Planned yaw on plan segment ``seg`` (rad); ``yaw`` for a segment not of the plan."""
         if not self.multi:
             return self.yaw
-        for k, s in enumerate(self.segments):
-            if s is seg:
-                return float(self.segment_yaw[k])
-        return self.yaw
+        return self._yaw_in(self.segment_index_at(t), t)
+
+    def _yaw_in(self, k: int, t: float) -> float:
+        """Yaw on segment ``k`` at time ``t`` (rad): constant, or the turn (class docstring)."""
+        y0, y1 = float(self.segment_yaw_start[k]), float(self.segment_yaw[k])
+        if y0 == y1:
+            return y1
+        seg = self.segments[k]
+        tau = min(max((t - seg.t_start) / max(seg.t_end - seg.t_start, 1e-9), 0.0), 1.0)
+        dy = math.atan2(math.sin(y1 - y0), math.cos(y1 - y0))
+        return y0 + dy * tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
+
+    def yaw_of(self, seg: Segment, t: float, default: float | None = None) -> float:
+        """Planned yaw on plan segment ``seg`` at time ``t`` (rad).
+
+        ``default`` (else :attr:`yaw`) for a segment that is not one of the plan's (a path
+        re-planned from the state).
+        """
+        if not self.multi:
+            return self.yaw
+        k = self._seg_index.get(id(seg))
+        if k is None or self.segments[k] is not seg:
+            return self.yaw if default is None else default
+        return self._yaw_in(k, t)
 
     def plane_at(self, t: float) -> PlaneFrame:
         """Return the plane the tip is measured in at time ``t`` (s)."""
@@ -306,6 +332,12 @@ class MissionPlan:
     ) -> TrajectorySamples:
         """Sample a multi-plane plan: yaw and tip offset per segment, tip in its plane's R."""
         p_tip_G = p + self._seg_tip_offset_G[seg]
+        yaw = self.segment_yaw[seg].copy()
+        for i in np.flatnonzero(self.segment_yaw_start[seg] != self.segment_yaw[seg]):
+            # a turn: the yaw and the tip's offset of the instant
+            yaw[i] = self._yaw_in(int(seg[i]), float(t[i]))
+            R = matrix_from_euler_zyx(float(yaw[i]), self._pitch_roll[0], self._pitch_roll[1])
+            p_tip_G[i] = p[i] + R @ self.p_tip_V
         p_tip_R = np.empty_like(p_tip_G)
         planes = self.segment_plane[seg]
         for j, pl in enumerate(self.planes):
@@ -317,7 +349,7 @@ class MissionPlan:
             p=p,
             v=v,
             a=a,
-            yaw=self.segment_yaw[seg],
+            yaw=yaw,
             p_tip_G=p_tip_G,
             p_tip_R=p_tip_R,
             segment_index=seg,

@@ -11,8 +11,8 @@ attitude that faces that plane, ``R_V2G = Rz(psi_R) Ry(theta_V) Rx(phi_V)``:
   off the plane, so the straight transfer stays ``d_s`` off it (the plane is flat);
 - to a shingle on another plane: the retract to the safety point, a vertical climb to the
   transit height (the highest point of every plane of the mission plus the vehicle's reach
-  below its origin and :data:`RIDGE_MARGIN_M`), a hover in which the yaw turns to face the
-  new plane (``|dpsi| / PLAN_YAW_RATE_RAD_S``, at least ``guidance.hold_s``), a level
+  below its origin and :data:`RIDGE_MARGIN_M`), a hover in which the yaw turns smoothly to
+  face the new plane (``|dpsi| / PLAN_YAW_RATE_RAD_S``, at least ``guidance.hold_s``), a level
   transfer to above the next safety point and a vertical descent to it. Roof planes of a house
   do not overlap in plan view, so the column above a safety point (which lies ``d_s`` off its
   own plane, over that plane) meets no other plane;
@@ -56,9 +56,11 @@ enough for an operator to see from the ground."""
 SAME_POINT_M = 1e-6
 """Via points closer than this to the previous point are dropped (m): no zero-length quintic."""
 
-PLAN_YAW_RATE_RAD_S = math.radians(30.0)
-"""Yaw rate planned for the turn between planes (rad/s): half of ArduPilot's default
-ATC_SLEW_YAW 6000 cdeg/s (sim.gains), so the turn ends within the hover planned for it."""
+PLAN_YAW_RATE_RAD_S = math.radians(15.0)
+"""Mean yaw rate of the turn between planes (rad/s); its smooth profile peaks at 1.875 times
+it, 28 deg/s, under half of ArduPilot's default ATC_SLEW_YAW 6000 cdeg/s (sim.gains). A yaw
+step slewed at the full 60 deg/s costs thrust authority (the octo-X mixer gives roll and pitch
+priority over yaw): the MuJoCo vehicle sank 8 cm, which the lost-authority monitor aborted."""
 
 
 def _reach_below_m(mission: MissionConfig, p_tip_V: np.ndarray) -> float:
@@ -165,9 +167,12 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
     seg_plane: list[int] = []
     windows: list[NailWindow] = []
 
-    def add(seg: Segment, k: int) -> float:
+    seg_yaw0: list[float] = []
+
+    def add(seg: Segment, k: int, yaw_start: float | None = None) -> float:
         segs.append(seg)
         seg_yaw.append(planes[k].psi)
+        seg_yaw0.append(planes[k].psi if yaw_start is None else yaw_start)
         seg_plane.append(k)
         return seg.t_end
 
@@ -226,7 +231,7 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
         up1 = np.array([down[0], down[1], min(z_transit, down[2])])
         t = add(quintic_segment(SegmentKind.TRANSFER, t, safety_V[i], up0, vq, aq, tmin), k)
         turn_s = max(g.hold_s, abs(_wrap(planes[k1].psi - planes[k].psi)) / PLAN_YAW_RATE_RAD_S)
-        t = add(hold_segment(t, up0, turn_s), k1)
+        t = add(hold_segment(t, up0, turn_s), k1, yaw_start=planes[k].psi)
         t = add(quintic_segment(SegmentKind.TRANSFER, t, up0, up1, vq, aq, tmin), k1)
         t = add(quintic_segment(SegmentKind.TRANSFER, t, up1, down, vq, aq, tmin), k1)
     k_last = plane_of[-1]
@@ -244,4 +249,5 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
         planes=planes,
         segment_yaw=seg_yaw,
         segment_plane=seg_plane,
+        segment_yaw_start=seg_yaw0,
     )

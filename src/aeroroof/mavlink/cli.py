@@ -100,6 +100,13 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     if args.vehicle == "kinematic":
         from aeroroof.mavlink.vehicle.kinematic import KinematicNailer, KinematicVehicle
 
+        if mission.targets is not None and len(mission.targets.planes) > 1:
+            raise ConfigError(
+                f"--vehicle kinematic: {args.mission} spans {len(mission.targets.planes)} "
+                "roof planes: the point-mass stand-in holds one deck and one yaw; use "
+                "--vehicle sim (MuJoCo, the whole house)"
+            )
+
         plan = plan_mission(mission)
         ap: Any = KinematicVehicle(plan)
         nailer: Any = KinematicNailer(ap, plan)

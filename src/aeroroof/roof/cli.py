@@ -75,7 +75,8 @@ def add_roof_parser(subparsers: Any) -> argparse.ArgumentParser:
             "model at the mission's mass), the magazine and the crew's lead; order each "
             "sortie's nails for the least flight time with the planner's segment costs. Writes "
             "layout.svg, layout.png, sorties.json, sortie_001.yaml... and roof_summary.json, "
-            "and prints a summary. Sortie files are not flown by `simulate` yet. Planes too "
+            "and prints a summary. `aeroroof simulate sortie_001.yaml` flies a sortie file (so do "
+            "campaign and fly). Planes too "
             "steep for the vehicle are flagged (drawing, summary) and left to hand nailing."
         ),
     )

@@ -20,9 +20,8 @@ from aeroroof.roof.sorties import Sortie
 
 __all__ = ["print_summary", "sortie_file", "write_outputs"]
 
-NOT_FLOWN_NOTE = (
-    "aeroroof simulate does not fly sortie files yet (issue 14, item 5): this file is the "
-    "plan of one flight, for a later mission model"
+SORTIE_NOTE = (
+    "one flight: aeroroof simulate, campaign (its mission) and fly take this file as the mission"
 )
 
 
@@ -99,7 +98,7 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
     return SortieFile.model_validate(
         {
             "format": SORTIE_FORMAT,
-            "note": NOT_FLOWN_NOTE,
+            "note": SORTIE_NOTE,
             "roof": plan.roof.name,
             "sortie": sortie.number,
             "vehicle": m.vehicle,

@@ -1,9 +1,10 @@
 """The sortie file (``sortie_001.yaml``, ...): one multi-shingle, multi-plane flight.
 
-**Not flown yet**: ``aeroroof simulate``, ``campaign`` and ``fly`` take today's one-shingle
-mission files and do not load sortie files (issue 14, item 5, is a later change to the mission
-model). The format is documented and validated here (:class:`SortieFile`) so that change can
-load it as written:
+``aeroroof simulate``, ``campaign`` (as its mission) and ``fly`` fly a sortie file as it is:
+:func:`aeroroof.config.loader.load_mission` recognises ``format`` and converts the sortie into
+a multi-shingle, multi-plane mission (:mod:`aeroroof.config.sortie_mission`,
+:mod:`aeroroof.config.targets`). The format is documented and validated here
+(:class:`SortieFile`):
 
 - ``format``: ``aeroroof-sortie/1``; ``roof``: the roof's name; ``sortie``: the number (from 1);
 - ``vehicle``, ``tool``, ``shingle``, ``guidance``: the mission sections of today's format
@@ -146,9 +147,9 @@ def dump_sortie(sortie: SortieFile) -> str:
     data: dict[str, Any] = sortie.model_dump(mode="json")
     head = (
         f"# {SORTIE_FORMAT}: sortie {sortie.sortie} of roof {sortie.roof!r}, written by "
-        "`aeroroof roof plan`.\n# Not flown yet: `aeroroof simulate` does not load sortie "
-        "files (issue 14, item 5).\n# Format: src/aeroroof/roof/sortie_file.py. Frames: G NED, "
-        "each plane's R as a mission's roof.\n"
+        "`aeroroof roof plan`.\n# Fly it: `aeroroof simulate THIS_FILE -o RUN` (or campaign, "
+        "fly).\n# Format: src/aeroroof/roof/sortie_file.py. Frames: G NED, each plane's R as "
+        "a mission's roof.\n"
     )
     # libyaml's emitter when PyYAML has it: the pure-Python one took 60 ms a sortie file.
     dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)

@@ -140,6 +140,9 @@ class SimModel:
     mount_qpos: int = -1
     recoil_actuator: int = -1
     rotor_geoms: tuple[int, ...] = ()
+    # --- multi --- (a multi-plane house, aeroroof.sim.model_house)
+    deck_geoms: tuple[int, ...] = ()
+    """Every deck geom: ``deck`` and the other planes' ``deck1``, ``deck2``, ... ."""
 
 
 def _add_vehicle(
@@ -411,4 +414,15 @@ def build_model(mission: MissionConfig, physics_hz: float | None = None) -> SimM
         mount_qpos=mount_qpos,
         recoil_actuator=int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, RECOIL_ACTUATOR)),
         rotor_geoms=tuple(g for g in map(gid, rotor_geom_names(mixer)) if g >= 0),
+        deck_geoms=_deck_geoms(m),
     )
+
+
+def _deck_geoms(m: mujoco.MjModel) -> tuple[int, ...]:
+    """Ids of ``deck`` and of the house's other decks ``deck1``, ``deck2``, ... in order."""
+    out = [int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "deck"))]
+    j = 1
+    while (g := int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"deck{j}"))) >= 0:
+        out.append(g)
+        j += 1
+    return tuple(out)

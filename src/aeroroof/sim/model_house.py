@@ -9,10 +9,9 @@ mission's sawhorses, a block under each plane (``house0``, ``house1``, ...): the
 attic from the ground up to the plane's eave, over the plane's horizontal footprint, an
 obstacle for the rotors like the sawhorses (a rotor does not pass through a wall).
 
-Truth: the world is built from the drawn (true) mission, whose ``roof`` is the true pose of
-the first plane. The house is one rigid body: the other planes are placed by the same rigid
-error, ``T_err = T_R2G(roof) T_R2G(first plane)^-1``, applied to their believed frames (no
-per-plane error of its own: a limitation, said in the report of the change).
+Truth: the world is built from the drawn (true) mission: its ``roof`` is the true pose of the
+first shingle's plane, the other planes' true poses are drawn by
+:func:`aeroroof.sim.truth_house.true_house`.
 
 Frames: G NED (converted to MuJoCo's z-up by :mod:`aeroroof.sim.frames`), R per plane.
 """
@@ -43,7 +42,8 @@ def true_plane_frames(mission: MissionConfig) -> list[Transform]:
     Parameters
     ----------
     mission : MissionConfig
-        A mission with ``targets``; its ``roof`` is the (true) pose of the first plane.
+        A true mission with ``targets`` (:func:`aeroroof.sim.truth_house.true_house`); its
+        ``roof`` is the true pose of the first shingle's plane.
 
     Returns
     -------
@@ -52,15 +52,9 @@ def true_plane_frames(mission: MissionConfig) -> list[Transform]:
     """
     tg = mission.targets
     assert tg is not None
-    T_first = tg.plane(tg.shingles[0].plane).T_R2G()
-    T_true = mission.roof.T_R2G()
-    R_err = T_true.R @ T_first.R.T
-    t_err = T_true.t - R_err @ T_first.t
-    out = []
-    for p in tg.planes:
-        T = p.T_R2G()
-        out.append(Transform(R_err @ T.R, R_err @ T.t + t_err))
-    return out
+    frames = [p.T_R2G() for p in tg.planes]
+    frames[tg.plane_index(tg.shingles[0].plane)] = mission.roof.T_R2G()
+    return frames
 
 
 def _yaw_matrix(R_R2G: np.ndarray) -> np.ndarray:

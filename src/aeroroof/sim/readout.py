@@ -238,6 +238,14 @@ class WorldReadout:
         tip, deck = sm.tip_geom, sm.deck_geom
         d = self._core.data
         out = []
+        if len(sm.deck_geoms) > 1:  # a house of several planes: the tip on any of its decks
+            decks = set(sm.deck_geoms)
+            for i in range(d.ncon):
+                c = d.contact[i]
+                g1, g2 = int(c.geom1), int(c.geom2)
+                if (g1 == tip and g2 in decks) or (g2 == tip and g1 in decks):
+                    out.append(i)
+            return out
         for i in range(d.ncon):
             c = d.contact[i]
             if {int(c.geom1), int(c.geom2)} == {tip, deck}:
@@ -285,6 +293,11 @@ class WorldReadout:
         """Tooltip contact point in R (m), shape (3,)."""
         P = self._P
         return P["R_G2R"] @ (self.p_tip_G - P["t_R2G"])
+
+    @property
+    def deck_extent_m(self) -> tuple[float, float]:
+        """Extent (x_R, y_R) of the deck of the readouts' R (m): the active plane's in a house."""
+        return (float(self._P["deck_len"]), float(self._P["deck_wid"]))
 
     @property
     def prop_clearance_m(self) -> float:

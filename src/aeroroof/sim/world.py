@@ -21,6 +21,7 @@ from aeroroof.config.sim import WindConfig
 from aeroroof.config.sim_gains import GainsConfig
 from aeroroof.flight.crash import CrashRecord
 from aeroroof.interfaces import FlightMode, Setpoint
+from aeroroof.sim.active_plane import ActivePlane
 from aeroroof.sim.crash import CrashMonitor
 from aeroroof.sim.faults import FaultInjector
 from aeroroof.sim.frames import ned_from_mj
@@ -35,6 +36,7 @@ from aeroroof.sim.sensing_setup import init_sensing_state
 from aeroroof.sim.stability import SimulationUnstableError, instability
 from aeroroof.sim.stepper import advance, tick_and_step
 from aeroroof.sim.truth import Truth, draw_truth, true_mission
+from aeroroof.sim.truth_house import true_house
 
 __all__ = ["SimWorld", "NOISE_BLOCK_TICKS"]
 
@@ -97,7 +99,8 @@ class SimWorld:
             )
         self.mission = mission
         self.truth: Truth = draw_truth(mission, seed)
-        self.true_mission = true_mission(mission, self.truth)
+        # --- multi --- the other planes of a house drawn from their own generator
+        self.true_mission = true_house(true_mission(mission, self.truth), seed)
         rates = mission.sim.rates
         self.ctrl_hz = float(rates.rate_ctrl_hz)
         self.physics_hz = float(rates.physics_hz if physics_hz is None else physics_hz)
@@ -163,6 +166,12 @@ class SimWorld:
         )
         self._crash_monitor = CrashMonitor(self._core) if mission.sim.crash.end_flight else None
         self.crash: CrashRecord | None = None
+        tg = mission.targets
+        self._active = (  # --- multi --- a house of several planes: the deck nearest the tip
+            ActivePlane(self._core, lambda: self.readout.p_tip_G)
+            if tg is not None and len(tg.planes) > 1
+            else None
+        )
 
     @property
     def t(self) -> float:
@@ -215,6 +224,8 @@ class SimWorld:
             self._record_fire()
         self._tick_count += 1
         self._core.t = self._tick_count / self.ctrl_hz
+        if self._active is not None:
+            self._active.update()
         if self._crash_monitor is not None and self.crash is None:
             self._check_crash()
 
@@ -321,6 +332,8 @@ class SimWorld:
         if n:
             self._sp[:] = sps[-1]
             self._sp_obj = None
+        if self._active is not None:  # a block of a multi-plane house: chosen at its end
+            self._active.update()
         # once per block: a scripted flight's crash shows at the block's end
         if self._crash_monitor is not None and self.crash is None:
             self._check_crash()

@@ -92,8 +92,11 @@ def nail_hits_from_estimate(result: ExecutiveResult, plan: MissionPlan) -> list[
     cols = result.telemetry_columns()
     t = cols["t"]
     T_G2R = plan.T_R2G.inverse()
+    windows = {w.nail: w for w in plan.windows}
     hits = []
     for f in result.fires:
+        if plan.multi and int(f.nail) in windows:  # each nail in the R of its own plane
+            T_G2R = plan.planes[windows[int(f.nail)].plane].T_R2G.inverse()
         k = int(np.clip(np.searchsorted(t, f.t), 0, len(t) - 1))
         euler = (cols["est_yaw"][k], cols["est_pitch"][k], cols["est_roll"][k])
         p_G = np.array([cols["est_x"][k], cols["est_y"][k], cols["est_z"][k]])
