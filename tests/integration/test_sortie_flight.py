@@ -17,6 +17,7 @@ import sys
 import time
 from pathlib import Path
 
+import pandas as pd
 import pytest
 import yaml
 
@@ -98,8 +99,6 @@ def test_simulate_flies_over_the_ridge_to_the_other_plane(tmp_path, capsys):
     nails = _nails_csv(out / "nails.csv")
     assert [n["plane"] for n in nails] == [s["plane"] for s in raw["shingles"] for _ in s["nails"]]
     # the vehicle turned to face the north plane (yaw 180 deg) for its nails
-    import pandas as pd
-
     tel = pd.read_parquet(out / "telemetry.parquet")
     north = tel[tel["nail"] > len(raw["shingles"][0]["nails"])]
     north = north[north["state"].isin(["contact", "fired"])]

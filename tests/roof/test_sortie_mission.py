@@ -7,6 +7,7 @@ block under it), not against the planner's own transforms.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -250,3 +251,25 @@ def test_two_shingle_trim_loads(gable, tmp_path):
     m = load_mission(trimmed(gable / "sortie_001.yaml", tmp_path / "two.yaml", 2), world="lab")
     assert m.targets is not None and len(m.targets.shingles) == 2
     assert len(plan_mission(m).windows) == sum(len(s.nails) for s in m.targets.shingles)
+
+
+def test_kinematic_sitl_refuses_a_multi_plane_sortie(gable, capsys):
+    path = multi_plane_sorties(gable)[0]
+    args = ["sitl", str(path), "--vehicle", "kinematic", "--mavlink", "udpin:127.0.0.1:0"]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--vehicle kinematic" in err[0] and "--vehicle sim" in err[0]
+
+
+def test_plan_json_names_each_nail_plane_and_shingle(gable, tmp_path):
+    path = multi_plane_sorties(gable)[0]
+    assert main(["plan", str(path), "-o", str(tmp_path / "plan")]) == 0
+    doc = json.loads((tmp_path / "plan" / "plan.json").read_text())
+    raw = yaml.safe_load(path.read_text())
+    assert [p["id"] for p in doc["planes"]] == [p["id"] for p in raw["planes"]]
+    assert [n["plane"] for n in doc["nails"]] == [
+        s["plane"] for s in raw["shingles"] for _ in s["nails"]
+    ]
+    assert [n["shingle"] for n in doc["nails"]] == [
+        s["number"] for s in raw["shingles"] for _ in s["nails"]
+    ]

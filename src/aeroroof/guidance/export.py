@@ -98,7 +98,7 @@ def plan_to_dict(plan: MissionPlan) -> dict[str, Any]:
             d["profile"] = {"type": "quintic" if seg.kind is not SegmentKind.HOLD else "hold"}
         d["coefficients"] = [pc.coeffs.tolist() for pc in seg.pieces]
         segs.append(d)
-    return {
+    out = {
         "mission": plan.mission.name,
         "units": "SI (m, s, rad); positions in G are NED",
         "duration_s": plan.duration,
@@ -123,6 +123,26 @@ def plan_to_dict(plan: MissionPlan) -> dict[str, Any]:
         "segments": segs,
         "config": plan.mission.model_dump(mode="json"),
     }
+    if plan.multi:  # a sortie: every plane, each nail's plane and shingle, each segment's yaw
+        _add_targets(out, plan)
+    return out
+
+
+def _add_targets(out: dict[str, Any], plan: MissionPlan) -> None:
+    """Add a multi-plane plan's planes, per-nail targets and per-segment yaw and plane."""
+    out["planes"] = [
+        {"id": pl.id, "T_R2G": {"R": pl.T_R2G.R.tolist(), "t": pl.T_R2G.t.tolist()},
+         "length_m": pl.length_m, "width_m": pl.width_m, "yaw": pl.psi}
+        for pl in plan.planes
+    ]  # fmt: skip
+    for d, w in zip(out["nails"], plan.windows, strict=True):
+        d.update(plane=plan.planes[w.plane].id, shingle=w.shingle, roof_nail=w.roof_nail)
+    for k, d in enumerate(out["segments"]):
+        d.update(
+            plane=plan.planes[int(plan.segment_plane[k])].id,
+            yaw_start=float(plan.segment_yaw_start[k]),
+            yaw=float(plan.segment_yaw[k]),
+        )
 
 
 def write_plan_json(plan: MissionPlan, path: Path) -> None:
