@@ -10,12 +10,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from aeroroof.analysis.errors import NailResult
 from aeroroof.analysis.figures import FIG_WIDTH_IN, save_figure
@@ -171,6 +173,8 @@ def plot_path_3d(
 
     fig = plt.figure(figsize=(8, 6.8))
     ax = fig.add_subplot(projection="3d")
+    if mission.targets is not None:  # a sortie: every plane and every shingle
+        return _path_3d_sortie(fig, ax, mission, tel, path, nails)
     ax.add_collection3d(Poly3DCollection([to_display(T @ deck_R)], facecolor="burlywood", alpha=0.5,
                                          edgecolor="k"))  # fmt: skip
     ax.add_collection3d(Poly3DCollection([to_display(T @ sh_R)], facecolor="dimgray", alpha=0.6,
@@ -204,6 +208,75 @@ def plot_path_3d(
     ax.set_ylabel("east (m)")
     ax.set_zlabel("up (m)")
     ax.view_init(elev=20, azim=-120)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def _rect_R(x0: float, y0: float, dx: float, dy: float) -> np.ndarray:
+    """Corners of a rectangle on the surface z_R = 0, shape (4, 3) (m, R)."""
+    return np.array([[x0, y0, 0], [x0 + dx, y0, 0], [x0 + dx, y0 + dy, 0], [x0, y0 + dy, 0]], float)
+
+
+def _path_3d_sortie(
+    fig: Figure,
+    ax: Any,
+    mission: MissionConfig,
+    tel: Columns,
+    path: Path,
+    nails: Sequence[NailResult],
+) -> float:
+    """:func:`plot_path_3d` of a sortie: every plane, every shingle, each nail on its plane.
+
+    The tooltip path is left out: a multi-plane run's ``tip_*r`` columns are in the R of the
+    plane nearest the tip at each sample (:mod:`aeroroof.sim.active_plane`).
+    """
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    tg = mission.targets
+    assert tg is not None
+    frames = mission.plane_frames()
+    pts = []
+    for pl in frames:
+        deck = to_display(pl.T_R2G @ _rect_R(0.0, 0.0, pl.length_m, pl.width_m))
+        ax.add_collection3d(Poly3DCollection([deck], facecolor="burlywood", alpha=0.4,
+                                             edgecolor="k"))  # fmt: skip
+        pts.append(deck)
+    for sh in tg.shingles:
+        T = frames[tg.plane_index(sh.plane)].T_R2G
+        poly = to_display(T @ _rect_R(*sh.origin_R_m, sh.height_m, sh.length_m))
+        ax.add_collection3d(Poly3DCollection([poly], facecolor="dimgray", alpha=0.6,
+                                             edgecolor="k"))  # fmt: skip
+    pre = flown_prefix(tel)
+    if "sp_x" in tel:
+        ref = to_display(np.column_stack([tel["sp_x"], tel["sp_y"], tel["sp_z"]]))
+        ax.plot(*ref.T, color="k", ls="--", lw=0.8, label="reference")
+        pts.append(ref)
+    flown = to_display(np.column_stack([tel[f"{pre}x"], tel[f"{pre}y"], tel[f"{pre}z"]]))
+    ax.plot(*flown.T, color="tab:blue", lw=1.0, label="flown")
+    pts.append(flown)
+    planes = mission.nail_planes()
+    hits = [
+        frames[planes[n.nail - 1]].T_R2G @ np.array([n.x_a, n.y_a, 0.0])
+        for n in nails
+        if n.fired and n.x_a is not None and n.y_a is not None and n.nail <= len(planes)
+    ]
+    if hits:
+        h = to_display(np.array(hits))
+        ax.scatter(*h.T, color="gold", edgecolor="k", s=25, label="nails", depthshade=False)
+    allp = np.vstack(pts)
+    allp = allp[np.isfinite(allp).all(axis=1)]
+    hi, lo = allp.max(0), allp.min(0)
+    mid, half = (hi + lo) / 2, (hi - lo).max() / 2
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(max(0.0, mid[2] - half), mid[2] + half)
+    ax.set_xlabel("north (m)")
+    ax.set_ylabel("east (m)")
+    ax.set_zlabel("up (m)")
+    ax.view_init(elev=20, azim=-120)
+    ax.set_title(f"sortie {tg.sortie} of {tg.roof}: {len(tg.shingles)} shingles on "
+                 f"{len(tg.planes)} plane(s)")  # fmt: skip
     ax.legend(fontsize=8)
     fig.tight_layout()
     return save_figure(fig, path)
