@@ -37,6 +37,7 @@ def _plane(p: SortiePlane) -> dict[str, Any]:
         "roll_deg": p.roll_deg,
         "length_m": p.length_m,
         "width_m": p.width_m,
+        "outline_R_m": [list(v) for v in p.outline_R_m],
     }
 
 

@@ -62,6 +62,20 @@ class TargetPlane(Frozen):
     roll_deg: float = Field(0.0, ge=-45.0, le=45.0, description="plane roll phi_R (deg)")
     length_m: float = Field(gt=0.0, le=50.0, description="outline extent along x_R (m)")
     width_m: float = Field(gt=0.0, le=50.0, description="outline extent along y_R (m)")
+    outline_R_m: list[Vec2] | None = Field(
+        None,
+        description="the plane's outline (x_R, y_R) (m), a convex polygon for the simulator's "
+        "deck (a hip's triangle or trapezoid); null: the extent's rectangle",
+    )
+
+    def is_rectangle(self) -> bool:
+        """Whether the outline is the extent's rectangle (or not given)."""
+        if self.outline_R_m is None:
+            return True
+        corners = {(0.0, 0.0), (0.0, self.width_m), (self.length_m, 0.0),
+                   (self.length_m, self.width_m)}  # fmt: skip
+        pts = {(round(x, 9), round(y, 9)) for x, y in self.outline_R_m}
+        return pts == {(round(x, 9), round(y, 9)) for x, y in corners}
 
     @property
     def alpha(self) -> float:

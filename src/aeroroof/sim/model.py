@@ -50,6 +50,7 @@ from aeroroof.sim.model_common import (
     add_geom,
     dec,
 )
+from aeroroof.sim.model_house import add_deck_meshes
 from aeroroof.sim.model_scene import SAWHORSE_Y_FRACTIONS, add_scene
 from aeroroof.sim.model_tool import (
     MOUNT_JOINT,
@@ -354,6 +355,7 @@ def model_spec(mission: MissionConfig, physics_hz: float | None = None) -> mujoc
     opt.gravity = dec(gravity_mj())
     solref = dec([tc, CONTACT_DAMPING_RATIO])
     mixer = octo_x_mixer(mission.vehicle.arm_radius_m)
+    add_deck_meshes(spec, mission)  # --- multi --- a house's hip planes (none otherwise)
     add_scene(spec.worldbody, mission, solref)
     _add_vehicle(spec.worldbody, mission, mixer, solref)
     _add_motors(spec, mission, mixer)

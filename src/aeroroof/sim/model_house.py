@@ -1,11 +1,12 @@
 """The house under a multi-plane mission's roof: a deck per plane and a block under each.
 
 A mission with ``targets`` (a sortie, :mod:`aeroroof.config.targets`) nails on several roof
-planes of a house. :mod:`aeroroof.sim.model_scene` adds the first shingle's plane as the
-``deck`` (with its hinge: the eave's fascia board); this module adds every other plane as a
-deck box ``deck1``, ``deck2``, ... (the outline's extent, ``deck_thickness_m`` thick, its top
-face the plane; the tooltip, feet and rotors collide with it) and, instead of the one-deck
-mission's sawhorses, a block under each plane (``house0``, ``house1``, ...): the walls and
+planes of a house. Instead of the one-deck mission's deck, hinge and sawhorses
+(:mod:`aeroroof.sim.model_scene`) this module adds the first shingle's plane as ``deck`` and
+every other plane as ``deck1``, ``deck2``, ... (``deck_thickness_m`` thick, the top face the
+plane: a box of the outline's extent, or for a hip's triangle or trapezoid the outline's prism
+as a mesh; the tooltip, feet and rotors collide with it) and a block under each plane
+(``house0``, ``house1``, ...): the walls and
 attic from the ground up to the plane's eave, over the plane's horizontal footprint, an
 obstacle for the rotors like the sawhorses (a rotor does not pass through a wall).
 
@@ -27,13 +28,48 @@ from aeroroof.geometry.transforms import Transform
 from aeroroof.sim.frames import mj_frame_rot_from_ned, mj_from_ned
 from aeroroof.sim.model_common import DECK_BIT, OBSTACLE_BIT, add_geom, dec
 
-__all__ = ["HOUSE_RGBA", "add_house", "true_plane_frames"]
+__all__ = ["HOUSE_RGBA", "add_deck_meshes", "add_house", "true_plane_frames"]
 
 #: Colour of the house blocks (RGBA).
 HOUSE_RGBA = (0.82, 0.78, 0.70, 1.0)
 #: The blocks' top stays this far below the deck's underside, so the deck is what the tip and
 #: the feet touch at the eave (m).
 HOUSE_GAP_M = 0.005
+
+
+def _mesh_name(k: int) -> str:
+    """Name of plane ``k``'s deck mesh."""
+    return f"deck_mesh{k}"
+
+
+def add_deck_meshes(spec: mujoco.MjSpec, mission: MissionConfig) -> None:
+    """Register the deck mesh of every plane whose outline is not its extent's rectangle.
+
+    The mesh is the outline's prism in the plane's R: the outline at ``z_R = 0`` (the surface)
+    and at ``z_R = deck_thickness_m`` (into the roof). MuJoCo collides a mesh by its convex
+    hull: the layout's hip triangles and trapezoids are convex (a concave outline would be
+    filled in). Nothing for a one-shingle mission.
+
+    Parameters
+    ----------
+    spec : mujoco.MjSpec
+        The model's spec.
+    mission : MissionConfig
+        The (true) mission.
+    """
+    tg = mission.targets
+    if tg is None:
+        return
+    th = mission.roof.deck_thickness_m
+    for k, p in enumerate(tg.planes):
+        if p.is_rectangle() or p.outline_R_m is None:
+            continue
+        ring = np.array(p.outline_R_m, float)
+        top = np.column_stack([ring, np.zeros(len(ring))])
+        bottom = np.column_stack([ring, np.full(len(ring), th)])
+        mesh = spec.add_mesh()
+        mesh.name = _mesh_name(k)
+        mesh.uservert = dec(np.vstack([top, bottom]).ravel())
 
 
 def true_plane_frames(mission: MissionConfig) -> list[Transform]:
@@ -89,20 +125,18 @@ def add_house(
     G = mujoco.mjtGeom
     j = 1
     for k, (p, T) in enumerate(zip(tg.planes, true_plane_frames(mission), strict=True)):
-        half = np.array([p.length_m, p.width_m, th]) / 2.0
-        if k != first:
-            add_geom(
-                world,
-                f"deck{j}",
-                G.mjGEOM_BOX,
-                dec(half),
-                DECK_BIT,
-                pos=dec(mj_from_ned(T @ half)),
-                quat=dec(quat_from_matrix(mj_frame_rot_from_ned(T.R))),
-                friction=friction,
-                solref=solref,
-            )
-            j += 1
+        name = "deck" if k == first else f"deck{j}"
+        j += int(k != first)
+        quat = dec(quat_from_matrix(mj_frame_rot_from_ned(T.R)))
+        if p.is_rectangle():
+            half = np.array([p.length_m, p.width_m, th]) / 2.0
+            add_geom(world, name, G.mjGEOM_BOX, dec(half), DECK_BIT, pos=dec(mj_from_ned(T @ half)),
+                     quat=quat, friction=friction, solref=solref)  # fmt: skip
+        else:  # the outline's prism (aeroroof.sim.model_house.add_deck_meshes), placed at R
+            pos = dec(mj_from_ned(T.t))
+            g = add_geom(world, name, G.mjGEOM_MESH, [0.0, 0.0, 0.0], DECK_BIT,
+                         pos=pos, quat=quat, friction=friction, solref=solref)  # fmt: skip
+            g.meshname = _mesh_name(k)
         if not tg.house:
             continue
         # the footprint: the outline's extent projected on the ground, in the plane's yaw

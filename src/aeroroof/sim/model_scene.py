@@ -57,6 +57,18 @@ def _rz(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def _add_pad(world: mujoco.MjsBody, takeoff_G: np.ndarray) -> None:
+    """Add the take-off pad marker (visual only) at ``takeoff_G`` (G, m)."""
+    add_geom(
+        world,
+        "takeoff_pad",
+        mujoco.mjtGeom.mjGEOM_CYLINDER,
+        dec([PAD_RADIUS_M, PAD_HALF_THICKNESS_M]),
+        pos=dec(mj_from_ned(takeoff_G)),
+        rgba=PAD_RGBA,
+    )
+
+
 def add_scene(world: mujoco.MjsBody, mission: MissionConfig, solref: list[float]) -> None:
     """Add the ground, deck, hinge, take-off pad and sawhorses (see the module docstring).
 
@@ -91,6 +103,11 @@ def add_scene(world: mujoco.MjsBody, mission: MissionConfig, solref: list[float]
     half = np.array([roof.deck_length_m, roof.deck_width_m, roof.deck_thickness_m]) / 2.0
     deck_quat = quat_from_matrix(mj_frame_rot_from_ned(T_R2G.R))
     friction_deck = dec([contact.friction_mu, TORSIONAL_FRICTION_M, ROLLING_FRICTION_M])
+    if mission.targets is not None:
+        # a house: a deck per plane and the blocks under them (aeroroof.sim.model_house)
+        add_house(world, mission, solref, friction_deck)
+        _add_pad(world, takeoff)
+        return
     add_geom(
         world,
         "deck",
@@ -115,18 +132,7 @@ def add_scene(world: mujoco.MjsBody, mission: MissionConfig, solref: list[float]
         OBSTACLE_BIT if mission.sim.crash.collide_rotors else 0,
         fromto=dec([*mj_from_ned(hinge_a_G), *mj_from_ned(hinge_b_G)]),
     )
-    add_geom(
-        world,
-        "takeoff_pad",
-        G.mjGEOM_CYLINDER,
-        dec([PAD_RADIUS_M, PAD_HALF_THICKNESS_M]),
-        pos=dec(mj_from_ned(takeoff)),
-        rgba=PAD_RGBA,
-    )
-    if mission.targets is not None:
-        # a house, not a deck on sawhorses (aeroroof.sim.model_house)
-        add_house(world, mission, solref, friction_deck)
-        return
+    _add_pad(world, takeoff)
     yaw_quat = dec(quat_from_matrix(mj_frame_rot_from_ned(_rz(roof.psi))))
     for j, frac in enumerate(SAWHORSE_Y_FRACTIONS):
         top_G = T_R2G @ np.array([0.0, frac * roof.deck_width_m, r_h])
