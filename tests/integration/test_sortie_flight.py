@@ -125,6 +125,9 @@ def test_campaign_flies_a_sortie_mission(two_shingles, tmp_path):
     assert main(["campaign", str(camp), "-o", str(out), "--workers", "1"]) == 0
     text = (out / "reliability.md").read_text()
     assert "unsafe_fires=0" in text and "strikes=0" in text and "crashed=0" in text
+    nails = pd.read_parquet(out / "results" / "nails.parquet")
+    assert list(nails["shingle"]) == [s["number"] for s in raw["shingles"] for _ in s["nails"]]
+    assert set(nails["plane"]) == {"south"}
 
 
 def test_campaign_slope_axis_must_be_the_sortie_plane(two_shingles, tmp_path, capsys):

@@ -24,6 +24,7 @@ from aeroroof.config.loader import mission_from_dict
 from aeroroof.config.models import MissionConfig, NailPattern
 from aeroroof.executive.states import MissionState
 from aeroroof.flight.faults import Fault, FaultKind
+from aeroroof.flight.shingles import nail_targets
 
 if TYPE_CHECKING:
     from aeroroof.flight.record import RunRecord
@@ -208,6 +209,8 @@ def fly_task(task: FlightTask) -> FlightRecord:
         RecordNailRow(**n.as_row(), x_cmd=float(c[0]), y_cmd=float(c[1]))
         for n, c in zip(run.nails, cmd, strict=True)
     ]
+    for row, target in zip(nails, nail_targets(run.plan) or (), strict=False):
+        row["shingle"], row["plane"] = target  # a sortie: each nail's shingle and plane
     record: FlightRecord = {
         "flight": flight,
         "summary": json_ready(summary),

@@ -106,6 +106,10 @@ class RecordNailRow(NailRow):
 
     x_cmd: float
     y_cmd: float
+    shingle: NotRequired[int]
+    """A sortie's flight: the nail's roof-wide shingle number."""
+    plane: NotRequired[str]
+    """A sortie's flight: the nail's plane id."""
 
 
 class FlightRecord(TypedDict):
