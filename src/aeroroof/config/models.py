@@ -16,7 +16,7 @@ from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, mod
 
 from aeroroof.config.base import Frozen, Vec2, Vec3
 from aeroroof.config.sim import SimConfig
-from aeroroof.config.targets import MissionTargets, PlaneFrame, TargetShingle
+from aeroroof.config.targets import MissionTargets, PlaneFrame
 from aeroroof.geometry import roof as roof_geometry
 from aeroroof.geometry.transforms import Transform
 
@@ -360,25 +360,14 @@ class MissionConfig(Frozen):
         return self
 
     def _check_targets(self, tg: MissionTargets) -> MissionConfig:
-        first = tg.plane(tg.shingles[0].plane)
         r = self.roof
-        mine = (list(r.corner_G_m), r.yaw_deg, r.slope_deg, r.roll_deg)
-        theirs = (list(first.corner_G_m), first.yaw_deg, first.slope_deg, first.roll_deg)
-        if mine != theirs or (r.deck_length_m, r.deck_width_m) != (first.length_m, first.width_m):
-            raise ValueError(
-                f"roof: with targets, roof must be the plane of the first shingle "
-                f"({first.id!r}: corner {first.corner_G_m}, yaw {first.yaw_deg}, slope "
-                f"{first.slope_deg}, roll {first.roll_deg} deg, {first.length_m} x "
-                f"{first.width_m} m)"
-            )
-        if self.tool.follows_slope:
-            slopes = sorted({p.slope_deg for p in tg.planes})
-            if len(slopes) > 1:
-                raise ValueError(
-                    f"targets.planes: slopes {slopes} deg differ and tool.mount_angle_deg is "
-                    "null (the mount follows the slope): one flight has one mount angle; fix "
-                    "tool.mount_angle_deg or fly the planes in separate sorties"
-                )
+        problem = tg.roof_problem(
+            (list(r.corner_G_m), r.yaw_deg, r.slope_deg, r.roll_deg),
+            (r.deck_length_m, r.deck_width_m),
+            self.tool.follows_slope,
+        )
+        if problem is not None:
+            raise ValueError(problem)
         if self.vehicle.mass_kg <= self.tool.mass_kg:
             raise ValueError(
                 f"vehicle.mass_kg: got {self.vehicle.mass_kg} (total mass): must exceed "
@@ -439,13 +428,4 @@ class MissionConfig(Frozen):
         s = self.shingle
         if self.targets is None:
             return [(s.shingle_line_x_m, s.tar_line_x_m)] * len(s.nail_points_R())
-        return [_lines(t, s) for t in self.targets.nail_shingles()]
-
-
-def _lines(t: TargetShingle, template: ShingleConfig) -> tuple[float, float]:
-    """Shingle and tar line (x_R, m) of target ``t`` with the template's exposure and band."""
-    if t.kind == "starter":
-        x_nail = t.nails[0].p_R_m[0]
-        return (x_nail - template.band_m / 2.0, x_nail + template.band_m / 2.0)
-    line = t.origin_R_m[0] + template.exposure_m
-    return (line, line + template.band_m)
+        return self.targets.nail_lines_x_m(s.exposure_m, s.band_m)

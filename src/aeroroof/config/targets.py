@@ -164,6 +164,65 @@ class MissionTargets(Frozen):
                     )
         return self
 
+    def roof_problem(
+        self,
+        pose: tuple[list[float], float, float, float],
+        extent: tuple[float, float],
+        follows_slope: bool,
+    ) -> str | None:
+        """Why a mission's ``roof`` and mount do not fit these targets, or None.
+
+        Parameters
+        ----------
+        pose : (list of float, float, float, float)
+            The mission roof's ``corner_G_m``, ``yaw_deg``, ``slope_deg``, ``roll_deg``: they
+            must be the first shingle's plane's.
+        extent : (float, float)
+            Its ``deck_length_m``, ``deck_width_m``: the plane's extent.
+        follows_slope : bool
+            The mount angle follows the slope (``tool.mount_angle_deg`` null): one flight has
+            one mount angle, so every plane must have the same slope.
+
+        Returns
+        -------
+        str or None
+            The message, naming the fields.
+        """
+        first = self.plane(self.shingles[0].plane)
+        theirs = (list(first.corner_G_m), first.yaw_deg, first.slope_deg, first.roll_deg)
+        if pose != theirs or extent != (first.length_m, first.width_m):
+            return (
+                f"roof: with targets, roof must be the plane of the first shingle "
+                f"({first.id!r}: corner {first.corner_G_m}, yaw {first.yaw_deg}, slope "
+                f"{first.slope_deg}, roll {first.roll_deg} deg, {first.length_m} x "
+                f"{first.width_m} m)"
+            )
+        slopes = sorted({p.slope_deg for p in self.planes})
+        if follows_slope and len(slopes) > 1:
+            return (
+                f"targets.planes: slopes {slopes} deg differ and tool.mount_angle_deg is null "
+                "(the mount follows the slope): one flight has one mount angle; fix "
+                "tool.mount_angle_deg or fly the planes in separate sorties"
+            )
+        return None
+
+    def nail_lines_x_m(self, exposure_m: float, band_m: float) -> list[tuple[float, float]]:
+        """Return each nail's shingle line and tar line (x_R, m), in flight order.
+
+        Measured from the nail's own shingle's butt with the template's ``exposure_m`` and
+        ``band_m``; a starter strip (no tabs, no cutouts) has no shingle line, and its band is
+        ``band_m`` centred on its planned nail line.
+        """
+        out = []
+        for t in self.nail_shingles():
+            if t.kind == "starter":
+                x = t.nails[0].p_R_m[0]
+                out.append((x - band_m / 2.0, x + band_m / 2.0))
+            else:
+                line = t.origin_R_m[0] + exposure_m
+                out.append((line, line + band_m))
+        return out
+
     def plane(self, plane_id: str) -> TargetPlane:
         """Return the plane named ``plane_id``."""
         return next(p for p in self.planes if p.id == plane_id)

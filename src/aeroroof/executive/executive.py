@@ -76,6 +76,7 @@ from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
 from aeroroof.executive.override import ModeRecorder
 from aeroroof.executive.paths import index_plan
+from aeroroof.executive.plane_switch import use_plane
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
 from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
@@ -187,28 +188,10 @@ class NailingExecutive:
         self._t_first: float | None = None
 
     def _use_plane(self, k: int) -> None:
-        """Point every per-deck part at plane ``k`` of a multi-plane plan (the segment's).
-
-        The nail steps (roof normal, tip-on-face deck), the aborts' roof normal, believed deck
-        (hazards, deck footprint) and the path guard and gust standoff check the plane of the
-        plan segment under way: the nail's own plane while nailing, the next plane from the
-        turn above the roof on (:mod:`aeroroof.guidance.targets_plan`).
-        """
-        if k == self._plane:
-            return
-        self._plane = k
-        pl, c = self.plan.planes[k], self.config
-        n_G = np.asarray(pl.T_R2G.R[:, 2], float)
-        nailing = self._nailing
-        nailing.roof_n_G, nailing.T_R2G = n_G, pl.T_R2G
-        nailing.deck_length_m, nailing.deck_width_m = float(pl.length_m), float(pl.width_m)
-        self._aborts.roof_n_G = n_G
-        if self._aborts.deck is not None:
-            deck = BelievedDeck.from_plan(self.plan, k)
-            self._aborts.deck = deck
-            self._cursor.guard = PathGuard(deck, c)
-            if self._aborts.gust is not None:
-                self._aborts.gust.standoff = GustStandoff(deck, c)
+        """Point every per-deck part at plane ``k`` (:func:`~.plane_switch.use_plane`)."""
+        if k != self._plane:
+            self._plane = k
+            use_plane(self.plan, k, self._nailing, self._aborts, self._cursor, self.config)
 
     # ----------------------------------------------------------------------------- running
     def run(self, max_time_s: float) -> ExecutiveResult:
