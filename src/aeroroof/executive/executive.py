@@ -76,6 +76,7 @@ from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
 from aeroroof.executive.override import ModeRecorder
 from aeroroof.executive.paths import index_plan
+from aeroroof.executive.plane_switch import use_plane
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
 from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
@@ -181,9 +182,16 @@ class NailingExecutive:
                 self._aborts.gust = GustHold(
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
+        self._plane = 0  # the plane of the plan segment under way (multi-plane plans)
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
+
+    def _use_plane(self, k: int) -> None:
+        """Point every per-deck part at plane ``k`` (:func:`~.plane_switch.use_plane`)."""
+        if k != self._plane:
+            self._plane = k
+            use_plane(self.plan, k, self._nailing, self._aborts, self._cursor, self.config)
 
     # ----------------------------------------------------------------------------- running
     def run(self, max_time_s: float) -> ExecutiveResult:
@@ -244,6 +252,8 @@ class NailingExecutive:
             land_expected = aborts.land_by_mode or aborts.hold_purpose is HoldPurpose.ESTIMATE
             if self._modes.overridden(st.mode, land_expected and m.state in ABORT_STATES):
                 return self._take_over(t, st, switch)
+        if self.plan.multi:
+            self._use_plane(int(self.plan.segment_plane[cur.k]))
         if m.state in FLYING_STATES:
             self._aborts.check(t, st, switch)
         sp = self._step(t, st, switch)

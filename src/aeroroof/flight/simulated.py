@@ -88,6 +88,10 @@ class _RecordingAutopilot:
         self._full = full
         roof = world.true_mission.roof
         self._deck = (roof.deck_length_m, roof.deck_width_m)
+        tg = world.true_mission.targets
+        # a house of several planes: the tip is judged on the deck the world's readouts use
+        # at each sample (aeroroof.sim.active_plane)
+        self._per_sample_deck = tg is not None and len(tg.planes) > 1
         self.rows: list[tuple[float, ...]] = []
         self.times: list[float] = []
         self.relay_phys: list[bool] = []
@@ -99,13 +103,16 @@ class _RecordingAutopilot:
         closed = w.nailgun.relay_closed
         self.times.append(w.t)
         self.relay_phys.append(closed)
-        if not self._full:
+        if not self._full or self._per_sample_deck:
             on = True  # only read where the relay is closed
             if closed:
                 p = w.readout.p_tip_R.reshape(1, 3)
-                on = bool(tip_on_deck(p, np.array([w.readout.tip_in_contact]), *self._deck)[0])
+                on = bool(
+                    tip_on_deck(p, np.array([w.readout.tip_in_contact]), *self._deck_now())[0]
+                )
             self.on_deck.append(on)
-            return
+            if not self._full:
+                return
         s = w.readout.true_state()
         yaw, pitch, roll = (float(a) for a in s.euler)
         f, p = w.readout.tip_force_R, w.readout.p_tip_R
@@ -124,9 +131,15 @@ class _RecordingAutopilot:
             )
         )
 
+    def _deck_now(self) -> tuple[float, float]:
+        """Extent (x_R, y_R) of the deck the world's readouts use now (m)."""
+        if not self._per_sample_deck:
+            return self._deck
+        return self._world.readout.deck_extent_m
+
     def tip_on_deck(self) -> np.ndarray:
         """Whether the tip was on the deck at each sample (``on_deck``, or from the rows)."""
-        if not self._full:
+        if not self._full or self._per_sample_deck:
             return np.asarray(self.on_deck, bool)
         rows = np.asarray(self.rows, float).reshape(-1, len(TRUTH_COLUMNS))
         ix = {name: i for i, name in enumerate(TRUTH_COLUMNS)}
@@ -219,12 +232,16 @@ def _nails_hit(
     A misfire set no nail: that nail counts as not deployed (and is no air shot).
     """
     hits, air = [], []
+    per_nail = None if mission.targets is None else mission.targets.nail_shingles()
     for nail, h in _attributed(world, result):
         if h.misfire:
             continue
-        p_R = believed_from_true_R(world.mission, world.truth, h.p_R)
+        # a sortie: the nail's own shingle (each laid with the drawn error about its corner)
+        target = None if per_nail is None or nail is None else per_nail[nail - 1]
+        origin = None if target is None else target.origin_R_m
+        p_R = believed_from_true_R(world.mission, world.truth, h.p_R, origin)
         x_R, y_R = float(p_R[0]), float(p_R[1])
-        if not (h.in_contact and on_shingle(x_R, y_R, mission.shingle)):
+        if not (h.in_contact and on_shingle(x_R, y_R, target or mission.shingle)):
             air.append(-1 if nail is None else nail)
         elif nail is not None:
             hits.append(NailHitR(nail, float(h.t), x_R, y_R))
@@ -338,7 +355,8 @@ def simulate_mission(
         len(air),
         (exec_config or ExecutiveConfig()).window_grace_s,
     )
-    nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air)
+    lines = None if mission.targets is None else mission.nail_lines_x_m()
+    nails = nail_results(_targets(plan, targets_R), hits, mission.shingle, air, lines)
     truth = SimTruth(
         seed=seed,
         gains=gain_set,
