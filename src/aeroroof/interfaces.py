@@ -14,7 +14,15 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Autopilot", "FireEvent", "FlightMode", "Nailer", "Setpoint", "VehicleState"]
+__all__ = [
+    "AttitudeTarget",
+    "Autopilot",
+    "FireEvent",
+    "FlightMode",
+    "Nailer",
+    "Setpoint",
+    "VehicleState",
+]
 
 
 class FlightMode(str, Enum):
@@ -38,6 +46,28 @@ _ARDUPILOT_NUMBERS = {"STABILIZE": 0, "GUIDED": 4, "LOITER": 5, "RTL": 6, "LAND"
 
 
 @dataclass(frozen=True)
+class AttitudeTarget:
+    """A GUIDED attitude and thrust target (SET_ATTITUDE_TARGET with GUID_OPTIONS bit 3).
+
+    ArduCopter flies it in GUIDED's Angle sub-mode: the attitude through the angle controller,
+    the thrust as the throttle (with the angle boost), the position controller idle; without a
+    new one for GUID_TIMEOUT it levels and holds zero climb rate.
+
+    Attributes
+    ----------
+    roll, pitch, yaw : float
+        Attitude target, ZYX Euler angles of V in G (rad).
+    thrust : float
+        Throttle, a thrust fraction 0..1 (ArduPilot's linearised throttle).
+    """
+
+    roll: float
+    pitch: float
+    yaw: float
+    thrust: float
+
+
+@dataclass(frozen=True)
 class Setpoint:
     """A position/velocity/acceleration/yaw target for the vehicle (GUIDED-mode style).
 
@@ -51,12 +81,16 @@ class Setpoint:
         Acceleration feed-forward in G (m/s^2).
     yaw : float
         Heading target psi (rad).
+    attitude : AttitudeTarget or None
+        When set, the target is this attitude and thrust instead (SET_ATTITUDE_TARGET);
+        ``p_G`` etc. then only say where the ground believes the vehicle is held.
     """
 
     p_G: np.ndarray
     v_G: np.ndarray = field(default_factory=lambda: np.zeros(3))
     a_G: np.ndarray = field(default_factory=lambda: np.zeros(3))
     yaw: float = 0.0
+    attitude: AttitudeTarget | None = None
 
 
 @dataclass(frozen=True)

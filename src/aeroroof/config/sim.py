@@ -55,6 +55,8 @@ class GainSet(StrEnum):
     STEEP = "steep"
     """set2 with the position-loop integrators rebalanced so the press leans into steep
     (45 deg) roofs."""
+    AEROROOF = "aeroroof"
+    """set2's gains with the thrust press: one configuration for every slope (issue 13)."""
 
 
 BUNDLED_GAIN_SETS: tuple[str, ...] = tuple(g.value for g in GainSet)

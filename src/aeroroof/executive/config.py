@@ -12,6 +12,7 @@ from enum import Enum
 from pydantic import Field, model_validator
 
 from aeroroof.config.base import Frozen
+from aeroroof.executive.press_config import PressConfig
 
 __all__ = ["ExecutiveConfig", "FaultPolicy"]
 
@@ -393,6 +394,12 @@ class ExecutiveConfig(Frozen):
             "and the vehicle brakes (nose down, front discs toward the roof) only once it is "
             "clear (a 0.6 m step braked 0.2 m from the deck and put a disc on it)"
         ),
+    )
+    # --- sched ---
+    press: PressConfig = Field(
+        PressConfig(),
+        description="the press after the first touch: along the plan (default, the paper's) "
+        "or a GUIDED attitude/thrust press (aeroroof.executive.press)",
     )
 
     @model_validator(mode="after")

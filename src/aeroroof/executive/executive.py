@@ -76,6 +76,9 @@ from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
 from aeroroof.executive.override import ModeRecorder
 from aeroroof.executive.paths import index_plan
+from aeroroof.executive.press import ThrustPress
+from aeroroof.executive.press import hover_throttle_reader as _hover_throttle_reader
+from aeroroof.executive.press_config import PressMode
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
 from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
@@ -158,6 +161,11 @@ class NailingExecutive:
             plan.T_R2G,
             (float(plan.mission.roof.deck_length_m), float(plan.mission.roof.deck_width_m)),
         )
+        press = self.config.press
+        if press.mode is PressMode.THRUST and plan.mission.roof.slope_deg <= press.max_slope_deg:
+            self._nailing.press = ThrustPress(
+                press, plan.mission, _hover_throttle_reader(autopilot)
+            )
         self._aborts = AbortHandler(
             self.index,
             self.config,

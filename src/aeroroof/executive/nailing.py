@@ -20,6 +20,7 @@ from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import in_plane, tip_estimate_G
 from aeroroof.executive.paths import PlanIndex
+from aeroroof.executive.press import ThrustPress
 from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
 from aeroroof.executive.tip_face import TipFace, tip_on_face
 from aeroroof.geometry.transforms import Transform
@@ -84,6 +85,10 @@ class NailSteps:
         self.machine = machine
         self.cursor = cursor
         self.ledger = ledger
+        self.press: ThrustPress | None = None
+        """The thrust press (``config.press.mode`` thrust), set by the executive; None: the
+        press follows the plan."""
+        self._press_attempt: object | None = None
 
     def step(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
@@ -93,8 +98,42 @@ class NailSteps:
         if nail in self.ledger.reported and not self.pressing(nail):
             return self.nailer_fired(st, "the nailer reported a fire and the press ended")
         if self.machine.state is S.APPROACH:
-            return self._approach(t, st, switch, seg, tau)
-        return self._contact(t, st, switch, seg, tau)
+            sp = self._approach(t, st, switch, seg, tau)
+        else:
+            sp = self._contact(t, st, switch, seg, tau)
+        return sp if self.press is None else self._thrust_press(st, sp)
+
+    def _thrust_press(self, st: VehicleState, sp: Setpoint | None) -> Setpoint | None:
+        """Fly the thrust press: a slow final approach, then the press from the first touch.
+
+        Within ``slow_standoff_m`` of the believed deck (estimated tip) the approach goes on
+        at ``slow_speed_m_s`` (for at most ``slow_timeout_factor`` times its nominal time);
+        from the first switch closure (or ``engage_depth_m``) to the approach's end, the
+        press's attitude/thrust target. Anything that leaves
+        APPROACH/CONTACT ends it.
+        """
+        press, c = self.press, self.config.press
+        assert press is not None
+        nail, attempt = self.machine.nail, self.ledger.attempt
+        if self.machine.state not in (S.APPROACH, S.CONTACT) or nail is None or sp is None:
+            press.end()
+            return sp
+        if attempt is not self._press_attempt:  # a new approach: a new press
+            press.end()
+            self._press_attempt = attempt
+        tip = tip_estimate_G(st, self.p_tip_V)
+        depth = float((tip - self.index.windows[nail].p_nail_G) @ self.roof_n_G)
+        deep = c.engage_depth_m is not None and depth >= c.engage_depth_m
+        if press.active or attempt.pressed or deep:
+            if not press.active:
+                press.start(st.t, st, float(sp.yaw))
+            return press.setpoint(st.t, st)
+        t_slow = press.slow_started
+        if depth < -c.slow_standoff_m and t_slow is None:
+            return sp
+        if t_slow is not None and st.t - t_slow > c.slow_timeout_factor * c.slow_time_s:
+            return sp  # the deck is farther than believed: the plan's approach pushes on
+        return press.slow_setpoint(sp, st.t, self.roof_n_G)
 
     def _approach(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float

@@ -28,10 +28,12 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from aeroroof.analysis.errors import NailHitR, nail_results, on_shingle
+from aeroroof.config.gain_files import read_press
 from aeroroof.config.loader import ConfigError
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet, WindConfig
 from aeroroof.executive.config import ExecutiveConfig
+from aeroroof.executive.press_config import PressConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.execute import run_executive
 from aeroroof.flight.faults import Fault
@@ -51,7 +53,7 @@ from aeroroof.sim.truth import believed_from_true_R
 from aeroroof.sim.world import SimWorld
 from aeroroof.units import CM_PER_M
 
-__all__ = ["TRUTH_COLUMNS", "simulate_mission"]
+__all__ = ["TRUTH_COLUMNS", "simulate_mission", "with_gain_set_press"]
 
 TRUTH_COLUMNS = (
     "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw",
@@ -186,6 +188,11 @@ class _RecordingAutopilot:
     def send_setpoint(self, sp: Setpoint) -> None:
         self._inner.send_setpoint(sp)
 
+    def hover_throttle(self) -> float:
+        inner = self._inner
+        assert isinstance(inner, (SimAutopilot, GroundLinkAutopilot))
+        return inner.hover_throttle()
+
 
 def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.ndarray) -> None:
     """Add truth columns to the executive's telemetry, matched on the autopilot clock."""
@@ -243,6 +250,21 @@ def _targets(plan: MissionPlan, targets_R: np.ndarray | None) -> np.ndarray:
             f"targets_R: got {len(targets)} points for {plan.nail_count} planned nails"
         )
     return targets
+
+
+def with_gain_set_press(config: ExecutiveConfig | None, gain_set: str) -> ExecutiveConfig | None:
+    """Return the executive config with the press a gain set carries (``press:`` in its file).
+
+    The gain set's press applies when the config's press is the default one (the paper's
+    press along the plan); an explicit press in the config wins.
+    """
+    press = read_press(gain_set)
+    if press is None:
+        return config
+    base = config or ExecutiveConfig()
+    if base.press != PressConfig():
+        return base
+    return base.model_copy(update={"press": press})
 
 
 def _gain_set(gains: GainSet | str) -> GainSet:
@@ -307,6 +329,7 @@ def simulate_mission(
         With ``backend`` sim and the :class:`~aeroroof.flight.record.SimTruth` section.
     """
     gain_set = _gain_set(gains)
+    exec_config = with_gain_set_press(exec_config, gain_set.value)
     plan = plan_mission(mission)
     wind = mission.sim.wind if wind is None else wind
     world = SimWorld(mission, seed=seed, gains=gain_set, wind=wind)

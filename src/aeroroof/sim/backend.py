@@ -15,6 +15,12 @@ With ``sim.command.enabled`` the GUIDED setpoints travel over a simulated MAVLin
 jittered, and are advanced every controller tick as ArduCopter advances GUIDED targets (with
 GUID_TIMEOUT); the executive reads the state delayed by the downlink. The on-board modes
 (take-off climb, BRAKE, LOITER, LAND, RTL) are unaffected.
+
+A setpoint with an ``attitude`` is a SET_ATTITUDE_TARGET (GUID_OPTIONS bit 3, thrust as
+thrust): GUIDED flies it in its Angle sub-mode (:mod:`aeroroof.sim.guided_attitude`) until a
+position target arrives or a mode change; without a newer one for GUID_TIMEOUT
+(``sim.command.guid_timeout_s``, counted from its arrival) the vehicle levels and holds zero
+climb rate, as ArduCopter does.
 """
 
 from __future__ import annotations
@@ -24,9 +30,10 @@ from collections.abc import Callable
 import numpy as np
 
 from aeroroof.guidance.guided_target import AdvancingTarget, GuidedTarget
-from aeroroof.interfaces import FireEvent, FlightMode, Setpoint, VehicleState
+from aeroroof.interfaces import AttitudeTarget, FireEvent, FlightMode, Setpoint, VehicleState
 from aeroroof.sim.command_path import CommandLink
 from aeroroof.sim.gains import CM_PER_M
+from aeroroof.sim.guided_attitude import ATT_OFF, ATT_THRUST, ATT_TIMED_OUT
 from aeroroof.sim.ramp import LineRamp
 from aeroroof.sim.rtl import RtlFlight, RtlPhase, stopping_offset
 from aeroroof.sim.world import SimWorld
@@ -86,6 +93,10 @@ class SimAutopilot:
         self._rtl_ramp: LineRamp | None = None
         self._rtl: RtlFlight | None = None
         self._land: _Target | None = None
+        self._att: AttitudeTarget | None = None
+        self._att_t = -np.inf
+        self._att_written = ATT_OFF
+        """The GUIDED attitude target in force (None: position targets) and its arrival (s)."""
         self.tick_hooks: list[Callable[[float], None]] = []
         """Called with the sim time after every controller tick (the vehicle script, the GCS
         failsafe of :mod:`aeroroof.sim.ground_link`); empty by default."""
@@ -112,6 +123,7 @@ class SimAutopilot:
                 sp = self._target(w.t)
             else:
                 sp = self._guided
+            self._apply_attitude(self._target is None and self._mode is FlightMode.GUIDED)
             w.step(sp)
         if self.ekf_failsafe and w.armed:
             self._check_ekf()
@@ -127,8 +139,13 @@ class SimAutopilot:
         t = w.t
         for msg in link.uplink.arrivals(t):
             if self._mode is FlightMode.GUIDED:  # ArduCopter ignores targets in other modes
-                self._cmd = AdvancingTarget(link.target_of(msg, t), link.cfg.guid_timeout_s)
+                if msg.sp.attitude is not None:
+                    self._att, self._att_t = msg.sp.attitude, t
+                else:
+                    self._att = None
+                    self._cmd = AdvancingTarget(link.target_of(msg, t), link.cfg.guid_timeout_s)
                 self._target = None  # a GUIDED target ends a take-off climb
+        self._apply_attitude(self._target is None and self._mode is FlightMode.GUIDED)
         if self._target is not None:
             w.step(self._target(t))
         elif self._mode is FlightMode.GUIDED and self._cmd is not None:
@@ -139,6 +156,19 @@ class SimAutopilot:
         down = link.downlink
         if down is not None and down.due(w.t):
             down.sample(w.t, w.readout.estimated_state())
+
+    def _apply_attitude(self, guided: bool) -> None:
+        """Write this tick's Angle sub-mode (or position targets) into the world."""
+        att = self._att if guided else None
+        if att is None:
+            if self._att_written != ATT_OFF:
+                self.world.set_attitude_target(None, ATT_OFF)
+                self._att_written = ATT_OFF
+            return
+        timeout = self.world.mission.sim.command.guid_timeout_s
+        late = self.world.t - self._att_t > timeout + TIME_EPS_S
+        self._att_written = ATT_TIMED_OUT if late else ATT_THRUST
+        self.world.set_attitude_target(att, self._att_written)
 
     def _hold_target(self, sp: Setpoint) -> AdvancingTarget:
         """Make a position-only GUIDED target (held indefinitely, no GUID_TIMEOUT effect)."""
@@ -190,8 +220,12 @@ class SimAutopilot:
         if mode is FlightMode.STABILIZE:
             return False
         self._target = None
+        if mode is not FlightMode.GUIDED or self._mode is not FlightMode.GUIDED:
+            self._att = None  # a mode change ends the Angle sub-mode
         if mode is FlightMode.GUIDED:
-            if self._guided is None:
+            if self._guided is None or (
+                self._guided.attitude is not None and self._mode is not FlightMode.GUIDED
+            ):
                 self._guided = self._hold_here()
             linked = self.command_link is not None
             if linked and (self._mode is not FlightMode.GUIDED or self._cmd is None):
@@ -318,6 +352,14 @@ class SimAutopilot:
         self._target = target
         return True
 
+    def hover_throttle(self) -> float:
+        """Return the learned hover throttle (MOT_THST_HOVER, thrust fraction 0..1).
+
+        What a PARAM_REQUEST_READ reads in flight: ArduCopter updates the parameter while it
+        learns (MOT_HOVER_LEARN 1 or 2).
+        """
+        return self.world.readout.hover_throttle
+
     def send_setpoint(self, sp: Setpoint) -> None:
         """GUIDED target (held until the next); ignored in other modes, as ArduPilot does.
 
@@ -329,6 +371,8 @@ class SimAutopilot:
         if self._mode is FlightMode.GUIDED:
             self._guided = sp
             self._target = None
+            self._att = sp.attitude
+            self._att_t = self.world.t
 
 
 class SimNailer:

@@ -37,6 +37,7 @@ from aeroroof.sim.environment import (
 )
 from aeroroof.sim.estimator import estimator_step, mocap_lost
 from aeroroof.sim.frames import force_mj_from_ned_nb, state_ned_from_mj_nb
+from aeroroof.sim.guided_attitude import ATT_OFF, guided_attitude_step, reinit_position_loops
 from aeroroof.sim.nailer import nailer_step, recoil_control
 from aeroroof.sim.nbmath import matrix_from_quat_nb, rpy_from_quat
 from aeroroof.sim.records import ParamsRecord, StateRecord
@@ -158,12 +159,19 @@ def tick_record(
     rpy_from_quat(S.q_hat, rpy)
     wind_step(P, S, nz, gusts)
     if S.armed == 1 and S.spool == 1:
-        if S.tick % P.pos_div == 0:
-            position_control(P, S, sp, rpy, dt * P.pos_div)
-        attitude_control(P, S, sp[9], rpy, dt)
+        yaw_cmd = sp[9]
+        if S.att_mode != ATT_OFF:  # GUIDED Angle sub-mode (SET_ATTITUDE_TARGET)
+            yaw_cmd = guided_attitude_step(P, S, rpy, dt)
+        else:
+            if S.att_prev != ATT_OFF:
+                reinit_position_loops(S)
+            if S.tick % P.pos_div == 0:
+                position_control(P, S, sp, rpy, dt * P.pos_div)
+        attitude_control(P, S, yaw_cmd, rpy, dt)
         rate_control(P, S, dt)
     else:
         _relax(S, rpy)
+    S.att_prev = S.att_mode
     motor = P.rotor_model == ROTOR_MOTOR
     if motor and P.vc_on > 0.0:
         voltage_comp_step(P, S)

@@ -21,6 +21,7 @@ import yaml
 from pydantic import Field, ValidationError, field_validator
 
 from aeroroof.config.base import Frozen
+from aeroroof.config.gain_files import NOT_PARAMETERS
 from aeroroof.config.loader import ConfigError, format_validation_error
 from aeroroof.config.sim import BUNDLED_GAIN_SETS
 from aeroroof.config.sim_gains import GainsConfig
@@ -133,7 +134,7 @@ def load_gains(name_or_path: str) -> GainsConfig:
         If the name is neither a bundled set nor a file, or the file is not a valid mapping.
     """
     source, data = _read_gain_file(name_or_path)
-    params = {k: v for k, v in data.items() if k != TUNED_ON_KEY}
+    params = {k: v for k, v in data.items() if k not in NOT_PARAMETERS}
     try:
         return GainsConfig.model_validate(params)
     except ValidationError as err:

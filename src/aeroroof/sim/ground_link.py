@@ -91,6 +91,7 @@ class GroundLinkAutopilot:
         self.last_heartbeat_s: float | None = t if faults.up(t) else None
         self.failsafe_t: float | None = None
         self._latched = False
+        self._hover: float | None = None
         self._stale: VehicleState | None = None
         inner.tick_hooks.append(self._on_tick)
 
@@ -152,6 +153,12 @@ class GroundLinkAutopilot:
     def takeoff(self, altitude_m: float) -> bool:
         """Take off (no answer while the link is down)."""
         return self.up() and self.inner.takeoff(altitude_m)
+
+    def hover_throttle(self) -> float:
+        """MOT_THST_HOVER read over the link (the last value read while the link is down)."""
+        if self.up() or self._hover is None:
+            self._hover = self.inner.hover_throttle()
+        return self._hover
 
     def send_setpoint(self, sp: Setpoint) -> None:
         """Send a GUIDED target (lost while the link is down)."""

@@ -247,6 +247,11 @@ STATE_DTYPE = np.dtype(
         ("nl_bounce_i", "i8"),
         # --- crash ---
         ("crashed", "i8"),  # 1 once a propeller or arm touched something (sim.crash.end_flight)
+        # --- sched --- (GUIDED attitude/thrust targets: aeroroof.sim.guided_attitude)
+        ("att_mode", "i8"),  # 0 position targets, 1 attitude + thrust, 2 that target timed out
+        ("att_prev", "i8"),  # att_mode of the previous tick (re-init on leaving)
+        ("att_rpy", "f8", (3,)),  # SET_ATTITUDE_TARGET roll, pitch, yaw (rad)
+        ("att_thrust", "f8"),  # its thrust (throttle 0..1, GUID_OPTIONS bit 3: thrust)
     ]
 )
 

@@ -20,7 +20,7 @@ from aeroroof.config.models import MissionConfig
 from aeroroof.config.sim import WindConfig
 from aeroroof.config.sim_gains import GainsConfig
 from aeroroof.flight.crash import CrashRecord
-from aeroroof.interfaces import FlightMode, Setpoint
+from aeroroof.interfaces import AttitudeTarget, FlightMode, Setpoint
 from aeroroof.sim.crash import CrashMonitor
 from aeroroof.sim.faults import FaultInjector
 from aeroroof.sim.frames import ned_from_mj
@@ -344,6 +344,21 @@ class SimWorld:
         for _ in range(n):
             self.step(setpoint)
             setpoint = None
+
+    def set_attitude_target(self, att: AttitudeTarget | None, mode: int) -> None:
+        """Put GUIDED in its Angle sub-mode with ``att``, or back to position targets.
+
+        ``mode`` > 0 (:mod:`aeroroof.sim.guided_attitude`) with ``att`` (rad, throttle 0..1);
+        ``att`` None (or ``mode`` 0): position targets.
+
+        The autopilot model (:class:`aeroroof.sim.backend.SimAutopilot`) decides the mode and
+        the GUID_TIMEOUT; the setpoint of :meth:`step` is ignored while ``mode`` > 0.
+        """
+        S = self._S
+        S["att_mode"] = mode if att is not None else 0
+        if att is not None:
+            S["att_rpy"][:] = (att.roll, att.pitch, att.yaw)
+            S["att_thrust"] = att.thrust
 
     def _set_setpoint(self, sp: Setpoint) -> None:
         self._sp[0:3] = sp.p_G

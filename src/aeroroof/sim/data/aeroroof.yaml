@@ -1,0 +1,89 @@
+# aeroroof: one configuration for every roof slope (issue 13 item 2): set2's gains, unchanged,
+# with the thrust press (issue 13 item 5) instead of a per-slope gain swap (steep at 45 deg).
+# ArduPilot 4.x legacy names and units, like set1/set2/steep; `press` is not a parameter
+# (aeroroof.executive.press_config.PressConfig; the executive reads it with the gains).
+#
+# Why no gain change: steep's PSC_VELXY_D 1.5 (the term that leaned its press into a 45 deg
+# deck) meets the lab/outdoor compliant tool mount's ~6.8 Hz rocking mode and gives a
+# saturating roll limit cycle even in calm hover (lab, scripts/hover_limit_cycle.py: roll
+# output std 0.43 at 0 deg and 0.66 at 45 deg, a rotor at zero thrust in 69 % / 38 % of the
+# ticks, peak 6.8-7.4 Hz); set2 (and so this set) 0.020, no rotor at zero. The press does not
+# need the position loop to lean: from the first touch to the fire the ground sends
+# SET_ATTITUDE_TARGET (GUIDED, GUID_OPTIONS bit 3 = 8: thrust as thrust; stock ArduCopter
+# 4.5+) with the attitude and throttle of the static force balance for a push inside the
+# friction cone (aeroroof.guidance.contact_balance, aeroroof.executive.press), after a slow
+# final approach (3 cm/s over the last 1.5 cm). The position controller does not run meanwhile,
+# so its integrators cannot wind up against the deck, and the push is a thrust, not a growing
+# position error. Set GUID_OPTIONS 8 on the vehicle; the gains are pushed before flight
+# (`aeroroof params push --gains aeroroof`), the same at every slope.
+# Limits (measured, lab): the thrust press is used up to 20 deg (press.max_slope_deg); on
+# steeper roofs the tip force's moment pitched the vehicle before the rate loop took it and the
+# tip slid (30 deg: 0/12 in the band), so they keep set2's press along the plan. At 45 deg in
+# the lab world no bundled set nails (set2 0/8, steep 0/8, seeds 20000-20001).
+# What was tuned, on which seeds (aeroroof.sim.gains.tuned_on): the press values
+# (aeroroof.executive.press_config: normal force, tangential share, slow final approach,
+# engagement, lean ramp) were chosen flying first nails and whole missions at 0/15/30/45 deg
+# in the lab world, seeds 20000-20003, and acceptance seed 2 at 0 deg (its bounce chose
+# reading the hover throttle before the touch and 33 N); the gains are set2's, so set2's
+# seeds count too.
+tuned_on:
+  seeds: [0, 1, 2, 3, 5, 7, 20000, 20001, 20002, 20003]
+  slopes_deg: [0.0, 15.0, 30.0, 45.0]
+  winds: [calm, "gust 12 m/s from the west (G (0, 12, 0) m/s) at 40 s for 3 s, seed 7"]
+  note: >-
+    set2's seeds (its header) and the lab-world press choice on seeds 20000-20003 and 2
+    (this file's header).
+press:
+  mode: thrust
+  max_slope_deg: 20.0
+PSC_POSXY_P: 1.5  # set1: 1.0
+PSC_VELXY_P: 2.5  # set1: 2.0
+PSC_VELXY_I: 1.0
+PSC_VELXY_D: 0.5
+PSC_VELXY_IMAX: 1000.0
+PSC_VELXY_FLTE: 5.0
+PSC_VELXY_FLTD: 5.0
+PSC_POSZ_P: 1.5  # set1: 1.0
+PSC_VELZ_P: 3.5  # set1: 5.0
+PSC_ACCZ_P: 0.5
+PSC_ACCZ_I: 1.0
+PSC_ACCZ_D: 0.0
+PSC_ACCZ_IMAX: 800.0
+PSC_ACCZ_FLTE: 20.0
+WPNAV_ACCEL: 250.0
+WPNAV_ACCEL_Z: 100.0
+WPNAV_SPEED: 500.0
+WPNAV_SPEED_UP: 250.0
+WPNAV_SPEED_DN: 150.0
+LAND_SPEED: 50.0
+ATC_ANG_RLL_P: 8.0  # set1: 4.5
+ATC_ANG_PIT_P: 8.0  # set1: 4.5
+ATC_ANG_YAW_P: 4.5
+ATC_RAT_RLL_P: 0.55  # set1: 0.135
+ATC_RAT_RLL_I: 1.0  # set1: 0.135
+ATC_RAT_RLL_D: 0.018  # set1: 0.0036
+ATC_RAT_RLL_IMAX: 0.5
+ATC_RAT_RLL_FLTD: 20.0
+ATC_RAT_PIT_P: 0.55  # set1: 0.135
+ATC_RAT_PIT_I: 1.0  # set1: 0.135
+ATC_RAT_PIT_D: 0.018  # set1: 0.0036
+ATC_RAT_PIT_IMAX: 0.5
+ATC_RAT_PIT_FLTD: 20.0
+ATC_RAT_YAW_P: 0.6  # set1: 0.18
+ATC_RAT_YAW_I: 0.06  # set1: 0.018
+ATC_RAT_YAW_D: 0.0
+ATC_RAT_YAW_IMAX: 0.5
+ATC_RAT_YAW_FLTE: 2.5
+ATC_ACCEL_R_MAX: 110000.0
+ATC_ACCEL_P_MAX: 110000.0
+ATC_ACCEL_Y_MAX: 27000.0
+ATC_SLEW_YAW: 6000.0
+ATC_INPUT_TC: 0.15
+ANGLE_MAX: 3000.0
+INS_GYRO_FILTER: 20.0
+MOT_THST_EXPO: 0.65
+MOT_SPIN_ARM: 0.10
+MOT_SPIN_MIN: 0.15
+MOT_SPIN_MAX: 0.95
+MOT_THST_HOVER: 0.35
+MOT_HOVER_LEARN: 2
