@@ -6,7 +6,7 @@ that the benchmark's seeds stay untuned. Each flight goes through the campaign's
 point (:func:`aeroroof.campaign.flight.fly_task`), with its faults, worlds and overrides.
 
     PYTHONPATH=src python scripts/tune_flights.py --start 20000 --count 2000 \
-        [--slope 45] [--fault motor_lost,gust] [--jobs 2]
+        [--slope 45] [--fault motor_lost,gust] [--jobs 2] [--gains aeroroof]
 
 Prints one line per incident (strike, crash, unsafe fire, air shot) and the last line
 ``flights= unsafe_fires= air_shots= strikes= crashed= landed_safe_rate=``.
@@ -21,11 +21,22 @@ import tempfile
 from pathlib import Path
 
 
-def _tasks(start: int, count: int, slopes: set[float] | None, faults: set[str] | None, out: Path):
+def _tasks(
+    start: int,
+    count: int,
+    slopes: set[float] | None,
+    faults: set[str] | None,
+    out: Path,
+    gains: str | None = None,
+):
     from aeroroof.campaign.runner import plan_stage, world_bases
     from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path
+    from aeroroof.config.sim import GainSet
 
     spec = builtin_campaign("reliability").model_copy(update={"flights": start + count})
+    if gains is not None:  # one gain set at every slope instead of the campaign's schedule
+        matrix = spec.matrix.model_copy(update={"gains_by_slope": {89.0: GainSet(gains)}})
+        spec = spec.model_copy(update={"matrix": matrix})
     bases = world_bases(spec, builtin_mission_path(spec))
     tasks = [t for t in plan_stage(spec, bases, out, 1, {}) if t["seed"] >= start]
     if slopes is not None:
@@ -54,11 +65,12 @@ def main() -> int:
     ap.add_argument("--slope", default=None, help="comma list of slopes (deg) to keep")
     ap.add_argument("--fault", default=None, help="comma list of fault kinds to keep")
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--gains", default=None, help="fly this gain set at every slope")
     a = ap.parse_args()
     slopes = None if a.slope is None else {float(x) for x in a.slope.split(",")}
     faults = None if a.fault is None else set(a.fault.split(","))
     with tempfile.TemporaryDirectory() as tmp:
-        tasks = _tasks(a.start, a.count, slopes, faults, Path(tmp))
+        tasks = _tasks(a.start, a.count, slopes, faults, Path(tmp), a.gains)
         tot = dict(flights=0, unsafe_fires=0, air_shots=0, strikes=0, crashed=0, landed=0)
         with multiprocessing.get_context("spawn").Pool(a.jobs) as pool:
             for seed, label, fl, s in pool.imap_unordered(_fly, tasks):
