@@ -27,7 +27,7 @@ def hover(gains: str, slope_deg: float) -> tuple[float, float]:
     """Roll output std (-) and share of ticks with a rotor at zero thrust, calm lab hover."""
     w = SimWorld(load_mission(slope_deg=slope_deg, world="lab"), seed=4, gains=gains)
     ap = SimAutopilot(w)
-    S = w._S  # noqa: SLF001 (the test reads the controller's state)
+    S = w._S
     roll, low = [], []
 
     def sample(t: float) -> None:
