@@ -89,6 +89,7 @@ class NailSteps:
         """The thrust press (``config.press.mode`` thrust), set by the executive; None: the
         press follows the plan."""
         self._press_attempt: object | None = None
+        self._press_over = False
 
     def step(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
@@ -109,8 +110,9 @@ class NailSteps:
         Within ``slow_standoff_m`` of the believed deck (estimated tip) the approach goes on
         at ``slow_speed_m_s`` (for at most ``slow_timeout_factor`` times its nominal time);
         from the first switch closure (or ``engage_depth_m``) to the approach's end, the
-        press's attitude/thrust target. Anything that leaves
-        APPROACH/CONTACT ends it.
+        press's attitude/thrust target. Anything that leaves APPROACH/CONTACT ends it, and so
+        does an engagement on the estimate with no closure within ``overrun_m`` further
+        (the approach then goes on along the plan, to its no-contact retry).
         """
         press, c = self.press, self.config.press
         assert press is not None
@@ -120,10 +122,17 @@ class NailSteps:
             return sp
         if attempt is not self._press_attempt:  # a new approach: a new press
             press.end()
-            self._press_attempt = attempt
+            self._press_attempt, self._press_over = attempt, False
         tip = tip_estimate_G(st, self.p_tip_V)
         depth = float((tip - self.index.windows[nail].p_nail_G) @ self.roof_n_G)
+        if self._press_over:
+            return sp
         deep = c.engage_depth_m is not None and depth >= c.engage_depth_m
+        if press.active and not attempt.pressed and depth > (c.engage_depth_m or 0.0) + c.overrun_m:
+            # engaged on the estimate, no touch: the deck is not where it was believed
+            press.end()
+            self._press_over = True
+            return sp
         if press.active or attempt.pressed or deep:
             if not press.active:
                 press.start(st.t, st, float(sp.yaw))

@@ -96,6 +96,16 @@ class PressConfig(Frozen):
         "engagement before the spring is loaded drops the position loop's push and the spring "
         "swings the tip back past the switch (lab, seed 20000, 0 deg: 2 bounces at 0.0 m)",
     )
+    overrun_m: float = Field(
+        0.02,
+        gt=0.0,
+        le=0.2,
+        description="thrust press: engaged on the estimate (engage_depth_m) and no switch "
+        "closure this much farther into the believed deck (m): the deck is not where it was "
+        "believed, the press ends and the approach goes on along the plan (its no-contact "
+        "retry); a push with no deck under the tip would accelerate the vehicle at "
+        "normal_force_N / m = 3.6 m/s^2",
+    )
     ramp_s: float = Field(
         0.3,
         ge=0.0,
