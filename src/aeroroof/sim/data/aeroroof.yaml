@@ -20,6 +20,17 @@
 # steeper roofs the tip force's moment pitched the vehicle before the rate loop took it and the
 # tip slid (30 deg: 0/12 in the band), so they keep set2's press along the plan. At 45 deg in
 # the lab world no bundled set nails (set2 0/8, steep 0/8, seeds 20000-20001).
+# Measured on fresh seeds (scripts/press_survey.py, first flights, 4 nails each; aeroroof vs
+# set2; at 30 and 45 deg aeroroof flies set2's press, identical flights):
+#   lab 31000-31002, 0 deg: in band 11/12 vs 10/12, re-presses 1 vs 11, tip force from the
+#     first touch to the fire 17.5-84.6 N vs 12.3-48.5 N, 15.0 vs 15.6 s per nail;
+#     15 deg: 11/12 vs 11/12, re-presses 0 vs 11, 22.7-100.2 N vs 11.8-45.8 N, 15.1 vs 15.6 s.
+#   outdoor 31000-31005, 0 deg: 16/24 vs 17/24, re-presses 3 of 12 vs 10 (31003-31005);
+#     15 deg: 18/24 vs 16/24. (The force maxima are touches at the plan's speed where the deck
+#     was nearer than believed and the slow approach had not begun.)
+#   45 deg reliability slice (scripts/tune_flights.py --slope 45 --fault
+#     motor_lost,gust,low_battery --count 3000 --start 20000, 99 flights): steep 5 strikes,
+#     5 crashes, landed safe 0.838; aeroroof 0 strikes, 0 crashes, 1.000.
 # What was tuned, on which seeds (aeroroof.sim.gains.tuned_on): the press values
 # (aeroroof.executive.press_config: normal force, tangential share, slow final approach,
 # engagement, lean ramp) were chosen flying first nails and whole missions at 0/15/30/45 deg
