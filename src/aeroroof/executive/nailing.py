@@ -5,6 +5,8 @@ the interlock counts the press to a fire. An attempt that ends without a counted
 contact by the window close, early contact, a press too short, tip slip) retracts from the
 vehicle's estimated state and retries the nail or skips it, as :class:`ExecutiveConfig`
 says. After a fire the executive retracts from the estimated state to the next safety point.
+With ``config.press.mode`` thrust (:mod:`aeroroof.executive.press`) the last centimetres are
+flown slowly and the press from the touch to the fire is a GUIDED attitude/thrust target.
 """
 
 from __future__ import annotations
