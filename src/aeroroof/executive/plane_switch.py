@@ -1,7 +1,8 @@
 """The executive's per-deck parts pointed at one plane of a multi-plane plan (a sortie).
 
-The nail steps (roof normal, the tip-on-face deck), the aborts' roof normal and believed deck
-(hazards, deck footprint), the path guard and the gust standoff each hold one deck. In a
+The nail steps (roof normal, the tip-on-face deck, the thrust press's roof frame), the aborts'
+roof normal and believed deck (hazards, deck footprint), the path guard and the gust standoff
+each hold one deck. In a
 multi-plane plan (:mod:`aeroroof.guidance.targets_plan`) the executive points them at the
 plane of the plan segment under way: the nail's own plane while nailing, the next plane from
 the turn above the roof on. Believed geometry only (the plan's planes).
@@ -49,6 +50,8 @@ def use_plane(
     nailing.roof_n_G, nailing.T_R2G = n_G, pl.T_R2G
     nailing.deck_length_m, nailing.deck_width_m = float(pl.length_m), float(pl.width_m)
     aborts.roof_n_G = n_G
+    if nailing.press is not None:  # the thrust press pushes on this plane (same slope: sortie rule)
+        nailing.press.R_R2G = np.asarray(pl.T_R2G.R, float)
     if aborts.deck is not None:
         deck = BelievedDeck.from_plan(plan, k)
         aborts.deck = deck
