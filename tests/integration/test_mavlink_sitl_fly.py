@@ -1,4 +1,4 @@
-"""Acceptance: ``aeroroof sitl --speedup 10`` + ``aeroroof fly`` over UDP on 127.0.0.1.
+"""Acceptance: ``aeroroof sitl --speedup 5`` + ``aeroroof fly`` over UDP on 127.0.0.1.
 
 Both commands run as their own processes (``python -m aeroroof.mavlink.cli``, the same
 functions the ``aeroroof`` CLI wires). The flight must deploy 4 of 4 nails at 30 deg, land
@@ -36,7 +36,11 @@ SLOPE_DEG = 30.0
 #: An acceptance seed (it asserts 4 nails deployed): not seed 0, which set2's tuning flew.
 SEED = ACCEPTANCE_SEEDS[0]
 GAINS = "set2"
-SPEEDUP = 10.0
+SPEEDUP = 5.0
+"""5x, not 10x: at 10x a loaded machine (a second suite beside this one) stretched the ground's
+wall-clock stalls into vehicle time far enough that one press's timing differed from
+simulate's (the vehicle counted 3 fires where the ground saw 4), or the measured clock rate
+fell to 6x and pre-flight refused the 10x site timeouts, as it should."""
 NAIL_MATCH_M = 0.01
 """Per-nail agreement with ``aeroroof simulate`` (m)."""
 FLY_TIMEOUT_S = 180.0

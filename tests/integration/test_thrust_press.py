@@ -34,13 +34,17 @@ def test_the_aeroroof_gain_set_carries_the_thrust_press() -> None:
 PRESS_SEEDS = tuple(s for s in ACCEPTANCE_SEEDS if s not in tuned_seeds("aeroroof"))
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(
+_BOUNCE_OPEN = pytest.mark.xfail(
     reason="open (issue 13 item 5): a first touch can still swing the switch open once before "
-    "the press arrives over the link (lab seed 6: one nail); seed 4 holds the invariant",
-    strict=False,
+    "the press arrives over the link (lab seed 6: one nail)",
+    strict=True,
 )
-@pytest.mark.parametrize("seed", PRESS_SEEDS)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "seed", [s if s != 6 else pytest.param(6, marks=_BOUNCE_OPEN) for s in PRESS_SEEDS]
+)
 def test_press_without_bounce_flat_roof_lab(seed: int) -> None:
     m = load_mission(slope_deg=0.0, world="lab")
     run = simulate_mission(m, seed=seed, gains="aeroroof")
