@@ -11,11 +11,13 @@ from rich.console import Console
 
 from aeroroof import __version__
 from aeroroof.cliargs import (
+    add_localisation_arg,
     add_overwrite_arg,
     add_world_arg,
     finite_float,
     nonnegative_int,
     positive_float,
+    with_localisation,
 )
 from aeroroof.config.loader import ConfigError, default_mission_text, load_mission
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
@@ -120,6 +122,7 @@ def _simulate_and_write(
     overwrite: bool = False,
     world: World | None = None,
     video: bool = False,
+    localisation: str | None = None,
 ) -> int:
     """Shared by ``simulate`` and ``demo``: fly, write the run directory, print the summary.
 
@@ -143,6 +146,7 @@ def _simulate_and_write(
         require("av", "replay", "--video")
         probe()
     mission = load_mission(mission_path, slope, world)
+    mission = with_localisation(mission, localisation)
     wind = resolve_wind(wind_spec, mission.sim.wind)
     what = (
         "--wind" if wind_spec else f"sim.wind (the {mission.sim.world} world's under the mission's)"
@@ -204,7 +208,7 @@ def _simulate_and_write(
 def _cmd_simulate(args: argparse.Namespace, console: Console) -> int:
     return _simulate_and_write(
         args.mission, args.slope, args.seed, GainSet(args.gains), args.wind, args.output,
-        not args.no_plots, console, args.overwrite, args.world, args.video,
+        not args.no_plots, console, args.overwrite, args.world, args.video, args.localisation,
     )  # fmt: skip
 
 
@@ -287,6 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
         "(clockwise from north) with turbulence of TURB_M_S (1 sigma); replaces the world's",
     )
     add_world_arg(p)
+    add_localisation_arg(p)
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     _add_video_arg(p)

@@ -8,8 +8,13 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
 
+from aeroroof.config.sim_localisation import LocalisationMode
 from aeroroof.config.worlds import DEFAULT_WORLD, World, not_a_world
+
+if TYPE_CHECKING:
+    from aeroroof.config.models import MissionConfig
 
 __all__ = [
     "WORLD_HELP",
@@ -20,6 +25,10 @@ __all__ = [
     "nonnegative_int",
     "positive_float",
     "world_name",
+    "localisation_mode",
+    "LOCALISATION_HELP",
+    "add_localisation_arg",
+    "with_localisation",
 ]
 
 
@@ -201,3 +210,70 @@ def add_world_arg(p: argparse.ArgumentParser) -> None:
         metavar="WORLD",
         help=f"{WORLD_HELP} (default: {DEFAULT_WORLD.value})",
     )
+
+
+LOCALISATION_HELP = (
+    "what localises the final approach: mocap (default: the motion-capture estimate, today's "
+    "flight), vision (a GNSS-grade estimate and the onboard camera's fixes of the shingle) or "
+    "both (mocap estimate, nail points updated from the camera)"
+)
+"""Help text of ``--localisation``."""
+
+
+def localisation_mode(text: str) -> LocalisationMode:
+    """Parse ``--localisation`` (mocap, vision, both).
+
+    Parameters
+    ----------
+    text : str
+        The option's value.
+
+    Returns
+    -------
+    LocalisationMode
+        The mode.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a mode.
+    """
+    try:
+        return LocalisationMode(text)
+    except ValueError:
+        allowed = ", ".join(m.value for m in LocalisationMode)
+        raise argparse.ArgumentTypeError(f"got {_echo(text)}: expected one of {allowed}") from None
+
+
+def add_localisation_arg(p: argparse.ArgumentParser) -> None:
+    """Add ``--localisation MODE`` (default None: the mission's ``sim.localisation.mode``).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        A command that flies.
+    """
+    p.add_argument(
+        "--localisation", type=localisation_mode, metavar="MODE",
+        help=f"{LOCALISATION_HELP} (default: the mission's sim.localisation.mode, mocap)",
+    )  # fmt: skip
+
+
+def with_localisation(mission: MissionConfig, mode: LocalisationMode | str | None) -> MissionConfig:
+    """Return ``mission`` flying ``mode`` (itself when None).
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        The loaded mission.
+    mode : LocalisationMode or None
+        ``--localisation``'s value.
+
+    Returns
+    -------
+    MissionConfig
+    """
+    if mode is None:
+        return mission
+    loc = mission.sim.localisation.model_copy(update={"mode": LocalisationMode(mode)})
+    return mission.model_copy(update={"sim": mission.sim.model_copy(update={"localisation": loc})})

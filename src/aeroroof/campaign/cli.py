@@ -12,7 +12,13 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from aeroroof.cliargs import WORLD_HELP, nonnegative_int, world_name
+from aeroroof.cliargs import (
+    LOCALISATION_HELP,
+    WORLD_HELP,
+    localisation_mode,
+    nonnegative_int,
+    world_name,
+)
 from aeroroof.config.loader import ConfigError
 from aeroroof.units import CM_PER_M
 
@@ -64,6 +70,14 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
         "for several worlds; default: the campaign file's axis, which defaults to lab)",
     )
     p.add_argument(
+        "--localisation",
+        type=localisation_mode,
+        action="append",
+        metavar="MODE",
+        help=f"{LOCALISATION_HELP}; replaces the campaign's matrix.localisation axis (give it "
+        "more than once for several; default: the campaign file's axis, which defaults to mocap)",
+    )
+    p.add_argument(
         "--ray",
         metavar="ADDRESS",
         help="run on Ray: 'local' starts a local cluster, else the address of a running one",
@@ -101,6 +115,10 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
     if args.world:
         worlds = list(dict.fromkeys(args.world))  # in the order given, once each
         matrix = spec.matrix.model_copy(update={"world": worlds})
+        spec = spec.model_copy(update={"matrix": matrix})
+    if args.localisation:
+        modes = list(dict.fromkeys(args.localisation))
+        matrix = spec.matrix.model_copy(update={"localisation": modes})
         spec = spec.model_copy(update={"matrix": matrix})
     backend = "local pool" if args.ray is None else f"Ray ({args.ray})"
     console.print(

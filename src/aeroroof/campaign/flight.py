@@ -56,6 +56,10 @@ def mission_for(base: MissionData, task: FlightTask) -> tuple[MissionConfig, np.
     data.setdefault("roof", {})["slope_deg"] = cond["slope_deg"]
     data.setdefault("tool", {})["mount_angle_deg"] = cond["mount_angle_deg"]
     data.setdefault("guidance", {}).update(cond["guidance"])
+    if "localisation" in cond:
+        loc = data.setdefault("sim", {}).setdefault("localisation", {})
+        loc["mode"] = cond["localisation"]
+        loc.setdefault("vision", {})["lighting"] = cond.get("lighting", "sun_high")
     unshifted = mission_from_dict(data, source=f"campaign flight {task['flight_id']}")
     targets = unshifted.shingle.nail_points_R()[:, :2]
     dx, dy = task["shift_R"]

@@ -41,6 +41,10 @@ class ConditionData(TypedDict):
     """Fixed mount angle (deg); None: the mount follows the slope."""
     guidance: dict[str, float]
     """Guidance overrides, field name to value (SI, as in the mission file)."""
+    localisation: NotRequired[str]
+    """Localisation mode (absent: mocap, the default)."""
+    lighting: NotRequired[str]
+    """Camera lighting case (absent: sun_high, the default)."""
 
 
 class FlightTask(TypedDict):

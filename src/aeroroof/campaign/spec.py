@@ -27,6 +27,7 @@ from aeroroof.campaign.records import ConditionData
 from aeroroof.config.base import Frozen
 from aeroroof.config.loader import ConfigError, format_validation_error
 from aeroroof.config.sim import BUNDLED_GAIN_SETS, GainSet
+from aeroroof.config.sim_localisation import LocalisationMode
 from aeroroof.config.wind import WORLD_WIND, parse_wind
 from aeroroof.config.worlds import DEFAULT_WORLD, World
 from aeroroof.config.yamlsafe import read_yaml_file
@@ -57,6 +58,11 @@ class BuiltinCampaign(StrEnum):
 
 BUILTIN_CAMPAIGNS: tuple[str, ...] = tuple(c.value for c in BuiltinCampaign)
 """The values of :class:`BuiltinCampaign` as plain strings."""
+
+
+#: Lighting cases of the camera (aeroroof.vision.scene.Lighting's values) and the default.
+LIGHTING_CASES = ("sun_high", "sun_low", "overcast")
+DEFAULT_LIGHTING = "sun_high"
 
 
 class Procedure(str, Enum):
@@ -91,6 +97,19 @@ class Matrix(Frozen):
     guidance: list[dict[str, float]] = Field(
         [{}], min_length=1, description="guidance overrides, e.g. {v_f_m_s: 0.2}"
     )
+    # --- fusion ---
+    localisation: list[LocalisationMode] = Field(
+        [LocalisationMode.MOCAP],
+        min_length=1,
+        description="localisation of the final approach (mocap, vision, both; "
+        "config/sim_localisation.py); default mocap",
+    )
+    lighting: list[str] = Field(
+        [DEFAULT_LIGHTING],
+        min_length=1,
+        description="camera lighting cases (sun_high, sun_low, overcast) for vision and both; "
+        "default sun_high",
+    )
     # --- safe ---
     gains_by_slope: dict[float, GainSet] | None = Field(
         None,
@@ -101,6 +120,11 @@ class Matrix(Frozen):
 
     @model_validator(mode="after")
     def _check(self) -> Matrix:
+        for c in self.lighting:
+            if c not in LIGHTING_CASES:
+                raise ValueError(
+                    f"matrix.lighting: got {c!r}: expected one of {', '.join(LIGHTING_CASES)}"
+                )
         for s in self.slope_deg:
             if not 0.0 <= s < 90.0:
                 raise ValueError(f"matrix.slope_deg: got {s}: must be in [0, 90) deg")
@@ -218,13 +242,20 @@ class CampaignSpec(Frozen):
         m = self.matrix
         out = []
         cells = (
-            (world, slope, gains, wind, mount, guid)
+            (world, slope, gains, wind, mount, guid, loc, light)
             for world, slope in itertools.product(m.world, m.slope_deg)
-            for gains, wind, mount, guid in itertools.product(
-                m.gain_axis(slope), m.wind, m.mount_angle_deg, m.guidance
+            for gains, wind, mount, guid, loc, light in itertools.product(
+                m.gain_axis(slope),
+                m.wind,
+                m.mount_angle_deg,
+                m.guidance,
+                m.localisation,
+                m.lighting,
             )
         )
-        for world, slope, gains, wind, mount, guid in cells:
+        for world, slope, gains, wind, mount, guid, loc, light in cells:
+            if loc is LocalisationMode.MOCAP and light != m.lighting[0]:
+                continue  # motion capture does not see the light: one cell is enough
             out.append(
                 Condition(
                     world=world,
@@ -233,6 +264,8 @@ class CampaignSpec(Frozen):
                     wind=wind,
                     mount_angle_deg=mount,
                     guidance=dict(sorted(guid.items())),
+                    localisation=loc,
+                    lighting=light,
                 )
             )
         return out
@@ -242,6 +275,9 @@ class CampaignSpec(Frozen):
         d = self.model_dump(mode="json")
         if d["matrix"]["gains_by_slope"] is None:  # the hash of a campaign without it is kept
             del d["matrix"]["gains_by_slope"]
+        for axis, default in (("localisation", ["mocap"]), ("lighting", [DEFAULT_LIGHTING])):
+            if d["matrix"][axis] == default:  # likewise for the localisation axes
+                del d["matrix"][axis]
         return _hash(d)
 
     @property
@@ -265,18 +301,28 @@ class Condition(Frozen):
     wind: str
     mount_angle_deg: float | None
     guidance: dict[str, float]
+    # --- fusion ---
+    localisation: LocalisationMode = LocalisationMode.MOCAP
+    lighting: str = DEFAULT_LIGHTING
+
+    def _fusion_default(self) -> bool:
+        return self.localisation is LocalisationMode.MOCAP and self.lighting == DEFAULT_LIGHTING
 
     @property
     def key(self) -> str:
-        """Stable id of the condition, 12 hex digits."""
-        return _hash(self.model_dump(mode="json"))
+        """Stable id of the condition, 12 hex digits (a mocap condition keeps its old key)."""
+        d = self.model_dump(mode="json")
+        if self._fusion_default():
+            del d["localisation"], d["lighting"]
+        return _hash(d)
 
     @property
     def label(self) -> str:
         """Human-readable label."""
         mount = "" if self.mount_angle_deg is None else f" mount {self.mount_angle_deg:g}"
         guid = "".join(f" {k}={v:g}" for k, v in self.guidance.items())
-        return f"{self.world} slope {self.slope_deg:g} {self.gains} {self.wind}{mount}{guid}"
+        loc = "" if self._fusion_default() else f" {self.localisation} {self.lighting}"
+        return f"{self.world} slope {self.slope_deg:g} {self.gains} {self.wind}{mount}{guid}{loc}"
 
     def as_data(self) -> ConditionData:
         """Return the condition as JSON, what ``model_dump(mode="json")`` gives, typed.
@@ -286,7 +332,7 @@ class Condition(Frozen):
         ConditionData
             The fields in declaration order; the gain set by its value, ``guidance`` a copy.
         """
-        return ConditionData(
+        data = ConditionData(
             world=self.world.value,
             slope_deg=self.slope_deg,
             gains=self.gains.value,
@@ -294,6 +340,10 @@ class Condition(Frozen):
             mount_angle_deg=self.mount_angle_deg,
             guidance=dict(self.guidance),
         )
+        if not self._fusion_default():
+            data["localisation"] = self.localisation.value
+            data["lighting"] = self.lighting
+        return data
 
 
 class FlightSpec(Frozen):

@@ -18,6 +18,7 @@ from aeroroof.config.base import Frozen, Vec3
 from aeroroof.config.sim_command import CommandConfig
 from aeroroof.config.sim_compliance import ComplianceConfig
 from aeroroof.config.sim_crash import CrashConfig
+from aeroroof.config.sim_localisation import LocalisationConfig
 from aeroroof.config.sim_nailer import NailerConfig
 from aeroroof.config.sim_rotor import RotorsConfig
 from aeroroof.config.sim_rtl import RtlConfig
@@ -364,6 +365,12 @@ class SimConfig(Frozen):
         description="the simulated vehicle's RTL: ArduCopter's (RTL_ALT, RTL_CLIMB_MIN, "
         "RTL_CONE_SLOPE, RTL_LOIT_TIME; config/sim_rtl.py) or, off, the ideal world's "
         "simplified one",
+    )
+    # --- fusion ---
+    localisation: LocalisationConfig = Field(
+        LocalisationConfig(),
+        description="what localises the final approach: mocap (default, today's flight), "
+        "vision (GNSS-grade estimate + onboard camera) or both (config/sim_localisation.py)",
     )
     # --- worlds ---
     world: World = Field(

@@ -76,6 +76,7 @@ from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
 from aeroroof.executive.override import ModeRecorder
 from aeroroof.executive.paths import index_plan
+from aeroroof.executive.reaim import AimGate
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
 from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
@@ -123,6 +124,9 @@ class NailingExecutive:
         Backends implementing the Protocols of :mod:`aeroroof.interfaces`.
     config
         Limits and timings; defaults when None.
+    aim
+        The camera's aim gate (:mod:`aeroroof.executive.reaim`, ``--localisation vision`` or
+        ``both``): no approach without a fresh, converged fix; None: no gate (mocap).
     """
 
     def __init__(
@@ -131,8 +135,11 @@ class NailingExecutive:
         autopilot: Autopilot,
         nailer: Nailer,
         config: ExecutiveConfig | None = None,
+        aim: AimGate | None = None,
     ) -> None:
         self.plan = plan
+        self.aim = aim
+        self._aim_wait_since: float | None = None
         self.autopilot = autopilot
         self.nailer = nailer
         self.config = ExecutiveConfig() if config is None else config
@@ -181,6 +188,7 @@ class NailingExecutive:
                 self._aborts.gust = GustHold(
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
+        self._nailing.aim = aim
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
@@ -246,6 +254,8 @@ class NailingExecutive:
                 return self._take_over(t, st, switch)
         if m.state in FLYING_STATES:
             self._aborts.check(t, st, switch)
+        if self.aim is not None:
+            self.aim.note_state(t, m.state, self._aim_nail())
         sp = self._step(t, st, switch)
         relay = self._nailing.update_interlock(t, st, switch)
         self.nailer.set_relay(relay)
@@ -440,6 +450,10 @@ class NailingExecutive:
         if tau >= seg.t_end:
             if seg.kind is SegmentKind.LAND:
                 return self._aborts.landing(t, st, seg)
+            if self.aim is not None and m.state is S.HOLD and self._before_approach():
+                wait = self._aim_hold(t, st, seg)
+                if wait is not None:
+                    return wait
             if seg.kind is SegmentKind.HOLD and not self._settled(seg, st):
                 tau = self._extend_hold(t, st, seg)
                 if m.state is not S.HOLD:
@@ -448,6 +462,44 @@ class NailingExecutive:
                 settled = seg.kind is SegmentKind.HOLD
                 seg = self._advance(Reason.SETTLED if settled else Reason.PLAN_SEGMENT_DONE)
         return cur.plan_setpoint(seg, tau)
+
+    def _before_approach(self) -> bool:
+        k = self._cursor.k + 1
+        segs = self.plan.segments
+        return k < len(segs) and segs[k].kind is SegmentKind.APPROACH
+
+    def _aim_nail(self) -> int | None:
+        """Return the nail the camera is for: the one worked on, or in a hold the next one."""
+        m = self._machine
+        if m.state is S.HOLD and self._before_approach():
+            return self.plan.segments[self._cursor.k + 1].nail
+        return m.nail if m.state in NAILING_STATES else None
+
+    def _aim_hold(self, t: float, st: VehicleState, seg: Segment) -> Setpoint | None:
+        """At a hold's end before an approach: wait for the aim gate, bounded; None: go on.
+
+        No fresh, converged camera fix after ``aim.wait_limit_s``: the nail is skipped (a
+        retract to the next safety point, logged ``no_fix``), never a blind press.
+        """
+        aim, cur, m = self.aim, self._cursor, self._machine
+        assert aim is not None
+        if aim.ready(t):
+            self._aim_wait_since = None
+            return None
+        if self._aim_wait_since is None:
+            self._aim_wait_since = t
+        if t - self._aim_wait_since <= aim.wait_limit_s:
+            return cur.plan_setpoint(seg, cur.hold_at_end(t, seg))
+        self._aim_wait_since = None
+        nail = self.plan.segments[cur.k + 1].nail
+        assert nail is not None
+        m.nail = nail
+        self._ledger.skipped.append(nail)
+        detail = f"{aim.describe(t)} after {aim.wait_limit_s:.1f} s at the safety point; skip"
+        return cur.start_local(
+            SegmentKind.RETRACT, st, self.index.next_p[nail], S.RETRACT, Reason.NO_FIX, detail,
+            cur.next_in_plan(self.index.next_resume[nail]),
+        )  # fmt: skip
 
     def _advance(self, reason: Reason) -> Segment:
         """Move to the next plan segment without changing the plan time; returns it.

@@ -20,6 +20,7 @@ from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import in_plane, tip_estimate_G
 from aeroroof.executive.paths import PlanIndex
+from aeroroof.executive.reaim import AimGate
 from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
 from aeroroof.executive.tip_face import TipFace, tip_on_face
 from aeroroof.geometry.transforms import Transform
@@ -84,6 +85,8 @@ class NailSteps:
         self.machine = machine
         self.cursor = cursor
         self.ledger = ledger
+        self.aim: AimGate | None = None
+        """The camera's aim gate (set by the executive; None: no gate)."""
 
     def step(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
@@ -92,6 +95,10 @@ class NailSteps:
         nail = self.machine.nail
         if nail in self.ledger.reported and not self.pressing(nail):
             return self.nailer_fired(st, "the nailer reported a fire and the press ended")
+        if self.aim is not None and not self.aim.fresh(t):
+            # Never approach into contact nor press without a fresh camera fix.
+            detail = self.aim.describe(t)
+            return self._failed_attempt(st, Reason.NO_FRESH_FIX, detail, self.config.on_no_contact)
         if self.machine.state is S.APPROACH:
             return self._approach(t, st, switch, seg, tau)
         return self._contact(t, st, switch, seg, tau)

@@ -121,6 +121,9 @@ class Reason(str, Enum):
     NAILER_REPORTED_FIRE = "nailer_reported_fire"
     RETRACT_AFTER_FIRE = "retract_after_fire"
     NO_CONTACT = "no_contact"
+    # --- fusion ---
+    NO_FIX = "no_fix"
+    NO_FRESH_FIX = "no_fresh_fix"
     EARLY_CONTACT = "early_contact"
     PRESS_TOO_SHORT = "press_too_short"
     STUCK_SWITCH = "stuck_switch"

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.executive import NailingExecutive
+from aeroroof.executive.reaim import AimGate
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.guidance.plan import MissionPlan
 from aeroroof.interfaces import Autopilot, Nailer
@@ -26,6 +27,7 @@ def run_executive(
     nailer: Nailer,
     config: ExecutiveConfig | None = None,
     max_time_s: float | None = None,
+    aim: AimGate | None = None,
 ) -> ExecutiveResult:
     """Build the :class:`~aeroroof.executive.executive.NailingExecutive` and run it to the end.
 
@@ -43,12 +45,14 @@ def run_executive(
     max_time_s
         Stop after this long on the autopilot clock (s) from the first tick if no terminal
         state was reached; default :data:`MAX_TIME_FACTOR` x ``plan.duration``.
+    aim
+        The camera's aim gate (``--localisation vision|both``); None: none.
 
     Returns
     -------
     ExecutiveResult
         Transitions, fires, telemetry and the outcome of the run.
     """
-    executive = NailingExecutive(plan, autopilot, nailer, config or ExecutiveConfig())
+    executive = NailingExecutive(plan, autopilot, nailer, config or ExecutiveConfig(), aim)
     limit = max_time_s if max_time_s is not None else MAX_TIME_FACTOR * plan.duration
     return executive.run(limit)

@@ -37,6 +37,7 @@ from aeroroof.flight.execute import run_executive
 from aeroroof.flight.faults import Fault
 from aeroroof.flight.invariants import tip_on_deck
 from aeroroof.flight.invariants_sim import flight_invariants
+from aeroroof.flight.localised import localised_autopilot
 from aeroroof.flight.pilot import pilot_mode, pilot_switches
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
@@ -266,6 +267,7 @@ def simulate_mission(
     targets_R: np.ndarray | None = None,
     link_faults: LinkFaults | None = None,
     truth_telemetry: bool = True,
+    vision_stats: dict[str, float] | None = None,
 ) -> RunRecord:
     """Fly ``mission`` in simulation with the nailing executive.
 
@@ -300,6 +302,9 @@ def simulate_mission(
     truth_telemetry
         Add the truth columns (:data:`TRUTH_COLUMNS`) to the telemetry; False (a campaign
         flight, which writes no telemetry) samples only what the invariants need.
+    vision_stats
+        With ``sim.localisation`` vision or both, filled with the camera's frames, fixes,
+        fixes used and the last aim offset (m); untouched otherwise.
 
     Returns
     -------
@@ -322,7 +327,13 @@ def simulate_mission(
     if mission.sim.command.vehicle_script or link is not None:
         # The relay is the script's (a faulty link needs the protocol to mean anything).
         nailer = ScriptLinkNailer(vehicle, physical, link, mission.tool.fire_hold_s)
-    result = run_executive(plan, ap, nailer, exec_config, max_time_s)
+    loc = localised_autopilot(ap, world, mission, plan, seed)
+    try:
+        result = run_executive(plan, loc.autopilot, nailer, exec_config, max_time_s, loc.reaim)
+    finally:
+        loc.close()
+    if vision_stats is not None:
+        vision_stats.update(loc.stats)
     cols = result.telemetry_columns()
     if truth_telemetry:
         _merge_truth(cols, np.asarray(ap.times), np.asarray(ap.rows))

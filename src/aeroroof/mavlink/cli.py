@@ -23,6 +23,7 @@ from aeroroof.cliargs import (
     add_overwrite_arg,
     add_world_arg,
     finite_float,
+    localisation_mode,
     nonnegative_float,
     nonnegative_int,
     positive_float,
@@ -264,6 +265,14 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.mavlink.ground.fly import fly_mission
     from aeroroof.mavlink.link.url import parse_url
 
+    if args.localisation is not None and args.localisation != "mocap":
+        # Honest: the camera exists only in the simulator; no frames come over the link.
+        raise ConfigError(
+            f"--localisation: got {args.localisation.value!r}: fly supports only mocap; "
+            "vision and both need onboard camera frames, which neither a real vehicle's link "
+            "nor `aeroroof sitl` provides yet (the camera is simulated: use `aeroroof "
+            "simulate --localisation vision`)"
+        )
     url = parse_url(args.connect)
     mission = load_mission(args.mission, args.slope)
     key = _key(args.signing_key)
@@ -362,6 +371,11 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
     add_overwrite_arg(p)
+    p.add_argument(
+        "--localisation", type=localisation_mode, metavar="MODE",
+        help="mocap (default; the only mode fly supports: vision and both need camera frames "
+        "that only the simulator makes, and are refused with exit code 2)",
+    )  # fmt: skip
     p.add_argument("--signing-key", type=Path, metavar="FILE", help="MAVLink2 signing key file")
     p.add_argument("--require-signed", action="store_true", help="drop unsigned telemetry")
     p.add_argument(
