@@ -163,6 +163,15 @@ class VisionFixConfig(Frozen):
         description="a fix whose nail point is farther than this from the fused one (m) after "
         "the first is an outlier and not used",
     )
+    attitude_sigma_rad: float = Field(
+        0.005,
+        ge=0.0,
+        le=0.1,
+        description="1 sigma of the estimated attitude's error (rad) that a fix's nail point "
+        "inherits over its lever from the tooltip (the part that does not cancel at contact); "
+        "0.3 deg: an accelerometer bias of 0.05 m/s^2 (sim.sensors) tilts the level estimate "
+        "so much; it makes near fixes weigh more than far ones",
+    )
     drift_m_rt_s: float = Field(
         0.004,
         ge=0.0,

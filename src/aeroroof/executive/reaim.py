@@ -32,7 +32,13 @@ from aeroroof.config.sim_localisation import VisionFixConfig
 from aeroroof.executive.states import MissionState
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.interfaces import Autopilot, FlightMode, Setpoint, VehicleState
-from aeroroof.vision.fusion import AimFilter, nail_points_C, nail_points_G, nail_points_V
+from aeroroof.vision.fusion import (
+    AimFilter,
+    attitude_cov,
+    nail_points_C,
+    nail_points_G,
+    nail_points_V,
+)
 
 if TYPE_CHECKING:
     from aeroroof.vision.in_flight import CameraFix
@@ -98,6 +104,8 @@ class ReaimedAutopilot:
         Nail -> planned nail point in G (m), shape (3,).
     R_C2V, mount_V : ndarray, shapes (3, 3), (3,)
         The camera's calibrated mount.
+    p_tip_V : ndarray, shape (3,)
+        The tooltip in V (m): a fix's attitude error counts over the lever from it.
     """
 
     def __init__(
@@ -109,7 +117,9 @@ class ReaimedAutopilot:
         nails_G: dict[int, np.ndarray],
         R_C2V: np.ndarray,
         mount_V: np.ndarray,
+        p_tip_V: np.ndarray,
     ) -> None:
+        self.p_tip_V = np.asarray(p_tip_V, float)
         self._inner = inner
         self.source = source
         self.cfg = cfg
@@ -190,6 +200,7 @@ class ReaimedAutopilot:
             return "no estimate at the exposure"
         p_C, cov_C = nail_points_C(fix.R_S2C, fix.t_S2C, fix.cov, self.nails_S[self.nail])
         p_V, cov_V = nail_points_V(p_C, cov_C, self.R_C2V, self.mount_V)
+        cov_V = cov_V + attitude_cov(p_V[0] - self.p_tip_V, self.cfg.attitude_sigma_rad)
         p_G, cov_G = nail_points_G(p_V, cov_V, pose[0], pose[1])
         sigma = float(np.sqrt(np.max(np.linalg.eigvalsh(cov_G[0]))))
         if sigma > self.cfg.max_sigma_m:

@@ -73,6 +73,6 @@ def localised_autopilot(
     nails_G = {w.nail: np.asarray(w.p_nail_G, float) for w in plan.windows}
     reaim = ReaimedAutopilot(
         inner, camera, loc.vision, nails_S, nails_G, camera.cam.R_C2V(),
-        np.asarray(camera.cam.mount_pos_V_m, float),
+        np.asarray(camera.cam.mount_pos_V_m, float), np.asarray(plan.p_tip_V, float),
     )  # fmt: skip
     return Localised(reaim, reaim, camera)

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["AimFilter", "nail_points_C", "nail_points_G", "nail_points_V"]
+__all__ = ["AimFilter", "attitude_cov", "nail_points_C", "nail_points_G", "nail_points_V"]
 
 #: Step of the central differences in rvec (rad).
 RVEC_STEP_RAD = 1e-6
@@ -130,6 +130,23 @@ def nail_points_G(
     """
     R = np.asarray(R_V2G_est, float)
     return p_V @ R.T + np.asarray(p_est_G, float), R @ cov_V @ R.T
+
+
+def attitude_cov(lever: np.ndarray, sigma_rad: float) -> np.ndarray:
+    """Covariance (m^2, (3, 3)) of ``dtheta x lever`` for an isotropic attitude error.
+
+    With ``dtheta ~ N(0, sigma^2 I)``, ``dtheta x l = -[l]x dtheta`` has covariance
+    ``sigma^2 [l]x [l]x^T = sigma^2 (|l|^2 I - l l^T)``: nothing along the lever.
+
+    Parameters
+    ----------
+    lever : ndarray, shape (3,)
+        Lever arm (m).
+    sigma_rad : float
+        1 sigma per axis (rad).
+    """
+    lev = np.asarray(lever, float)
+    return sigma_rad**2 * (float(lev @ lev) * np.eye(3) - np.outer(lev, lev))
 
 
 @dataclass
