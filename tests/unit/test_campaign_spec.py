@@ -212,6 +212,7 @@ def test_gains_by_slope_keeps_the_hash_of_campaigns_without_it():
     spec = CampaignSpec.model_validate({"name": "a", "matrix": {"slope_deg": [30]}})
     d = spec.model_dump(mode="json")
     del d["matrix"]["gains_by_slope"]
+    del d["matrix"]["localisation"], d["matrix"]["lighting"]  # likewise (issue 16's axes)
     want = hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:12]
     assert spec.content_hash() == want
     other = CampaignSpec.model_validate(
@@ -228,3 +229,42 @@ def test_bad_gains_by_slope(tmp_path):
     p.write_text("name: x\nmatrix:\n  gains: [set1]\n  gains_by_slope: {30: set2}\n")
     with pytest.raises(ConfigError, match="gains or gains_by_slope"):
         load_campaign(p)
+
+
+def test_localisation_axis_crosses_lighting_for_the_camera_modes_only():
+    """matrix.localisation x lighting: mocap once (it sees no light), camera modes per case;
+    a campaign without the axes keeps its hash and its mocap conditions their keys."""
+    from aeroroof.campaign.flight import mission_for
+    from aeroroof.config.sim_localisation import LocalisationMode
+
+    plain = CampaignSpec.model_validate({"name": "p", "matrix": {"slope_deg": [0.0, 30.0]}})
+    spec = CampaignSpec.model_validate(
+        {
+            "name": "p",
+            "matrix": {
+                "slope_deg": [0.0, 30.0],
+                "localisation": ["mocap", "vision", "both"],
+                "lighting": ["sun_high", "overcast"],
+            },
+        }
+    )
+    conds = spec.conditions()
+    assert len(conds) == 2 * (1 + 2 * 2)
+    mocap = [c for c in conds if c.localisation is LocalisationMode.MOCAP]
+    assert [c.key for c in mocap] == [c.key for c in plain.conditions()]
+    explicit = CampaignSpec.model_validate(
+        {"name": "p", "matrix": {"slope_deg": [0.0, 30.0], "localisation": ["mocap"]}}
+    )
+    assert explicit.content_hash() == plain.content_hash()
+    assert len({c.key for c in conds}) == len(conds)
+    vis = next(c for c in conds if c.localisation is LocalisationMode.VISION)
+    assert "vision" in vis.label
+    task = {"condition": vis.as_data(), "flight_id": "x", "shift_R": (0.0, 0.0)}
+    from aeroroof.config.loader import load_mission
+
+    base = load_mission(world="lab").model_dump(mode="json")
+    mission, _ = mission_for(base, task)  # type: ignore[arg-type]
+    assert mission.sim.localisation.mode is LocalisationMode.VISION
+    assert mission.sim.localisation.vision.lighting == vis.lighting
+    with pytest.raises(ValueError, match="matrix.lighting"):
+        CampaignSpec.model_validate({"name": "p", "matrix": {"lighting": ["dusk"]}})

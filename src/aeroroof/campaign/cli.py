@@ -116,8 +116,9 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
         worlds = list(dict.fromkeys(args.world))  # in the order given, once each
         matrix = spec.matrix.model_copy(update={"world": worlds})
         spec = spec.model_copy(update={"matrix": matrix})
-    if args.localisation:
-        modes = list(dict.fromkeys(args.localisation))
+    localisation = getattr(args, "localisation", None)
+    if localisation:
+        modes = list(dict.fromkeys(localisation))
         matrix = spec.matrix.model_copy(update={"localisation": modes})
         spec = spec.model_copy(update={"matrix": matrix})
     backend = "local pool" if args.ray is None else f"Ray ({args.ray})"
