@@ -266,5 +266,5 @@ def test_localisation_axis_crosses_lighting_for_the_camera_modes_only():
     mission, _ = mission_for(base, task)  # type: ignore[arg-type]
     assert mission.sim.localisation.mode is LocalisationMode.VISION
     assert mission.sim.localisation.vision.lighting == vis.lighting
-    with pytest.raises(ValueError, match="matrix.lighting"):
+    with pytest.raises(ValueError, match=r"matrix\.lighting"):
         CampaignSpec.model_validate({"name": "p", "matrix": {"lighting": ["dusk"]}})
