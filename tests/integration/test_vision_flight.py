@@ -7,9 +7,8 @@ nail 2 it never gives a fix, for nail 3 it stops after a few. The invariants: wh
 relay is commanded closed and at every fire, the last fix the executive used is younger than
 ``max_fix_age_s``; a nail without fixes is never fired, its give-up is logged (``no_fix``
 for a hold that waited ``no_fix_wait_s``, ``no_fresh_fix`` for an approach whose fix grew
-stale); the nails the camera sees are fired, in the band, despite the GNSS drift.
-
-A second, short test flies the real camera (renders) in ``both`` mode for the first nail only.
+stale); the nails the camera sees are fired, in the band, despite the GNSS drift. (The real
+camera's renders in the loop are measured by bench/vision_flight.py, not here: CPU.)
 """
 
 from __future__ import annotations

@@ -11,7 +11,11 @@
 - :mod:`~aeroroof.vision.dataset` and :mod:`~aeroroof.vision.cli`: ``aeroroof dataset`` and
   ``aeroroof detect``.
 
-Not here yet: fusion into the executive (issue 16 item 3, ``--localisation`` on simulate,
-campaign and fly) and the in-band measurement with vision alone; the vehicle is not drawn in
-the camera's view, and the shingle lies alone on the deck (no neighbouring courses).
+- :mod:`~aeroroof.vision.in_flight` and :mod:`~aeroroof.vision.fusion`: the camera in the
+  simulated flight (frames from the true pose, fixes with latency) and the nail points
+  relative to the vehicle with their covariance, fused into the executive's aim by
+  :mod:`aeroroof.executive.reaim` (issue 16, item 3: ``--localisation vision|both``).
+
+Not here: the vehicle is not drawn in the camera's view, and the shingle lies alone on the
+deck (no neighbouring courses).
 """
