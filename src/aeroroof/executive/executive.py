@@ -63,6 +63,7 @@ from __future__ import annotations
 import numpy as np
 
 from aeroroof.executive.aborts import AbortHandler
+from aeroroof.executive.aim_hold import AimHold
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
 from aeroroof.executive.ground import GroundSteps
@@ -138,8 +139,6 @@ class NailingExecutive:
         aim: AimGate | None = None,
     ) -> None:
         self.plan = plan
-        self.aim = aim
-        self._aim_wait_since: float | None = None
         self.autopilot = autopilot
         self.nailer = nailer
         self.config = ExecutiveConfig() if config is None else config
@@ -189,6 +188,11 @@ class NailingExecutive:
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
         self._nailing.aim = aim
+        self._aim = (
+            None
+            if aim is None
+            else AimHold(aim, plan, self.index, self._machine, self._cursor, self._ledger)
+        )
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
@@ -254,8 +258,8 @@ class NailingExecutive:
                 return self._take_over(t, st, switch)
         if m.state in FLYING_STATES:
             self._aborts.check(t, st, switch)
-        if self.aim is not None:
-            self.aim.note_state(t, m.state, self._aim_nail())
+        if self._aim is not None:
+            self._aim.note(t)
         sp = self._step(t, st, switch)
         relay = self._nailing.update_interlock(t, st, switch)
         self.nailer.set_relay(relay)
@@ -450,10 +454,9 @@ class NailingExecutive:
         if tau >= seg.t_end:
             if seg.kind is SegmentKind.LAND:
                 return self._aborts.landing(t, st, seg)
-            if self.aim is not None and m.state is S.HOLD and self._before_approach():
-                wait = self._aim_hold(t, st, seg)
-                if wait is not None:
-                    return wait
+            wait = self._aim.step(t, st, seg) if self._aim is not None else None
+            if wait is not None:
+                return wait
             if seg.kind is SegmentKind.HOLD and not self._settled(seg, st):
                 tau = self._extend_hold(t, st, seg)
                 if m.state is not S.HOLD:
@@ -462,44 +465,6 @@ class NailingExecutive:
                 settled = seg.kind is SegmentKind.HOLD
                 seg = self._advance(Reason.SETTLED if settled else Reason.PLAN_SEGMENT_DONE)
         return cur.plan_setpoint(seg, tau)
-
-    def _before_approach(self) -> bool:
-        k = self._cursor.k + 1
-        segs = self.plan.segments
-        return k < len(segs) and segs[k].kind is SegmentKind.APPROACH
-
-    def _aim_nail(self) -> int | None:
-        """Return the nail the camera is for: the one worked on, or in a hold the next one."""
-        m = self._machine
-        if m.state is S.HOLD and self._before_approach():
-            return self.plan.segments[self._cursor.k + 1].nail
-        return m.nail if m.state in NAILING_STATES else None
-
-    def _aim_hold(self, t: float, st: VehicleState, seg: Segment) -> Setpoint | None:
-        """At a hold's end before an approach: wait for the aim gate, bounded; None: go on.
-
-        No fresh, converged camera fix after ``aim.wait_limit_s``: the nail is skipped (a
-        retract to the next safety point, logged ``no_fix``), never a blind press.
-        """
-        aim, cur, m = self.aim, self._cursor, self._machine
-        assert aim is not None
-        if aim.ready(t):
-            self._aim_wait_since = None
-            return None
-        if self._aim_wait_since is None:
-            self._aim_wait_since = t
-        if t - self._aim_wait_since <= aim.wait_limit_s:
-            return cur.plan_setpoint(seg, cur.hold_at_end(t, seg))
-        self._aim_wait_since = None
-        nail = self.plan.segments[cur.k + 1].nail
-        assert nail is not None
-        m.nail = nail
-        self._ledger.skipped.append(nail)
-        detail = f"{aim.describe(t)} after {aim.wait_limit_s:.1f} s at the safety point; skip"
-        return cur.start_local(
-            SegmentKind.RETRACT, st, self.index.next_p[nail], S.RETRACT, Reason.NO_FIX, detail,
-            cur.next_in_plan(self.index.next_resume[nail]),
-        )  # fmt: skip
 
     def _advance(self, reason: Reason) -> Segment:
         """Move to the next plan segment without changing the plan time; returns it.
