@@ -159,6 +159,17 @@ class AimFilter:
         Random-walk process noise (m/sqrt(s)).
     gate_m : float
         A measurement farther than this from the estimate (after the first) is rejected (m).
+
+    Attributes
+    ----------
+    x, P : ndarray or None, shapes (3,), (3, 3)
+        The offset (m) and its covariance (m^2); None before the first fix.
+    t : float
+        Time of the last update (s).
+    seeded : bool
+        Started from another nail's estimate.
+    updates : int
+        Fixes fused.
     """
 
     drift_m_rt_s: float
@@ -166,6 +177,8 @@ class AimFilter:
     x: np.ndarray | None = None
     P: np.ndarray | None = None
     t: float = float("nan")
+    seeded: bool = False
+    updates: int = 0
 
     def seed_from(self, other: AimFilter, inflate_m: float) -> None:
         """Start from another nail's estimate with ``inflate_m`` (1 sigma, m) added."""
@@ -175,9 +188,6 @@ class AimFilter:
         self.P = other.P + inflate_m**2 * np.eye(3)
         self.t = other.t
         self.seeded = True
-
-    seeded: bool = False
-    updates: int = 0
 
     def update(self, t: float, z: np.ndarray, R: np.ndarray) -> bool:
         """Fuse measurement ``z`` (3,) of covariance ``R`` (3, 3) taken at ``t``; False if gated."""
