@@ -123,6 +123,27 @@ def test_simulate_answers_a_bad_sortie_with_exit_2_and_one_message(gable, tmp_pa
     assert not (tmp_path / "run").exists()
 
 
+@pytest.mark.parametrize("mode", ["vision", "both"])
+def test_camera_localisation_is_refused_for_a_sortie(gable, tmp_path, capsys, mode):
+    """The in-flight camera's scene is one shingle on one deck: simulate and campaign refuse a
+    sortie with it (exit 2, one message naming the option and the value), and so does the model."""
+    sortie = gable / "sortie_001.yaml"
+    out = tmp_path / "run"
+    assert main(["simulate", str(sortie), "--localisation", mode, "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--localisation" in err[0] and repr(mode) in err[0]
+    assert not out.exists()
+    camp = tmp_path / "camp.yaml"
+    camp.write_text(f"name: s\nmission: {sortie}\nseeds: [1]\nmatrix:\n  localisation: [{mode}]\n")
+    assert main(["campaign", str(camp), "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "mocap only" in err[0] and not out.exists()
+    data = load_mission(sortie, world="ideal").model_dump()
+    data["sim"]["localisation"]["mode"] = mode
+    with pytest.raises(ValueError, match="mocap only"):
+        type(load_mission(sortie, world="ideal")).model_validate(data)
+
+
 def test_slope_option_is_refused_for_a_sortie(gable):
     with pytest.raises(ConfigError, match="--slope"):
         load_mission(gable / "sortie_001.yaml", slope_deg=30.0)

@@ -12,7 +12,13 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from aeroroof.cliargs import WORLD_HELP, nonnegative_int, world_name
+from aeroroof.cliargs import (
+    LOCALISATION_HELP,
+    WORLD_HELP,
+    localisation_mode,
+    nonnegative_int,
+    world_name,
+)
 from aeroroof.config.loader import ConfigError
 from aeroroof.units import CM_PER_M
 
@@ -64,6 +70,14 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
         "for several worlds; default: the campaign file's axis, which defaults to lab)",
     )
     p.add_argument(
+        "--localisation",
+        type=localisation_mode,
+        action="append",
+        metavar="MODE",
+        help=f"{LOCALISATION_HELP}; replaces the campaign's matrix.localisation axis (give it "
+        "more than once for several; default: the campaign file's axis, which defaults to mocap)",
+    )
+    p.add_argument(
         "--ray",
         metavar="ADDRESS",
         help="run on Ray: 'local' starts a local cluster, else the address of a running one",
@@ -102,6 +116,17 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
         worlds = list(dict.fromkeys(args.world))  # in the order given, once each
         matrix = spec.matrix.model_copy(update={"world": worlds})
         spec = spec.model_copy(update={"matrix": matrix})
+    localisation = getattr(args, "localisation", None)
+    if localisation:
+        modes = list(dict.fromkeys(localisation))
+        matrix = spec.matrix.model_copy(update={"localisation": modes})
+        spec = spec.model_copy(update={"matrix": matrix})
+    if any(m != "mocap" for m in spec.matrix.localisation) and _is_sortie(mission_path):
+        modes = ", ".join(str(m) for m in spec.matrix.localisation)
+        raise ConfigError(
+            f"localisation: got {modes} for the sortie file {mission_path}: sorties fly with "
+            "mocap only (the camera's scene models one shingle on one deck)"
+        )
     backend = "local pool" if args.ray is None else f"Ray ({args.ray})"
     console.print(
         f"campaign '{spec.name}': {spec.flight_count} flights "
@@ -123,6 +148,13 @@ def _cmd_campaign(args: argparse.Namespace, console: Console) -> int:
         records = run_campaign(spec, args.output, mission_path, args.workers, args.ray, progress)
     finish_campaign(records, args.output, console)
     return 0
+
+
+def _is_sortie(mission_path: Any) -> bool:
+    """Whether the campaign's mission file is a sortie (a mission with ``targets``)."""
+    from aeroroof.config.loader import load_mission
+
+    return mission_path is not None and load_mission(mission_path).targets is not None
 
 
 def _unsafe_cell(r: Any) -> str:

@@ -21,6 +21,7 @@ from aeroroof.geometry import roof as roof_geometry
 from aeroroof.geometry.transforms import Transform
 
 __all__ = [
+    "check_sortie_localisation",
     "Frozen",
     "GuidanceConfig",
     "MissionConfig",
@@ -331,6 +332,7 @@ class MissionConfig(Frozen):
     @model_validator(mode="after")
     def _check_layout(self) -> MissionConfig:
         if self.targets is not None:
+            check_sortie_localisation(self.sim.localisation.mode.value)
             return self._check_targets(self.targets)
         s, r = self.shingle, self.roof
         x0, y0 = s.origin_R_m
@@ -429,3 +431,22 @@ class MissionConfig(Frozen):
         if self.targets is None:
             return [(s.shingle_line_x_m, s.tar_line_x_m)] * len(s.nail_points_R())
         return self.targets.nail_lines_x_m(s.exposure_m, s.band_m)
+
+
+def check_sortie_localisation(mode: str, what: str = "sim.localisation.mode") -> None:
+    """Refuse a camera localisation for a sortie (a mission with ``targets``).
+
+    The in-flight camera (:mod:`aeroroof.vision.in_flight`) renders one shingle on one deck;
+    a sortie's planes and shingles are not in its scene, so its fixes would be of a shingle
+    that is not there.
+
+    Raises
+    ------
+    ValueError
+        ``mode`` is not ``mocap``.
+    """
+    if mode != "mocap":
+        raise ValueError(
+            f"{what}: got {mode!r} for a sortie file: sorties fly with mocap only (the "
+            "camera's scene models one shingle on one deck)"
+        )

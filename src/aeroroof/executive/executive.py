@@ -63,6 +63,7 @@ from __future__ import annotations
 import numpy as np
 
 from aeroroof.executive.aborts import AbortHandler
+from aeroroof.executive.aim_hold import AimHold
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
 from aeroroof.executive.ground import GroundSteps
@@ -80,6 +81,7 @@ from aeroroof.executive.plane_switch import use_plane
 from aeroroof.executive.press import ThrustPress
 from aeroroof.executive.press import hover_throttle_reader as _hover_throttle_reader
 from aeroroof.executive.press_config import PressMode
+from aeroroof.executive.reaim import AimGate
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
 from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
@@ -127,6 +129,9 @@ class NailingExecutive:
         Backends implementing the Protocols of :mod:`aeroroof.interfaces`.
     config
         Limits and timings; defaults when None.
+    aim
+        The camera's aim gate (:mod:`aeroroof.executive.reaim`, ``--localisation vision`` or
+        ``both``): no approach without a fresh, converged fix; None: no gate (mocap).
     """
 
     def __init__(
@@ -135,6 +140,7 @@ class NailingExecutive:
         autopilot: Autopilot,
         nailer: Nailer,
         config: ExecutiveConfig | None = None,
+        aim: AimGate | None = None,
     ) -> None:
         self.plan = plan
         self.autopilot = autopilot
@@ -191,6 +197,12 @@ class NailingExecutive:
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
         self._plane = 0  # the plane of the plan segment under way (multi-plane plans)
+        self._nailing.aim = aim
+        self._aim = (
+            None
+            if aim is None
+            else AimHold(aim, plan, self.index, self._machine, self._cursor, self._ledger)
+        )
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
@@ -264,6 +276,8 @@ class NailingExecutive:
             self._use_plane(int(self.plan.segment_plane[cur.k]))
         if m.state in FLYING_STATES:
             self._aborts.check(t, st, switch)
+        if self._aim is not None:
+            self._aim.note(t)
         sp = self._step(t, st, switch)
         relay = self._nailing.update_interlock(t, st, switch)
         self.nailer.set_relay(relay)
@@ -458,6 +472,9 @@ class NailingExecutive:
         if tau >= seg.t_end:
             if seg.kind is SegmentKind.LAND:
                 return self._aborts.landing(t, st, seg)
+            wait = self._aim.step(t, st, seg) if self._aim is not None else None
+            if wait is not None:
+                return wait
             if seg.kind is SegmentKind.HOLD and not self._settled(seg, st):
                 tau = self._extend_hold(t, st, seg)
                 if m.state is not S.HOLD:
