@@ -297,9 +297,22 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.mavlink.setup_cli import EXIT_FAILED, fly_preflight_options, print_checks
 
     preflight = fly_preflight_options(args)
+    from aeroroof.config.gain_files import read_press
+
+    press = read_press(args.gains) if args.gains else None
     try:
         run = fly_mission(
-            mission, url, gcs, key, relay, gpio, None, tmp / TLOG_NAME, args.max_time, preflight
+            mission,
+            url,
+            gcs,
+            key,
+            relay,
+            gpio,
+            None,
+            tmp / TLOG_NAME,
+            args.max_time,
+            preflight,
+            press,
         )
         written = write_run(run, tmp, plots=not args.no_plot)
         summary = json.loads(written[RunFile.SUMMARY].read_text())

@@ -46,6 +46,15 @@ def _gains(name: str) -> Any:
     return read_gain_set(name)
 
 
+def _thrust_press(name: str | None) -> bool:
+    """Whether the gain set ``name`` presses through SET_ATTITUDE_TARGET (``press.mode``)."""
+    from aeroroof.config.gain_files import read_press
+    from aeroroof.executive.press_config import PressMode
+
+    press = read_press(name) if name else None
+    return press is not None and press.mode is PressMode.THRUST
+
+
 def _connect_args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--connect",
@@ -61,9 +70,16 @@ def _connect_args(p: argparse.ArgumentParser) -> None:
 
 # ---------------------------------------------------------------------------------- params
 def _cmd_params(args: argparse.Namespace, console: Console) -> int:
-    from aeroroof.mavlink.ground.params import ParamClient, detect_family, push_gains, verify_gains
+    from aeroroof.mavlink.ground.params import (
+        ParamClient,
+        detect_family,
+        guid_options_row,
+        push_gains,
+        verify_gains,
+    )
 
     gains = _gains(args.gains)
+    thrust = _thrust_press(args.gains)
     ap = _connect(args.connect, args.connect_timeout)
     try:
         client = ParamClient(ap)
@@ -71,6 +87,8 @@ def _cmd_params(args: argparse.Namespace, console: Console) -> int:
         if args.action == "push":
             push_gains(client, gains, family)
         rows = verify_gains(client, gains, family)
+        if thrust:  # the thrust press: GUID_OPTIONS bit 3 ORed in (push) or checked (verify)
+            rows.append(guid_options_row(client, args.action == "push"))
     finally:
         ap.close()
     table = Table(title=f"aeroroof params {args.action}: {args.gains} ({family.value} names)")
@@ -94,8 +112,10 @@ def add_params_parser(subparsers: Any) -> argparse.ArgumentParser:
             "push: PARAM_SET every gain of the set and read it back; verify: read them only. "
             "The vehicle's spelling is detected (PSC_POSXY_P: legacy cm names up to ArduPilot "
             "4.6; PSC_NE_POS_P: metric names of 4.7+, PSC_NE_*, PSC_D_*, WP_*) and the values "
-            "converted to its units. Prints name, file value, vehicle value, ok; exit 1 on a "
-            "mismatch."
+            "converted to its units. A gain set whose press is the thrust press (aeroroof) also "
+            "needs GUID_OPTIONS bit 3 (8: SET_ATTITUDE_TARGET thrust as thrust): push ORs it "
+            "into the vehicle's GUID_OPTIONS, verify checks it. Prints name, file value, "
+            "vehicle value, ok; exit 1 on a mismatch."
         ),
     )
     p.add_argument("action", choices=("push", "verify"), help="push and verify, or verify only")
@@ -147,6 +167,7 @@ def _cmd_preflight(args: argparse.Namespace, console: Console) -> int:
         min_mocap_hz=args.min_mocap_hz,
         operator=args.operator,
         prompt=_operator_prompt,
+        thrust_press=_thrust_press(args.gains),
     )
     ap = _connect(args.connect, args.connect_timeout)
     try:
@@ -240,4 +261,5 @@ def fly_preflight_options(args: argparse.Namespace) -> Any:
         require_script=args.relay == "mavlink",
         operator=args.operator,
         prompt=_operator_prompt,
+        thrust_press=_thrust_press(args.gains),
     )

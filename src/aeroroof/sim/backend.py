@@ -97,6 +97,8 @@ class SimAutopilot:
         self._att_t = -np.inf
         self._att_written = ATT_OFF
         """The GUIDED attitude target in force (None: position targets) and its arrival (s)."""
+        self._att_timeout_s: float | None = None
+        """GUID_TIMEOUT of attitude targets (s) set by :meth:`set_attitude_timeout`."""
         self.tick_hooks: list[Callable[[float], None]] = []
         """Called with the sim time after every controller tick (the vehicle script, the GCS
         failsafe of :mod:`aeroroof.sim.ground_link`); empty by default."""
@@ -165,7 +167,9 @@ class SimAutopilot:
                 self.world.set_attitude_target(None, ATT_OFF)
                 self._att_written = ATT_OFF
             return
-        timeout = self.world.mission.sim.command.guid_timeout_s
+        timeout = self._att_timeout_s
+        if timeout is None:
+            timeout = self.world.mission.sim.command.guid_timeout_s
         late = self.world.t - self._att_t > timeout + TIME_EPS_S
         self._att_written = ATT_TIMED_OUT if late else ATT_THRUST
         self.world.set_attitude_target(att, self._att_written)
@@ -351,6 +355,14 @@ class SimAutopilot:
 
         self._target = target
         return True
+
+    def set_attitude_timeout(self, timeout_s: float | None) -> None:
+        """Time attitude targets out after ``timeout_s`` (s) from their arrival.
+
+        For a vehicle that owns GUID_TIMEOUT as a parameter (``aeroroof sitl``); None: the
+        mission's ``sim.command.guid_timeout_s``.
+        """
+        self._att_timeout_s = timeout_s
 
     def hover_throttle(self) -> float:
         """Return the learned hover throttle (MOT_THST_HOVER, thrust fraction 0..1).

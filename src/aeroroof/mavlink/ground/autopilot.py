@@ -38,6 +38,7 @@ from aeroroof.interfaces import FlightMode, Setpoint, VehicleState
 from aeroroof.mavlink.ground.clock import VehicleClock
 from aeroroof.mavlink.ground.commands import (
     CommandAcks,
+    attitude_target_message,
     command_long_message,
     mocap_message,
     setpoint_due,
@@ -45,6 +46,7 @@ from aeroroof.mavlink.ground.commands import (
 )
 from aeroroof.mavlink.ground.config import GcsConfig
 from aeroroof.mavlink.ground.connection import GcsLink, LinkLoss
+from aeroroof.mavlink.ground.hover import HoverThrottleReader
 from aeroroof.mavlink.ground.telemetry import (
     Telemetry,
     decode_telemetry,
@@ -121,6 +123,13 @@ class MavlinkAutopilot:
         self._connected = False
         self._loss = LinkLoss()
         self._last_sp_t = -math.inf
+        self._hover = HoverThrottleReader(
+            self._send,
+            lambda: (self.target_system or 0, self.target_component),
+            self.config.command_timeout_s,
+            self.config.command_retries,
+        )
+        self._message_listeners.append(self._hover.on_message)
 
     # ------------------------------------------------------------------ connection
     def connect(self) -> MavlinkAutopilot:
@@ -434,14 +443,30 @@ class MavlinkAutopilot:
         result = self.command(mavlink2.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, altitude_m)
         return result == mavlink2.MAV_RESULT_ACCEPTED
 
+    def hover_throttle(self) -> float:
+        """Return the vehicle's learned hover throttle, MOT_THST_HOVER (0..1), read now.
+
+        Raises
+        ------
+        ValueError
+            The vehicle does not report it (see :class:`HoverThrottleReader`).
+        """
+        return self._hover.read()
+
     def send_setpoint(self, sp: Setpoint) -> None:
         """Queue a GUIDED target; sent when the ``setpoint_hz`` slot is due (vehicle clock).
 
-        time_boot_ms of the message is the vehicle time the target is for (the executive's
-        tick), so a vehicle can advance it by ``v dt + a dt^2 / 2`` from that instant.
+        A setpoint with an ``attitude`` goes as SET_ATTITUDE_TARGET (attitude and thrust),
+        any other as SET_POSITION_TARGET_LOCAL_NED, in the same slots. time_boot_ms of the
+        message is the vehicle time the target is for (the executive's tick), so a vehicle
+        can advance a position target by ``v dt + a dt^2 / 2`` from that instant.
         """
         t = self.time_s()
         if not setpoint_due(t, self._last_sp_t, self.config.setpoint_hz):
             return
         self._last_sp_t = t
-        self._send(setpoint_message(t, self.target_system or 0, self.target_component, sp))
+        system, component = self.target_system or 0, self.target_component
+        if sp.attitude is not None:
+            self._send(attitude_target_message(t, system, component, sp.attitude))
+        else:
+            self._send(setpoint_message(t, system, component, sp))

@@ -13,13 +13,15 @@ import time
 import numpy as np
 
 from aeroroof.geometry.rotations import quat_from_euler_zyx
-from aeroroof.interfaces import Setpoint
+from aeroroof.interfaces import AttitudeTarget, Setpoint
 from aeroroof.mavlink.ground.config import MocapMessage
 from aeroroof.mavlink.link.ardupilot import POS_VEL_ACC_YAW_MASK, mavlink2
 from aeroroof.units import MS_PER_S, US_PER_S
 
 __all__ = [
+    "ATTITUDE_THRUST_MASK",
     "CommandAcks",
+    "attitude_target_message",
     "command_long_message",
     "mocap_message",
     "setpoint_due",
@@ -29,6 +31,13 @@ __all__ = [
 _COMMAND_LONG_PARAMS = 7
 _COVARIANCE_LEN = 21
 """Length of the upper-right covariance triangle in ODOMETRY / VISION_POSITION_ESTIMATE."""
+ATTITUDE_THRUST_MASK = (
+    mavlink2.ATTITUDE_TARGET_TYPEMASK_BODY_ROLL_RATE_IGNORE
+    | mavlink2.ATTITUDE_TARGET_TYPEMASK_BODY_PITCH_RATE_IGNORE
+    | mavlink2.ATTITUDE_TARGET_TYPEMASK_BODY_YAW_RATE_IGNORE
+)
+"""SET_ATTITUDE_TARGET type_mask of the thrust press: attitude and thrust used, the three body
+rates ignored (all three, as ArduCopter requires: some but not all ignored is refused)."""
 _SETPOINT_SLOT_SLACK_S = 0.5 / MS_PER_S
 """Half a time_boot_ms tick: a setpoint slot counts as due despite millisecond rounding (s)."""
 
@@ -102,6 +111,41 @@ def setpoint_message(
         *(float(x) for x in a),
         float(sp.yaw),
         0.0,
+    )
+
+
+def attitude_target_message(
+    t: float, target_system: int, target_component: int, att: AttitudeTarget
+) -> mavlink2.MAVLink_message:
+    """SET_ATTITUDE_TARGET (attitude and thrust, body rates ignored) for vehicle time ``t`` (s).
+
+    MAVLink common.xml: ``q`` is the attitude of the body (FRD, V) in the local NED frame (G),
+    scalar first (w, x, y, z); ``thrust`` is the collective thrust normalised to 0..1.
+    ArduCopter (``GCS_MAVLINK_Copter::handle_message_set_attitude_target``, 4.5+) flies it in
+    GUIDED's Angle sub-mode; with GUID_OPTIONS bit 3 (8) it takes ``thrust`` as the throttle,
+    without it as a climb rate (0.5 = hold height), so the vehicle must have bit 3 set
+    (:mod:`aeroroof.mavlink.ground.preflight` checks it).
+
+    Parameters
+    ----------
+    t
+        Vehicle time the target is for (s), sent as time_boot_ms.
+    target_system, target_component
+        The autopilot.
+    att
+        Attitude (ZYX Euler angles of V in G, rad) and throttle (0..1).
+    """
+    q = [float(c) for c in quat_from_euler_zyx(att.yaw, att.pitch, att.roll)]
+    return mavlink2.MAVLink_set_attitude_target_message(
+        round(t * MS_PER_S),
+        target_system,
+        target_component,
+        ATTITUDE_THRUST_MASK,
+        q,
+        0.0,
+        0.0,
+        0.0,
+        float(att.thrust),
     )
 
 

@@ -25,6 +25,7 @@ from aeroroof.analysis.errors import NailHitR, nail_results
 from aeroroof.config.errors import ConfigError
 from aeroroof.config.models import MissionConfig
 from aeroroof.executive.config import ExecutiveConfig
+from aeroroof.executive.press_config import PressConfig
 from aeroroof.executive.record import ExecutiveResult
 from aeroroof.flight.execute import run_executive
 from aeroroof.flight.record import Backend, LinkInfo, RelayKind, RunRecord
@@ -113,6 +114,7 @@ def fly_mission(
     tlog_path: Path | None = None,
     max_time_s: float | None = None,
     preflight: PreflightOptions | None = None,
+    press: PressConfig | None = None,
 ) -> RunRecord:
     """Fly ``mission`` with the executive against the vehicle at ``url``.
 
@@ -143,6 +145,11 @@ def fly_mission(
         (:func:`~aeroroof.mavlink.ground.preflight.run_preflight`); default: no gain file, the
         executive's take-off battery, the vehicle script required (its TEST pulse is the
         function test; skipped with the GPIO relay, which is not the script's).
+    press
+        The press of the gain set flown (``press:`` of its file, as ``aeroroof simulate``
+        takes it): with mode thrust the executive presses through SET_ATTITUDE_TARGET
+        (:meth:`MavlinkAutopilot.hover_throttle` reads MOT_THST_HOVER); None: the plan's press
+        (or ``exec_config``'s).
 
     Returns
     -------
@@ -166,6 +173,8 @@ def fly_mission(
         else:
             nailer = MavlinkNailer(ap)
         cfg = exec_config or ExecutiveConfig(fire_hold_margin_s=_checked_margin(ap))
+        if press is not None and cfg.press == PressConfig():
+            cfg = cfg.model_copy(update={"press": press})  # an explicit press wins
         opts = preflight or PreflightOptions(min_battery_fraction=cfg.takeoff_battery_fraction)
         script = nailer if isinstance(nailer, MavlinkNailer) else None
         checks = run_preflight(ap, opts, script)

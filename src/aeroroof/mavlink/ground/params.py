@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from aeroroof.config.errors import ConfigError
 from aeroroof.config.sim_gains import GainsConfig
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
-from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.ardupilot import GUID_OPTIONS_THRUST_AS_THRUST, mavlink2
 from aeroroof.mavlink.link.param_names import (
     FAMILY_PROBE,
     ParamFamily,
@@ -33,6 +33,7 @@ __all__ = [
     "ParamClient",
     "ParamRow",
     "detect_family",
+    "guid_options_row",
     "push_gains",
     "verify_gains",
 ]
@@ -183,3 +184,18 @@ def verify_gains(client: ParamClient, gains: GainsConfig, family: ParamFamily) -
 def push_gains(client: ParamClient, gains: GainsConfig, family: ParamFamily) -> list[ParamRow]:
     """PARAM_SET every gain of ``gains`` and keep the PARAM_VALUE each write answers with."""
     return [ParamRow(n, v, client.write(n, v)) for n, v in _targets(gains, family)]
+
+
+def guid_options_row(client: ParamClient, push: bool) -> ParamRow:
+    """GUID_OPTIONS with bit 3 (thrust as thrust) for the thrust press; ``push``: OR it in.
+
+    The other bits are the vehicle's and are kept. The row's file value is the vehicle's
+    value with bit 3 set, so a vehicle with it clear (or without GUID_OPTIONS) mismatches.
+    """
+    name = "GUID_OPTIONS"
+    now = client.read(name)
+    if now is None:
+        return ParamRow(name, float(GUID_OPTIONS_THRUST_AS_THRUST), None)
+    want = float(int(now) | GUID_OPTIONS_THRUST_AS_THRUST)
+    got = client.write(name, want) if push and want != now else now
+    return ParamRow(name, want, got)

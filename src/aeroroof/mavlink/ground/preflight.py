@@ -20,6 +20,11 @@ stock ArduPilot Copter sends):
   bit says "vision arrives", and the rate comes from the ground's own bridge: ``aeroroof mocap
   --stats FILE`` writes its measured rate once a second (:mod:`aeroroof.mocap.bridge`), which
   this check reads when given (rate >= ``min_mocap_hz``, file fresher than its own age limit).
+- ``guided_thrust`` (only with ``thrust_press``, a gain set whose press is the thrust press):
+  GUID_OPTIONS has bit 3 (8) set, so ArduCopter takes SET_ATTITUDE_TARGET's thrust as the
+  throttle (with it clear the press's thrust, ~0.4-0.6, reads as a climb rate near zero or a
+  descent: the vehicle would sink into the roof), and MOT_THST_HOVER is reported in (0, 1)
+  (the press scales its throttle from it).
 - ``function_test``: the vehicle script's TEST request (DO_SEND_SCRIPT_MESSAGE, NAIL_MSG_ID
   20033, request 2) while disarmed, with the nailer unloaded or its tip clear (NAILSW must
   read released before the TEST is sent: the nailer fires only with the tip pressed), sent
@@ -42,6 +47,7 @@ from pathlib import Path
 
 from aeroroof.config.sim_gains import GainsConfig
 from aeroroof.mavlink.ground.autopilot import MavlinkAutopilot
+from aeroroof.mavlink.ground.hover import HOVER_PARAM
 from aeroroof.mavlink.ground.nailer import MavlinkNailer
 from aeroroof.mavlink.ground.params import (
     PROBE_ATTEMPTS,
@@ -49,7 +55,7 @@ from aeroroof.mavlink.ground.params import (
     detect_family,
     verify_gains,
 )
-from aeroroof.mavlink.link.ardupilot import mavlink2
+from aeroroof.mavlink.link.ardupilot import GUID_OPTIONS_THRUST_AS_THRUST, mavlink2
 from aeroroof.vehicle_script.protocol import NAIL_MSG_ID, NailReport
 from aeroroof.vehicle_script.site_params import SAFETY_RULES
 
@@ -134,6 +140,9 @@ class PreflightOptions:
         Shows the operator a line (and, in a terminal, waits for Enter).
     timeout_s : float
         Wall time to wait for telemetry and for each step of the function test (s).
+    thrust_press : bool
+        The executive may press through SET_ATTITUDE_TARGET (the gain set's ``press.mode``
+        thrust): adds the ``guided_thrust`` check.
     """
 
     gains: GainsConfig | None = None
@@ -144,6 +153,7 @@ class PreflightOptions:
     operator: bool = False
     prompt: Callable[[str], None] = print
     timeout_s: float = 5.0
+    thrust_press: bool = False
 
 
 @dataclass
@@ -261,6 +271,29 @@ def _safety_params(ap: MavlinkAutopilot, script: bool) -> Check:
     return Check("safety_params", True, f"{read} {which} parameters within their bounds")
 
 
+def _guided_thrust(ap: MavlinkAutopilot) -> Check:
+    """GUID_OPTIONS bit 3 and a reported MOT_THST_HOVER, for the thrust press."""
+    client = ParamClient(ap)
+    opts = client.read("GUID_OPTIONS", PROBE_ATTEMPTS)
+    hover = client.read(HOVER_PARAM, PROBE_ATTEMPTS)
+    problems = []
+    if opts is None or not int(opts) & GUID_OPTIONS_THRUST_AS_THRUST:
+        got = "not reported" if opts is None else f"{opts:g}"
+        problems.append(
+            f"GUID_OPTIONS {got} (allowed: bit 3 set, e.g. 8: SET_ATTITUDE_TARGET thrust as "
+            "thrust; with it clear ArduCopter reads the press's thrust as a climb rate and "
+            "descends into the roof; `aeroroof params push --gains NAME` sets it)"
+        )
+    if hover is None or not 0.0 < hover < 1.0:
+        got = "not reported" if hover is None else f"{hover:g}"
+        problems.append(f"{HOVER_PARAM} {got} (allowed: a hover throttle in (0, 1))")
+    if problems:
+        return Check("guided_thrust", False, "; ".join(problems))
+    return Check(
+        "guided_thrust", True, f"GUID_OPTIONS {opts:g} (bit 3 set), {HOVER_PARAM} {hover:.3f}"
+    )
+
+
 def _battery(ap: MavlinkAutopilot, least: float) -> Check:
     frac = ap.state().battery_fraction
     return Check("battery", frac >= least, f"{frac:.0%} remaining (need {least:.0%})")
@@ -371,7 +404,8 @@ def run_preflight(
     Returns
     -------
     list of Check
-        ekf, prearm, params, safety_params, battery, mocap, function_test.
+        ekf, prearm, params, safety_params, battery, mocap, function_test, and with
+        ``opts.thrust_press`` guided_thrust after safety_params.
     """
     nv = NamedValues()
     ap.on_message(nv.on_message)
@@ -379,11 +413,13 @@ def run_preflight(
     while time.monotonic() < deadline and (ap._tel.ekf_flags is None or nv.sys_status is None):
         nv.wait_for(lambda: nv.sys_status is not None, 0.1)
     st = nv.sys_status
+    thrust = [_guided_thrust(ap)] if opts.thrust_press else []
     return [
         _ekf(ap),
         _prearm(st),
         _params(ap, opts.gains),
         _safety_params(ap, nailer is not None and _has_script(ap)),
+        *thrust,
         _battery(ap, opts.min_battery_fraction),
         _mocap(st, opts),
         _function_test(ap, nv, opts, nailer),

@@ -20,6 +20,7 @@ __all__ = [
     "CRASH_STATUSTEXT",
     "GCS_COMPONENT_ID",
     "GCS_SYSTEM_ID",
+    "GUID_OPTIONS_THRUST_AS_THRUST",
     "NailerValue",
     "POS_VEL_ACC_YAW_MASK",
     "VEHICLE_COMPONENT_ID",
@@ -28,6 +29,9 @@ __all__ = [
     "mavlink2",
 ]
 
+GUID_OPTIONS_THRUST_AS_THRUST = 8
+"""GUID_OPTIONS bit 3 (ArduCopter 4.5+, ``ModeGuided::Option::SetAttitudeTarget_ThrustAsThrust``):
+SET_ATTITUDE_TARGET's thrust is thrust; clear (the default), it is a climb rate."""
 GCS_SYSTEM_ID = 255
 """System id of a ground station (ArduPilot's SYSID_MYGCS default)."""
 GCS_COMPONENT_ID = mavlink2.MAV_COMP_ID_MISSIONPLANNER

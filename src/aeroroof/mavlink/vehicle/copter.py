@@ -19,18 +19,28 @@ import math
 import time
 from collections.abc import Callable
 
+import numpy as np
+
 from aeroroof.guidance.guided_target import GuidedTarget, advance_guided
-from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
+from aeroroof.interfaces import (
+    AttitudeTarget,
+    Autopilot,
+    FlightMode,
+    Nailer,
+    Setpoint,
+    VehicleState,
+)
 from aeroroof.mavlink.link.ardupilot import (
     ARMABLE_MODES,
     CRASH_STATUSTEXT,
     flight_mode_from_number,
     mavlink2,
 )
+from aeroroof.mavlink.vehicle.attitude import AttitudeOutcome, attitude_target_from_message
 from aeroroof.mavlink.vehicle.config import SitlConfig, SitlEvent
 from aeroroof.mavlink.vehicle.guided import guided_target_from_message
 from aeroroof.mavlink.vehicle.messages import NailerReport, TelemetryBuilder
-from aeroroof.mavlink.vehicle.params import FsGcsAction, ParamStore
+from aeroroof.mavlink.vehicle.params import FsGcsAction, HoverParam, ParamStore
 from aeroroof.vehicle_script.host import NailScriptHost
 
 __all__ = ["FORCE_MAGIC", "SitlCopter"]
@@ -62,7 +72,10 @@ class SitlCopter:
     st : VehicleState
         The vehicle state at the last tick or command.
     guided : GuidedTarget or None
-        The GUIDED target being followed.
+        The GUIDED position target being followed.
+    attitude : AttitudeTarget or None
+        The GUIDED attitude/thrust target in force (SET_ATTITUDE_TARGET; Angle sub-mode),
+        None while position targets are flown.
     failsafe : bool
         The GCS failsafe has triggered (cleared by arming).
     fires : int
@@ -85,6 +98,9 @@ class SitlCopter:
         self.config = config
         self._broadcast = broadcast
         self.guided: GuidedTarget | None = None
+        self.attitude: AttitudeTarget | None = None
+        self._att_new = False
+        self._att_refusal = ""
         self._last_gcs_hb_t: float | None = None
         self.failsafe = False
         self.fires = 0
@@ -102,6 +118,10 @@ class SitlCopter:
             set_mode=lambda number: self.set_mode(number) == M.MAV_RESULT_ACCEPTED,
         )
         params.attach(self.script.params)
+        hover = getattr(autopilot, "hover_throttle", None)
+        self._flies_attitude = callable(hover)
+        if callable(hover):  # the learned hover throttle, live (the kinematic one has none)
+            params.attach(HoverParam(hover))
 
     # ------------------------------------------------------------------ records
     def event(self, kind: str, detail: str = "") -> None:
@@ -133,8 +153,23 @@ class SitlCopter:
 
     # ------------------------------------------------------------------ the tick
     def hold_guided(self, t: float) -> None:
-        """Before a tick at vehicle time ``t`` (s): send the advanced GUIDED target."""
-        if self.st.mode is FlightMode.GUIDED and self.guided is not None:
+        """Before a tick at vehicle time ``t`` (s): send the advanced GUIDED target.
+
+        An attitude target is handed over once, when it arrived: the autopilot counts
+        GUID_TIMEOUT from then (levelling and holding zero climb rate after it).
+        """
+        if self.st.mode is not FlightMode.GUIDED:
+            return
+        att = self.attitude
+        if att is not None:
+            if self._att_new:
+                self._att_new = False
+                set_timeout = getattr(self.ap, "set_attitude_timeout", None)
+                if callable(set_timeout):  # the timeout runs on the vehicle, from the arrival
+                    set_timeout(self._guid_timeout_s())
+                self.ap.send_setpoint(Setpoint(p_G=self.st.p_G.copy(), yaw=att.yaw, attitude=att))
+            return
+        if self.guided is not None:
             self.ap.send_setpoint(advance_guided(self.guided, t, self._guid_timeout_s()))
 
     def after_tick(self, t: float) -> VehicleState:
@@ -147,6 +182,7 @@ class SitlCopter:
             self.event("mode", f"{self._last_mode.value} -> {st.mode.value}")
             if st.mode is not FlightMode.GUIDED:
                 self.guided = None
+                self.attitude = None
             self._last_mode = st.mode
         self._gcs_failsafe(t, st)
         if st.crashed and not self._crash_told:  # as ArduCopter's crash check says it
@@ -187,6 +223,47 @@ class SitlCopter:
         target = guided_target_from_message(msg, self.st, self.ap.time_s(), self._guid_timeout_s())
         if target is not None:
             self.guided = target
+            if self.attitude is not None:
+                self.event("guided", "position targets (the Angle sub-mode ends)")
+            self.attitude = None
+            self._att_refusal = ""
+
+    def attitude_target(self, msg: mavlink2.MAVLink_set_attitude_target_message) -> None:
+        """SET_ATTITUDE_TARGET: GUIDED's Angle sub-mode as ArduCopter (else ignore it).
+
+        What ArduCopter refuses (and what this vehicle does not simulate) holds the position
+        instead, said once per reason in a STATUSTEXT; the kinematic stand-in, which has no
+        force model, refuses every attitude target that way and keeps its position target.
+        """
+        if self.st.mode is not FlightMode.GUIDED:
+            return
+        if not self._flies_attitude:
+            self._refuse(
+                "the kinematic vehicle flies no attitude/thrust targets (no force model); "
+                "use --vehicle sim",
+                hold=False,
+            )
+            return
+        d = attitude_target_from_message(msg, int(self.params.get("GUID_OPTIONS") or 0))
+        if d.outcome is not AttitudeOutcome.FLY or d.target is None:
+            self._refuse(d.reason, hold=True)
+            return
+        if self.attitude is None:
+            self.event("guided", f"attitude target, thrust {d.target.thrust:.3f} (Angle sub-mode)")
+        self.attitude = d.target
+        self._att_new = True
+        self._att_refusal = ""
+
+    def _refuse(self, reason: str, hold: bool) -> None:
+        """Ignore an attitude target (``hold``: GUIDED holds its position, as ``init(true)``)."""
+        if hold:
+            p = self.st.p_G.copy()
+            z = np.zeros(3)
+            self.guided = GuidedTarget(p, z, z.copy(), float(self.st.euler[0]), self.ap.time_s())
+            self.attitude = None
+        if reason != self._att_refusal:
+            self._att_refusal = reason
+            self.statustext(M.MAV_SEVERITY_WARNING, f"SET_ATTITUDE_TARGET refused: {reason}")
 
     def set_mode(self, number: int) -> int:
         """Change to the Copter custom mode ``number``; the MAV_RESULT."""
@@ -200,6 +277,7 @@ class SitlCopter:
             self.event("mode_command", mode.value)
             if mode is FlightMode.GUIDED:
                 self.guided = None
+                self.attitude = None
             self.st = self.ap.state()
         return M.MAV_RESULT_ACCEPTED if ok else M.MAV_RESULT_FAILED
 

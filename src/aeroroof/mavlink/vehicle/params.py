@@ -25,7 +25,7 @@ from aeroroof.mavlink.link.param_names import (
     vehicle_name,
 )
 
-__all__ = ["FsGcsAction", "ParamSpec", "ParamStore", "VEHICLE_PARAMS"]
+__all__ = ["FsGcsAction", "HoverParam", "ParamSpec", "ParamStore", "VEHICLE_PARAMS"]
 
 
 class FsGcsAction:
@@ -54,6 +54,14 @@ VEHICLE_PARAMS: dict[str, ParamSpec] = {
     "FS_GCS_TIMEOUT": ParamSpec(5.0, 2.0, 120.0, False, "GCS heartbeat timeout (s)"),
     "GUID_TIMEOUT": ParamSpec(3.0, 0.1, 5.0, False, "guided vel/acc target timeout (s)"),
     "ARMING_CHECK": ParamSpec(1, 0, 1, True, "1: check position and battery before arming"),
+    "GUID_OPTIONS": ParamSpec(
+        0,
+        0,
+        255,
+        True,
+        "GUIDED options bitmask (ArduCopter default 0); bit 3 (8): "
+        "SET_ATTITUDE_TARGET's thrust is thrust, not a climb rate",
+    ),
 }
 """The vehicle's own parameters (ArduPilot names). The nailer's relay instance is the vehicle
 script's NAIL_RELAY, not a parameter of its own here (two names for it could disagree)."""
@@ -65,6 +73,37 @@ class ExtraParams(Protocol):
     def names(self) -> list[str]: ...
     def get(self, name: str) -> float | None: ...
     def set(self, name: str, value: float) -> float | None: ...
+
+
+class HoverParam:
+    """MOT_THST_HOVER, the learned hover throttle, read live from the vehicle (REAL32).
+
+    ArduCopter learns into the parameter itself (MOT_HOVER_LEARN), so a read in flight gives
+    the value learned so far. A PARAM_SET of it is refused here (the simulator's learning owns
+    the value).
+
+    Parameters
+    ----------
+    read
+        Returns the learned hover throttle (0..1).
+    """
+
+    NAME = "MOT_THST_HOVER"
+
+    def __init__(self, read: Callable[[], float]) -> None:
+        self._read = read
+
+    def names(self) -> list[str]:
+        """Return the one name."""
+        return [self.NAME]
+
+    def get(self, name: str) -> float | None:
+        """Return the learned value for MOT_THST_HOVER (None for any other name)."""
+        return float(self._read()) if name == self.NAME else None
+
+    def set(self, name: str, value: float) -> float | None:
+        """Refuse (None): the learned value is not set from outside here."""
+        return None
 
 
 class ParamStore:

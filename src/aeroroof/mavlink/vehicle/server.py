@@ -3,6 +3,7 @@
 :class:`SitlServer` is what ``aeroroof sitl`` runs (with the simulator's ``SimAutopilot`` and
 ``SimNailer``): HEARTBEAT as an ArduPilot octorotor with Copter custom modes, COMMAND_ACK,
 arming checks, GUIDED/LOITER/BRAKE/RTL/LAND, SET_POSITION_TARGET_LOCAL_NED with GUID_TIMEOUT,
+SET_ATTITUDE_TARGET (GUIDED's Angle sub-mode, thrust as thrust with GUID_OPTIONS bit 3),
 streams at the requested intervals (SET_MESSAGE_INTERVAL, REQUEST_DATA_STREAM), parameters
 (PARAM_REQUEST_LIST/READ/SET: the controller gains and the vehicle's own), the relay command
 driving the nailer, MAVLink2 signing, one ``.tlog`` per peer and the GCS failsafe.
@@ -327,6 +328,8 @@ class SitlServer:
             self.copter.set_mode(int(msg.custom_mode))
         elif isinstance(msg, M.MAVLink_set_position_target_local_ned_message):
             self.copter.position_target(msg)
+        elif isinstance(msg, M.MAVLink_set_attitude_target_message):
+            self.copter.attitude_target(msg)
         elif isinstance(msg, M.MAVLink_request_data_stream_message):
             request_data_stream(peer, int(msg.req_stream_id), int(msg.req_message_rate),
                                 bool(msg.start_stop))  # fmt: skip
