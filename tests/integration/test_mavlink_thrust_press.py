@@ -245,3 +245,20 @@ def test_kinematic_sitl_refuses_attitude_targets_clearly() -> None:
             ap.close()
     texts = [e.detail for e in srv.events if e.kind == "statustext"]
     assert any("kinematic vehicle flies no attitude/thrust targets" in t for t in texts)
+
+
+def test_preflight_cli_refuses_the_aeroroof_gains_without_bit_3(capsys) -> None:
+    from aeroroof.sim.gains import load_gains
+
+    plan = plan_mission(load_mission(None, 0.0, "ideal"))
+    veh = KinematicVehicle(plan)
+    params = ParamStore(load_gains("aeroroof"), None, {"GUID_TIMEOUT": 0.5})
+    with SitlServer(
+        veh, KinematicNailer(veh, plan), parse_url("udpin:127.0.0.1:0"), params,
+        SitlConfig(speedup=2.0),
+    ) as srv:  # fmt: skip
+        url = f"udpout:127.0.0.1:{srv.local_address[1]}"
+        code = main(["preflight", "--connect", url, "--gains", "aeroroof"])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "guided_thrust" in out and "GUID_OPTIONS 0" in out

@@ -176,7 +176,9 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         description=(
             "Run the MuJoCo world and ArduPilot-style controller behind a MAVLink endpoint that "
             "a GCS or `aeroroof fly` can use: HEARTBEAT (octorotor, Copter modes), COMMAND_ACK, "
-            "arming checks, GUIDED/LOITER/BRAKE/RTL/LAND, GUID_TIMEOUT, streams, parameters "
+            "arming checks, GUIDED/LOITER/BRAKE/RTL/LAND, GUID_TIMEOUT, SET_ATTITUDE_TARGET "
+            "(thrust as thrust with GUID_OPTIONS bit 3; MOT_THST_HOVER reported), streams, "
+            "parameters "
             "(the controller gains), the nailer relay (MAV_CMD_DO_SET_RELAY), GCS failsafe, "
             "lock-step time at N x real time."
         ),
