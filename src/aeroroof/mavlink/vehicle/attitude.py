@@ -8,7 +8,8 @@ sub-mode. ``GUID_OPTIONS`` bit 3 (8, "SetAttitudeTarget interprets Thrust As Thr
 ``thrust`` the throttle (constrained to -1..1); without it ``thrust`` is a climb rate (0.5
 holds the height, 1 climbs at WPNAV_SPEED_UP, 0 descends at WPNAV_SPEED_DN). After
 GUID_TIMEOUT without a new target the vehicle levels, keeps its heading and holds zero climb
-rate (``ModeGuided::angle_control_run``).
+rate (``ModeGuided::angle_control_run``). Body rates sent with an attitude (all three used)
+are a feed-forward in ArduCopter; this vehicle flies the attitude without it.
 
 :func:`attitude_target_from_message` makes that decision; what the vehicle then flies is the
 simulator's Angle sub-mode (:mod:`aeroroof.sim.guided_attitude`, through
