@@ -31,8 +31,10 @@ from support.scenarios import ACCEPTANCE_SEEDS
 
 SLOPE_DEG = 0.0
 SEED = ACCEPTANCE_SEEDS[1]
-SPEEDUP = 10.0
-FLY_TIMEOUT_S = 240.0
+SPEEDUP = 4.0
+"""Below what the lab world sustains on a loaded 2-core machine (~8x): the site timeouts scale
+with --speedup and the pre-flight judges them against the measured clock rate."""
+FLY_TIMEOUT_S = 290.0
 SITL_STOP_TIMEOUT_S = 20.0
 
 pytestmark = pytest.mark.slow
