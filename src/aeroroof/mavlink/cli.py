@@ -184,7 +184,9 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
         description=(
             "Run the MuJoCo world and ArduPilot-style controller behind a MAVLink endpoint that "
             "a GCS or `aeroroof fly` can use: HEARTBEAT (octorotor, Copter modes), COMMAND_ACK, "
-            "arming checks, GUIDED/LOITER/BRAKE/RTL/LAND, GUID_TIMEOUT, streams, parameters "
+            "arming checks, GUIDED/LOITER/BRAKE/RTL/LAND, GUID_TIMEOUT, SET_ATTITUDE_TARGET "
+            "(thrust as thrust with GUID_OPTIONS bit 3; MOT_THST_HOVER reported), streams, "
+            "parameters "
             "(the controller gains), the nailer relay (MAV_CMD_DO_SET_RELAY), GCS failsafe, "
             "lock-step time at N x real time."
         ),
@@ -314,9 +316,22 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.mavlink.setup_cli import EXIT_FAILED, fly_preflight_options, print_checks
 
     preflight = fly_preflight_options(args)
+    from aeroroof.config.gain_files import read_press
+
+    press = read_press(args.gains) if args.gains else None
     try:
         run = fly_mission(
-            mission, url, gcs, key, relay, gpio, None, tmp / TLOG_NAME, args.max_time, preflight
+            mission,
+            url,
+            gcs,
+            key,
+            relay,
+            gpio,
+            None,
+            tmp / TLOG_NAME,
+            args.max_time,
+            preflight,
+            press,
         )
         written = write_run(run, tmp, plots=not args.no_plot)
         summary = json.loads(written[RunFile.SUMMARY].read_text())
