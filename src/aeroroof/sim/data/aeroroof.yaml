@@ -31,6 +31,30 @@
 #   45 deg reliability slice (scripts/tune_flights.py --slope 45 --fault
 #     motor_lost,gust,low_battery --count 3000 --start 20000, 99 flights): steep 5 strikes,
 #     5 crashes, landed safe 0.838; aeroroof 0 strikes, 0 crashes, 1.000.
+# 45 deg in lab/outdoor (s45, issue 13 item 2): NOT reached; this file's values unchanged.
+#   Fresh seeds 33000-33005 (scripts/press_survey.py, 4 nails each, in band / planned):
+#     lab      0: 21/24, 15: 20/24, 30: 13/24 (23 bounces), 45: 0/24 (1 fired); 0 strikes;
+#     outdoor  0: 19/24, 15: 17/24, 30: 18/24 (22 bounces), 45: 0/24 (2 fired); 0 strikes;
+#     15.05 s per nail at 0/15 deg, 15.6 at 30 deg.
+#   steep's integrator balance with set2's D (PSC_ACCZ_I 0.2, PSC_VELXY_I 2.0, PSC_VELXY_D 0.5;
+#   hover limit cycle lab 0/45 deg: roll output std 0.0196/0.0204, no rotor at zero, the same
+#   as this set) on the same seeds: lab 30: 16/24, 45: 0/24 (8 fired, e_v +1.9 to +4.3 cm,
+#   all down the slope); outdoor 30: 18/24, 45: 1/24 (9 fired, e_v -0.2 to +4.3 cm);
+#   0 strikes; 16.2 s per nail at 30 deg. Not adopted (no slope schedule exists to confine it to
+#   >= 30 deg, and 45 deg is still out of band).
+#   Why 45 deg fails (true tip force, lab seed 20000): with that balance the press itself
+#   holds (pitch -10 deg, |F_t| / F_n 0.54, true disc clearance 7.2 cm), but the first touch
+#   at the plan's 0.15 m/s comes before the lean: the spring's rebound drops F_n while the
+#   near-vertical push keeps F_t (|F_t| / F_n 0.8 > mu 0.7) and the tip slides 2.3 cm down
+#   the slope before it sticks; the fire then lands 2-4 cm low. With set2 it slides again
+#   during the press (0.77-0.8). The thrust press at 45 deg slid within 0.1 s (TIP_SLIP)
+#   and then tripped the prop-clearance abort (balance pitch -13.9 deg at 33 N and share 0.5;
+#   -8.5 deg at 25 N and 0.6, still TIP_SLIP). A slow final approach continued past the
+#   touch on position targets (5 cm at 4 cm/s) touched gently but the soft position P
+#   (~35 N per m of error at PSC_POSXY_P 1.5 x PSC_VELXY_P 2.5 x 9.2 kg) did not close the
+#   switch before the window, and the lab deck-pose error let the tip touch before the slow
+#   zone began (APPROACH_SLIP). The consistent down-slope bias (+2 to +4 cm) points to item
+#   3/4 (aim up the slope by the predicted first-touch slide, or learn it in the flight).
 # What was tuned, on which seeds (aeroroof.sim.gains.tuned_on): the press values
 # (aeroroof.executive.press_config: normal force, tangential share, slow final approach,
 # engagement, lean ramp) were chosen flying first nails and whole missions at 0/15/30/45 deg
