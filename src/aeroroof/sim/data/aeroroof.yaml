@@ -55,6 +55,18 @@
 #   switch before the window, and the lab deck-pose error let the tip touch before the slow
 #   zone began (APPROACH_SLIP). The consistent down-slope bias (+2 to +4 cm) points to item
 #   3/4 (aim up the slope by the predicted first-touch slide, or learn it in the flight).
+#   What does reach 45 deg (s45, measured, not built in: it needs the planner, item 3/6):
+#   that integrator balance plus a slower touch and an up-slope aim. Approach speed
+#   guidance.v_f 0.08 m/s (0.05: lab 20000-20001 8/8 fired, 0 bounces, e_v +1.2 to +3.1 cm;
+#   0.08: 8/8 fired, 0 bounces, e_v +2.0 to +3.7 cm; set2's gains at 0.05: 1/8 fired) and
+#   the nail points aimed 2.5 cm up the slope (the mean first-touch slide on 20000-20001);
+#   fresh seeds 34000-34005, 45 deg: lab 12/24 in band, 24/24 fired, 0 strikes; outdoor
+#   11/24, 24/24 fired, 0 strikes; ~22.8 s per nail. The rest is per-flight deck-pose error
+#   (e_v from -7.8 to +0.4 cm, growing along the shingle on seed 34001: a rotation), for
+#   item 4's in-flight correction, not a fixed aim.
+#   45 deg reliability slice with this file as it is (scripts/tune_flights.py --gains
+#   aeroroof --slope 45 --fault motor_lost,gust,low_battery --start 36000 --count 3000):
+#   133 flights, 0 unsafe fires, 0 air shots, 0 strikes, 0 crashes, landed safe 1.0000.
 # What was tuned, on which seeds (aeroroof.sim.gains.tuned_on): the press values
 # (aeroroof.executive.press_config: normal force, tangential share, slow final approach,
 # engagement, lean ramp) were chosen flying first nails and whole missions at 0/15/30/45 deg
