@@ -24,6 +24,7 @@ frames are asked for in HOLD, APPROACH and CONTACT only.
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import replace
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -253,9 +254,8 @@ class ReaimedAutopilot:
 
     def send_setpoint(self, sp: Setpoint) -> None:
         """Move the target by the applied aim into the autopilot's frame."""
-        self._inner.send_setpoint(
-            Setpoint(np.asarray(sp.p_G, float) + self.applied, sp.v_G, sp.a_G, sp.yaw)
-        )
+        # replace(), not a new Setpoint: an attitude/thrust target (the thrust press) rides along
+        self._inner.send_setpoint(replace(sp, p_G=np.asarray(sp.p_G, float) + self.applied))
 
     def arm(self) -> bool:
         """Arm."""

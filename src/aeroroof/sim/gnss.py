@@ -23,6 +23,8 @@ origin, not in absolute coordinates.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from aeroroof.config.sim_localisation import GNSS_RNG_TAG, GnssConfig
@@ -135,12 +137,12 @@ class GnssAutopilot:
     def send_setpoint(self, sp: Setpoint) -> None:
         """Pass the target on in the unbiased frame the simulated controller flies."""
         e = self.error
+        # replace(), not a new Setpoint: an attitude/thrust target (the thrust press) rides along
         self._inner.send_setpoint(
-            Setpoint(
-                np.asarray(sp.p_G, float) - self.offset_G,
-                np.asarray(sp.v_G, float) - e.rate_G,
-                sp.a_G,
-                sp.yaw,
+            replace(
+                sp,
+                p_G=np.asarray(sp.p_G, float) - self.offset_G,
+                v_G=np.asarray(sp.v_G, float) - e.rate_G,
             )
         )
 
