@@ -15,13 +15,13 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from aeroroof.config.models import MissionConfig
+from aeroroof.config.models import GuidanceConfig, MissionConfig
 from aeroroof.config.targets import PlaneFrame
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.geometry.transforms import Transform
-from aeroroof.guidance.segments import Segment, SegmentKind
+from aeroroof.guidance.segments import Segment, SegmentKind, line_segment
 
-__all__ = ["MissionPlan", "NailWindow", "TrajectorySamples"]
+__all__ = ["MissionPlan", "NailWindow", "TrajectorySamples", "approach_with_window"]
 
 
 @dataclass(frozen=True)
@@ -60,6 +60,63 @@ class NailWindow:
     plane: int = 0
     shingle: int = 0
     roof_nail: int = 0
+
+
+def approach_with_window(
+    g: GuidanceConfig,
+    t: float,
+    nail: int,
+    safety_V: np.ndarray,
+    beyond_V: np.ndarray,
+    p_nail_R: np.ndarray,
+    p_nail_G: np.ndarray,
+    p_safety_R: np.ndarray,
+    p_beyond_R: np.ndarray,
+    plane: int = 0,
+    shingle: int = 0,
+    roof_nail: int = 0,
+) -> tuple[Segment, NailWindow]:
+    """Return the approach of nail ``nail`` from its safety point at ``t`` and its window.
+
+    Parameters
+    ----------
+    g : GuidanceConfig
+        v_f, a_max, d_s and the window lead.
+    t : float
+        Start of the approach (s).
+    nail : int
+        Nail index in the plan (from 1).
+    safety_V, beyond_V : ndarray, shape (3,)
+        Vehicle positions at the safety and beyond points, G (m).
+    p_nail_R, p_nail_G, p_safety_R, p_beyond_R : ndarray, shape (3,)
+        The nail point in R and G, the tooltip's safety and beyond points in R (m).
+    plane, shingle, roof_nail : int
+        The window's labels (:class:`NailWindow`).
+
+    Returns
+    -------
+    (Segment, NailWindow)
+        The constant-velocity approach to the beyond point; the window opens where the
+        planned tip is ``window_lead_m`` from the surface, ``t_contact`` at ``d_s`` along,
+        closes at the approach's end.
+    """
+    appr = line_segment(SegmentKind.APPROACH, t, safety_V, beyond_V, g.v_f_m_s, g.a_max_m_s2, nail)
+    prof = appr.profile
+    assert prof is not None
+    window = NailWindow(
+        nail=nail,
+        t_open=t + prof.time_at(g.d_s_m - min(g.window_lead_m, g.d_s_m)),
+        t_contact=t + prof.time_at(g.d_s_m),
+        t_close=appr.t_end,
+        p_nail_R=p_nail_R,
+        p_nail_G=p_nail_G,
+        p_safety_R=p_safety_R,
+        p_beyond_R=p_beyond_R,
+        plane=plane,
+        shingle=shingle,
+        roof_nail=roof_nail,
+    )
+    return appr, window
 
 
 @dataclass(frozen=True)

@@ -24,12 +24,16 @@ import numpy as np
 from aeroroof.config.models import MissionConfig
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.geometry.tool import tooltip_in_vehicle
-from aeroroof.guidance.mission_plan import MissionPlan, NailWindow, TrajectorySamples
+from aeroroof.guidance.mission_plan import (
+    MissionPlan,
+    NailWindow,
+    TrajectorySamples,
+    approach_with_window,
+)
 from aeroroof.guidance.segments import (
     Segment,
     SegmentKind,
     hold_segment,
-    line_segment,
     quintic_segment,
 )
 from aeroroof.guidance.targets_plan import plan_targets
@@ -78,23 +82,11 @@ def plan_mission(mission: MissionConfig) -> MissionPlan:
     for i in range(n):
         if g.hold_s > 0:
             t = add(hold_segment(t, safety_V[i], g.hold_s))
-        appr = line_segment(
-            SegmentKind.APPROACH, t, safety_V[i], beyond_V[i], g.v_f_m_s, g.a_max_m_s2, i + 1
-        )
-        prof = appr.profile
-        assert prof is not None
-        windows.append(
-            NailWindow(
-                nail=i + 1,
-                t_open=t + prof.time_at(g.d_s_m - min(g.window_lead_m, g.d_s_m)),
-                t_contact=t + prof.time_at(g.d_s_m),
-                t_close=appr.t_end,
-                p_nail_R=p_nails_R[i],
-                p_nail_G=T_R2G @ p_nails_R[i],
-                p_safety_R=safety_R[i],
-                p_beyond_R=beyond_R[i],
-            )
-        )
+        appr, window = approach_with_window(
+            g, t, i + 1, safety_V[i], beyond_V[i],
+            p_nails_R[i], T_R2G @ p_nails_R[i], safety_R[i], beyond_R[i],
+        )  # fmt: skip
+        windows.append(window)
         t = add(appr)
         nxt = safety_V[min(i + 1, n - 1)]
         t = add(quintic_segment(SegmentKind.RETRACT, t, beyond_V[i], nxt, vq, aq, tmin, i + 1))

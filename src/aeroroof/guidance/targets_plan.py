@@ -36,12 +36,11 @@ import numpy as np
 from aeroroof.config.models import MissionConfig
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.geometry.tool import tooltip_in_vehicle
-from aeroroof.guidance.mission_plan import MissionPlan, NailWindow
+from aeroroof.guidance.mission_plan import MissionPlan, NailWindow, approach_with_window
 from aeroroof.guidance.segments import (
     Segment,
     SegmentKind,
     hold_segment,
-    line_segment,
     quintic_segment,
 )
 
@@ -190,26 +189,12 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
         k = plane_of[i]
         if g.hold_s > 0:
             t = add(hold_segment(t, safety_V[i], g.hold_s), k)
-        appr = line_segment(
-            SegmentKind.APPROACH, t, safety_V[i], beyond_V[i], g.v_f_m_s, g.a_max_m_s2, i + 1
-        )
-        prof = appr.profile
-        assert prof is not None
-        windows.append(
-            NailWindow(
-                nail=i + 1,
-                t_open=t + prof.time_at(g.d_s_m - min(g.window_lead_m, g.d_s_m)),
-                t_contact=t + prof.time_at(g.d_s_m),
-                t_close=appr.t_end,
-                p_nail_R=p_nails_R[i],
-                p_nail_G=planes[k].T_R2G @ p_nails_R[i],
-                p_safety_R=safety_R[i],
-                p_beyond_R=beyond_R[i],
-                plane=k,
-                shingle=shingle_of[i].number,
-                roof_nail=numbers[i],
-            )
-        )
+        appr, window = approach_with_window(
+            g, t, i + 1, safety_V[i], beyond_V[i],
+            p_nails_R[i], planes[k].T_R2G @ p_nails_R[i], safety_R[i], beyond_R[i],
+            plane=k, shingle=shingle_of[i].number, roof_nail=numbers[i],
+        )  # fmt: skip
+        windows.append(window)
         t = add(appr, k)
         last = i == n - 1
         same_shingle = not last and shingle_of[i + 1] is shingle_of[i]
