@@ -1,4 +1,4 @@
-"""The localisation wrappers pass a thrust-press setpoint on whole.
+"""The localisation wrappers pass a thrust-press setpoint, and the hover throttle, on whole.
 
 The vision modes wrap the executive's autopilot twice (``GnssAutopilot``: the GNSS-grade
 estimate's frame; ``ReaimedAutopilot``: the camera's aim). Each moves the position target; an
@@ -9,8 +9,10 @@ autopilot unchanged, and every other field as the wrapper's frame shift says.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from aeroroof.config.sim_localisation import GnssConfig, VisionFixConfig
+from aeroroof.executive.press import hover_throttle_reader
 from aeroroof.executive.reaim import ReaimedAutopilot
 from aeroroof.interfaces import AttitudeTarget, Setpoint
 from aeroroof.sim.gnss import GnssAutopilot
@@ -27,6 +29,13 @@ class _Recorder:
 
     def send_setpoint(self, sp: Setpoint) -> None:
         self.sent.append(sp)
+
+
+class _PressCapable(_Recorder):
+    """An autopilot that reports its learned hover throttle (MOT_THST_HOVER)."""
+
+    def hover_throttle(self) -> float:
+        return 0.37
 
 
 PRESS = Setpoint(
@@ -69,3 +78,25 @@ def test_reaim_shift_keeps_the_attitude_target() -> None:
     np.testing.assert_allclose(got.p_G, PRESS.p_G + np.array([0.01, -0.02, 0.0]), rtol=0, atol=0)
     np.testing.assert_array_equal(got.v_G, PRESS.v_G)
     assert got.yaw == PRESS.yaw
+
+
+def _reaimed(inner: _Recorder) -> ReaimedAutopilot:
+    return ReaimedAutopilot(
+        inner,  # type: ignore[arg-type]
+        source=None,  # type: ignore[arg-type]
+        cfg=VisionFixConfig(),
+        nails_S={},
+        nails_G={},
+        R_C2V=np.eye(3),
+        mount_V=np.zeros(3),
+        p_tip_V=np.zeros(3),
+    )
+
+
+def test_the_hover_throttle_reaches_the_press_through_both_wrappers() -> None:
+    """``--gains aeroroof --localisation vision`` stacks both wrappers on the simulated
+    autopilot; the thrust press reads MOT_THST_HOVER through them (it used to refuse)."""
+    stacked = _reaimed(GnssAutopilot(_PressCapable(), GnssConfig(), seed=3))  # type: ignore[arg-type]
+    assert hover_throttle_reader(stacked)() == 0.37
+    with pytest.raises(ValueError, match="MOT_THST_HOVER"):  # an autopilot without it still fails
+        hover_throttle_reader(_reaimed(GnssAutopilot(_Recorder(), GnssConfig(), seed=3)))  # type: ignore[arg-type]

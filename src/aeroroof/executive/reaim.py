@@ -29,10 +29,11 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from aeroroof.autopilot_proxy import AutopilotProxy
 from aeroroof.config.sim_localisation import VisionFixConfig
 from aeroroof.executive.states import MissionState
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
-from aeroroof.interfaces import Autopilot, FlightMode, Setpoint, VehicleState
+from aeroroof.interfaces import Autopilot, Setpoint, VehicleState
 from aeroroof.vision.fusion import (
     AimFilter,
     attitude_cov,
@@ -88,7 +89,7 @@ class AimGate(Protocol):
         ...
 
 
-class ReaimedAutopilot:
+class ReaimedAutopilot(AutopilotProxy):
     """The executive's autopilot with its aim re-anchored to the shingle seen (module doc).
 
     Parameters
@@ -120,8 +121,8 @@ class ReaimedAutopilot:
         mount_V: np.ndarray,
         p_tip_V: np.ndarray,
     ) -> None:
+        super().__init__(inner)
         self.p_tip_V = np.asarray(p_tip_V, float)
-        self._inner = inner
         self.source = source
         self.cfg = cfg
         self.wait_limit_s = cfg.no_fix_wait_s
@@ -223,11 +224,7 @@ class ReaimedAutopilot:
         step = self.cfg.aim_slew_m_s * dt
         self.applied = x.copy() if n <= step else self.applied + d * (step / n)
 
-    # -- Autopilot protocol --------------------------------------------------------------
-    def time_s(self) -> float:
-        """Autopilot clock (s)."""
-        return self._inner.time_s()
-
+    # -- Autopilot protocol (the rest: AutopilotProxy) ----------------------------------
     def wait_until(self, t_s: float) -> None:
         """Run to ``t_s``; take the fixes that arrived; slew the applied aim."""
         self._inner.wait_until(t_s)
@@ -246,29 +243,9 @@ class ReaimedAutopilot:
         self._history.append((t, p.copy(), matrix_from_euler_zyx(yaw, pitch, roll)))
         while self._history and self._history[0][0] < t - HISTORY_S:
             self._history.popleft()
-        return VehicleState(
-            t=st.t, p_G=p - self.applied, v_G=st.v_G, euler=st.euler, omega_V=st.omega_V,
-            armed=st.armed, landed=st.landed, position_healthy=st.position_healthy,
-            battery_fraction=st.battery_fraction, mode=st.mode, crashed=st.crashed,
-        )  # fmt: skip
+        return replace(st, p_G=p - self.applied)
 
     def send_setpoint(self, sp: Setpoint) -> None:
         """Move the target by the applied aim into the autopilot's frame."""
         # replace(), not a new Setpoint: an attitude/thrust target (the thrust press) rides along
         self._inner.send_setpoint(replace(sp, p_G=np.asarray(sp.p_G, float) + self.applied))
-
-    def arm(self) -> bool:
-        """Arm."""
-        return self._inner.arm()
-
-    def disarm(self) -> None:
-        """Disarm."""
-        self._inner.disarm()
-
-    def set_mode(self, mode: FlightMode) -> bool:
-        """Set the flight mode."""
-        return self._inner.set_mode(mode)
-
-    def takeoff(self, altitude_m: float) -> bool:
-        """Take off."""
-        return self._inner.takeoff(altitude_m)

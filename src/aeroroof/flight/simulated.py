@@ -28,6 +28,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from aeroroof.analysis.errors import NailHitR, nail_results, on_shingle
+from aeroroof.autopilot_proxy import AutopilotProxy
 from aeroroof.config.gain_files import read_press
 from aeroroof.config.loader import ConfigError
 from aeroroof.config.models import MissionConfig
@@ -43,7 +44,7 @@ from aeroroof.flight.localised import localised_autopilot
 from aeroroof.flight.pilot import pilot_mode, pilot_switches
 from aeroroof.flight.record import Backend, RunRecord, SimTruth
 from aeroroof.guidance.plan import MissionPlan, plan_mission
-from aeroroof.interfaces import Autopilot, FlightMode, Nailer, Setpoint, VehicleState
+from aeroroof.interfaces import Autopilot, FlightMode, Nailer
 from aeroroof.sim.backend import SimAutopilot, SimNailer
 from aeroroof.sim.fault_schedule import TimedFault, inject_faults, link_faults_of
 from aeroroof.sim.ground_link import GroundLinkAutopilot, LinkFaults
@@ -67,7 +68,7 @@ _CLOCK_MATCH_S = 1e-9
 """A truth sample at most this much after a telemetry row's time still matches it (s)."""
 
 
-class _RecordingAutopilot:
+class _RecordingAutopilot(AutopilotProxy):
     """Delegates to a :class:`SimAutopilot` and samples the world's truth after each wait.
 
     With ``full`` every sample keeps the truth row of :data:`TRUTH_COLUMNS` (merged into the
@@ -85,7 +86,8 @@ class _RecordingAutopilot:
         full: bool = True,
         pilot: Sequence[tuple[float, FlightMode]] = (),
     ) -> None:
-        self._inner, self._world, self._progress = inner, world, progress
+        super().__init__(inner)
+        self._world, self._progress = world, progress
         self._pending = sorted(timed, key=lambda f: f.t_s, reverse=True)
         self._pilot = sorted(pilot, reverse=True)
         self._full = full
@@ -167,10 +169,7 @@ class _RecordingAutopilot:
             )  # fmt: skip
         return p
 
-    # -- Autopilot protocol --------------------------------------------------------------
-    def time_s(self) -> float:
-        return self._inner.time_s()
-
+    # -- Autopilot protocol (the rest, hover_throttle included: AutopilotProxy) ----------
     def wait_until(self, t_s: float) -> None:
         while self._pending and self._pending[-1].t_s <= t_s:
             self._pending.pop().apply()
@@ -183,29 +182,6 @@ class _RecordingAutopilot:
         self._record()
         if self._progress is not None:
             self._progress(self._world.t)
-
-    def state(self) -> VehicleState:
-        return self._inner.state()
-
-    def arm(self) -> bool:
-        return self._inner.arm()
-
-    def disarm(self) -> None:
-        self._inner.disarm()
-
-    def set_mode(self, mode: FlightMode) -> bool:
-        return self._inner.set_mode(mode)
-
-    def takeoff(self, altitude_m: float) -> bool:
-        return self._inner.takeoff(altitude_m)
-
-    def send_setpoint(self, sp: Setpoint) -> None:
-        self._inner.send_setpoint(sp)
-
-    def hover_throttle(self) -> float:
-        inner = self._inner
-        assert isinstance(inner, (SimAutopilot, GroundLinkAutopilot))
-        return inner.hover_throttle()
 
 
 def _merge_truth(exec_cols: dict[str, np.ndarray], times: np.ndarray, rows: np.ndarray) -> None:

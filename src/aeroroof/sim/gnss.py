@@ -27,8 +27,9 @@ from dataclasses import replace
 
 import numpy as np
 
+from aeroroof.autopilot_proxy import AutopilotProxy
 from aeroroof.config.sim_localisation import GNSS_RNG_TAG, GnssConfig
-from aeroroof.interfaces import Autopilot, FlightMode, Setpoint, VehicleState
+from aeroroof.interfaces import Autopilot, Setpoint, VehicleState
 
 __all__ = ["GnssAutopilot", "GnssError"]
 
@@ -84,7 +85,7 @@ class GnssError:
         self.t = float(t)
 
 
-class GnssAutopilot:
+class GnssAutopilot(AutopilotProxy):
     """An :class:`Autopilot` whose position estimate is GNSS-grade (module doc).
 
     Parameters
@@ -98,7 +99,7 @@ class GnssAutopilot:
     """
 
     def __init__(self, inner: Autopilot, cfg: GnssConfig, seed: int) -> None:
-        self._inner = inner
+        super().__init__(inner)
         self.error = GnssError(cfg, seed, float(inner.time_s()))
         self._b0 = self.error.b.copy()
 
@@ -106,10 +107,6 @@ class GnssAutopilot:
     def offset_G(self) -> np.ndarray:
         """The estimate minus the truth now (m), shape (3,): the drift since the origin."""
         return self.error.b - self._b0
-
-    def time_s(self) -> float:
-        """Autopilot clock (s)."""
-        return self._inner.time_s()
 
     def wait_until(self, t_s: float) -> None:
         """Run the vehicle to ``t_s`` and step the error with it."""
@@ -119,19 +116,10 @@ class GnssAutopilot:
     def state(self) -> VehicleState:
         """Return the estimate, off by the GNSS drift."""
         st = self._inner.state()
-        e = self.error
-        return VehicleState(
-            t=st.t,
+        return replace(
+            st,
             p_G=np.asarray(st.p_G, float) + self.offset_G,
-            v_G=np.asarray(st.v_G, float) + e.rate_G,
-            euler=st.euler,
-            omega_V=st.omega_V,
-            armed=st.armed,
-            landed=st.landed,
-            position_healthy=st.position_healthy,
-            battery_fraction=st.battery_fraction,
-            mode=st.mode,
-            crashed=st.crashed,
+            v_G=np.asarray(st.v_G, float) + self.error.rate_G,
         )
 
     def send_setpoint(self, sp: Setpoint) -> None:
@@ -145,19 +133,3 @@ class GnssAutopilot:
                 v_G=np.asarray(sp.v_G, float) - e.rate_G,
             )
         )
-
-    def arm(self) -> bool:
-        """Arm."""
-        return self._inner.arm()
-
-    def disarm(self) -> None:
-        """Disarm."""
-        self._inner.disarm()
-
-    def set_mode(self, mode: FlightMode) -> bool:
-        """Set the flight mode."""
-        return self._inner.set_mode(mode)
-
-    def takeoff(self, altitude_m: float) -> bool:
-        """Take off (relative altitude: unaffected by the error)."""
-        return self._inner.takeoff(altitude_m)
