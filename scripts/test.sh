@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Set up and run the whole test suite: lint with docstrings, format, types, then pytest. Arguments
-# go to pytest (`bash scripts/test.sh -m "not slow"` is the fast lane). pytest's exit code 5 (no
-# tests collected) is a failure here: this suite always has tests, so collecting none means
-# breakage.
+# Set up and run the whole test suite: lint with docstrings, format, types, then pytest on two
+# workers. Arguments go to pytest (`bash scripts/test.sh -m "not slow"` is the fast lane).
+# pytest's exit code 5 (no tests collected) is a failure here: this suite always has tests, so
+# collecting none means breakage.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh test
@@ -30,8 +30,11 @@ fi
 # Types over all of src (ty, configured in pyproject.toml).
 .venv/bin/ty check --python .venv src
 
+# Two workers (pytest-xdist; CI has two cores), whole test files per worker so that a module's
+# fixtures (a flown run, a sitl) are built once. Give `-n 0` to run in one process, or
+# `-n auto` on a machine with more cores; the arguments come after these and win.
 set +e
-.venv/bin/python -m pytest tests -q "$@"
+.venv/bin/python -m pytest tests -q -n 2 --dist loadfile "$@"
 rc=$?
 set -e
 if [ "$rc" -eq 5 ]; then

@@ -9,6 +9,7 @@ import av
 import pytest
 from PIL import Image
 
+from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path
 from aeroroof.cli import main
 from aeroroof.replay.deps import ExtraMissingError, require
 from aeroroof.replay.files import MCAP_FILE, POSTER_FILE, RRD_FILE, VIDEO_FILE
@@ -132,9 +133,12 @@ def test_run_media_are_written_under_the_contract_names(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_simulate_video_writes_the_replay_into_the_run_directory(tmp_path: Path) -> None:
-    """The whole flight (~100 s simulated, 3,100 frames): slow."""
+    """A whole flight rendered: the reliability campaign's one-nail mission (~22 s simulated,
+    ~660 frames; the paper's four-nail flight is ~100 s, 3,100 frames, and took 5x longer)."""
     out = tmp_path / "run"
-    assert main(["simulate", "--world", "ideal", "--no-plots", "--video", "-o", str(out)]) == 0
+    mission = builtin_mission_path(builtin_campaign("reliability"))
+    argv = ["simulate", str(mission), "--world", "ideal", "--no-plots", "--video", "-o", str(out)]
+    assert main(argv) == 0
     tr = read_track(out)
     with av.open(str(out / VIDEO_FILE)) as c:
         n = sum(1 for _ in c.decode(video=0))
