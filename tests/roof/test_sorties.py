@@ -14,7 +14,7 @@ from aeroroof.roof.costs import SegmentCosts
 from aeroroof.roof.energy import G_M_S2, power_model
 from aeroroof.roof.loader import load_roof
 from aeroroof.roof.plan import plan_roof
-from aeroroof.roof.sorties import NailTable, sortie_time_s
+from aeroroof.roof.sorties import sortie_time_s
 
 
 @pytest.fixture(scope="module")
@@ -27,23 +27,58 @@ def plan(mission):
     return plan_roof(load_roof(builtin="hip-house"), mission)
 
 
-def test_costs_are_the_planners_own(mission):
-    """A one-shingle sortie costs exactly what plan_mission plans for today's mission."""
-    T = mission.roof.T_R2G()
-    nails_R = mission.shingle.nail_points_R()
-    from aeroroof.roof.costs import vehicle_points_G
+def _planned_vs_estimate(plan, picks, tmp_path):
+    """(plan_mission's duration, the file's estimate) of the sortie files of ``picks``."""
+    from aeroroof.roof.output import sortie_file
+    from aeroroof.roof.sortie_file import dump_sortie
 
-    S, B = vehicle_points_G(mission, T, mission.roof.psi, mission.roof.alpha, nails_R[:, :2])
-    table = NailTable(np.zeros(len(S), int), S, B, [(0, 0, 1, 0)])
-    g = mission.guidance
-    t = sortie_time_s(
-        SegmentCosts(mission),
-        table,
-        np.arange(len(S)),
-        np.asarray(g.takeoff_G_m),
-        np.asarray(g.hold_waypoint_G_m),
-    )
-    assert t == pytest.approx(plan_mission(mission).duration, rel=1e-9)
+    out = []
+    for k in picks:
+        sf = sortie_file(plan, plan.sorties[k])
+        path = tmp_path / f"sortie_{k + 1:03d}.yaml"
+        path.write_text(dump_sortie(sf))
+        out.append((plan_mission(load_mission(path)).duration, sf.estimate.flight_time_s))
+    return np.array(out)
+
+
+def _picks(plan, every):
+    """Every ``every``-th sortie, each one over two planes and the longest (deterministic)."""
+    multi = {
+        k
+        for k, s in enumerate(plan.sorties)
+        if len({plan.shingles[g].plane for g in s.shingle_order}) > 1
+    }
+    longest = int(np.argmax([s.flight_time_s for s in plan.sorties]))
+    return sorted(set(range(0, len(plan.sorties), every)) | multi | {longest})
+
+
+def _check_estimates(plan, picks, tmp_path):
+    got = _planned_vs_estimate(plan, picks, tmp_path)
+    # The estimate is the duration of the plan the flight planner makes of the file (the same
+    # segments summed in another order: 1e-6 s is a million times the rounding, and 1/1000 of
+    # the shortest segment), and no planned flight outlasts the usable battery.
+    assert np.max(np.abs(got[:, 0] - got[:, 1])) < 1e-6
+    assert np.all(got[:, 0] <= plan.power.endurance_s)
+    return got
+
+
+def test_sortie_estimates_are_the_flight_planners_durations(plan, tmp_path):
+    """A subset of the hip house's sorties (all of them: the slow test below)."""
+    _check_estimates(plan, _picks(plan, 8), tmp_path)
+
+
+def test_gable_sortie_estimates_are_the_flight_planners_durations(mission, tmp_path):
+    gable = plan_roof(load_roof(builtin="gable-house"), mission)
+    got = _check_estimates(gable, _picks(gable, 12), tmp_path)
+    # the split is tight: the longest sortie is within a shingle's worth (~40 s) of the battery
+    assert got[:, 0].max() > gable.power.endurance_s - 40.0
+
+
+@pytest.mark.slow
+def test_every_sortie_estimate_is_the_flight_planners_duration(mission, tmp_path):
+    for name in ("gable-house", "hip-house"):
+        p = plan_roof(load_roof(builtin=name), mission)
+        _check_estimates(p, range(len(p.sorties)), tmp_path)
 
 
 def test_hover_power_from_first_principles(mission):
@@ -128,13 +163,24 @@ def test_waypoint_legs_through_the_roof_are_avoided_or_flagged(mission):
     from aeroroof.roof.clearance import RoofLegs
 
     legs = RoofLegs([st.T_R2G for st in plan.status], [p.outline_R_m for p in roof.planes], 0.0)
+    from aeroroof.guidance.targets_plan import over_roof
+
+    S = plan.table.safety_G
+    costs = SegmentCosts(plan.mission)
     for s in plan.sorties:
-        assert legs(s.waypoint_G, plan.table.safety_G[s.nail_rows[0]])
-        assert legs(plan.table.safety_G[s.nail_rows[-1]], s.waypoint_G)
-    # from the south yard only, the north plane's sorties would fly through the ridge: flagged
+        z_t = plan.table.transit_z_G(costs, s.nail_rows)
+        for a, b in ((s.waypoint_G, S[s.nail_rows[0]]), (S[s.nail_rows[-1]], s.waypoint_G)):
+            prev = a
+            for p in over_roof(a, b, z_t):  # the pieces plan_mission flies
+                assert legs(prev, p)
+                prev = p
+    # From the south yard only, the north plane's sorties fly over the ridge, as the flight
+    # planner does (targets_plan): none is flagged, though their straight legs would cross.
     south = roof.model_copy(update={"takeoff_sites_G_m": roof.takeoff_sites_G_m[:1]})
-    flagged = plan_roof(south, mission).summary()["sorties_crossing_roof"]
-    assert flagged
+    splan = plan_roof(south, mission)
+    assert splan.summary()["sorties_crossing_roof"] == []
+    straight = [legs(s.waypoint_G, splan.table.safety_G[s.nail_rows[0]]) for s in splan.sorties]
+    assert not all(straight)
     # a leg over the house from the south yard to the north eave does cross
     a = np.array([0.0, 0.0, -8.0])
     b = plan.status[1].T_R2G @ np.array([0.5, 8.0, -1.0])
@@ -157,6 +203,7 @@ def test_multi_plane_sortie_file_round_trips(mission):
     for sh in back.shingles:
         laid = by_number[sh.number]
         got = sorted(tuple(n.p_R_m) for n in sh.nails)
-        want = sorted(tuple(np.round(p, 4)) for p in laid.nails_R)
-        assert np.allclose(got, want)
+        # unrounded: the file's nails are the ones the sortie was costed with
+        want = sorted(tuple(p) for p in laid.nails_R)
+        assert np.array_equal(got, want)
         assert sh.plane == plan.layouts[laid.plane].spec.id

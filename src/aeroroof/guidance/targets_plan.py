@@ -36,6 +36,7 @@ import numpy as np
 from aeroroof.config.models import MissionConfig
 from aeroroof.geometry.rotations import matrix_from_euler_zyx
 from aeroroof.geometry.tool import tooltip_in_vehicle
+from aeroroof.geometry.transforms import Transform
 from aeroroof.guidance.mission_plan import MissionPlan, NailWindow, approach_with_window
 from aeroroof.guidance.segments import (
     Segment,
@@ -44,7 +45,17 @@ from aeroroof.guidance.segments import (
     quintic_segment,
 )
 
-__all__ = ["PLAN_YAW_RATE_RAD_S", "RIDGE_MARGIN_M", "plan_targets", "transit_height_G"]
+__all__ = [
+    "PLAN_YAW_RATE_RAD_S",
+    "RIDGE_MARGIN_M",
+    "SAME_POINT_M",
+    "over_roof",
+    "plan_targets",
+    "plane_top_z_G",
+    "reach_below_m",
+    "transit_height_G",
+    "wrap_angle",
+]
 
 RIDGE_MARGIN_M = 0.5
 """Clearance of the vehicle's lowest reach (tooltip, rotor discs) over the highest point of the
@@ -62,8 +73,21 @@ step slewed at the full 60 deg/s costs thrust authority (the octo-X mixer gives 
 priority over yaw): the MuJoCo vehicle sank 8 cm, which the lost-authority monitor aborted."""
 
 
-def _reach_below_m(mission: MissionConfig, p_tip_V: np.ndarray) -> float:
-    """Farthest any part of the vehicle (tip, rotor discs) reaches from its origin (m)."""
+def reach_below_m(mission: MissionConfig, p_tip_V: np.ndarray) -> float:
+    """Farthest any part of the vehicle (tip, rotor discs) reaches from its origin (m).
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        Its vehicle's arm and propeller radius.
+    p_tip_V : ndarray, shape (3,)
+        The tooltip in V (m).
+
+    Returns
+    -------
+    float
+        The reach (m).
+    """
     v = mission.vehicle
     # every hub is arm_radius_m from the centre (octo-X ring), a disc reaches prop_radius_m more
     return max(float(np.linalg.norm(p_tip_V)), v.arm_radius_m + v.prop_radius_m)
@@ -86,15 +110,33 @@ def transit_height_G(mission: MissionConfig) -> float:
     p_tip_V = tooltip_in_vehicle(
         mission.tool.w_m, mission.tool.l_m, mission.tool.h_m, mission.delta
     )
+    top = min(plane_top_z_G(pl.T_R2G, pl.length_m, pl.width_m) for pl in mission.plane_frames())
+    return top - reach_below_m(mission, p_tip_V) - RIDGE_MARGIN_M
+
+
+def plane_top_z_G(T_R2G: Transform, length_m: float, width_m: float) -> float:
+    """z_G (NED, m) of the highest corner of a plane's rectangle ``[0, length] x [0, width]``.
+
+    Parameters
+    ----------
+    T_R2G : Transform
+        The plane's roof frame in G.
+    length_m, width_m : float
+        The rectangle's extent along x_R and y_R (m).
+
+    Returns
+    -------
+    float
+        The smallest z_G of the four corners (m).
+    """
     top = math.inf
-    for pl in mission.plane_frames():
-        for x in (0.0, pl.length_m):
-            for y in (0.0, pl.width_m):
-                top = min(top, float((pl.T_R2G @ np.array([x, y, 0.0]))[2]))
-    return top - _reach_below_m(mission, p_tip_V) - RIDGE_MARGIN_M
+    for x in (0.0, length_m):
+        for y in (0.0, width_m):
+            top = min(top, float((T_R2G @ np.array([x, y, 0.0]))[2]))
+    return top
 
 
-def _over_roof(a: np.ndarray, b: np.ndarray, z_transit: float) -> list[np.ndarray]:
+def over_roof(a: np.ndarray, b: np.ndarray, z_transit: float) -> list[np.ndarray]:
     """Return the via points after ``a`` of a path from ``a`` to ``b`` (G, m) over the roof.
 
     Straight up (or nowhere) from ``a`` to the transit height, level to above ``b``, straight
@@ -116,7 +158,7 @@ def _pairs(points: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
     return list(itertools.pairwise(points))
 
 
-def _wrap(a: float) -> float:
+def wrap_angle(a: float) -> float:
     """Angle wrapped to (-pi, pi] (rad)."""
     return math.atan2(math.sin(a), math.cos(a))
 
@@ -182,7 +224,7 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
     if g.waypoint_hold_s > 0:
         t = add(hold_segment(t, waypoint, g.waypoint_hold_s), k0)
     # from the hold waypoint over the roof (never through it) down to the first safety point
-    for a, b in _pairs([waypoint, *_over_roof(waypoint, safety_V[0], z_transit)]):
+    for a, b in _pairs([waypoint, *over_roof(waypoint, safety_V[0], z_transit)]):
         t = add(quintic_segment(SegmentKind.TRANSFER, t, a, b, vq, aq, tmin), k0)
     n = len(p_nails_R)
     for i in range(n):
@@ -215,12 +257,14 @@ def plan_targets(mission: MissionConfig) -> MissionPlan:
         up0 = np.array([safety_V[i][0], safety_V[i][1], min(z_transit, safety_V[i][2])])
         up1 = np.array([down[0], down[1], min(z_transit, down[2])])
         t = add(quintic_segment(SegmentKind.TRANSFER, t, safety_V[i], up0, vq, aq, tmin), k)
-        turn_s = max(g.hold_s, abs(_wrap(planes[k1].psi - planes[k].psi)) / PLAN_YAW_RATE_RAD_S)
+        turn_s = max(
+            g.hold_s, abs(wrap_angle(planes[k1].psi - planes[k].psi)) / PLAN_YAW_RATE_RAD_S
+        )
         t = add(hold_segment(t, up0, turn_s), k1, yaw_start=planes[k].psi)
         t = add(quintic_segment(SegmentKind.TRANSFER, t, up0, up1, vq, aq, tmin), k1)
         t = add(quintic_segment(SegmentKind.TRANSFER, t, up1, down, vq, aq, tmin), k1)
     k_last = plane_of[-1]
-    for a, b in _pairs([safety_V[-1], *_over_roof(safety_V[-1], waypoint, z_transit)]):
+    for a, b in _pairs([safety_V[-1], *over_roof(safety_V[-1], waypoint, z_transit)]):
         t = add(quintic_segment(SegmentKind.RETURN, t, a, b, vq, aq, tmin), k_last)
     add(quintic_segment(SegmentKind.LAND, t, waypoint, landed, g.land_v_max_m_s, aq, tmin), k_last)
     return MissionPlan(

@@ -47,7 +47,10 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
     m = plan.mission
     site = plan.roof.takeoff_sites_G_m[sortie.site]
     guidance = m.guidance.model_copy(
-        update={"takeoff_G_m": list(site), "hold_waypoint_G_m": _r(sortie.waypoint_G)}
+        update={
+            "takeoff_G_m": list(site),
+            "hold_waypoint_G_m": np.asarray(sortie.waypoint_G, float).tolist(),
+        }
     )
     numbers = plan.table_nail_numbers[sortie.nail_rows]
     order_of = {int(n): k + 1 for k, n in enumerate(numbers)}
@@ -61,7 +64,7 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
             {
                 "nail": first + j,
                 "order": order_of[first + j],
-                "p_R_m": _r(p),
+                "p_R_m": np.asarray(p, float).tolist(),  # unrounded: the flown = the costed
             }
             for j, p in enumerate(s.nails_R)
         ]
@@ -88,10 +91,12 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
                 "id": spec.id,
                 "corner_G_m": list(spec.corner_G_m),
                 "yaw_deg": spec.yaw_deg,
-                "slope_deg": round(spec.slope_deg, 4),
+                # unrounded, as the costs (roof/costs.py) used them: the plan of this file
+                # is the plan the sortie was sized by
+                "slope_deg": spec.slope_deg,
                 "roll_deg": 0.0,
-                "length_m": round(float(ext[0]), 4),
-                "width_m": round(float(ext[1]), 4),
+                "length_m": float(ext[0]),
+                "width_m": float(ext[1]),
                 "outline_R_m": _r(pts),
             }
         )
@@ -108,8 +113,8 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
             "planes": planes,
             "shingles": shingles,
             "estimate": {
-                "flight_time_s": round(sortie.flight_time_s, 2),
-                "course_order_time_s": round(sortie.baseline_time_s, 2),
+                "flight_time_s": sortie.flight_time_s,  # unrounded: plan_mission of this file
+                "course_order_time_s": sortie.baseline_time_s,
                 "energy_J": round(sortie.energy_J, 1),
                 "nails": len(sortie.nail_rows),
             },
@@ -154,8 +159,8 @@ def write_outputs(plan: RoofPlan, out: Path, progress: Any = None) -> None:
                 ),
                 "shingles": [g + 1 for g in s.shingle_order],
                 "nails": len(s.nail_rows),
-                "flight_time_s": round(s.flight_time_s, 2),
-                "course_order_time_s": round(s.baseline_time_s, 2),
+                "flight_time_s": round(s.flight_time_s, 6),
+                "course_order_time_s": round(s.baseline_time_s, 6),
                 "energy_J": round(s.energy_J, 1),
             }
         )

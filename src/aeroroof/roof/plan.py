@@ -20,6 +20,7 @@ import numpy as np
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.reach import nailing_prop_clearance_m
 from aeroroof.geometry.transforms import Transform
+from aeroroof.guidance.targets_plan import plane_top_z_G
 from aeroroof.roof.checks import plane_T_R2G
 from aeroroof.roof.clearance import RoofLegs
 from aeroroof.roof.costs import SegmentCosts, vehicle_points_G
@@ -206,7 +207,7 @@ def plan_roof(roof: RoofFile, mission: MissionConfig) -> RoofPlan:
     counts = np.array([len(s.nails_R) for s in shingles], dtype=int)
     first_nail = 1 + np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(int)
 
-    rows_S, rows_B, shingle_of, numbers = [], [], [], []
+    rows_S, rows_B, shingle_of, numbers, plane_of = [], [], [], [], []
     entries: list[tuple[int, int, int, int]] = []
     n_rows = 0
     base = 0
@@ -229,15 +230,27 @@ def plan_roof(roof: RoofFile, mission: MissionConfig) -> RoofPlan:
                 rows_S.append(S[at : at + n])
                 rows_B.append(B[at : at + n])
                 shingle_of += [g] * n
+                plane_of += [lay.index] * n
                 numbers += list(range(first_nail[g], first_nail[g] + n))
                 n_rows += n
             at += n
         base += len(lay.shingles)
+    ext = [np.ptp(np.asarray(lay.spec.outline_R_m, float), axis=0) for lay in layouts]
     table = NailTable(
         shingle_of=np.array(shingle_of, dtype=int),
         safety_G=np.concatenate(rows_S) if rows_S else np.empty((0, 3)),
         beyond_G=np.concatenate(rows_B) if rows_B else np.empty((0, 3)),
         shingles=entries,
+        plane_of=np.array(plane_of, dtype=int),
+        plane_psi=np.array([math.radians(lay.spec.yaw_deg) for lay in layouts]),
+        plane_slope=np.array([math.radians(lay.spec.slope_deg) for lay in layouts]),
+        # the rectangle each sortie file lists for a plane (roof/output.py): the outline's extent
+        plane_top_z_G=np.array(
+            [
+                plane_top_z_G(st.T_R2G, float(e[0]), float(e[1]))
+                for st, e in zip(status, ext, strict=True)
+            ]
+        ),
     )
     power = power_model(mission, roof.rules.sorties.reserve_fraction)
     top_z = min(

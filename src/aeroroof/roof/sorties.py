@@ -3,29 +3,35 @@
 Sorties take shingles in the order the crew lays them (plane by plane, course by course from
 the eave, along +y_R): the vehicle nails only what is laid, so a sortie's shingles on a plane
 lie within ``crew_lead_courses`` courses of its lowest one there. A sortie ends when the next
-shingle would overfill the magazine (``magazine_nails``) or the estimated flight, in the
-course order, would spend more than the usable battery energy (:mod:`aeroroof.roof.energy`).
-Its take-off site is the one with the shortest transfer to its first nail; the hold waypoint
-is ``waypoint_clearance_m`` above the roof's highest point, over the site. The straight
-transfer from the waypoint to the first nail and the return from the last are checked against
-the roof (``legs_clear``): a site whose legs would cross a plane is not used while another
-serves, and a sortie that no site serves without crossing is flagged (``crosses_roof``).
+shingle would overfill the magazine (``magazine_nails``) or the flight, in the course order,
+would last longer than the usable battery energy allows (:mod:`aeroroof.roof.energy`). The
+flight time is the plan's: the segments :func:`aeroroof.guidance.plan_mission` plans for the
+sortie file (:mod:`aeroroof.roof.costs`), so the file's estimate is its plan's duration.
+Its take-off site is the one with the shortest path to its first nail; the hold waypoint
+is ``waypoint_clearance_m`` above the roof's highest point, over the site. The flown paths
+from the waypoint to the first nail and back from the last (over the roof: up, level, down)
+are checked piece by piece against the roof (``legs_clear``): a site whose path would cross a
+plane is not used while another serves, and a sortie that no site serves without crossing is
+flagged (``crosses_roof``).
 
 Within a sortie the shingles are re-ordered (and each one's nails run from either end, one end
-to the other as the trade nails a strip) by 2-opt on the planner's segment costs
-(:mod:`aeroroof.roof.costs`), then the site is chosen again for the new first and last nail.
-The course order from the best clear site is the baseline: the result is kept only where its
-flight time is no longer, so the energy bound of the split holds for the flown order too.
+to the other as the trade nails a strip) by 2-opt on the same costs (:mod:`aeroroof.roof.order`),
+then the site is chosen again for the new first and last nail. The course order from the best
+clear site is the baseline: the result is kept only where its flight time is no longer, so the
+energy bound of the split holds for the flown order too.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from aeroroof.guidance.targets_plan import over_roof
 from aeroroof.roof.costs import SegmentCosts
+from aeroroof.roof.order import two_opt
 from aeroroof.roof.params import SortieRules
 
 __all__ = ["NailTable", "Sortie", "plan_sorties", "sortie_time_s"]
@@ -44,12 +50,30 @@ class NailTable:
     shingles : list of tuple of (int, int, int, int)
         Per nailable shingle in lay order: (shingle index, plane index, course, first nail
         row in this table); its nails are the rows up to the next shingle's first row.
+    plane_of : ndarray of int, shape (N,)
+        Index of each nail's plane.
+    plane_psi, plane_slope : ndarray, shape (P,)
+        Yaw psi_R and slope alpha of every plane of the roof (rad).
+    plane_top_z_G : ndarray, shape (P,)
+        :func:`~aeroroof.guidance.targets_plan.plane_top_z_G` of each plane's rectangle as
+        its sortie file lists it (m).
     """
 
     shingle_of: np.ndarray
     safety_G: np.ndarray
     beyond_G: np.ndarray
     shingles: list[tuple[int, int, int, int]]
+    plane_of: np.ndarray
+    plane_psi: np.ndarray
+    plane_slope: np.ndarray
+    plane_top_z_G: np.ndarray
+
+    def transit_z_G(self, costs: SegmentCosts, rows: np.ndarray) -> float:
+        """Return the transit height of a sortie flying ``rows`` (its planes, 1st nail's slope)."""
+        planes = np.unique(self.plane_of[rows])
+        return costs.transit_z_G(
+            self.plane_top_z_G[planes], self.plane_slope[self.plane_of[rows[0]]]
+        )
 
 
 @dataclass(frozen=True)
@@ -92,7 +116,12 @@ LegsClear = Callable[[np.ndarray, np.ndarray], bool]
 
 
 def sortie_time_s(
-    costs: SegmentCosts, table: NailTable, rows: np.ndarray, site_G: np.ndarray, wp_G: np.ndarray
+    costs: SegmentCosts,
+    table: NailTable,
+    rows: np.ndarray,
+    site_G: np.ndarray,
+    wp_G: np.ndarray,
+    z_t: float | None = None,
 ) -> float:
     """Planned flight time of a sortie flying ``rows`` in order (module :mod:`costs`).
 
@@ -106,17 +135,21 @@ def sortie_time_s(
         Nail rows in flight order.
     site_G, wp_G : ndarray, shape (3,)
         Take-off site and hold waypoint in G (m).
+    z_t : float, optional
+        Transit height z_G (m); None: the sortie's own (:meth:`NailTable.transit_z_G`).
 
     Returns
     -------
     float
         Take-off to touchdown (s).
     """
+    if z_t is None:
+        z_t = table.transit_z_G(costs, rows)
     S, B = table.safety_G[rows], table.beyond_G[rows]
+    plane = table.plane_of[rows]
     t = costs.takeoff_land_s(site_G, wp_G)
-    t += float(costs.transfer_s(wp_G, S[0])) + float(costs.transfer_s(S[-1], wp_G))
-    t += len(rows) * costs.per_nail_s + costs.last_retract_s()
-    t += float(np.sum(costs.transfer_s(B[:-1], S[1:])))
+    t += float(costs.over_roof_s(wp_G, S[0], z_t)) + float(costs.over_roof_s(S[-1], wp_G, z_t))
+    t += costs.inner_s(S, B, table.shingle_of[rows], plane, table.plane_psi[plane], z_t)
     return t
 
 
@@ -126,53 +159,160 @@ def _rows_of(table: NailTable, k: int) -> np.ndarray:
     return np.arange(start, end)
 
 
-def _two_opt(
-    costs: SegmentCosts, table: NailTable, ks: list[int], wp_G: np.ndarray
-) -> tuple[list[int], list[bool]]:
-    """2-opt over shingles (each a chain of nails, reversible); symmetric endpoint costs."""
-    n = len(ks)
-    rows = [_rows_of(table, k) for k in ks]
-    first = np.array([r[0] for r in rows])
-    last = np.array([r[-1] for r in rows])
-    ends = np.concatenate([first, last])  # endpoint e: 0..n-1 first nails, n..2n-1 last
-    S, B = table.safety_G[ends], table.beyond_G[ends]
-    # c[e, f]: from endpoint e (exit) to endpoint f (entry); index 2n is the waypoint.
-    c = np.empty((2 * n + 1, 2 * n + 1))
-    c[: 2 * n, : 2 * n] = costs.transfer_s(B[:, None, :], S[None, :, :])
-    c[2 * n, : 2 * n] = costs.transfer_s(wp_G[None, :], S)
-    c[: 2 * n, 2 * n] = costs.transfer_s(S, wp_G[None, :])
-    c[2 * n, 2 * n] = 0.0
-    cl = c.tolist()
-    seq = list(range(n))
-    fwd = [True] * n
-    depot = 2 * n
+def path_clear(legs_clear: LegsClear | None, a: np.ndarray, b: np.ndarray, z_t: float) -> bool:
+    """Whether every straight piece of the flown path from ``a`` to ``b`` over the roof is clear.
 
-    def entry(p: int) -> int:
-        s = seq[p]
-        return s if fwd[p] else s + n
+    Parameters
+    ----------
+    legs_clear : callable or None
+        The straight-leg check; None: every leg is clear.
+    a, b : ndarray, shape (3,)
+        Ends in G (m).
+    z_t : float
+        Transit height z_G (m).
 
-    def exit_(p: int) -> int:
-        s = seq[p]
-        return s + n if fwd[p] else s
+    Returns
+    -------
+    bool
+        True when no piece of :func:`~aeroroof.guidance.targets_plan.over_roof` crosses a plane.
+    """
+    if legs_clear is None:
+        return True
+    prev = np.asarray(a, float)
+    for p in over_roof(prev, np.asarray(b, float), z_t):
+        if not legs_clear(prev, p):
+            return False
+        prev = p
+    return True
 
-    improved = True
-    passes = 0
-    while improved and passes < 8:
-        improved = False
-        passes += 1
-        for i in range(n):
-            a = exit_(i - 1) if i > 0 else depot
-            ei = entry(i)
-            for j in range(i, n):
-                b = entry(j + 1) if j + 1 < n else depot
-                xj = exit_(j)
-                delta = cl[a][xj] + cl[ei][b] - cl[a][ei] - cl[xj][b]
-                if delta < -1e-9:
-                    seq[i : j + 1] = seq[i : j + 1][::-1]
-                    fwd[i : j + 1] = [not f for f in fwd[i : j + 1][::-1]]
-                    improved = True
-                    ei = entry(i)
-    return [ks[s] for s in seq], fwd
+
+class _Legs:
+    """Per-roof caches of :func:`plan_sorties`: the costs that do not depend on the split.
+
+    ``within_cum[r]`` sums the retracts from row i to row i + 1 for i < r (rows of one
+    shingle are consecutive in the course order), ``same_link[r]`` is the link from row r to
+    row r + 1 on one plane; :meth:`legs` gives, per transit height, the over-the-roof path
+    from a site's waypoint to every row's safety point and back; :meth:`clear` the roof check
+    of one such path.
+    """
+
+    def __init__(
+        self,
+        table: NailTable,
+        costs: SegmentCosts,
+        wps: np.ndarray,
+        legs_clear: LegsClear | None,
+    ) -> None:
+        S, B = table.safety_G, table.beyond_G
+        steps = costs.r2r_s(np.linalg.norm(S[1:] - B[:-1], axis=1))
+        self.within_cum = np.concatenate([[0.0], np.cumsum(steps)]).tolist()
+        same = costs.link_s(S[:-1], S[1:], 0.0, 0.0, True, 0.0)
+        self.same_link = np.asarray(same, float).tolist()
+        self._table, self._costs, self._wps, self._legs_clear = table, costs, wps, legs_clear
+        self._legs: dict[tuple[int, float], tuple[list[float], list[float]]] = {}
+        self._clear: dict[tuple[int, int, float, bool], bool] = {}
+
+    def legs(self, q: int, z_t: float) -> tuple[list[float], list[float]]:
+        """Return (waypoint -> every row, every row -> waypoint) of site ``q`` at ``z_t`` (s)."""
+        key = (q, z_t)
+        if key not in self._legs:
+            S, wp = self._table.safety_G, self._wps[q][None, :]
+            self._legs[key] = (
+                self._costs.over_roof_s(wp, S, z_t).tolist(),
+                self._costs.over_roof_s(S, wp, z_t).tolist(),
+            )
+        return self._legs[key]
+
+    def clear(self, q: int, row: int, z_t: float, outbound: bool) -> bool:
+        """Whether the path from site ``q``'s waypoint to ``row`` (or back) misses the roof."""
+        key = (q, row, z_t, outbound)
+        if key not in self._clear:
+            w, p = self._wps[q], self._table.safety_G[row]
+            a, b = (w, p) if outbound else (p, w)
+            self._clear[key] = path_clear(self._legs_clear, a, b, z_t)
+        return self._clear[key]
+
+
+def _pack(
+    table: NailTable,
+    costs: SegmentCosts,
+    rules: SortieRules,
+    k: int,
+    site: tuple[int, float],
+    t_max: float,
+    cache: _Legs,
+) -> list[int]:
+    """Return the shingles from ``k`` on that one sortie takes in the course order.
+
+    ``site`` is the site's index and its take-off and landing time. The flight time of the
+    course order is summed as :func:`sortie_time_s` sums it; the links to another plane are
+    summed again whenever a new plane raises the transit height.
+    """
+    q, fixed = site
+    n_sh = len(table.shingles)
+    starts = [e[3] for e in table.shingles] + [len(table.shingle_of)]
+    S = table.safety_G
+    per_nail, own = costs.per_nail_s, costs.own_retract_s
+    cum, same_link = cache.within_cum, cache.same_link
+    lowest: dict[int, int] = {}
+    ks: list[int] = []
+    nails = 0
+    path = 0.0  # holds, approaches, retracts and same-plane links (zT-free)
+    cross: list[tuple[int, int]] = []  # links to another plane (rows), summed at zT
+    links, links_z = 0.0, math.nan
+    r_first = starts[k]
+    slope = float(table.plane_slope[table.plane_of[r_first]])
+    planes: list[int] = []
+    z_t = math.nan
+    while k < n_sh:
+        _, plane, course, r0 = table.shingles[k]
+        r1 = starts[k + 1]
+        low = lowest.get(plane, course)
+        if ks and (course - low >= rules.crew_lead_courses):
+            break
+        if ks and nails + (r1 - r0) > rules.magazine_nails:
+            break
+        new_planes = planes
+        if plane not in planes:
+            new_planes = [*planes, plane]
+            z_t = costs.transit_z_G(table.plane_top_z_G[new_planes], slope)
+        step = per_nail * (r1 - r0) + cum[r1 - 1] - cum[r0]
+        new_cross = cross
+        if ks:
+            j = r0 - 1  # the previous shingle's last row in the course order
+            if table.plane_of[j] == plane:
+                step += same_link[j]
+            else:
+                new_cross = [*cross, (j, r0)]
+        if new_cross is not cross or z_t != links_z:
+            links, links_z = 0.0, z_t
+            if new_cross:
+                i = np.array([c[0] for c in new_cross])
+                f = np.array([c[1] for c in new_cross])
+                pi, pf = table.plane_of[i], table.plane_of[f]
+                links = float(
+                    np.sum(
+                        costs.link_s(
+                            S[i], S[f], table.plane_psi[pi], table.plane_psi[pf], pi == pf, z_t
+                        )
+                    )
+                )
+        to, back = cache.legs(q, z_t)
+        t = fixed + path + step + links + own + to[r_first] + back[r1 - 1]
+        if t > t_max - 1e-6:
+            if ks:
+                break
+            raise ValueError(
+                f"one shingle ({r1 - r0} nails) needs {t:.0f} s of flight, more than the "
+                f"battery's {t_max:.0f} s"
+            )
+        lowest.setdefault(plane, course)
+        planes, cross = new_planes, new_cross
+        ks.append(k)
+        nails += r1 - r0
+        path += step
+        k += 1
+    return ks
 
 
 def plan_sorties(
@@ -204,7 +344,8 @@ def plan_sorties(
     usable_energy_J : float
         Energy a sortie may spend (J).
     legs_clear : callable, optional
-        Checks a waypoint leg against the roof; None: every leg is clear.
+        Checks a straight leg against the roof (each piece of the flown path from and to the
+        waypoint); None: every leg is clear.
 
     Returns
     -------
@@ -215,57 +356,31 @@ def plan_sorties(
     wps = sites.copy()
     wps[:, 2] = waypoint_z_G
     t_max = usable_energy_J / hover_power_W
-    fixed = np.array([costs.takeoff_land_s(s, w) for s, w in zip(sites, wps, strict=True)])
-    per_nail = costs.per_nail_s
-    last = costs.last_retract_s()
+    fixed = [costs.takeoff_land_s(s, w) for s, w in zip(sites, wps, strict=True)]
+    cache = _Legs(table, costs, wps, legs_clear)
+    m = len(sites)
     out: list[Sortie] = []
     k, n_sh = 0, len(table.shingles)
-    starts = [e[3] for e in table.shingles] + [len(table.shingle_of)]
-    # cum_next[r]: the retracts from row i to row i + 1 for i < r, summed: in the course
-    # order the path from row a to row b costs cum_next[b] - cum_next[a].
-    steps = costs.transfer_s(table.beyond_G[:-1], table.safety_G[1:])
-    cum_next = np.concatenate([[0.0], np.cumsum(steps)]).tolist()
     while k < n_sh:
-        rows0 = _rows_of(table, k)
-        to_first = costs.transfer_s(wps, table.safety_G[rows0[0]]) + fixed
-        if legs_clear is not None:
-            ok = np.array([legs_clear(w, table.safety_G[rows0[0]]) for w in wps])
-            if ok.any():
-                to_first = np.where(ok, to_first, np.inf)
+        r_first = table.shingles[k][3]
+        z0 = table.transit_z_G(costs, _rows_of(table, k))
+        to_first = [fixed[q] + cache.legs(q, z0)[0][r_first] for q in range(m)]
+        ok = [cache.clear(q, r_first, z0, True) for q in range(m)]
+        if any(ok):
+            to_first = [t if o else math.inf for t, o in zip(to_first, ok, strict=True)]
         site = int(np.argmin(to_first))
-        base = float(to_first[site])
-        lowest: dict[int, int] = {}
-        ks: list[int] = []
-        nails = 0
-        path = 0.0
-        wp = wps[site]
-        while k < n_sh:
-            _, plane, course, r0 = table.shingles[k]
-            r1 = starts[k + 1]
-            low = lowest.get(plane, course)
-            if ks and (course - low >= rules.crew_lead_courses):
-                break
-            if ks and nails + (r1 - r0) > rules.magazine_nails:
-                break
-            # In course order the rows are consecutive: the retracts are cum_next's steps.
-            step = per_nail * (r1 - r0) + cum_next[r1 - 1] - cum_next[r0 - 1 if ks else r0]
-            close = last + costs.transfer_one_s(table.safety_G[r1 - 1], wp)
-            if ks and base + path + step + close > t_max:
-                break
-            if not ks and base + step + close > t_max:
-                raise ValueError(
-                    f"one shingle ({r1 - r0} nails) needs {base + step + close:.0f} s of "
-                    f"flight, more than the battery's {t_max:.0f} s"
-                )
-            lowest.setdefault(plane, course)
-            ks.append(k)
-            nails += r1 - r0
-            path += step
-            k += 1
+        ks = _pack(table, costs, rules, k, (site, fixed[site]), t_max, cache)
+        k += len(ks)
         base_rows = np.concatenate([_rows_of(table, q) for q in ks])
+        z_t = table.transit_z_G(costs, base_rows)
         variants = [base_rows]
         if rules.improve_order and len(ks) > 1:
-            order, fwd = _two_opt(costs, table, ks, wps[site])
+            rows_k = [_rows_of(table, q) for q in ks]
+            ends = np.array([[r[0] for r in rows_k], [r[-1] for r in rows_k]])
+            seq, fwd = two_opt(
+                costs, table.safety_G[ends], table.plane_of[ends], table.plane_psi, wps[site], z_t
+            )
+            order = [ks[i] for i in seq]
             variants.append(
                 np.concatenate(
                     [
@@ -274,37 +389,41 @@ def plan_sorties(
                     ]
                 )
             )
-
-        def clear(rows: np.ndarray, s: int) -> bool:
-            if legs_clear is None:
-                return True
-            w = wps[s]
-            return legs_clear(w, table.safety_G[rows[0]]) and legs_clear(
-                table.safety_G[rows[-1]], w
-            )
-
-        # (time, variant, site, clear) of every choice, as sortie_time_s sums it: the path
-        # is the same from every site.
+        # (time, variant, site) of every choice, as sortie_time_s sums it: the path between
+        # the first and the last safety point is the same from every site.
         choices = []
         for v, rows in enumerate(variants):
-            inner = per_nail * len(rows) + last
-            if len(rows) > 1:
-                inner += float(
-                    np.sum(costs.transfer_s(table.beyond_G[rows[:-1]], table.safety_G[rows[1:]]))
-                )
-            s0, s1 = table.safety_G[rows[0]], table.safety_G[rows[-1]]
-            for q in range(len(sites)):
-                legs = costs.transfer_one_s(wps[q], s0) + costs.transfer_one_s(s1, wps[q])
-                choices.append((float(fixed[q]) + legs + inner, v, q, clear(rows, q)))
-        good = [c for c in choices if c[3] and c[0] <= t_max + 1e-9]
-        crosses = not good
-        if crosses:  # flagged; fly the split's own choice, within the battery by construction
-            good = [c for c in choices if c[1] == 0 and c[2] == site]
-        best_t, v, best_site, _ = min(good, key=lambda c: c[0])
+            pl = table.plane_of[rows]
+            inner = costs.inner_s(
+                table.safety_G[rows],
+                table.beyond_G[rows],
+                table.shingle_of[rows],
+                pl,
+                table.plane_psi[pl],
+                z_t,
+            )
+            for q in range(m):
+                to, back = cache.legs(q, z_t)
+                choices.append((fixed[q] + to[int(rows[0])] + back[int(rows[-1])] + inner, v, q))
+        choices.sort()
+
+        ends = [(int(rows[0]), int(rows[-1])) for rows in variants]
+
+        def clear(c: tuple[float, int, int], ends=ends, z_t=z_t) -> bool:
+            first, last = ends[c[1]]
+            return cache.clear(c[2], first, z_t, True) and cache.clear(c[2], last, z_t, False)
+
+        # the fastest clear choice within the battery (checked lazily, in time order)
+        best = next((c for c in choices if c[0] <= t_max and clear(c)), None)
+        crosses = best is None
+        if best is None:  # flagged; fly the split's own choice, within the battery by construction
+            best = next(c for c in choices if c[1] == 0 and c[2] == site)
+        best_t, v, best_site = best
         best_rows = variants[v]
         # The baseline: the course order from its best clear site (the split's own if none).
-        base_clear = [c[0] for c in choices if c[1] == 0 and c[3]]
-        t_base = min(base_clear) if base_clear else choices[site][0]
+        base = next((c for c in choices if c[1] == 0 and clear(c)), None)
+        if base is None:
+            base = next(c for c in choices if c[1] == 0 and c[2] == site)
         sh_order = list(dict.fromkeys(int(table.shingle_of[r]) for r in best_rows))
         out.append(
             Sortie(
@@ -314,7 +433,7 @@ def plan_sorties(
                 nail_rows=best_rows,
                 shingle_order=sh_order,
                 flight_time_s=best_t,
-                baseline_time_s=t_base,
+                baseline_time_s=base[0],
                 energy_J=best_t * hover_power_W,
                 crosses_roof=crosses,
             )
