@@ -6,6 +6,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from rich.console import Console
 
@@ -110,6 +111,16 @@ def _cmd_plan(args: argparse.Namespace, console: Console) -> int:
     return 0
 
 
+def _warn_endurance(mission: Any, planned_s: float, console: Console) -> None:
+    """Warn before flying a plan longer than the world's battery allows (roof/energy.py)."""
+    from aeroroof.executive.config import ExecutiveConfig
+    from aeroroof.roof.energy import endurance_warning
+
+    text = endurance_warning(mission, planned_s, ExecutiveConfig().min_battery_fraction)
+    if text:
+        console.print(f"[bold yellow]warning[/bold yellow]: {text}")
+
+
 def _simulate_and_write(
     mission_path: Path | None,
     slope: float | None,
@@ -153,6 +164,7 @@ def _simulate_and_write(
     )
     check_holdable_wind(mission, wind, gains, what)
     planned = plan_mission(mission).duration
+    _warn_endurance(mission, planned, console)
     staged = StagedDir(out, overwrite)
     tmp = staged.check()  # before flying: a path that cannot be written fails now
     with Progress(

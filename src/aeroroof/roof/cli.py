@@ -29,7 +29,8 @@ def _cmd_plan(args: argparse.Namespace, console: Console) -> int:
             "give ROOF (a roof file or a mesh) or --builtin NAME, not both or neither"
         )
     roof = load_roof(args.roof, args.builtin)
-    mission = load_mission(args.mission)
+    # the world's battery sizes the sorties (roof/energy.py): lab by default, as simulate
+    mission = load_mission(args.mission, world=args.world)
     staged = StagedDir(args.output, args.overwrite)
     out = staged.check()
     try:
@@ -58,6 +59,8 @@ def add_roof_parser(subparsers: Any) -> argparse.ArgumentParser:
     argparse.ArgumentParser
         The ``roof`` parser.
     """
+    from aeroroof.cliargs import DEFAULT_WORLD, WORLD_HELP, world_name
+
     p = subparsers.add_parser(
         "roof",
         help="whole-roof layout and sorties (roof plan)",
@@ -89,6 +92,12 @@ def add_roof_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--mission", type=Path, metavar="MISSION.yaml",
         help="vehicle, tool, shingle, guidance and power model (default: the bundled mission; "
         "its roof section is not used)",
+    )  # fmt: skip
+    q.add_argument(
+        "--world", type=world_name, metavar="WORLD",
+        help=f"the world whose battery sizes the sorties: {WORLD_HELP} (default: the mission's "
+        f"sim.world, else {DEFAULT_WORLD.value}); the ideal world's energy battery allows "
+        "576 s a sortie, the lab's and outdoor's LiPo 710 s",
     )  # fmt: skip
     q.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="output folder")
     q.add_argument("--overwrite", action="store_true", help="replace an existing DIR")

@@ -9,6 +9,15 @@ pack's mean open-circuit voltage ``V``, with ``I^2 (R_pack + R_wiring)`` lost in
 usable energy is ``capacity V (1 - reserve)`` with ``V`` the cells' mean open-circuit voltage
 over the charge used. Nailing flights are slow (<= 0.5 m/s), so the hover power is the
 flight's power (a documented approximation: the power of the climbs is not counted apart).
+
+The battery is the world's (``sim.rotors.model``): ``motor`` (the lab and outdoor worlds) is
+the LiPo above, its charge counted in coulombs (sim/rotor.py), so a sortie may hover
+``capacity (f0 - reserve) / I``; ``curve`` (the ideal world) is the energy battery of
+``sim.battery`` (config/sim.py, sim/environment.py): its fraction falls by
+``dt / hover_endurance_s`` at hover thrust, so a sortie may hover
+``hover_endurance_s (f0 - reserve)`` (576 s of the default 720 s to a 20 % reserve), the
+hover power above only pricing its energy. ``f0`` is ``sim.battery.initial_fraction``, the
+charge at take-off in both models.
 """
 
 from __future__ import annotations
@@ -18,9 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aeroroof.config.errors import ConfigError
 from aeroroof.config.models import MissionConfig
+from aeroroof.config.sim_rotor import RotorModel
 
-__all__ = ["PowerModel", "power_model"]
+__all__ = ["PowerModel", "endurance_warning", "power_model"]
 
 G_M_S2 = 9.80665
 """Standard gravity (m/s^2)."""
@@ -44,6 +55,12 @@ class PowerModel:
         Energy a sortie may spend, the reserve kept (J).
     full_energy_J : float
         Energy from full to empty (J).
+    world : str
+        The world whose battery this is (``sim.world``).
+    battery : str
+        ``lipo`` (``sim.rotors.model: motor``) or ``energy`` (``curve``, the ideal world's).
+    reserve_fraction : float
+        The charge kept (-).
     """
 
     mass_kg: float
@@ -52,6 +69,9 @@ class PowerModel:
     pack_current_A: float
     usable_energy_J: float
     full_energy_J: float
+    world: str = ""
+    battery: str = "lipo"
+    reserve_fraction: float = 0.0
 
     @property
     def endurance_s(self) -> float:
@@ -73,7 +93,18 @@ def power_model(mission: MissionConfig, reserve_fraction: float) -> PowerModel:
     -------
     PowerModel
         The figures.
+
+    Raises
+    ------
+    ConfigError
+        When the charge at take-off (``sim.battery.initial_fraction``) is not above the reserve.
     """
+    f0 = mission.sim.battery.initial_fraction
+    if f0 <= reserve_fraction:
+        raise ConfigError(
+            f"sim.battery.initial_fraction: got {f0:g}: a sortie needs a charge above the "
+            f"reserve {reserve_fraction:g}"
+        )
     rot = mission.sim.rotors
     motor, lipo = rot.motor, rot.lipo
     n = mission.vehicle.rotor_count
@@ -83,7 +114,7 @@ def power_model(mission: MissionConfig, reserve_fraction: float) -> PowerModel:
     k = motor.ke_V_s
     i_motor = torque / k + motor.no_load_current_A
     p_rotor = (k * omega + i_motor * motor.winding_resistance_ohm) * i_motor
-    soc = np.linspace(reserve_fraction, 1.0, 201)
+    soc = np.linspace(reserve_fraction, f0, 201)
     ocv = np.interp(soc, np.linspace(0.0, 1.0, len(lipo.cell_ocv_V)), lipo.cell_ocv_V)
     v_pack = lipo.cells * float(np.mean(ocv))
     v_full = lipo.cells * float(
@@ -97,7 +128,12 @@ def power_model(mission: MissionConfig, reserve_fraction: float) -> PowerModel:
     )
     p_hover = v_pack * current
     full = lipo.capacity_Ah * 3600.0 * v_full
-    usable = lipo.capacity_Ah * 3600.0 * (1.0 - reserve_fraction) * v_pack
+    usable = lipo.capacity_Ah * 3600.0 * (f0 - reserve_fraction) * v_pack
+    battery = "lipo"
+    if rot.model is RotorModel.CURVE:  # the energy battery (module docstring)
+        battery = "energy"
+        full = p_hover * mission.sim.battery.hover_endurance_s
+        usable = full * (f0 - reserve_fraction)
     return PowerModel(
         mass_kg=mission.vehicle.mass_kg,
         hover_power_W=p_hover,
@@ -105,4 +141,35 @@ def power_model(mission: MissionConfig, reserve_fraction: float) -> PowerModel:
         pack_current_A=current,
         usable_energy_J=usable,
         full_energy_J=full,
+        world=str(mission.sim.world),
+        battery=battery,
+        reserve_fraction=reserve_fraction,
+    )
+
+
+def endurance_warning(mission: MissionConfig, planned_s: float, reserve_fraction: float) -> str:
+    """Return a warning when a planned flight outlasts the world's usable battery, else "".
+
+    Parameters
+    ----------
+    mission : MissionConfig
+        The mission in its world (its battery model and charge at take-off).
+    planned_s : float
+        The plan's duration, take-off to touchdown (s).
+    reserve_fraction : float
+        Charge below which the flight stops (the executive's ``min_battery_fraction``).
+
+    Returns
+    -------
+    str
+        One line naming both times, or "" when the flight fits.
+    """
+    pm = power_model(mission, reserve_fraction)
+    if planned_s <= pm.endurance_s:
+        return ""
+    return (
+        f"the plan lasts {planned_s:.0f} s, more than the {pm.endurance_s:.0f} s the "
+        f"{pm.world} world's {pm.battery} battery allows to the {reserve_fraction:.0%} reserve: "
+        f"the flight will stop for low battery (plan the roof for this world: "
+        f"aeroroof roof plan --world {pm.world})"
     )

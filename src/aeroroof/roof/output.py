@@ -122,6 +122,15 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
     )
 
 
+def _sized_for(plan: RoofPlan) -> str:
+    """Return the sortie files' header line: which world's battery sized them."""
+    pm = plan.power
+    return (
+        f"Sized for the {pm.world} world's {pm.battery} battery: {pm.endurance_s:.1f} s of "
+        f"flight to the {pm.reserve_fraction:.0%} reserve (roof plan --world)."
+    )
+
+
 def write_outputs(plan: RoofPlan, out: Path, progress: Any = None) -> None:
     """Write every output file of ``roof plan`` into ``out``.
 
@@ -147,7 +156,7 @@ def write_outputs(plan: RoofPlan, out: Path, progress: Any = None) -> None:
             last = min(k + 25, len(plan.sorties))
             say(f"writing sortie files {k + 1}-{last} of {len(plan.sorties)}")
         name = f"sortie_{s.number:03d}.yaml"
-        (out / name).write_text(dump_sortie(sortie_file(plan, s)))
+        (out / name).write_text(dump_sortie(sortie_file(plan, s), sized_for=_sized_for(plan)))
         rows.append(
             {
                 "sortie": s.number,
@@ -164,7 +173,9 @@ def write_outputs(plan: RoofPlan, out: Path, progress: Any = None) -> None:
                 "energy_J": round(s.energy_J, 1),
             }
         )
-    (out / "sorties.json").write_text(json.dumps({"sorties": rows}, indent=1) + "\n")
+    pm = plan.power
+    head = {"world": pm.world, "battery": pm.battery, "usable_endurance_s": pm.endurance_s}
+    (out / "sorties.json").write_text(json.dumps({**head, "sorties": rows}, indent=1) + "\n")
     (out / "roof_summary.json").write_text(json.dumps(plan.summary(), indent=1) + "\n")
 
 
@@ -191,6 +202,10 @@ def print_summary(plan: RoofPlan, console: Console) -> None:
         ),
         ("nails (by the vehicle)", f"{s['nails']} ({s['nails_by_vehicle']})"),
         ("sorties", s["sorties"]),
+        (
+            "battery (world)",
+            f"{s['usable_endurance_s']:.0f} s a sortie, {s['battery']} ({s['world']} world)",
+        ),
         (
             "flight time",
             f"{s['flight_time_s'] / 3600:.1f} h "

@@ -139,6 +139,9 @@ class RoofPlan:
             "energy_Wh": round(energy / 3600.0, 1),
             "hover_power_W": round(self.power.hover_power_W, 1),
             "usable_energy_per_sortie_J": round(self.power.usable_energy_J, 0),
+            "world": self.power.world,
+            "battery": self.power.battery,
+            "usable_endurance_s": round(self.power.endurance_s, 3),
             "turnaround_s": self.roof.rules.sorties.turnaround_s,
             "nails_per_hour_airborne": round(3600.0 * flown / flight, 1) if flight else 0.0,
             "nails_per_hour_with_turnarounds": (

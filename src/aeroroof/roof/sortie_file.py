@@ -142,8 +142,21 @@ def load_sortie(path: str | Path) -> SortieFile:
         raise ConfigError(format_validation_error(err, str(path))) from None
 
 
-def dump_sortie(sortie: SortieFile) -> str:
-    """Return the YAML text of a sortie file (a header comment, then the fields)."""
+def dump_sortie(sortie: SortieFile, sized_for: str = "") -> str:
+    """Return the YAML text of a sortie file (a header comment, then the fields).
+
+    Parameters
+    ----------
+    sortie : SortieFile
+        The sortie.
+    sized_for : str
+        One more header line (the battery the sortie was sized for); "" for none.
+
+    Returns
+    -------
+    str
+        The file's text.
+    """
     data: dict[str, Any] = sortie.model_dump(mode="json")
     head = (
         f"# {SORTIE_FORMAT}: sortie {sortie.sortie} of roof {sortie.roof!r}, written by "
@@ -151,6 +164,8 @@ def dump_sortie(sortie: SortieFile) -> str:
         "fly).\n# Format: src/aeroroof/roof/sortie_file.py. Frames: G NED, each plane's R as "
         "a mission's roof.\n"
     )
+    if sized_for:
+        head += f"# {sized_for}\n"
     # libyaml's emitter when PyYAML has it: the pure-Python one took 60 ms a sortie file.
     dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
     text = yaml.dump(data, Dumper=dumper, sort_keys=False, width=100, default_flow_style=None)
