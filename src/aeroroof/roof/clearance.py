@@ -41,6 +41,16 @@ class RoofLegs:
         self._polys = [Polygon(np.asarray(o, float)).buffer(radius_m) for o in outlines]
         for p in self._polys:
             prepare(p)
+        # Above every grown outline: the highest outline vertex (least z_G) less the growth (a
+        # point of a grown outline lies within radius_m of the outline, so within radius_m in
+        # height). A leg with both ends above it meets no grown outline (planes are flat).
+        self._above_z = (
+            min(
+                float(np.min((T @ np.column_stack([o, np.zeros(len(o))]))[:, 2]))
+                for T, o in zip(frames, (np.asarray(o, float) for o in outlines), strict=True)
+            )
+            - radius_m
+        )
 
     def __call__(self, a_G: np.ndarray, b_G: np.ndarray) -> bool:
         """Return True when the straight leg from ``a_G`` to ``b_G`` crosses no plane.
@@ -57,6 +67,8 @@ class RoofLegs:
         """
         from shapely import contains_xy
 
+        if a_G[2] < self._above_z and b_G[2] < self._above_z:
+            return True
         for inv, poly in zip(self._inv, self._polys, strict=True):
             a, b = inv @ np.asarray(a_G, float), inv @ np.asarray(b_G, float)
             if a[2] * b[2] >= 0.0:

@@ -27,7 +27,7 @@ hover attitude (yaw of the plane, the mission's hover pitch and roll, delta from
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -117,6 +117,7 @@ class SegmentCosts:
     """
 
     mission: MissionConfig
+    _reach: dict[float, float] = field(default_factory=dict, compare=False, repr=False)
 
     def r2r_s(self, distance: np.ndarray) -> np.ndarray:
         """Rest-to-rest transfer, retract or return over ``distance`` (m) (s), any shape."""
@@ -140,8 +141,11 @@ class SegmentCosts:
 
     def reach_m(self, slope: float) -> float:
         """Return the vehicle's reach below its origin at a plane slope (rad) (m), the planner's."""
-        t = self.mission.tool
-        return reach_below_m(self.mission, tooltip_in_vehicle(t.w_m, t.l_m, t.h_m, t.delta(slope)))
+        if slope not in self._reach:  # memo: one tooltip per slope
+            t = self.mission.tool
+            tip = tooltip_in_vehicle(t.w_m, t.l_m, t.h_m, t.delta(slope))
+            self._reach[slope] = reach_below_m(self.mission, tip)
+        return self._reach[slope]
 
     def transit_z_G(self, plane_tops_z_G: np.ndarray, slope: float) -> float:
         """Return a sortie's transit height (z_G, m), as ``targets_plan.transit_height_G``.

@@ -208,6 +208,7 @@ class _Legs:
         self.within_cum = np.concatenate([[0.0], np.cumsum(steps)]).tolist()
         same = costs.link_s(S[:-1], S[1:], 0.0, 0.0, True, 0.0)
         self.same_link = np.asarray(same, float).tolist()
+        self.starts = [e[3] for e in table.shingles] + [len(table.shingle_of)]
         self._table, self._costs, self._wps, self._legs_clear = table, costs, wps, legs_clear
         self._legs: dict[tuple[int, float], tuple[list[float], list[float]]] = {}
         self._clear: dict[tuple[int, int, float, bool], bool] = {}
@@ -250,7 +251,7 @@ def _pack(
     """
     q, fixed = site
     n_sh = len(table.shingles)
-    starts = [e[3] for e in table.shingles] + [len(table.shingle_of)]
+    starts = cache.starts
     S = table.safety_G
     per_nail, own = costs.per_nail_s, costs.own_retract_s
     cum, same_link = cache.within_cum, cache.same_link
