@@ -38,6 +38,7 @@ from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
 from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.paths import PlanIndex, stop_point
+from aeroroof.executive.roof_decks import RoofDecks
 from aeroroof.executive.states import MissionState, Reason
 from aeroroof.guidance.segments import Segment, SegmentKind
 from aeroroof.interfaces import Autopilot, FlightMode, Setpoint, VehicleState
@@ -107,6 +108,8 @@ class AbortHandler:
         self._lost_land = False
         self.last_good_p: np.ndarray | None = None
         self.deck: BelievedDeck | None = None
+        # Every plane of a multi-plane plan for the hazard monitors (None: ``deck`` alone).
+        self.roof_decks: RoofDecks | None = None
         self._sink = SinkMonitor(config)
         # Set by the first loss-of-authority abort, for the rest of the flight (a lost motor
         # or a sagged pack does not come back): the gust escalation, which climbs to a
@@ -130,7 +133,8 @@ class AbortHandler:
         )
         lost = fault is not None and fault.outcome is FaultOutcome.HOLD_THEN_LAND_MODE
         if self.deck is not None and not lost:
-            hazard = detect_hazard(s, st, self.deck, self.config)
+            decks = self.deck if self.roof_decks is None else self.roof_decks
+            hazard = detect_hazard(s, st, decks, self.config)
             if hazard is not None:
                 # sinking as well: the step along the roof normal asks for a climb
                 sinking = self._sink.sinking(st, self.cursor.last_sp)

@@ -83,6 +83,7 @@ from aeroroof.executive.press import hover_throttle_reader as _hover_throttle_re
 from aeroroof.executive.press_config import PressMode
 from aeroroof.executive.reaim import AimGate
 from aeroroof.executive.record import ExecutiveResult, NailFire, TelemetryRecorder
+from aeroroof.executive.roof_decks import RoofDecks
 from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
     ABORT_STATES,
@@ -190,6 +191,8 @@ class NailingExecutive:
         if c.prop_clearance_margin_m is not None or c.geofence:
             deck = BelievedDeck.from_plan(plan)
             self._aborts.deck = deck
+            if plan.multi:  # the hazard monitors see every plane (executive/roof_decks.py)
+                self._aborts.roof_decks = RoofDecks.from_plan(plan)
             self._cursor.guard = PathGuard(deck, c)
             if c.gust_standoff_m is not None:
                 standoff = GustStandoff(deck, c)

@@ -16,6 +16,7 @@ import numpy as np
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.faults import Fault
 from aeroroof.executive.guards import BelievedDeck, hubs_G, predict_pose
+from aeroroof.executive.roof_decks import RoofDecks
 from aeroroof.executive.states import MissionState, Reason
 from aeroroof.guidance.segments import Segment
 from aeroroof.interfaces import VehicleState
@@ -36,7 +37,7 @@ CLEARANCE_TOL_M = 1e-3
 """A path may not bring a disc closer than its start by more than this (m): sampling noise."""
 
 
-def _points(deck: BelievedDeck, p_G: np.ndarray, R_V2G: np.ndarray) -> np.ndarray:
+def _points(deck: BelievedDeck | RoofDecks, p_G: np.ndarray, R_V2G: np.ndarray) -> np.ndarray:
     # np.vstack of two 2-D blocks is their concatenation on axis 0 (without its dispatch)
     return np.concatenate((np.asarray(p_G, float)[None, :], hubs_G(p_G, R_V2G, deck.hubs_V)))
 
@@ -72,8 +73,18 @@ def _far_from_deck(deck: BelievedDeck, p_G: np.ndarray, config: ExecutiveConfig)
     return far_clear and far_fence
 
 
+def _far(deck: BelievedDeck | RoofDecks, p_G: np.ndarray, config: ExecutiveConfig) -> bool:
+    """:func:`_far_from_deck` of one deck, or of every plane of a multi-plane roof."""
+    if isinstance(deck, RoofDecks):
+        return all(_far_from_deck(d, p_G, config) for d in deck.decks)
+    return _far_from_deck(deck, p_G, config)
+
+
 def detect_hazard(
-    state: MissionState, est: VehicleState, deck: BelievedDeck, config: ExecutiveConfig
+    state: MissionState,
+    est: VehicleState,
+    deck: BelievedDeck | RoofDecks,
+    config: ExecutiveConfig,
 ) -> Fault | None:
     """Find the predicted strike or geofence entry on this tick's estimate, if any.
 
@@ -84,7 +95,8 @@ def detect_hazard(
     est
         The autopilot's estimate (a lost estimate is :func:`detect_fault`'s).
     deck
-        Believed deck and rotors.
+        Believed deck and rotors; every plane of a multi-plane plan
+        (:class:`~aeroroof.executive.roof_decks.RoofDecks`: the nearest plane counts).
     config
         ``prop_clearance_margin_m``, ``clearance_horizon_s``, the geofence fields.
 
@@ -97,7 +109,7 @@ def detect_hazard(
     if state not in HAZARD_SCOPE or not est.position_healthy:
         return None
     for h in (0.0, c.clearance_horizon_s):
-        if _far_from_deck(deck, np.asarray(est.p_G, float) + h * np.asarray(est.v_G, float), c):
+        if _far(deck, np.asarray(est.p_G, float) + h * np.asarray(est.v_G, float), c):
             continue  # the same origin predict_pose gives; its attitude is not needed then
         p, R = predict_pose(est.p_G, est.v_G, est.euler, h)
         if c.prop_clearance_margin_m is not None:
