@@ -47,7 +47,10 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
     m = plan.mission
     site = plan.roof.takeoff_sites_G_m[sortie.site]
     guidance = m.guidance.model_copy(
-        update={"takeoff_G_m": list(site), "hold_waypoint_G_m": _r(sortie.waypoint_G)}
+        update={
+            "takeoff_G_m": list(site),
+            "hold_waypoint_G_m": np.asarray(sortie.waypoint_G, float).tolist(),
+        }
     )
     numbers = plan.table_nail_numbers[sortie.nail_rows]
     order_of = {int(n): k + 1 for k, n in enumerate(numbers)}
@@ -61,7 +64,7 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
             {
                 "nail": first + j,
                 "order": order_of[first + j],
-                "p_R_m": _r(p),
+                "p_R_m": np.asarray(p, float).tolist(),  # unrounded: the flown = the costed
             }
             for j, p in enumerate(s.nails_R)
         ]
@@ -88,10 +91,12 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
                 "id": spec.id,
                 "corner_G_m": list(spec.corner_G_m),
                 "yaw_deg": spec.yaw_deg,
-                "slope_deg": round(spec.slope_deg, 4),
+                # unrounded, as the costs (roof/costs.py) used them: the plan of this file
+                # is the plan the sortie was sized by
+                "slope_deg": spec.slope_deg,
                 "roll_deg": 0.0,
-                "length_m": round(float(ext[0]), 4),
-                "width_m": round(float(ext[1]), 4),
+                "length_m": float(ext[0]),
+                "width_m": float(ext[1]),
                 "outline_R_m": _r(pts),
             }
         )
@@ -108,12 +113,21 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
             "planes": planes,
             "shingles": shingles,
             "estimate": {
-                "flight_time_s": round(sortie.flight_time_s, 2),
-                "course_order_time_s": round(sortie.baseline_time_s, 2),
+                "flight_time_s": sortie.flight_time_s,  # unrounded: plan_mission of this file
+                "course_order_time_s": sortie.baseline_time_s,
                 "energy_J": round(sortie.energy_J, 1),
                 "nails": len(sortie.nail_rows),
             },
         }
+    )
+
+
+def _sized_for(plan: RoofPlan) -> str:
+    """Return the sortie files' header line: which world's battery sized them."""
+    pm = plan.power
+    return (
+        f"Sized for the {pm.world} world's {pm.battery} battery: {pm.endurance_s:.1f} s of "
+        f"flight to the {pm.reserve_fraction:.0%} reserve (roof plan --world)."
     )
 
 
@@ -142,7 +156,7 @@ def write_outputs(plan: RoofPlan, out: Path, progress: Any = None) -> None:
             last = min(k + 25, len(plan.sorties))
             say(f"writing sortie files {k + 1}-{last} of {len(plan.sorties)}")
         name = f"sortie_{s.number:03d}.yaml"
-        (out / name).write_text(dump_sortie(sortie_file(plan, s)))
+        (out / name).write_text(dump_sortie(sortie_file(plan, s), sized_for=_sized_for(plan)))
         rows.append(
             {
                 "sortie": s.number,
@@ -154,12 +168,14 @@ def write_outputs(plan: RoofPlan, out: Path, progress: Any = None) -> None:
                 ),
                 "shingles": [g + 1 for g in s.shingle_order],
                 "nails": len(s.nail_rows),
-                "flight_time_s": round(s.flight_time_s, 2),
-                "course_order_time_s": round(s.baseline_time_s, 2),
+                "flight_time_s": round(s.flight_time_s, 6),
+                "course_order_time_s": round(s.baseline_time_s, 6),
                 "energy_J": round(s.energy_J, 1),
             }
         )
-    (out / "sorties.json").write_text(json.dumps({"sorties": rows}, indent=1) + "\n")
+    pm = plan.power
+    head = {"world": pm.world, "battery": pm.battery, "usable_endurance_s": pm.endurance_s}
+    (out / "sorties.json").write_text(json.dumps({**head, "sorties": rows}, indent=1) + "\n")
     (out / "roof_summary.json").write_text(json.dumps(plan.summary(), indent=1) + "\n")
 
 
@@ -186,6 +202,10 @@ def print_summary(plan: RoofPlan, console: Console) -> None:
         ),
         ("nails (by the vehicle)", f"{s['nails']} ({s['nails_by_vehicle']})"),
         ("sorties", s["sorties"]),
+        (
+            "battery (world)",
+            f"{s['usable_endurance_s']:.0f} s a sortie, {s['battery']} ({s['world']} world)",
+        ),
         (
             "flight time",
             f"{s['flight_time_s'] / 3600:.1f} h "
