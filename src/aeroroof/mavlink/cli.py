@@ -20,6 +20,7 @@ from typing import Any
 from rich.console import Console
 
 from aeroroof.cliargs import (
+    LOCALISATION_HELP,
     add_overwrite_arg,
     add_world_arg,
     finite_float,
@@ -27,6 +28,7 @@ from aeroroof.cliargs import (
     nonnegative_float,
     nonnegative_int,
     positive_float,
+    with_localisation,
 )
 from aeroroof.config.loader import ConfigError, load_mission
 from aeroroof.mavlink.setup_cli import add_fly_preflight_args
@@ -88,7 +90,9 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     if args.speedup <= 0:
         raise ConfigError(f"--speedup: got {args.speedup}: must be positive")
     url = parse_url(args.mavlink)
-    mission = load_mission(args.mission, args.slope, args.world)
+    mission = with_localisation(load_mission(args.mission, args.slope, args.world),
+                                args.localisation)  # fmt: skip
+    camera = None
     from aeroroof.vehicle_script.site_params import site_params_for
 
     site = {} if args.stock_params else site_params_for(args.speedup)
@@ -108,6 +112,11 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
                 "--vehicle sim (MuJoCo, the whole house)"
             )
 
+        if mission.sim.localisation.uses_camera:
+            raise ConfigError(
+                f"--localisation {mission.sim.localisation.mode}: needs --vehicle sim (the "
+                "camera renders the MuJoCo world; the kinematic stand-in has none)"
+            )
         plan = plan_mission(mission)
         ap: Any = KinematicVehicle(plan)
         nailer: Any = KinematicNailer(ap, plan)
@@ -123,7 +132,12 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
             mission, mission.sim.wind, args.gains, f"sim.wind of the {mission.sim.world} world"
         )
         world = SimWorld(mission, seed=args.seed, gains=args.gains)
-        ap = SimAutopilot(world, command_path=False)  # the MAVLink link is the command path
+        from aeroroof.mavlink.vehicle.localised import localised_vehicle
+
+        # the MAVLink link is the command path
+        ap, camera = localised_vehicle(
+            SimAutopilot(world, command_path=False), world, mission, args.seed
+        )
         nailer = SimNailer(world, hold_s=mission.tool.fire_hold_s)
         gains = world.gains
 
@@ -150,8 +164,9 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     record = StagedDir(args.record, args.overwrite, "--record") if args.record else None
     tlog_dir = args.tlog_dir or (record.check() if record is not None else None)
     server = SitlServer(
-        ap, nailer, url, params, SitlConfig(speedup=args.speedup), _key(args.signing_key), tlog_dir
-    )
+        ap, nailer, url, params, SitlConfig(speedup=args.speedup), _key(args.signing_key),
+        tlog_dir, camera,
+    )  # fmt: skip
     for k, v in script_params.items():
         if server.params.set(k, v) is None:
             raise ConfigError(f"--param {k}={v}: not a parameter of the vehicle script (NAIL_*)")
@@ -161,6 +176,7 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
     console.print(
         f"aeroroof sitl: {args.vehicle} vehicle on {url} at {args.speedup:g} x real time"
         + (", signing required" if args.signing_key else "")
+        + (f", camera fixes ({mission.sim.localisation.mode})" if camera is not None else "")
     )
     try:
         server.serve(args.duration)
@@ -193,6 +209,14 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     _mission_args(p)
     add_world_arg(p)
+    p.add_argument(
+        "--localisation", type=localisation_mode, metavar="MODE",
+        help=f"{LOCALISATION_HELP}; vision and both (--vehicle sim only) run the companion's "
+        "camera node on the vehicle: frames rendered from the true pose, detected there, and "
+        "each fix sent as a DEBUG_FLOAT_ARRAY (aeroroof.vision.fix_link) while the ground asks "
+        "(IMAGE_START_CAPTURE); vision also makes the vehicle's estimate GNSS-grade "
+        "(default: the mission's sim.localisation.mode, mocap)",
+    )  # fmt: skip
     p.add_argument(
         "--mavlink",
         required=True,
@@ -275,16 +299,9 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
     from aeroroof.mavlink.ground.fly import fly_mission
     from aeroroof.mavlink.link.url import parse_url
 
-    if args.localisation is not None and args.localisation != "mocap":
-        # Honest: the camera exists only in the simulator; no frames come over the link.
-        raise ConfigError(
-            f"--localisation: got {args.localisation.value!r}: fly supports only mocap; "
-            "vision and both need onboard camera frames, which neither a real vehicle's link "
-            "nor `aeroroof sitl` provides yet (the camera is simulated: use `aeroroof "
-            "simulate --localisation vision`)"
-        )
     url = parse_url(args.connect)
-    mission = load_mission(args.mission, args.slope)
+    mission = with_localisation(load_mission(args.mission, args.slope), args.localisation)
+    camera: dict[str, float] | None = {} if mission.sim.localisation.uses_camera else None
     key = _key(args.signing_key)
     if args.require_signed and key is None:
         raise ConfigError("--require-signed needs --signing-key FILE")
@@ -332,8 +349,13 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
             args.max_time,
             preflight,
             press,
+            camera,
         )
         written = write_run(run, tmp, plots=not args.no_plot)
+        if camera is not None:
+            from aeroroof.mavlink.ground.camera_fixes import CAMERA_FIXES_FILE
+
+            (tmp / CAMERA_FIXES_FILE).write_text(json.dumps(camera, indent=2) + "\n")
         summary = json.loads(written[RunFile.SUMMARY].read_text())
         staged.commit()
     except PreflightFailedError as err:
@@ -363,6 +385,10 @@ def _cmd_fly(args: argparse.Namespace, console: Console) -> int:
 
     print_run_summary(summary, run.nails, console)
     fired = sum(n.fired for n in run.nails)
+    if camera is not None:
+        from aeroroof.mavlink.ground.camera_fixes import camera_line
+
+        console.print(f"aeroroof fly: {camera_line(camera)}")
     console.print(
         f"aeroroof fly: {fired}/{len(run.nails)} nails, final state "
         f"{run.result.final_state.value}; wrote {out}"
@@ -396,8 +422,13 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
     add_overwrite_arg(p)
     p.add_argument(
         "--localisation", type=localisation_mode, metavar="MODE",
-        help="mocap (default; the only mode fly supports: vision and both need camera frames "
-        "that only the simulator makes, and are refused with exit code 2)",
+        help=f"{LOCALISATION_HELP}. With vision or both the vehicle's camera node (the "
+        "companion computer; `aeroroof sitl --localisation`) sends its fixes over the link "
+        "(aeroroof.vision.fix_link), the executive re-aims from them as `simulate` does and "
+        "never presses without a fresh one; before arming the camera must answer with fixes "
+        "at half its rate or more, else exit code 2; with vision the mocap check is skipped "
+        "(the vehicle's EKF is its own). The fixes' counts go to camera_fixes.json. "
+        "Sorties refuse vision and both (default: the mission's sim.localisation.mode, mocap)",
     )  # fmt: skip
     p.add_argument("--signing-key", type=Path, metavar="FILE", help="MAVLink2 signing key file")
     p.add_argument("--require-signed", action="store_true", help="drop unsigned telemetry")

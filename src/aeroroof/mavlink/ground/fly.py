@@ -17,6 +17,7 @@ into the roof frame.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -118,6 +119,7 @@ def fly_mission(
     max_time_s: float | None = None,
     preflight: PreflightOptions | None = None,
     press: PressConfig | None = None,
+    camera_stats: dict[str, float] | None = None,
 ) -> RunRecord:
     """Fly ``mission`` with the executive against the vehicle at ``url``.
 
@@ -153,6 +155,10 @@ def fly_mission(
         takes it): with mode thrust the executive presses through SET_ATTITUDE_TARGET
         (:meth:`MavlinkAutopilot.hover_throttle` reads MOT_THST_HOVER); None: the plan's press
         (or ``exec_config``'s).
+    camera_stats
+        With ``mission.sim.localisation`` vision or both, filled with the pre-flight check's
+        fixes and rate (``check_*``) and the flight's (fixes received, with a pose, used, rate;
+        :mod:`aeroroof.mavlink.ground.camera_fixes`); untouched otherwise.
 
     Returns
     -------
@@ -164,8 +170,12 @@ def fly_mission(
     ------
     PreflightFailedError
         A pre-flight check failed; the vehicle was not armed.
+    ConfigError
+        Vision or both asked for and the vehicle's camera fixes do not arrive at the rate
+        (:func:`~aeroroof.mavlink.ground.camera_fixes.check_camera_fixes`); not armed.
     """
     plan = plan_mission(mission)
+    loc = mission.sim.localisation
     ap = MavlinkAutopilot(url, gcs, signing_key, tlog_path).connect()
     try:
         if relay is RelayKind.GPIO:
@@ -179,11 +189,34 @@ def fly_mission(
         if press is not None and cfg.press == PressConfig():
             cfg = cfg.model_copy(update={"press": press})  # an explicit press wins
         opts = preflight or PreflightOptions(min_battery_fraction=cfg.takeoff_battery_fraction)
+        if loc.uses_gnss:  # a roof has no motion capture: the estimate is the vehicle's EKF
+            opts = replace(opts, mocap=False)
         script = nailer if isinstance(nailer, MavlinkNailer) else None
+        source = None
+        if loc.uses_camera:
+            from aeroroof.mavlink.ground.camera_fixes import LinkFixSource, check_camera_fixes
+
+            source = LinkFixSource(ap, loc.vision)
+            checked = check_camera_fixes(ap, source, f"--localisation {loc.mode}")
         checks = run_preflight(ap, opts, script)
         if not all(c.passed for c in checks):
             raise PreflightFailedError(checks)
-        result = run_executive(plan, ap, nailer, cfg, max_time_s)
+        if source is None:
+            result = run_executive(plan, ap, nailer, cfg, max_time_s)
+        else:
+            from aeroroof.mavlink.ground.camera_fixes import ground_reaim
+
+            reaim = ground_reaim(ap, source, mission, plan)
+            try:
+                result = run_executive(plan, reaim, nailer, cfg, max_time_s, reaim)
+            finally:
+                source.wanted = False
+            if camera_stats is not None:
+                flown, _ = source.snapshot()
+                camera_stats.update({f"check_{k}": v for k, v in checked.items()})
+                camera_stats.update(flown)
+                camera_stats["used"] = float(sum(1 for e in reaim.log if e[2]))
+                camera_stats["aim_m"] = float(np.linalg.norm(reaim.applied))
     finally:
         ap.close()
     targets = np.array([w.p_nail_R[:2] for w in plan.windows])

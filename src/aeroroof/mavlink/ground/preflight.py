@@ -80,6 +80,7 @@ RATE_WAIT_S = 2.0
 """Wall time to wait after connecting for the vehicle clock rate to be measured (s)."""
 RATE_POLL_S = 0.05
 """Poll period while waiting for the clock rate (s, wall)."""
+_NO_MOCAP = "skipped: --localisation vision (no motion capture; the EKF's position, see ekf)"
 MOCAP_STATS_MAX_AGE_S = 3.0
 """A bridge stats file older than this (s, wall) is stale: the bridge writes it every second."""
 
@@ -143,6 +144,9 @@ class PreflightOptions:
     thrust_press : bool
         The executive may press through SET_ATTITUDE_TARGET (the gain set's ``press.mode``
         thrust): adds the ``guided_thrust`` check.
+    mocap : bool
+        The estimate is motion capture (check ``mocap``); False (``fly --localisation
+        vision``: a roof without a mocap lab, the EKF's own position) skips it and says so.
     """
 
     gains: GainsConfig | None = None
@@ -154,6 +158,7 @@ class PreflightOptions:
     prompt: Callable[[str], None] = print
     timeout_s: float = 5.0
     thrust_press: bool = False
+    mocap: bool = True
 
 
 @dataclass
@@ -421,6 +426,6 @@ def run_preflight(
         _safety_params(ap, nailer is not None and _has_script(ap)),
         *thrust,
         _battery(ap, opts.min_battery_fraction),
-        _mocap(st, opts),
+        _mocap(st, opts) if opts.mocap else Check("mocap", True, _NO_MOCAP),
         _function_test(ap, nv, opts, nailer),
     ]

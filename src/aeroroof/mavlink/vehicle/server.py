@@ -35,6 +35,7 @@ import time
 from dataclasses import asdict
 from pathlib import Path
 from types import TracebackType
+from typing import TYPE_CHECKING
 
 from aeroroof.interfaces import Autopilot, FlightMode, Nailer, VehicleState
 from aeroroof.mavlink.link.ardupilot import VEHICLE_COMPONENT_ID, mavlink2
@@ -69,6 +70,9 @@ from aeroroof.mavlink.vehicle.streams import (
 )
 from aeroroof.units import MS_PER_S, US_PER_S
 
+if TYPE_CHECKING:
+    from aeroroof.mavlink.vehicle.camera_node import SimCameraNode
+
 # SitlConfig, SitlEvent and FORCE_MAGIC live beside this module; callers import them from here.
 __all__ = ["FORCE_MAGIC", "SitlConfig", "SitlEvent", "SitlServer"]
 
@@ -94,6 +98,10 @@ class SitlServer:
         (except radio status) and everything we send is signed.
     tlog_dir
         Folder for one ``.tlog`` per peer (None: no records).
+    camera
+        The companion's camera node (``sitl --localisation vision|both``): it answers the
+        frame requests and its fixes go to every peer (None: no camera, frame requests are
+        UNSUPPORTED).
     """
 
     def __init__(
@@ -105,8 +113,10 @@ class SitlServer:
         config: SitlConfig | None = None,
         signing_key: SigningKey | None = None,
         tlog_dir: str | Path | None = None,
+        camera: SimCameraNode | None = None,
     ) -> None:
         self.ap = autopilot
+        self.camera = camera
         self.nailer = nailer
         self.url = url
         self.params = params or ParamStore()
@@ -214,6 +224,8 @@ class SitlServer:
 
     def _close(self) -> None:
         self.nailer.set_relay(False)
+        if self.camera is not None:
+            self.camera.close()
         self.transport.close()
         for peer in self._peers.values():
             if peer.tlog is not None:
@@ -291,6 +303,9 @@ class SitlServer:
         t = self.ap.time_s()
         st = self.copter.after_tick(t)
         self._streams(t, st)
+        if self.camera is not None:
+            for msg in self.camera.tick(t):
+                self._broadcast(msg)
 
     def _streams(self, t: float, st: VehicleState) -> None:
         copter = self.copter
@@ -367,6 +382,9 @@ class SitlServer:
     def _dispatch(self, peer: Peer, command: int, p: list[float]) -> int:
         copter = self.copter
         result = M.MAV_RESULT_UNSUPPORTED
+        answer = self.camera.command(command, p) if self.camera is not None else None
+        if answer is not None:
+            return answer
         if command == M.MAV_CMD_COMPONENT_ARM_DISARM:
             result = copter.arm_disarm(p)
         elif command == M.MAV_CMD_DO_SET_MODE:
