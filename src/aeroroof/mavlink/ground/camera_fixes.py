@@ -89,6 +89,8 @@ class FixStats:
         Exposure of the first and last fix (s, vehicle clock).
     acks : dict of int to int
         Last COMMAND_ACK result of the start and stop requests.
+    asked_s : float
+        Vehicle time the ground asked for frames (s), up to the last change of ``wanted``.
     """
 
     received: int = 0
@@ -98,10 +100,11 @@ class FixStats:
     t_first: float = math.inf
     t_last: float = -math.inf
     acks: dict[int, int] = field(default_factory=dict)
+    asked_s: float = 0.0
     _last_frame: int | None = None
 
     def rate_hz(self) -> float:
-        """Return the fixes per second of exposure time (Hz; 0 with fewer than two)."""
+        """Return the fixes per second between the first and last exposure (Hz; 0: < 2 fixes)."""
         span = self.t_last - self.t_first
         return (self.received - 1) / span if self.received > 1 and span > 0 else 0.0
 
@@ -113,6 +116,8 @@ class FixStats:
             "bad": float(self.bad),
             "lost": float(self.lost),
             "rate_hz": self.rate_hz(),
+            "asked_s": self.asked_s,
+            "rate_asked_hz": self.received / self.asked_s if self.asked_s > 0 else 0.0,
         }
 
 
@@ -133,6 +138,7 @@ class LinkFixSource:
         self._lock = threading.Condition()
         self._ready: list[CameraFix] = []
         self._wanted = False
+        self._wanted_since = math.nan
         self._last_request_t = -math.inf
         self.stats = FixStats()
         ap.on_message(self.on_message)
@@ -175,8 +181,14 @@ class LinkFixSource:
     @wanted.setter
     def wanted(self, value: bool) -> None:
         if bool(value) != self._wanted:
+            t = self.ap.time_s()
             self._wanted = bool(value)
-            self._request(self.ap.time_s())
+            if self._wanted:
+                self._wanted_since = t
+            else:
+                with self._lock:
+                    self.stats.asked_s += t - self._wanted_since
+            self._request(t)
 
     def _request(self, t: float) -> None:
         self._last_request_t = t
@@ -208,6 +220,11 @@ class LinkFixSource:
         """Wait up to ``timeout_s`` (s, wall) for ``n`` fixes in all; True when they came."""
         with self._lock:
             return self._lock.wait_for(lambda: self.stats.received >= n, timeout_s)
+
+
+def _result_name(result: int) -> str:
+    entry = M.enums["MAV_RESULT"].get(result)
+    return entry.name if entry is not None else f"MAV_RESULT {result}"
 
 
 def check_camera_fixes(ap: MavlinkAutopilot, source: LinkFixSource, asked: str) -> dict[str, float]:
@@ -249,7 +266,7 @@ def check_camera_fixes(ap: MavlinkAutopilot, source: LinkFixSource, asked: str) 
     if n >= CHECK_FIXES and hz >= need:
         return stats
     ack = acks.get(START_CAPTURE)
-    answer = "no answer to" if ack is None else f"MAV_RESULT {ack} to"
+    answer = "no answer to" if ack is None else f"{_result_name(ack)} to"
     raise ConfigError(
         f"{asked}: the vehicle sent {n} camera fixes (AR_FIX) in {time.monotonic() - t0:.1f} s "
         f"at {hz:.2f} Hz, need {CHECK_FIXES} at >= {need:g} Hz ({answer} "
@@ -286,6 +303,7 @@ def camera_line(stats: dict[str, float]) -> str:
     g = stats.get
     return (
         f"camera fixes {g('received', 0):.0f} received ({g('with_pose', 0):.0f} with a pose, "
-        f"{g('used', 0):.0f} used, {g('lost', 0):.0f} frames lost), {g('rate_hz', 0):.2f} Hz "
-        f"while asked; pre-flight {g('check_received', 0):.0f} at {g('check_rate_hz', 0):.2f} Hz"
+        f"{g('used', 0):.0f} used, {g('lost', 0):.0f} frames lost), {g('rate_asked_hz', 0):.2f} "
+        f"Hz over the {g('asked_s', 0):.1f} s asked for; pre-flight "
+        f"{g('check_received', 0):.0f} at {g('check_rate_hz', 0):.2f} Hz"
     )

@@ -192,15 +192,15 @@ def fly_mission(
         if loc.uses_gnss:  # a roof has no motion capture: the estimate is the vehicle's EKF
             opts = replace(opts, mocap=False)
         script = nailer if isinstance(nailer, MavlinkNailer) else None
+        checks = run_preflight(ap, opts, script)
+        if not all(c.passed for c in checks):
+            raise PreflightFailedError(checks)
         source = None
-        if loc.uses_camera:
+        if loc.uses_camera:  # last: a simulated camera's renders slow a sitl's clock
             from aeroroof.mavlink.ground.camera_fixes import LinkFixSource, check_camera_fixes
 
             source = LinkFixSource(ap, loc.vision)
             checked = check_camera_fixes(ap, source, f"--localisation {loc.mode}")
-        checks = run_preflight(ap, opts, script)
-        if not all(c.passed for c in checks):
-            raise PreflightFailedError(checks)
         if source is None:
             result = run_executive(plan, ap, nailer, cfg, max_time_s)
         else:
