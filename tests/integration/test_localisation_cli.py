@@ -1,4 +1,4 @@
-"""``--localisation`` on simulate, campaign and fly: bad input is exit 2 and one message."""
+"""``--localisation`` on simulate, campaign, fly and sitl: bad input is exit 2 and one message."""
 
 from __future__ import annotations
 
@@ -36,11 +36,12 @@ def test_unknown_mode_is_refused(argv, tmp_path, capsys) -> None:
 
 
 @pytest.mark.parametrize("mode", ["vision", "both"])
-def test_fly_refuses_the_camera_modes_naming_what_is_missing(mode, tmp_path, capsys) -> None:
-    out = tmp_path / "out"
-    argv = ["fly", "--connect", "udpout:127.0.0.1:9", "--localisation", mode, "-o", str(out)]
+def test_sitl_kinematic_refuses_the_camera_modes(mode, tmp_path, capsys) -> None:
+    # The camera renders the MuJoCo world; the point-mass stand-in has none. (fly takes the
+    # camera modes now: tests/integration/test_mavlink_sitl_fly_vision.py.)
+    argv = ["sitl", "--vehicle", "kinematic", "--localisation", mode,
+            "--mavlink", "udpin:127.0.0.1:0", "--duration", "1"]  # fmt: skip
     code, err = _run(argv, capsys)
     assert code == 2
-    assert "camera frames" in err and f"'{mode}'" in err and "Traceback" not in err
+    assert f"--localisation {mode}" in err and "--vehicle sim" in err and "Traceback" not in err
     assert len([ln for ln in err.splitlines() if ln.strip()]) == 1
-    assert not out.exists()

@@ -117,23 +117,45 @@ def test_layout_fields_and_refusals() -> None:
         decode_fix(other, 0.0)
 
 
-class _Camera:
-    """What SimCameraNode needs of a FlightCamera: wanted, poll, close."""
+class _World:
+    """The vehicle's world as the node reads it: the true state of the tick."""
 
     def __init__(self) -> None:
-        self.wanted = False
+        self.readout = self
+        self.t = 0.0
+
+    def true_state(self) -> float:
+        return self.t
+
+
+class _Companion:
+    """A companion that finishes each job when told to; it answers 'out of view'."""
+
+    def __init__(self) -> None:
+        self.jobs: list[tuple[float, object]] = []
+        self.done = False
         self.closed = False
 
-    def poll(self, t: float) -> list[CameraFix]:
-        return [CameraFix(t - 0.06, t, False, "out of view")] if self.wanted else []
+    def submit(self, t: float, state: object) -> None:
+        self.jobs.append((t, state))
+        self.done = False
+
+    def collect(self) -> list[CameraFix] | None:
+        if not self.jobs or self.done is None:
+            return []
+        if not self.done:
+            return None
+        self.done = None  # collected
+        t = self.jobs[-1][0]
+        return [CameraFix(t - 0.06, t, False, "out of view")]
 
     def close(self) -> None:
         self.closed = True
 
 
 def test_camera_node_answers_the_capture_commands() -> None:
-    cam = _Camera()
-    node = SimCameraNode(cam)  # type: ignore[arg-type]
+    comp, world = _Companion(), _World()
+    node = SimCameraNode(comp, world)
     start = _wire(capture_command(1, True, 0.2))
     assert isinstance(start, mavlink2.MAVLink_command_long_message)
     assert (start.command, start.target_component, start.param2) == (
@@ -141,15 +163,23 @@ def test_camera_node_answers_the_capture_commands() -> None:
         CAMERA_COMPONENT_ID,
         pytest.approx(0.2),
     )
+    assert node.tick(1.0) == [] and comp.jobs == []  # nothing asked: nothing handed over
     p = [start.param1, start.param2, start.param3, start.param4, 0.0, 0.0, 0.0]
-    assert node.command(START_CAPTURE, p) == mavlink2.MAV_RESULT_ACCEPTED and cam.wanted
-    msgs = node.tick(3.0)
+    assert node.command(START_CAPTURE, p) == mavlink2.MAV_RESULT_ACCEPTED and node.wanted
+    world.t = 3.0
+    assert node.tick(3.0) == [] and comp.jobs == [(3.0, 3.0)]  # the state of its own tick
+    world.t = 3.0025
+    assert node.tick(3.0025) == [] and len(comp.jobs) == 1  # busy: not handed again
+    comp.done = True
+    msgs = node.tick(3.005)  # the last job's fix goes out; the next tick is handed over
     assert len(msgs) == 1 and decode_fix(_wire(msgs[0]), 3.0)[0].reason == "out of view"
+    assert comp.jobs[-1][0] == 3.005 and node.busy_ticks == 1
     assert node.command(START_CAPTURE, [0.0, float("nan")] + [0.0] * 5) == (
         mavlink2.MAV_RESULT_DENIED
     )
     assert node.command(STOP_CAPTURE, [0.0] * 7) == mavlink2.MAV_RESULT_ACCEPTED
-    assert not cam.wanted and node.tick(3.2) == []
+    comp.done = True
+    assert len(node.tick(3.2)) == 1 and len(comp.jobs) == 2  # collected, not handed again
     assert node.command(mavlink2.MAV_CMD_DO_SET_RELAY, [0.0] * 7) is None
     node.close()
-    assert cam.closed
+    assert comp.closed

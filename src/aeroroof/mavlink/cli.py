@@ -189,6 +189,11 @@ def _cmd_sitl(args: argparse.Namespace, console: Console) -> int:
         if record is not None and record.path.exists():
             record.discard()
     console.print(f"aeroroof sitl: stopped at t = {ap.time_s():.3f} s, {server.fires} fires")
+    if camera is not None:
+        console.print(
+            f"aeroroof sitl: camera node sent {camera.sent} fixes; {camera.busy_ticks} ticks "
+            "found the companion busy"
+        )
     return 0
 
 

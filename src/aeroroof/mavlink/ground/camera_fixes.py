@@ -14,8 +14,10 @@ no approach, no press without a fresh fix).
 :func:`check_camera_fixes` is the pre-flight check of ``fly`` with a camera localisation: the
 camera is asked for frames on the ground and must answer with fixes (a pose or "no fix": the
 shingle is on the roof, out of view; what is checked is that the node runs and its fixes
-cross the link) at least ``MIN_RATE_FRACTION`` of the configured rate; else the vehicle is not
-armed (ConfigError: exit code 2, one message).
+cross the link): :data:`WARMUP_FIXES` + :data:`CHECK_FIXES` of them, the last
+:data:`CHECK_FIXES` at least ``MIN_RATE_FRACTION`` of the configured rate (on their exposure
+stamps, vehicle clock); else the vehicle is not armed (ConfigError: exit code 2, one
+message).
 """
 
 from __future__ import annotations
@@ -70,6 +72,11 @@ rate is measured on exposure stamps over a few frames, and a node that drops eve
 frame still gives a fresh fix well inside ``max_fix_age_s`` (4 s at 5 Hz)."""
 CHECK_FIXES = 6
 """Pre-flight: fixes whose exposure stamps measure the rate (-)."""
+WARMUP_FIXES = 2
+"""Pre-flight: fixes before those, not timed: a camera's first frames are slow (its GL
+context, shader and detector caches; seconds for the simulated one)."""
+EXPOSURES_KEPT = 64
+"""Exposure stamps kept for the rate of the last fixes (-)."""
 CHECK_WINDOW_S = 10.0
 """Pre-flight: the longest wait for them (s, wall), on top of ``CHECK_FIXES / fix_rate_hz``
 of vehicle time at the measured clock rate."""
@@ -101,7 +108,15 @@ class FixStats:
     t_last: float = -math.inf
     acks: dict[int, int] = field(default_factory=dict)
     asked_s: float = 0.0
+    exposures: list[float] = field(default_factory=list)
+    """The last :data:`EXPOSURES_KEPT` exposure stamps (s, vehicle clock)."""
     _last_frame: int | None = None
+
+    def last_rate_hz(self, n: int) -> float:
+        """Return the rate of the last ``n`` fixes (Hz; 0 with fewer than ``n`` or n < 2)."""
+        e = sorted(self.exposures)[-n:]
+        span = e[-1] - e[0] if len(e) >= max(n, 2) else 0.0
+        return (len(e) - 1) / span if span > 0 else 0.0
 
     def rate_hz(self) -> float:
         """Return the fixes per second between the first and last exposure (Hz; 0: < 2 fixes)."""
@@ -169,6 +184,7 @@ class LinkFixSource:
             s.with_pose += int(fix.ok)
             s.t_first = min(s.t_first, fix.t_exposure)
             s.t_last = max(s.t_last, fix.t_exposure)
+            s.exposures = [*s.exposures[-(EXPOSURES_KEPT - 1) :], fix.t_exposure]
             self._ready.append(fix)
             self._lock.notify_all()
 
@@ -212,9 +228,15 @@ class LinkFixSource:
             self.stats = FixStats()
 
     def snapshot(self) -> tuple[dict[str, float], dict[int, int]]:
-        """Return the counts and rate (:meth:`FixStats.as_dict`) and the camera's last ACKs."""
+        """Return the counts and rates, and the camera's last ACKs.
+
+        The counts are :meth:`FixStats.as_dict`'s, with ``last_rate_hz``: the rate of the last
+        :data:`CHECK_FIXES`.
+        """
         with self._lock:
-            return self.stats.as_dict(), dict(self.stats.acks)
+            d = self.stats.as_dict()
+            d["last_rate_hz"] = self.stats.last_rate_hz(CHECK_FIXES)
+            return d, dict(self.stats.acks)
 
     def wait_fixes(self, n: int, timeout_s: float) -> bool:
         """Wait up to ``timeout_s`` (s, wall) for ``n`` fixes in all; True when they came."""
@@ -251,10 +273,11 @@ def check_camera_fixes(ap: MavlinkAutopilot, source: LinkFixSource, asked: str) 
     """
     cfg = source.cfg
     rate, _ = ap.clock_rate()
-    wait = CHECK_WINDOW_S + CHECK_FIXES / cfg.fix_rate_hz / max(rate, 1e-3)
+    want = WARMUP_FIXES + CHECK_FIXES
+    wait = CHECK_WINDOW_S + want / cfg.fix_rate_hz / max(rate, 1e-3)
     t0 = time.monotonic()
     source.wanted = True
-    while not source.wait_fixes(CHECK_FIXES, REQUEST_REPEAT_S / max(rate, 1e-3)):
+    while not source.wait_fixes(want, REQUEST_REPEAT_S / max(rate, 1e-3)):
         refused = source.snapshot()[1].get(START_CAPTURE, M.MAV_RESULT_ACCEPTED)
         if time.monotonic() - t0 > wait or refused != M.MAV_RESULT_ACCEPTED:
             break
@@ -262,14 +285,15 @@ def check_camera_fixes(ap: MavlinkAutopilot, source: LinkFixSource, asked: str) 
     stats, acks = source.snapshot()
     source.reset()
     need = MIN_RATE_FRACTION * cfg.fix_rate_hz
-    n, hz = int(stats["received"]), stats["rate_hz"]
-    if n >= CHECK_FIXES and hz >= need:
+    n, hz = int(stats["received"]), stats["last_rate_hz"]
+    if n >= want and hz >= need:
         return stats
     ack = acks.get(START_CAPTURE)
     answer = "no answer to" if ack is None else f"{_result_name(ack)} to"
     raise ConfigError(
         f"{asked}: the vehicle sent {n} camera fixes (AR_FIX) in {time.monotonic() - t0:.1f} s "
-        f"at {hz:.2f} Hz, need {CHECK_FIXES} at >= {need:g} Hz ({answer} "
+        f"(the last {CHECK_FIXES} at {hz:.2f} Hz), need {want} and those at >= {need:g} Hz "
+        f"({answer} "
         f"IMAGE_START_CAPTURE); is the camera node running (sitl --localisation)? not armed"
     )
 

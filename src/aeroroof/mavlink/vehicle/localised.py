@@ -8,8 +8,8 @@ vehicle keeps what a real one would have on board,
   as in ``simulate``), so its telemetry (LOCAL_POSITION_NED) carries the GNSS drift and its
   GUIDED targets are flown in that frame;
 - ``vision`` and ``both``: the companion's camera node (:class:`~aeroroof.mavlink.vehicle.
-  camera_node.SimCameraNode` on :class:`aeroroof.vision.in_flight.FlightCamera`), which sends
-  fixes over the link;
+  camera_node.SimCameraNode`, :class:`aeroroof.vision.in_flight.FlightCamera` in a process of
+  its own), which sends fixes over the link;
 - ``mocap``: neither (today's vehicle).
 
 The ground (``aeroroof fly --localisation``, :mod:`aeroroof.mavlink.ground.camera_fixes`)
@@ -57,11 +57,11 @@ def localised_vehicle(
     loc = mission.sim.localisation
     if not loc.uses_camera:
         return ap, None
-    from aeroroof.mavlink.vehicle.camera_node import SimCameraNode
-    from aeroroof.vision.in_flight import FlightCamera
+    from aeroroof.mavlink.vehicle.camera_node import CompanionProcess, SimCameraNode
 
     if loc.uses_gnss:
         from aeroroof.sim.gnss import GnssAutopilot
 
         ap = GnssAutopilot(ap, loc.gnss, seed)
-    return ap, SimCameraNode(FlightCamera(world, mission, loc.vision, seed))
+    companion = CompanionProcess(world.true_mission, mission, loc.vision, seed)
+    return ap, SimCameraNode(companion, world)
