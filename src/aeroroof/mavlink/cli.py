@@ -20,17 +20,19 @@ from typing import Any
 from rich.console import Console
 
 from aeroroof.cliargs import (
-    LOCALISATION_HELP,
     add_overwrite_arg,
     add_world_arg,
     finite_float,
-    localisation_mode,
     nonnegative_float,
     nonnegative_int,
     positive_float,
     with_localisation,
 )
 from aeroroof.config.loader import ConfigError, load_mission
+from aeroroof.mavlink.localisation_args import (
+    add_fly_localisation_arg,
+    add_sitl_localisation_arg,
+)
 from aeroroof.mavlink.setup_cli import add_fly_preflight_args
 from aeroroof.outdir import StagedDir
 
@@ -214,14 +216,7 @@ def add_sitl_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     _mission_args(p)
     add_world_arg(p)
-    p.add_argument(
-        "--localisation", type=localisation_mode, metavar="MODE",
-        help=f"{LOCALISATION_HELP}; vision and both (--vehicle sim only) run the companion's "
-        "camera node on the vehicle: frames rendered from the true pose, detected there, and "
-        "each fix sent as a DEBUG_FLOAT_ARRAY (aeroroof.vision.fix_link) while the ground asks "
-        "(IMAGE_START_CAPTURE); vision also makes the vehicle's estimate GNSS-grade "
-        "(default: the mission's sim.localisation.mode, mocap)",
-    )  # fmt: skip
+    add_sitl_localisation_arg(p)
     p.add_argument(
         "--mavlink",
         required=True,
@@ -425,16 +420,7 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="run directory")
     add_overwrite_arg(p)
-    p.add_argument(
-        "--localisation", type=localisation_mode, metavar="MODE",
-        help=f"{LOCALISATION_HELP}. With vision or both the vehicle's camera node (the "
-        "companion computer; `aeroroof sitl --localisation`) sends its fixes over the link "
-        "(aeroroof.vision.fix_link), the executive re-aims from them as `simulate` does and "
-        "never presses without a fresh one; before arming the camera must answer with fixes "
-        "at half its rate or more, else exit code 2; with vision the mocap check is skipped "
-        "(the vehicle's EKF is its own). The fixes' counts go to camera_fixes.json. "
-        "Sorties refuse vision and both (default: the mission's sim.localisation.mode, mocap)",
-    )  # fmt: skip
+    add_fly_localisation_arg(p)
     p.add_argument("--signing-key", type=Path, metavar="FILE", help="MAVLink2 signing key file")
     p.add_argument("--require-signed", action="store_true", help="drop unsigned telemetry")
     p.add_argument(
