@@ -1,7 +1,8 @@
 """No propeller strike when the estimate, the link or the ground goes, or the pilot takes RTL.
 
-Invariant over a fixed set of reliability-campaign flights (lab world, 45 deg roof, steep
-gains: where the benchmark's strikes in these faults were): no strike, no crash, no unsafe
+Invariant over a fixed set of reliability-campaign flights (lab world, 45 deg roof, the
+campaign's `aeroroof` gains; until stop 22 the campaign flew steep there, where the
+benchmark's strikes in these faults were): no strike, no crash, no unsafe
 fire, no air shot. The seeds are the first ones from 70000 whose drawn fault is one of these
 kinds (fixed before any was flown; the work on these faults was measured on 20000-23999).
 """
@@ -16,7 +17,7 @@ from aeroroof.campaign.flight import fly_task
 from aeroroof.campaign.runner import plan_stage, world_bases
 from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path
 
-CONDITION = "lab slope 45 steep world"
+CONDITION = "lab slope 45 aeroroof world"
 SEEDS = {
     70004: "estimate_loss",
     70012: "mocap_jitter",

@@ -195,12 +195,10 @@ def test_gains_by_slope_gives_each_slope_one_set():
         (s, "set2" if s <= 30 else "steep", w) for s in (0, 30, 31, 45) for w in ("calm", "windy")
     ]
     assert got == want
-    # The reliability campaign flies no set1 and steep only above 30 deg.
+    # The reliability campaign flies the project's one configuration at every slope.
     rel = builtin_campaign("reliability")
-    assert {(c.slope_deg > 30, c.gains.value) for c in rel.conditions()} == {
-        (False, "set2"),
-        (True, "steep"),
-    }
+    assert {c.gains.value for c in rel.conditions()} == {"aeroroof"}
+    assert {c.slope_deg for c in rel.conditions()} == {0, 10, 20, 30, 45}
 
 
 def test_gains_by_slope_keeps_the_hash_of_campaigns_without_it():

@@ -4,10 +4,12 @@
 # air shots, propeller strikes, crashes, landed safely; aeroroof.flight.invariants).
 # `aeroroof campaign --builtin reliability --flights N` flies N (default 10,000) flights:
 # flight k is seed k in condition k mod 20 (the matrix is cycled, every condition equally
-# often). Gain sets: the one the project recommends for the slope (gains_by_slope), set2 up to
-# 30 deg and steep above; set1 (ArduPilot's defaults) is known not to fly 30-45 deg in the lab
-# world (README, Known limitations: its tilt and low-battery aborts there put a front
-# propeller on the deck during the retract), so it is not flown here. Fault times are sim times within the ~18 s flight (take-off ends at ~2.8 s, the
+# often). Gain set: `aeroroof` at every slope, the project's one configuration (set2's gains
+# with the thrust press up to 20 deg; sim/data/aeroroof.yaml). Until stop 22 this was set2 up to
+# 30 deg and steep above; steep's saturating roll limit cycle against the compliant tool mount
+# (lab/outdoor) left no authority for a lost motor or a gust at 45 deg (5 of the 6 strikes of
+# the 10,000 flights of stop 21). set1 (ArduPilot's defaults) is known not to fly 30-45 deg in
+# the lab world (README, Known limitations), so it is not flown here. Fault times are sim times within the ~18 s flight (take-off ends at ~2.8 s, the
 # nail's contact is at ~9 s, landing starts at ~14 s).
 name: reliability
 description: short fault-injected flights (one fault per flight) and their safety invariants
@@ -15,7 +17,7 @@ mission: reliability-mission.yaml
 matrix:
   world: [lab, outdoor]
   slope_deg: [0, 10, 20, 30, 45]
-  gains_by_slope: {30: set2, 45: steep}
+  gains: [aeroroof]
   wind: [world, windy]
   mount_angle_deg: [null]
 flights: 10000
