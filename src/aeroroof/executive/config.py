@@ -252,6 +252,18 @@ class ExecutiveConfig(Frozen):
             "link of a few tens of ms"
         ),
     )
+    fire_confirm_represses: int = Field(
+        2,
+        ge=0,
+        le=5,
+        description=(
+            "with a nailer that reports the vehicle's relay (the vehicle script), a counted "
+            "press the vehicle does not confirm within fire_confirm_timeout_s is not a nail: "
+            "the executive lifts off (retract to the nail's safety point) and presses again, at "
+            "most this many times per nail, then gives the nail up (count); 2: a stall or a "
+            "lost report is rare, and each re-press costs a hold and an approach (~5 s)"
+        ),
+    )
     pilot_override: bool = Field(
         True,
         description=(

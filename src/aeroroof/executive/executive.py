@@ -55,7 +55,9 @@ mode not commanded)    until landed and disarmed (or ``pilot_timeout_s``), OVERR
 
 Every re-planned path is checked against the believed deck
 (:mod:`aeroroof.executive.safe_paths`); the interlock's window is a deadline on the autopilot
-clock (``window_grace_s``); counted fires are confirmed by the nailer's reports.
+clock (``window_grace_s``); counted fires are confirmed by the nailer's reports, and where the
+nailer reports the vehicle's relay a nail is placed only on the vehicle's fire report, else
+re-pressed (:mod:`aeroroof.executive.fire_confirm`).
 """
 
 from __future__ import annotations
@@ -66,6 +68,7 @@ from aeroroof.executive.aborts import AbortHandler
 from aeroroof.executive.aim_hold import AimHold
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
+from aeroroof.executive.fire_confirm import relay_report_of
 from aeroroof.executive.ground import GroundSteps
 from aeroroof.executive.guards import BelievedDeck
 from aeroroof.executive.gust_hold import GustHold
@@ -186,6 +189,9 @@ class NailingExecutive:
         self._nailing.reports_fires = lambda: bool(
             getattr(nailer, "reports_fires", type(nailer).__name__ == "SimNailer")
         )
+        # The vehicle's relay report (the MAVLink nailer's): fires confirmed by the vehicle.
+        self._nailing.confirm.relay_report = relay_report_of(nailer)
+        self._labels_nails = hasattr(nailer, "relay_reported_closed")
         c = self.config
         if c.prop_clearance_margin_m is not None or c.geofence:
             deck = BelievedDeck.from_plan(plan)
@@ -259,6 +265,8 @@ class NailingExecutive:
             self._t_first = t
             m.t_enter = t
         self._ledger.collect_reports(self.nailer)
+        self._nailing.confirm.read()
+        self._nailing.confirm.settle(t, st)
         for nail in self._ledger.unconfirmed_now(t):
             timeout = self.config.fire_confirm_timeout_s
             detail = f"no fire report for nail {nail} {timeout} s after the count"
@@ -280,6 +288,10 @@ class NailingExecutive:
             self._aim.note(t)
         sp = self._step(t, st, switch)
         relay = self._nailing.update_interlock(t, st, switch)
+        if relay and self._labels_nails:
+            # ENABLE carries the plan's nail: the vehicle's fire report names it (NAILNAIL),
+            # and the script refuses a second ENABLE for a nail it fired.
+            setattr(self.nailer, "nail", m.nail)  # noqa: B010 (not on the Nailer protocol)
         self.nailer.set_relay(relay)
         if sp is not None:
             self.autopilot.send_setpoint(sp)

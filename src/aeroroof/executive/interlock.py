@@ -18,7 +18,18 @@ The relay may be closed only if **all** hold:
 Otherwise it opens at once (the same tick). A nail counts as fired when the relay has been
 closed for that nail, with the switch pressed, over consecutive updates spanning at least the
 hold time; any break (one update not permitted) restarts the count. At the fire the relay
-opens and the nail is never armed again.
+opens and the nail is not armed again (unless the executive re-presses a fire the vehicle did
+not confirm: :meth:`Interlock.rearm`).
+
+Where the nailer reports the vehicle's relay (the vehicle script's NAILRLY, through
+``MavlinkNailer.relay_reported_closed``; ``relay_reported`` not None), the count runs only over
+consecutive updates at which the vehicle reports the relay closed for this press: an update with
+the relay commanded closed and reported open (not yet closed, or opened by the vehicle: its
+enable timed out while the ground stalled, its hold ran out) restarts it, and the relay stays
+commanded closed (the command is gated exactly as above). The rule restarts rather than pauses
+because the tool's sequential trigger and the script's NAIL_FIRE_T both need one unbroken closure:
+summed pieces would count a fire the vehicle never made. Without a relay report the count is
+the ground's own, as before.
 
 The rule is a pure function, :func:`interlock_step`, over an immutable
 :class:`InterlockMemory`; :class:`Interlock` wraps it for the executive.
@@ -114,6 +125,9 @@ class InterlockInputs:
     tip_on_face : bool
         The estimated tip is on the believed deck face at the nail
         (:func:`aeroroof.executive.tip_face.tip_on_face`); True when not checked.
+    relay_reported : bool | None
+        The vehicle reports the relay closed for the press under way (True), or not (False);
+        None: the nailer has no relay report (the ground's own count, module doc).
     """
 
     t: float
@@ -127,6 +141,8 @@ class InterlockInputs:
     window_deadline_t: float = float("inf")
     nailing_enabled: bool = True
     tip_on_face: bool = True
+    # --- fireconf ---
+    relay_reported: bool | None = None
 
 
 @dataclass(frozen=True)
@@ -140,7 +156,8 @@ class InterlockMemory:
     press_nail : int | None
         Nail of the press under way (relay closed), if any.
     press_start_t : float | None
-        Clock at the first update of that press (s).
+        Clock at the first update of that press's count (s); None while the relay is commanded
+        closed and the vehicle does not report it closed (``relay_reported`` False).
     last_t : float | None
         Clock of the last update (s).
     fired : frozenset[int]
@@ -231,6 +248,12 @@ def interlock_step(
             memory, relay_closed=False, press_nail=None, press_start_t=None, last_t=last_t
         )
         return opened, InterlockDecision(False, inhibit)
+    if inputs.relay_reported is False:
+        # Commanded closed, not (or no longer) closed on the vehicle: no count (module doc).
+        waiting = replace(
+            memory, relay_closed=True, press_nail=inputs.nail, press_start_t=None, last_t=last_t
+        )
+        return waiting, InterlockDecision(True, RelayInhibit.NONE, None, 0.0)
     continuing = (
         memory.relay_closed
         and memory.press_nail == inputs.nail
@@ -275,6 +298,15 @@ class Interlock:
         """Apply one update; returns the relay command (True = closed)."""
         self.memory, self.last = interlock_step(self.limits, self.memory, inputs)
         return self.last.relay_closed
+
+    def rearm(self, nail: int) -> None:
+        """Let ``nail`` be pressed again: its counted fire was not confirmed by the vehicle.
+
+        Only the executive's re-press of an unconfirmed fire calls it; the press goes through
+        the same window and gates as the first (the vehicle script still refuses an ENABLE
+        for a nail it fired).
+        """
+        self.memory = replace(self.memory, fired=self.memory.fired - {nail})
 
     @property
     def fired_nails(self) -> frozenset[int]:

@@ -3,6 +3,11 @@
 The interlock counts a press to a fire; the nailer may also report fires of its own (a
 remote nailer, a press that completed its count on the tool). Both end up in the ledger, and a
 nail the nailer reported is never armed again.
+
+With a nailer that reports the vehicle's relay (:mod:`aeroroof.executive.fire_confirm`) a
+counted press is not yet a fire: it waits in :attr:`NailLedger.awaiting` for the vehicle's
+report, and only the report records it; one not confirmed in time is re-pressed
+(:attr:`NailLedger.represses`) or given up.
 """
 
 from __future__ import annotations
@@ -30,6 +35,9 @@ class Attempt:
     window_deadline_t: float | None = None
     """Autopilot clock after which the relay may not close for this approach (s), fixed when
     its window opens: the window's nominal length plus ``window_grace_s``."""
+    vehicle_closed: bool = False
+    """The vehicle reported the relay closed for this closure at the last update (a nailer
+    with a relay report)."""
 
 
 class NailLedger:
@@ -58,6 +66,11 @@ class NailLedger:
         Nails the nailer reported fired.
     armed_nail : int | None
         Nail for which the relay was last closed.
+    awaiting : dict[int, tuple[float, float, float]]
+        Nail -> (count time, press held, give-up time) (s) of a counted press that waits for
+        the vehicle's fire report (a nailer with a relay report only).
+    represses : dict[int, int]
+        Nail -> re-presses after a counted press the vehicle did not confirm.
     attempt : Attempt
         Contact bookkeeping of the approach under way.
     """
@@ -72,6 +85,8 @@ class NailLedger:
         self.reported: set[int] = set()
         self.confirmed: dict[int, bool] = {}
         self._pending: dict[int, float] = {}
+        self.awaiting: dict[int, tuple[float, float, float]] = {}
+        self.represses: dict[int, int] = dict.fromkeys(nails, 0)
         self.armed_nail: int | None = None
         self.attempt = Attempt()
 

@@ -7,6 +7,8 @@ vehicle's estimated state and retries the nail or skips it, as :class:`Executive
 says. After a fire the executive retracts from the estimated state to the next safety point.
 With ``config.press.mode`` thrust (:mod:`aeroroof.executive.press`) the last centimetres are
 flown slowly and the press from the touch to the fire is a GUIDED attitude/thrust target.
+With a nailer that reports the vehicle's relay the press counts only the reported closure and a
+fire is the vehicle's report (:mod:`aeroroof.executive.fire_confirm`).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig, FaultPolicy
 from aeroroof.executive.cursor import PlanCursor
+from aeroroof.executive.fire_confirm import FireConfirm
 from aeroroof.executive.interlock import Interlock, InterlockInputs
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
@@ -95,14 +98,22 @@ class NailSteps:
         self._press_over = False
         self.aim: AimGate | None = None
         """The camera's aim gate (set by the executive; None: no gate)."""
+        self.confirm = FireConfirm(index, config, interlock, machine, cursor, ledger)
+        """Fire confirmation by the vehicle's report (its ``relay_report`` set by the
+        executive)."""
 
     def step(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
     ) -> Setpoint | None:
         """One tick in APPROACH or CONTACT at plan time ``tau`` (s) of plan segment ``seg``."""
         nail = self.machine.nail
+        if nail in self.ledger.awaiting:
+            sp = self.confirm.waiting_step(t, st)
+            return sp if self.press is None else self._thrust_press(st, sp)
         if nail in self.ledger.reported and not self.pressing(nail):
             return self.nailer_fired(st, "the nailer reported a fire and the press ended")
+        if nail in self.ledger.reported and self.confirm.active:
+            return self.nailer_fired(st, "the vehicle reported the fire: the press ends")
         if self.aim is not None and not self.aim.fresh(t):
             # Never approach into contact nor press without a fresh camera fix.
             detail = self.aim.describe(t)
@@ -346,6 +357,7 @@ class NailSteps:
                 nailing_enabled=m.nailing_enabled,
                 window_deadline_t=float(deadline),
                 tip_on_face=self._tip_on_face(st, w.p_nail_G if w is not None else None),
+                relay_reported=self.confirm.report,
             )
         )
         if was_closed and not relay and in_window and t > deadline:
@@ -353,8 +365,16 @@ class NailSteps:
             m.transition(m.state, Reason.WINDOW_DEADLINE, detail)
         if relay:
             book.armed_nail = nail
+        reported = self.confirm.report is True
+        if relay and was_closed and attempt.vehicle_closed and not reported:
+            detail = "the vehicle reports the relay open while commanded closed: count restarts"
+            m.transition(m.state, Reason.VEHICLE_RELAY_OPEN, detail)
+        attempt.vehicle_closed = relay and reported
         d = self.interlock.last
-        if d.fired_nail is not None:
+        if d.fired_nail is not None and self.confirm.counted(d.fired_nail, t, d.press_held_s):
+            detail = f"press {d.press_held_s:.3f} s counted; waiting for the vehicle's report"
+            m.transition(m.state, Reason.NAIL_COUNTED, detail)
+        elif d.fired_nail is not None:
             book.record_fire(d.fired_nail, t, d.press_held_s, FireSource.INTERLOCK_COUNT, st.p_G)
             if self.reports_fires():
                 book.await_confirmation(d.fired_nail, t + self.config.fire_confirm_timeout_s)

@@ -151,6 +151,16 @@ class Reason(str, Enum):
     """The window's deadline on the autopilot clock passed with the press under way."""
     FIRE_UNCONFIRMED = "fire_unconfirmed"
     """The interlock counted a fire and the nailer, which reports fires, sent no report in time."""
+    # --- fireconf ---
+    VEHICLE_RELAY_OPEN = "vehicle_relay_open"
+    """Mid-press the vehicle reports its relay open (its enable timed out, its hold ran out)
+    while the ground commands it closed: the press count restarts."""
+    NAIL_COUNTED = "nail_counted"
+    """A press count completed with a confirming nailer: waiting for the vehicle's report."""
+    FIRE_REPRESS = "fire_repress"
+    """A counted press the vehicle did not confirm: lift off and press the nail again."""
+    FIRE_GIVEN_UP = "fire_given_up"
+    """A counted press the vehicle did not confirm, re-presses used up: the nail is given up."""
     PILOT_DONE = "pilot_done"
     """After an override: landed and disarmed, or the pilot's time ran out."""
     # --- safe ---

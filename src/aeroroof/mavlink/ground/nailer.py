@@ -26,6 +26,14 @@ last call within ``enable_ttl_s``) is supervised, so the script's press watchdog
 the vehicle home when a press goes NAIL_PRESS_TMO without a message, never acts while the ground
 is alive. On a link loss the relay is commanded open at once (the script opens it by
 itself on NAIL_GCS_TMO).
+
+Fire confirmation (issue 12 item 2): :meth:`relay_reported_closed` says whether the vehicle
+reports the relay closed *for the closure under way*: NAILRLY 1 together with a NAILSEQ at or
+past the ENABLE that began it, so a closed report left over from a press the ground has since
+opened is not taken for this one. The executive counts its press only over that
+(:mod:`aeroroof.executive.interlock`), and the fires it counts must be confirmed by NAILFIRE
+with NAILNAIL the nail (the executive sets :attr:`nail` for every closure, so the script also
+refuses a second ENABLE for a nail it fired).
 """
 
 from __future__ import annotations
@@ -117,6 +125,7 @@ class MavlinkNailer:
         self._reported_seq: int | None = None
         self._fires: list[FireEvent] = []
         self._seq = 0
+        self._close_seq = 0
         self._nail_counter = 0
         self._cur_nail = 0
         self._labels: dict[int, int | None] = {}
@@ -214,6 +223,7 @@ class MavlinkNailer:
                     self._cur_nail = self.nail if self.nail is not None else self._nail_counter
                     self._labels[self._cur_nail] = self.nail
                     self._send_locked(NailRequest.ENABLE, self._cur_nail)
+                    self._close_seq = self._seq
                     return
             elif self._closed:
                 self._closed = False
@@ -230,6 +240,19 @@ class MavlinkNailer:
         """Relay state as the vehicle last reported it (None before its first report)."""
         with self._lock:
             return self._reported_relay
+
+    def relay_reported_closed(self) -> bool | None:
+        """Whether the vehicle reports the relay closed for the closure under way.
+
+        True: commanded closed, NAILRLY 1 and NAILSEQ at or past the ENABLE that began this
+        closure (the report is about it, not about an earlier press); False otherwise; None
+        before the vehicle's first NAILRLY (no relay report: the executive counts its own).
+        """
+        with self._lock:
+            if self._reported_relay is None:
+                return None
+            fresh = (self._reported_seq or 0) >= self._close_seq
+            return self._closed and self._reported_relay and fresh
 
     @property
     def reports_fires(self) -> bool:
