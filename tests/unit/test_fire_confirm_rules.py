@@ -81,6 +81,8 @@ class VehicleRelay:
         Every fire report is lost (the fires still happen).
     dud
         The tool never fires (a jam, no air).
+    delay_s
+        Every fire report arrives this long after the fire (s).
     """
 
     def __init__(
@@ -89,17 +91,21 @@ class VehicleRelay:
         open_after_s: float | None = None,
         silent: bool = False,
         dud: bool = False,
+        delay_s: float = 0.0,
     ) -> None:
         self.physical = physical
         self.open_after_s = open_after_s
         self.silent = silent
         self.dud = dud
+        self.delay_s = delay_s
+        self._late: list[FireEvent] = []
         self.nail: int | None = None
         self.commanded = False
         self.closed = False
         self.held_out = False
         self.close_t: float | None = None
         self.fired_nails: list[int] = []
+        self.fire_t: list[float] = []
         self.closures: list[float] = []
         self.stalled = False
 
@@ -138,11 +144,14 @@ class VehicleRelay:
         fires = [] if self.dud else self.physical.poll_fired()
         if self.dud:
             self.physical.poll_fired()  # keeps its press bookkeeping; the fire is lost
-        out = []
         for ev in fires:
             assert self.nail is not None
             self.fired_nails.append(self.nail)
-            out.append(FireEvent(ev.t, self.nail))
+            self.fire_t.append(ev.t)
+            self._late.append(FireEvent(ev.t, self.nail))
+        t = self.physical.vehicle.time_s()
+        out = [ev for ev in self._late if t >= ev.t + self.delay_s]
+        self._late = [ev for ev in self._late if t < ev.t + self.delay_s]
         return [] if self.silent else out
 
 
@@ -207,4 +216,17 @@ def test_a_tool_that_never_fires_is_re_pressed_at_most_the_bound_then_given_up()
     assert reasons.count(Reason.FIRE_GIVEN_UP) == 1
     assert not r.fires and 1 in r.skipped and r.fire_confirmed.get(1) is False
     assert r.attempts[1] == most + 1
+    _closed_only_in_windows(r, relay, plan)
+
+
+def test_a_late_report_is_placed_once_and_the_re_press_sets_no_second_nail() -> None:
+    # Reports 3 s late: past the 0.5 s wait, so the nail is lifted for a re-press; the report
+    # comes during it and the re-approach takes it (the vehicle refuses a second ENABLE).
+    r, relay, plan = _fly({"delay_s": 3.0}, 50.0)
+    assert relay.fired_nails.count(1) == 1
+    assert [f.nail for f in r.fires].count(1) == 1
+    assert _reasons(r, 1).count(Reason.FIRE_REPRESS) == 1
+    # Recorded at the vehicle's fire (where the tip was), not at the re-approach that took it.
+    assert next(f.t for f in r.fires if f.nail == 1) == relay.fire_t[relay.fired_nails.index(1)]
+    assert r.fire_confirmed.get(1) is True
     _closed_only_in_windows(r, relay, plan)

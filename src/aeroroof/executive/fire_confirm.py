@@ -151,7 +151,9 @@ class FireConfirm:
             book.blocked.add(nail)
             if nail in book.skipped:
                 book.skipped.remove(nail)
-            book.record_fire(nail, t, 0.0, FireSource.NAILER_REPORT, st.p_G)
+            # At the report's own time: where the tip was then, not where the vehicle is now.
+            t_fire = min((ev.t for ev in book.nailer_fires if ev.nail == nail), default=t)
+            book.record_fire(nail, t_fire, 0.0, FireSource.NAILER_REPORT, st.p_G)
             detail = f"late fire report for nail {nail}, after its count was given up"
             m.transition(m.state, Reason.NAILER_REPORTED_FIRE, detail)
 

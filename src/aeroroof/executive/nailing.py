@@ -292,8 +292,12 @@ class NailSteps:
         assert i is not None
         self.ledger.blocked.add(i)
         self.ledger.confirmed[i] = True  # the report is the confirmation
+        t = self.machine.t
+        if self.confirm.active:
+            # The vehicle's report has its own time (a late one: where the tip was then).
+            t = min((ev.t for ev in self.ledger.nailer_fires if ev.nail == i), default=t)
         self.ledger.record_fire(
-            i, self.machine.t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT, st.p_G
+            i, t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT, st.p_G
         )
         self.machine.transition(S.FIRED, Reason.NAILER_REPORTED_FIRE, detail)
         return self.cursor.last_sp
