@@ -23,6 +23,11 @@ stuck switch (pressed  nailing disabled; ABORT_RETURN, ABORT_LAND, ABORTED
 before the approach)
 tip slip while         relay opens; retract; retry or skip (``on_slip``)
 pressed
+vehicle opens its      (a nailer reporting the vehicle's relay) the press count restarts;
+relay mid-press        a press that cannot complete ends at the window close: retry or skip
+counted press, no      the nail is not placed: hold ``fire_confirm_timeout_s``, then retract
+vehicle fire report    to its safety point and press again (``fire_confirm_represses``),
+                       then skip it (:mod:`aeroroof.executive.fire_confirm`)
 excessive tilt         relay opens, nailing disabled; ABORT_RETRACT (away from the roof, or
                        a stop), ABORT_HOLD ``abort_hold_s``, ABORT_RETURN, ABORT_LAND
 estimate lost / link   relay opens, nailing disabled; ABORT_HOLD at the last good position
