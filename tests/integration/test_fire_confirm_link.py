@@ -194,6 +194,8 @@ def test_enable_drop_mid_press_is_re_pressed_never_counted(tmp_path: Path) -> No
     nail1 = [e for e in events if e.get("nail") == STALL_NAIL]
     approaches = [e for e in nail1 if e.get("to_state") == "approach" and e["reason"] == "settled"]
     assert len(approaches) >= 2, nail1
+    # ... because the ground saw the vehicle open its relay mid-press and lifted off.
+    assert any(e.get("reason") == "vehicle_relay_open" for e in nail1), nail1
     assert STALL_NAIL in placed and len(placed) == plan.nail_count
 
     # No relay closure and no fire outside a window.

@@ -186,7 +186,8 @@ def test_vehicle_opening_mid_press_is_not_a_fire_and_the_nail_is_pressed_again()
     r, relay, plan = _fly({"open_after_s": 0.2}, 75.0)
     assert relay.stalled
     reasons = _reasons(r, 1)
-    assert Reason.VEHICLE_RELAY_OPEN in reasons
+    # Logged at the open, then the lift (the vehicle stays open: its hold ran out).
+    assert reasons.count(Reason.VEHICLE_RELAY_OPEN) == 2
     # No fire counted in the stalled press: the first record of nail 1 is the re-press's.
     fires1 = [f for f in r.fires if f.nail == 1]
     assert len(fires1) == 1 and fires1[0].attempt == 2

@@ -14,7 +14,11 @@ The rule with a confirming nailer:
 1. The press count (the interlock's hold time) runs only while the vehicle reports the relay
    closed for this closure; a report of open while the ground commands closed restarts it
    (:mod:`aeroroof.executive.interlock`). A ground that stalls past the script's NAIL_EN_TMO
-   (the relay opens there) thus never counts the stalled time as a press.
+   (the relay opens there) thus never counts the stalled time as a press. When the vehicle
+   keeps its relay open ``fire_confirm_timeout_s`` after that (the script's NAIL_HOLD, summed
+   over the press, ran out: it closes again only after the switch releases), the attempt ends
+   (``VEHICLE_RELAY_OPEN``): the executive lifts off and presses again by the failed-attempt
+   path (``on_no_contact``, ``max_attempts_per_nail``) instead of waiting for the window's close.
 2. The vehicle's fire report for the nail under press ends the press at once: FIRED, with the
    report as the fire (the script fires at NAIL_FIRE_T, before the ground's count, which has a
    link margin, and opens its relay at NAIL_HOLD anyway).

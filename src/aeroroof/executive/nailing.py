@@ -240,6 +240,12 @@ class NailSteps:
             self.machine.transition(S.APPROACH, Reason.SWITCH_RELEASED)
             return self._approach(t, st, switch, seg, tau)
         attempt = self.ledger.attempt
+        since = attempt.vehicle_open_since
+        if since is not None and t - since >= c.fire_confirm_timeout_s:
+            # The vehicle will not close again in this press (its hold ran out after an enable
+            # timed out): lift off and press again rather than wait for the window's close.
+            detail = f"the vehicle kept its relay open {t - since:.3f} s while commanded closed"
+            return self._failed_attempt(st, Reason.VEHICLE_RELAY_OPEN, detail, c.on_no_contact)
         assert attempt.tip0_G is not None
         drift = tip_estimate_G(st, self.p_tip_V) - attempt.tip0_G
         slip = float(np.linalg.norm(in_plane(drift, self.roof_n_G)))
@@ -373,6 +379,9 @@ class NailSteps:
         if relay and was_closed and attempt.vehicle_closed and not reported:
             detail = "the vehicle reports the relay open while commanded closed: count restarts"
             m.transition(m.state, Reason.VEHICLE_RELAY_OPEN, detail)
+            attempt.vehicle_open_since = t
+        if not relay or reported:
+            attempt.vehicle_open_since = None
         attempt.vehicle_closed = relay and reported
         d = self.interlock.last
         if d.fired_nail is not None and self.confirm.counted(d.fired_nail, t, d.press_held_s):
