@@ -38,6 +38,9 @@ class Attempt:
     vehicle_closed: bool = False
     """The vehicle reported the relay closed for this closure at the last update (a nailer
     with a relay report)."""
+    report_seen: bool = False
+    """The vehicle's fire report for the nail was seen while pressing (the press ends at the
+    next tick)."""
     vehicle_open_since: float | None = None
     """Autopilot clock (s) since which the vehicle reports the relay open while the ground
     commands it closed, after it had closed in this press; None when not."""

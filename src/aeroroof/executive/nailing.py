@@ -113,7 +113,11 @@ class NailSteps:
         if nail in self.ledger.reported and not self.pressing(nail):
             return self.nailer_fired(st, "the nailer reported a fire and the press ended")
         if nail in self.ledger.reported and self.confirm.active:
-            return self.nailer_fired(st, "the vehicle reported the fire: the press ends")
+            if self.ledger.attempt.report_seen:
+                return self.nailer_fired(st, "the vehicle reported the fire: the press ends")
+            # The press ends at the next tick: a tick stamped with the report's own time_boot_ms
+            # (the ground's clock) then never reads as an open command at the fire.
+            self.ledger.attempt.report_seen = True
         if self.aim is not None and not self.aim.fresh(t):
             # Never approach into contact nor press without a fresh camera fix.
             detail = self.aim.describe(t)
