@@ -4,7 +4,8 @@
 ``aeroroof fly`` run as their own processes; between them a UDP proxy forwards everything but
 drops the ground's ENABLEs for nail 1 after its first two, for :data:`DROP_S` of vehicle time
 (longer than the script's NAIL_EN_TMO, as a ground stalled or a link hiccup would): the script's
-enable times out and it opens the relay mid-press while the ground still commands it closed.
+enable times out and it opens the relay mid-press while the ground still commands it closed
+(the ground's press count restarts; the vehicle's relay stays open: the ground lifts off).
 
 Invariants (issue 12 item 2): every nail counted placed has a vehicle-reported fire for it (the
 sitl's own record of fires, labelled with the nail the ENABLE carried); the number placed equals
