@@ -23,6 +23,11 @@ stuck switch (pressed  nailing disabled; ABORT_RETURN, ABORT_LAND, ABORTED
 before the approach)
 tip slip while         relay opens; retract; retry or skip (``on_slip``)
 pressed
+vehicle opens its      (a nailer reporting the vehicle's relay) the press count restarts;
+relay mid-press        a press that cannot complete ends at the window close: retry or skip
+counted press, no      the nail is not placed: hold ``fire_confirm_timeout_s``, then retract
+vehicle fire report    to its safety point and press again (``fire_confirm_represses``),
+                       then skip it (:mod:`aeroroof.executive.fire_confirm`)
 excessive tilt         relay opens, nailing disabled; ABORT_RETRACT (away from the roof, or
                        a stop), ABORT_HOLD ``abort_hold_s``, ABORT_RETURN, ABORT_LAND
 estimate lost / link   relay opens, nailing disabled; ABORT_HOLD at the last good position
@@ -55,7 +60,9 @@ mode not commanded)    until landed and disarmed (or ``pilot_timeout_s``), OVERR
 
 Every re-planned path is checked against the believed deck
 (:mod:`aeroroof.executive.safe_paths`); the interlock's window is a deadline on the autopilot
-clock (``window_grace_s``); counted fires are confirmed by the nailer's reports.
+clock (``window_grace_s``); counted fires are confirmed by the nailer's reports, and where the
+nailer reports the vehicle's relay a nail is placed only on the vehicle's fire report, else
+re-pressed (:mod:`aeroroof.executive.fire_confirm`).
 """
 
 from __future__ import annotations
@@ -66,6 +73,7 @@ from aeroroof.executive.aborts import AbortHandler
 from aeroroof.executive.aim_hold import AimHold
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
+from aeroroof.executive.fire_confirm import relay_report_of
 from aeroroof.executive.ground import GroundSteps
 from aeroroof.executive.guards import BelievedDeck
 from aeroroof.executive.gust_hold import GustHold
@@ -187,6 +195,9 @@ class NailingExecutive:
         self._nailing.reports_fires = lambda: bool(
             getattr(nailer, "reports_fires", type(nailer).__name__ == "SimNailer")
         )
+        # The vehicle's relay report (the MAVLink nailer's): fires confirmed by the vehicle.
+        self._nailing.confirm.relay_report = relay_report_of(nailer)
+        self._labels_nails = hasattr(nailer, "relay_reported_closed")
         c = self.config
         if c.prop_clearance_margin_m is not None or c.geofence:
             deck = BelievedDeck.from_plan(plan)
@@ -262,6 +273,8 @@ class NailingExecutive:
             self._t_first = t
             m.t_enter = t
         self._ledger.collect_reports(self.nailer)
+        self._nailing.confirm.read()
+        self._nailing.confirm.settle(t, st)
         for nail in self._ledger.unconfirmed_now(t):
             timeout = self.config.fire_confirm_timeout_s
             detail = f"no fire report for nail {nail} {timeout} s after the count"
@@ -283,6 +296,10 @@ class NailingExecutive:
             self._aim.note(t)
         sp = self._step(t, st, switch)
         relay = self._nailing.update_interlock(t, st, switch)
+        if relay and self._labels_nails:
+            # ENABLE carries the plan's nail: the vehicle's fire report names it (NAILNAIL),
+            # and the script refuses a second ENABLE for a nail it fired.
+            setattr(self.nailer, "nail", m.nail)  # noqa: B010 (not on the Nailer protocol)
         self.nailer.set_relay(relay)
         if sp is not None:
             self.autopilot.send_setpoint(sp)

@@ -7,6 +7,8 @@ vehicle's estimated state and retries the nail or skips it, as :class:`Executive
 says. After a fire the executive retracts from the estimated state to the next safety point.
 With ``config.press.mode`` thrust (:mod:`aeroroof.executive.press`) the last centimetres are
 flown slowly and the press from the touch to the fire is a GUIDED attitude/thrust target.
+With a nailer that reports the vehicle's relay the press counts only the reported closure and a
+fire is the vehicle's report (:mod:`aeroroof.executive.fire_confirm`).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig, FaultPolicy
 from aeroroof.executive.cursor import PlanCursor
+from aeroroof.executive.fire_confirm import FireConfirm
 from aeroroof.executive.interlock import Interlock, InterlockInputs
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
@@ -95,14 +98,26 @@ class NailSteps:
         self._press_over = False
         self.aim: AimGate | None = None
         """The camera's aim gate (set by the executive; None: no gate)."""
+        self.confirm = FireConfirm(index, config, interlock, machine, cursor, ledger)
+        """Fire confirmation by the vehicle's report (its ``relay_report`` set by the
+        executive)."""
 
     def step(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
     ) -> Setpoint | None:
         """One tick in APPROACH or CONTACT at plan time ``tau`` (s) of plan segment ``seg``."""
         nail = self.machine.nail
+        if nail in self.ledger.awaiting:
+            sp = self.confirm.waiting_step(t, st)
+            return sp if self.press is None else self._thrust_press(st, sp)
         if nail in self.ledger.reported and not self.pressing(nail):
             return self.nailer_fired(st, "the nailer reported a fire and the press ended")
+        if nail in self.ledger.reported and self.confirm.active:
+            if self.ledger.attempt.report_seen:
+                return self.nailer_fired(st, "the vehicle reported the fire: the press ends")
+            # The press ends at the next tick: a tick stamped with the report's own time_boot_ms
+            # (the ground's clock) then never reads as an open command at the fire.
+            self.ledger.attempt.report_seen = True
         if self.aim is not None and not self.aim.fresh(t):
             # Never approach into contact nor press without a fresh camera fix.
             detail = self.aim.describe(t)
@@ -229,6 +244,12 @@ class NailSteps:
             self.machine.transition(S.APPROACH, Reason.SWITCH_RELEASED)
             return self._approach(t, st, switch, seg, tau)
         attempt = self.ledger.attempt
+        since = attempt.vehicle_open_since
+        if since is not None and t - since >= c.fire_confirm_timeout_s:
+            # The vehicle will not close again in this press (its hold ran out after an enable
+            # timed out): lift off and press again rather than wait for the window's close.
+            detail = f"the vehicle kept its relay open {t - since:.3f} s while commanded closed"
+            return self._failed_attempt(st, Reason.VEHICLE_RELAY_OPEN, detail, c.on_no_contact)
         assert attempt.tip0_G is not None
         drift = tip_estimate_G(st, self.p_tip_V) - attempt.tip0_G
         slip = float(np.linalg.norm(in_plane(drift, self.roof_n_G)))
@@ -281,8 +302,12 @@ class NailSteps:
         assert i is not None
         self.ledger.blocked.add(i)
         self.ledger.confirmed[i] = True  # the report is the confirmation
+        t = self.machine.t
+        if self.confirm.active:
+            # The vehicle's report has its own time (a late one: where the tip was then).
+            t = min((ev.t for ev in self.ledger.nailer_fires if ev.nail == i), default=t)
         self.ledger.record_fire(
-            i, self.machine.t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT, st.p_G
+            i, t, self.interlock.last.press_held_s, FireSource.NAILER_REPORT, st.p_G
         )
         self.machine.transition(S.FIRED, Reason.NAILER_REPORTED_FIRE, detail)
         return self.cursor.last_sp
@@ -346,6 +371,7 @@ class NailSteps:
                 nailing_enabled=m.nailing_enabled,
                 window_deadline_t=float(deadline),
                 tip_on_face=self._tip_on_face(st, w.p_nail_G if w is not None else None),
+                relay_reported=self.confirm.report,
             )
         )
         if was_closed and not relay and in_window and t > deadline:
@@ -353,8 +379,19 @@ class NailSteps:
             m.transition(m.state, Reason.WINDOW_DEADLINE, detail)
         if relay:
             book.armed_nail = nail
+        reported = self.confirm.report is True
+        if relay and was_closed and attempt.vehicle_closed and not reported:
+            detail = "the vehicle reports the relay open while commanded closed: count restarts"
+            m.transition(m.state, Reason.VEHICLE_RELAY_OPEN, detail)
+            attempt.vehicle_open_since = t
+        if not relay or reported:
+            attempt.vehicle_open_since = None
+        attempt.vehicle_closed = relay and reported
         d = self.interlock.last
-        if d.fired_nail is not None:
+        if d.fired_nail is not None and self.confirm.counted(d.fired_nail, t, d.press_held_s):
+            detail = f"press {d.press_held_s:.3f} s counted; waiting for the vehicle's report"
+            m.transition(m.state, Reason.NAIL_COUNTED, detail)
+        elif d.fired_nail is not None:
             book.record_fire(d.fired_nail, t, d.press_held_s, FireSource.INTERLOCK_COUNT, st.p_G)
             if self.reports_fires():
                 book.await_confirmation(d.fired_nail, t + self.config.fire_confirm_timeout_s)
