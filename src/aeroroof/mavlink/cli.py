@@ -10,9 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import signal
 import sys
-import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -22,50 +20,25 @@ from rich.console import Console
 from aeroroof.cliargs import (
     add_overwrite_arg,
     add_world_arg,
-    finite_float,
-    nonnegative_float,
     nonnegative_int,
     positive_float,
     with_localisation,
 )
 from aeroroof.config.loader import ConfigError, load_mission
+from aeroroof.mavlink.cli_shared import mission_args as _mission_args
+from aeroroof.mavlink.cli_shared import signing_key as _key
+from aeroroof.mavlink.cli_shared import stop_on_signals as _stop_on_signals
 from aeroroof.mavlink.localisation_args import (
     add_fly_localisation_arg,
     add_sitl_localisation_arg,
 )
+from aeroroof.mavlink.physics_cli import add_physics_server_parser
 from aeroroof.mavlink.setup_cli import add_fly_preflight_args
 from aeroroof.outdir import StagedDir
 
 __all__ = ["add_fly_parser", "add_physics_server_parser", "add_sitl_parser", "main"]
 
 EXIT_USAGE = 2
-MAX_PORT = 65535
-"""Largest UDP/TCP port number."""
-
-
-def _mission_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "mission", nargs="?", type=Path,
-        help="mission YAML (default: bundled; an empty file is an error)",
-    )  # fmt: skip
-    p.add_argument(
-        "--slope", type=finite_float, metavar="DEG", help="override the roof slope (deg)"
-    )
-
-
-def _key(path: Path | None) -> Any:
-    if path is None:
-        return None
-    from aeroroof.mavlink.link.signing import load_signing_key
-
-    return load_signing_key(path)
-
-
-def _stop_on_signals(stop: Any) -> None:
-    if threading.current_thread() is not threading.main_thread():
-        return
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda _s, _f: stop())
 
 
 # ---------------------------------------------------------------------------------- sitl
@@ -455,55 +428,6 @@ def add_fly_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="skip the plots")
     add_fly_preflight_args(p)
     p.set_defaults(func=_cmd_fly)
-    return p
-
-
-# ---------------------------------------------------------------------------------- physics
-def _cmd_physics_server(args: argparse.Namespace, console: Console) -> int:
-    from aeroroof.sim.physics_server import PhysicsServer, hover_pwm
-
-    mission = load_mission(args.mission, args.slope, args.world)
-    host, _, port = args.bind.rpartition(":")
-    try:
-        port_n = int(port)
-    except ValueError:
-        port_n = -1
-    if not 0 <= port_n <= MAX_PORT:
-        raise ConfigError(f"--bind: got {args.bind!r}: expected HOST:PORT, PORT in 0..{MAX_PORT}")
-    server = PhysicsServer(mission, host or "127.0.0.1", port_n, args.start_altitude)
-    _stop_on_signals(server._stop.set)
-    console.print(
-        f"aeroroof physics-server on {server.address[0]}:{server.address[1]} "
-        f"(hover PWM {hover_pwm(mission):.0f} us); start ArduPilot with --model JSON:{host}"
-    )
-    server.serve(args.duration)
-    console.print(f"aeroroof physics-server: {server.frames} frames, {server.bad_packets} bad")
-    return 0
-
-
-def add_physics_server_parser(subparsers: Any) -> argparse.ArgumentParser:
-    """Add ``physics-server``: the MuJoCo world for ArduPilot SITL's JSON backend."""
-    p = subparsers.add_parser(
-        "physics-server",
-        help="serve the MuJoCo world to ArduPilot SITL (JSON backend, UDP 9002)",
-        description=(
-            "Answer ArduPilot SITL's binary servo packets (<HHI16H, magic 18458) with one JSON "
-            "state line each, lock-step, so ArduPilot's own controller flies our contact "
-            "physics: sim_vehicle.py -v ArduCopter -f octa --model JSON:127.0.0.1"
-        ),
-    )
-    _mission_args(p)
-    add_world_arg(p)
-    p.add_argument("--bind", default="127.0.0.1:9002", metavar="HOST:PORT")
-    p.add_argument(
-        "--start-altitude",
-        type=nonnegative_float,
-        default=0.0,
-        metavar="M",
-        help="start this far above the landed pose (m)",
-    )
-    p.add_argument("--duration", type=positive_float, metavar="S", help="stop after S s (wall)")
-    p.set_defaults(func=_cmd_physics_server)
     return p
 
 
