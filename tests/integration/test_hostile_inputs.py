@@ -13,6 +13,7 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -584,21 +585,57 @@ def _free_udp_port() -> int:
         return int(s.getsockname()[1])
 
 
+class _FastClockVehicle:
+    """A stand-in vehicle over real UDP whose clock runs ``rate`` x the wall clock exactly.
+
+    It sends HEARTBEAT and LOCAL_POSITION_NED (what ``fly`` waits for on connecting) at 20 Hz
+    of wall time with ``time_boot_ms = rate x`` the wall time since it started, so the clock
+    rate the ground measures does not depend on how fast a loaded machine can run a simulator
+    (a kinematic sitl at 40 x reached less than 21 x beside a parallel test run).
+    """
+
+    def __init__(self, port: int, rate: float) -> None:
+        from pymavlink import mavutil
+
+        self.rate, self._stop = rate, threading.Event()
+        self._conn = mavutil.mavlink_connection(
+            f"udpin:127.0.0.1:{port}", source_system=1, source_component=1
+        )
+        self._thread = threading.Thread(target=self._serve, daemon=True)
+
+    def _serve(self) -> None:
+        from pymavlink.dialects.v20 import ardupilotmega as mav
+
+        t0 = time.monotonic()
+        while not self._stop.is_set():
+            self._conn.recv_match(blocking=False)  # learns the ground's address
+            if self._conn.clients:  # udpin answers every address it has heard from
+                boot_ms = int(self.rate * (time.monotonic() - t0) * 1000.0)
+                m = self._conn.mav
+                m.heartbeat_send(
+                    mav.MAV_TYPE_OCTOROTOR, mav.MAV_AUTOPILOT_ARDUPILOTMEGA, 0, 4,
+                    mav.MAV_STATE_STANDBY,
+                )  # fmt: skip
+                m.local_position_ned_send(boot_ms, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+            time.sleep(0.05)
+
+    def __enter__(self) -> _FastClockVehicle:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join(timeout=5)
+        self._conn.close()
+
+
 def test_fly_against_too_fast_a_vehicle_clock(tmp_path, capsys) -> None:
     """A vehicle at 40 x real time: the relay margin would pass its maximum (was a traceback)."""
     port = _free_udp_port()
-    sitl = subprocess.Popen(
-        [sys.executable, "-m", "aeroroof.mavlink.cli", "sitl", "--vehicle", "kinematic",
-         "--mavlink", f"udpin:127.0.0.1:{port}", "--speedup", "40", "--duration", "600"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )  # fmt: skip
-    try:
+    with _FastClockVehicle(port, 40.0):
         out = tmp_path / "fly"
         argv = ["fly", "--connect", f"udpout:127.0.0.1:{port}", "--connect-timeout", "20"]
         code, err = run_cli([*argv, "-o", str(out)], capsys)
-    finally:
-        sitl.send_signal(signal.SIGTERM)
-        sitl.wait(timeout=20)
     assert code == 2 and "Traceback" not in err, err
     assert "x real time" in err and "sitl --speedup" in err
     assert not out.exists() and (tmp_path / "fly.failed" / "link.tlog").is_file()

@@ -172,7 +172,8 @@ def test_fly_a_sortie_against_the_kinematic_sitl(two_shingles, tmp_path):
         sitl.terminate()
         sitl_out, _ = sitl.communicate(timeout=30)
     assert fly.returncode == 0, fly.stderr + sitl_out
-    assert "8/8 nails, final state done" in fly.stdout
+    n = sum(_expected(two_shingles).values())
+    assert f"{n}/{n} nails, final state done" in fly.stdout
     summary = json.loads((tmp_path / "fly" / "summary.json").read_text())
     # the kinematic stand-in puts the tip on each target: every nail in its own shingle's band
     assert {r["shingle"]: r["in_band"] for r in summary["shingles"]} == _expected(two_shingles)
