@@ -55,10 +55,47 @@ import numpy as np
 from aeroroof.config.models import MissionConfig
 from aeroroof.geometry.transforms import Transform
 
-__all__ = ["TRUTH_RNG_TAG", "Truth", "believed_from_true_R", "draw_truth", "true_mission"]
+__all__ = [
+    "SPREAD_DECK_EXTENT_M",
+    "TRUTH_RNG_TAG",
+    "Truth",
+    "believed_from_true_R",
+    "deck_angle_scale",
+    "draw_truth",
+    "true_mission",
+]
 
 #: Second word of the truth generator's seed (``"tr"`` in ASCII): a stream of its own.
 TRUTH_RNG_TAG = 0x7472
+
+SPREAD_DECK_EXTENT_M = 1.2192
+"""The deck the ``deck_*`` angle spreads describe (m): the lab's 4 ft plywood deck, set out by
+hand (``deck_yaw_deg`` 1 deg is 21 mm at its far end). A larger plane (a house's, in a sortie)
+is set out and measured to the same positional tolerance at its edges, not to the same angle:
+its angle half-widths are the spread's times this over its larger extent
+(:func:`deck_angle_scale`), so that the far edge errs by what the lab deck's does. Without
+that, 1 deg of yaw about a 16 m plane's corner put its far shingles 28 cm off the belief
+(the lab world's sorties pressed 13 cm off the believed face there and skipped the nails)."""
+
+
+def deck_angle_scale(length_m: float, width_m: float) -> float:
+    """Return the factor on the ``deck_*`` angle half-widths for a plane of this extent.
+
+    Parameters
+    ----------
+    length_m, width_m : float
+        The plane's extent along x_R and y_R (m).
+
+    Returns
+    -------
+    float
+        ``min(1, SPREAD_DECK_EXTENT_M / max(length_m, width_m))``: exactly 1 for the lab deck
+        and anything smaller (their draws are unchanged).
+    """
+    extent = max(float(length_m), float(width_m))
+    return 1.0 if extent <= SPREAD_DECK_EXTENT_M else SPREAD_DECK_EXTENT_M / extent
+
+
 ROTORS = 8
 
 
@@ -207,6 +244,9 @@ def draw_truth(mission: MissionConfig, seed: int) -> Truth:
     e_mu = float(u()) * spread.friction_mu
     e_corner = u(3) * np.asarray(spread.deck_corner_m)
     e_pose = u(3) * [spread.deck_yaw_deg, spread.deck_slope_deg, spread.deck_roll_deg]
+    scale = deck_angle_scale(mission.roof.deck_length_m, mission.roof.deck_width_m)
+    if scale != 1.0:  # a plane larger than the lab deck (SPREAD_DECK_EXTENT_M)
+        e_pose = e_pose * scale
     e_origin = u(2) * np.asarray(spread.shingle_origin_m)
     e_rot = float(u()) * spread.shingle_rotation_deg
 

@@ -4,7 +4,8 @@
 shingle's plane of a sortie) from ``sim.truth``'s ``deck_*`` half-widths. Each other plane of
 a multi-plane sortie gets its own draw of the same half-widths (uniform, about its own
 corner): every plane is set out and measured like the one deck the lab spreads describe
-(realism.md sec. 1 for the measurement; the spreads are the lab world's). The draws come
+(realism.md sec. 1 for the measurement; the spreads are the lab world's), its angle
+half-widths scaled to its extent (:func:`aeroroof.sim.truth.deck_angle_scale`). The draws come
 from their own generator, ``np.random.default_rng([seed, HOUSE_RNG_TAG])``, only when the
 mission has several planes, so every other draw of the world is unchanged.
 """
@@ -14,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from aeroroof.config.models import MissionConfig
+from aeroroof.sim.truth import deck_angle_scale
 
 __all__ = ["HOUSE_RNG_TAG", "true_house"]
 
@@ -53,11 +55,12 @@ def true_house(true: MissionConfig, seed: int) -> MissionConfig:
         else:
             e = rng.uniform(-1.0, 1.0, 6)
             c = np.asarray(p.corner_G_m, float) + e[:3] * np.asarray(spread.deck_corner_m)
+            a = deck_angle_scale(p.length_m, p.width_m)
             upd = {
                 "corner_G_m": [float(x) for x in c],
-                "yaw_deg": p.yaw_deg + float(e[3]) * spread.deck_yaw_deg,
-                "slope_deg": p.slope_deg + float(e[4]) * spread.deck_slope_deg,
-                "roll_deg": p.roll_deg + float(e[5]) * spread.deck_roll_deg,
+                "yaw_deg": p.yaw_deg + float(e[3]) * spread.deck_yaw_deg * a,
+                "slope_deg": p.slope_deg + float(e[4]) * spread.deck_slope_deg * a,
+                "roll_deg": p.roll_deg + float(e[5]) * spread.deck_roll_deg * a,
             }
         planes.append(p.model_copy(update=upd))
     return true.model_copy(update={"targets": tg.model_copy(update={"planes": planes})})
