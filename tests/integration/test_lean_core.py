@@ -40,10 +40,13 @@ sys.exit(main(sys.argv[1:]))
 """
 CLI_TIMEOUT_S = 120.0
 """Limit for one command (s); they take about a second."""
-FLY_SPEEDUP = 10.0
-"""Vehicle clock / wall clock of the kinematic vehicle in the flight test."""
-FLY_TIMEOUT_S = 120.0
-"""Limit for the whole flight (s, wall); it takes about 15 s at 10 x."""
+FLY_SPEEDUP = 5.0
+"""Vehicle clock / wall clock of the kinematic vehicle in the flight test. At 10 x a loaded
+machine (load average 10 on 2 cores) failed it 2 times in 4: the ground's ~0.19 s of wall time
+planning a retract is 1.9 s of vehicle time there, and the setpoint jump after it read as a
+gust; 5 x halves that."""
+FLY_TIMEOUT_S = 180.0
+"""Limit for the whole flight (s, wall); it takes about 30 s at 5 x."""
 
 
 def core_env() -> dict[str, str]:
