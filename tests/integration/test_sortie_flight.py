@@ -23,7 +23,7 @@ import yaml
 
 import aeroroof
 from aeroroof.cli import main
-from support.sorties import across_planes, multi_plane_sorties, plan_builtin, trimmed
+from support.sorties import across_planes, plan_builtin, spanning_sortie, trimmed
 
 SEED = 771_203  # a seed no tuning looked at
 FLY_SPEEDUP = 10.0
@@ -82,7 +82,7 @@ def test_simulate_flies_a_two_shingle_sortie_safely(two_shingles, tmp_path, caps
 def test_simulate_flies_over_the_ridge_to_the_other_plane(tmp_path, capsys):
     """Two shingles on either side of the gable's ridge: nail, climb over, turn, nail."""
     roof = plan_builtin("gable-house", tmp_path / "roof")
-    path = across_planes(multi_plane_sorties(roof)[0], tmp_path / "ridge.yaml")
+    path = across_planes(spanning_sortie(roof), tmp_path / "ridge.yaml")
     raw = yaml.safe_load(path.read_text())
     assert [s["plane"] for s in raw["shingles"]] == ["south", "north"]
     out = tmp_path / "run"

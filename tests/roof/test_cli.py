@@ -60,8 +60,14 @@ def test_plan_writes_every_output_and_sortie_files_load_back(tmp_path, capsys):
                 seen.add(n.nail)
         nails += s.estimate.nails
     assert nails == summary["nails_by_vehicle"] == len(seen)
+    # every laid nail is either flown or a deck-edge hand nail (a shed has no steep plane)
+    assert summary["nails"] == summary["nails_by_vehicle"] + summary["hand_nails"]
+    assert summary["hand_nails"] > 0  # the rake ends of a 2 m x 3 m shed
+    assert "hand nails" in printed
     svg = (out / "layout.svg").read_text()
-    assert svg.count("<circle") == summary["nails"]
+    hand_rings = svg.count('class="hand-nail"')
+    assert hand_rings == summary["hand_nails"]
+    assert svg.count("<circle") - hand_rings == summary["nails"]
     assert svg.count("<polygon") >= summary["shingles"]
     # an existing output is refused without --overwrite
     assert main(["roof", "plan", str(roof), "-o", str(out)]) == 2
@@ -127,7 +133,9 @@ def test_steep_plane_flagged_not_skipped(tmp_path, capsys):
     summary = json.loads((out / "roof_summary.json").read_text())
     [region] = summary["steep_regions"]
     assert region["plane"] == "mansard" and region["nails"] > 0
-    assert summary["nails"] == summary["nails_by_vehicle"] + region["nails"]
+    assert summary["nails"] == (
+        summary["nails_by_vehicle"] + summary["hand_nails"] + region["nails"]
+    )
     assert "too steep" in (out / "layout.svg").read_text()
     for row in json.loads((out / "sorties.json").read_text())["sorties"]:
         assert row["planes"] == ["shed"]
@@ -152,4 +160,5 @@ def test_builtin_roofs_plan_fast(name):
 
     plan = plan_roof(load_roof(builtin=name), load_mission())
     assert plan.plan_ms < 3000  # the bench's 1 s target is checked in bench/roof_plan.py
-    assert plan.summary()["nails_by_vehicle"] == plan.nail_count
+    s = plan.summary()
+    assert s["nails_by_vehicle"] + s["hand_nails"] == plan.nail_count

@@ -19,7 +19,7 @@ from aeroroof.config.errors import ConfigError
 from aeroroof.config.loader import load_mission, mission_from_dict, read_mission_mapping
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.guidance.segments import SegmentKind
-from support.sorties import multi_plane_sorties, plan_builtin, trimmed
+from support.sorties import plan_builtin, spanning_sortie, trimmed
 
 MISSION_SECTIONS = {"name", "vehicle", "tool", "roof", "shingle", "guidance", "sim"}
 
@@ -150,7 +150,7 @@ def test_slope_option_is_refused_for_a_sortie(gable):
 
 
 def test_multi_plane_sortie_loads_with_every_plane(gable):
-    path = multi_plane_sorties(gable)[0]
+    path = spanning_sortie(gable)
     m = load_mission(path, world="ideal")
     assert m.targets is not None and len(m.targets.planes) == 2
     assert {w.plane for w in plan_mission(m).windows} == {0, 1}
@@ -160,7 +160,7 @@ def test_planes_of_different_slopes_need_a_fixed_mount(gable, tmp_path):
     def steeper(d):
         d["planes"][1]["slope_deg"] = 35.0
 
-    bad = _edit(multi_plane_sorties(gable)[0], tmp_path / "bad.yaml", steeper)
+    bad = _edit(spanning_sortie(gable), tmp_path / "bad.yaml", steeper)
     with pytest.raises(ConfigError, match="mount_angle_deg"):
         load_mission(bad, world="ideal")
 
@@ -246,9 +246,7 @@ def test_one_plane_sortie_plan_stays_clear_of_the_roof(gable):
 
 @pytest.mark.parametrize("roof", ["gable", "hip"])
 def test_multi_plane_transfers_stay_clear_of_every_plane(roof, request):
-    paths = multi_plane_sorties(request.getfixturevalue(roof))
-    assert paths, "the bundled roof has a sortie spanning two planes"
-    raw, m, plan = _sortie_plan(paths[0])
+    raw, m, plan = _sortie_plan(spanning_sortie(request.getfixturevalue(roof)))
     assert _check_clear_of_roof(raw, m, plan, margin_m=0.3) > 500
     # every nail is approached facing its own plane, the tip on the nail at contact
     ids = [p["id"] for p in raw["planes"]]
@@ -275,7 +273,7 @@ def test_two_shingle_trim_loads(gable, tmp_path):
 
 
 def test_kinematic_sitl_refuses_a_multi_plane_sortie(gable, capsys):
-    path = multi_plane_sorties(gable)[0]
+    path = spanning_sortie(gable)
     args = ["sitl", str(path), "--vehicle", "kinematic", "--mavlink", "udpin:127.0.0.1:0"]
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
@@ -283,7 +281,7 @@ def test_kinematic_sitl_refuses_a_multi_plane_sortie(gable, capsys):
 
 
 def test_plan_json_names_each_nail_plane_and_shingle(gable, tmp_path):
-    path = multi_plane_sorties(gable)[0]
+    path = spanning_sortie(gable)
     assert main(["plan", str(path), "-o", str(tmp_path / "plan")]) == 0
     doc = json.loads((tmp_path / "plan" / "plan.json").read_text())
     raw = yaml.safe_load(path.read_text())

@@ -106,7 +106,7 @@ def test_sorties_fit_battery_and_magazine_and_cover_every_nail(plan):
         assert len(s.nail_rows) <= rules.magazine_nails
     rows = np.concatenate([s.nail_rows for s in plan.sorties])
     assert sorted(rows.tolist()) == list(range(len(plan.table.shingle_of)))
-    assert len(rows) == sum(len(s.nails_R) for s in plan.shingles)
+    assert len(rows) == sum(int(s.vehicle_nail.sum()) for s in plan.shingles)
 
 
 def test_crew_lead_courses(plan):
@@ -191,9 +191,11 @@ def test_multi_plane_sortie_file_round_trips(mission):
     from aeroroof.roof.output import sortie_file
     from aeroroof.roof.sortie_file import SortieFile, dump_sortie
 
-    plan = plan_roof(load_roof(builtin="gable-house"), mission)
+    # the hip house: its packing has sorties that finish one plane and start the next (the
+    # gable house's, since the deck-edge hand nails, each keep to one plane)
+    plan = plan_roof(load_roof(builtin="hip-house"), mission)
     multi = [s for s in plan.sorties if len({plan.shingles[g].plane for g in s.shingle_order}) > 1]
-    assert multi  # the sortie that finishes the south plane starts the north one
+    assert multi
     sf = sortie_file(plan, multi[0])
     assert len(sf.planes) == 2
     back = SortieFile.model_validate(yaml.safe_load(dump_sortie(sf)))
@@ -204,6 +206,6 @@ def test_multi_plane_sortie_file_round_trips(mission):
         laid = by_number[sh.number]
         got = sorted(tuple(n.p_R_m) for n in sh.nails)
         # unrounded: the file's nails are the ones the sortie was costed with
-        want = sorted(tuple(p) for p in laid.nails_R)
+        want = sorted(tuple(p) for p in laid.vehicle_nails_R)
         assert np.array_equal(got, want)
         assert sh.plane == plan.layouts[laid.plane].spec.id

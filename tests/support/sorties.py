@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 from typing import Any
 
@@ -53,5 +54,42 @@ def across_planes(src: Path, dst: Path) -> Path:
             n["order"] = order
             order += 1
     data["estimate"]["nails"] = order - 1
+    dst.write_text(yaml.safe_dump(data, sort_keys=False))
+    return dst
+
+
+def spanning_sortie(out: Path) -> Path:
+    """A sortie file of planned roof ``out`` whose shingles lie on two planes.
+
+    The first such sortie of the plan where the packing made one; else (the packing is
+    incidental: the gable house's sorties each keep to one plane since the deck-edge hand
+    nails left the vehicle) the last two shingles of the last sortie on one plane followed by
+    the first two of the next sortie, on the next plane, written as ``out/spanning.yaml``
+    (its ``estimate`` is the two sorties' sum, not a plan of this file).
+    """
+    found = multi_plane_sorties(out)
+    if found:
+        return found[0]
+    files = sorted(out.glob("sortie_*.yaml"))
+    docs = [yaml.load(p.read_text(), Loader=LOADER) for p in files]
+    for a, b in itertools.pairwise(docs):
+        if a["shingles"][-1]["plane"] != b["shingles"][0]["plane"]:
+            break
+    else:
+        raise AssertionError(f"{out}: no two consecutive sorties on different planes")
+    data: dict[str, Any] = dict(a)
+    data["shingles"] = a["shingles"][-2:] + b["shingles"][:2]
+    order = 1
+    for s in data["shingles"]:
+        for n in sorted(s["nails"], key=lambda n: n["order"]):
+            n["order"] = order
+            order += 1
+    used = [s["plane"] for s in data["shingles"]]
+    data["planes"] = [p for p in a["planes"] + b["planes"] if p["id"] in used]
+    data["estimate"] = {
+        k: a["estimate"][k] + b["estimate"][k]
+        for k in ("flight_time_s", "course_order_time_s", "energy_J")
+    } | {"nails": order - 1}
+    dst = out / "spanning.yaml"
     dst.write_text(yaml.safe_dump(data, sort_keys=False))
     return dst

@@ -3,8 +3,10 @@
 Planes are drawn in G's horizontal plane (east to the right, north up). Shingles take their
 sortie's colour; pieces of a steep plane (left to hand nailing) are grey with red hatching and
 their plane is outlined in red with a label; pieces flagged for hand nailing are outlined in
-black; obstacles are dark. ``layout.svg`` is written directly (one polygon per piece, one
-circle per nail), ``layout.png`` with matplotlib (Agg).
+black; obstacles are dark. Nails are dots (black; red on a steep plane); hand nails, within
+``deck_edge_margin_m`` of the deck outline and so left to the crew, are orange rings.
+``layout.svg`` is written directly (one polygon per piece, one circle per nail),
+``layout.png`` with matplotlib (Agg).
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ __all__ = ["draw_png", "draw_svg", "plan_view"]
 
 _STEEP = "#bbbbbb"
 _UNASSIGNED = "#eeeeee"
+_HAND_NAIL = "#ff7f0e"
+"""Ring colour of a deck-edge hand nail."""
 
 
 def _palette(n: int) -> list[str]:
@@ -44,7 +48,8 @@ def plan_view(plan: RoofPlan) -> dict[str, Any]:
     dict
         ``pieces`` (list of ndarray (k, 2)), ``piece_colour``, ``hand`` (bool per piece),
         ``nails`` (ndarray (N, 2)), ``nail_colour``, ``planes`` and ``obstacles`` (lists of
-        ndarray (k, 2)), ``steep_planes`` (list of (outline, label)).
+        ndarray (k, 2)), ``steep_planes`` (list of (outline, label)), ``hand_nails``
+        (ndarray (M, 2): the deck-edge hand nails of the planes the vehicle nails).
     """
     import shapely
 
@@ -53,7 +58,7 @@ def plan_view(plan: RoofPlan) -> dict[str, Any]:
     for s in plan.sorties:
         sortie_of[s.shingle_order] = s.number - 1
     pieces, piece_colour, hand, nails, nail_colour = [], [], [], [], []
-    planes, obstacles, steep = [], [], []
+    planes, obstacles, steep, edge_hand = [], [], [], []
 
     def to_en(T: Any, xy: np.ndarray) -> np.ndarray:
         p = T @ np.column_stack([xy, np.zeros(len(xy))])
@@ -80,6 +85,8 @@ def plan_view(plan: RoofPlan) -> dict[str, Any]:
             if len(s.nails_R):
                 nails.append(to_en(T, s.nails_R))
                 nail_colour += ["#d62728" if st.steep else "#000000"] * len(s.nails_R)
+                if not st.steep and not s.vehicle_nail.all():
+                    edge_hand.append(to_en(T, s.nails_R[~s.vehicle_nail]))
             g += 1
     return {
         "pieces": pieces,
@@ -90,6 +97,7 @@ def plan_view(plan: RoofPlan) -> dict[str, Any]:
         "planes": planes,
         "obstacles": obstacles,
         "steep_planes": steep,
+        "hand_nails": np.concatenate(edge_hand) if edge_hand else np.empty((0, 2)),
     }
 
 
@@ -143,10 +151,17 @@ def draw_svg(plan: RoofPlan, path: Path, px_per_m: float = 40.0) -> None:
     q = (v["nails"] - lo) * px_per_m
     for (x, y), colour in zip(q, v["nail_colour"], strict=True):
         out.append(f'<circle cx="{x:.1f}" cy="{h - y:.1f}" r="0.7" fill="{colour}"/>')
+    for x, y in (v["hand_nails"] - lo) * px_per_m:
+        out.append(
+            f'<circle class="hand-nail" cx="{x:.1f}" cy="{h - y:.1f}" r="2.2" fill="none" '
+            f'stroke="{_HAND_NAIL}" stroke-width="0.8"/>'
+        )
     out.append(
         f'<text x="8" y="{h + 25:.0f}" font-size="14">{plan.roof.name}: seen from above, north up; '
         f"{len(plan.shingles)} shingles, {plan.nail_count} nails, {len(plan.sorties)} sorties "
-        "(colour = sortie; red hatching = too steep; black outline = hand nail)</text>"
+        "(colour = sortie; red hatching = too steep; black outline = hand-nailed piece; "
+        f"orange ring = hand nail, {len(v['hand_nails'])} within "
+        f"{100 * plan.roof.rules.layout.deck_edge_margin_m:g} cm of a deck edge)</text>"
     )
     out.append("</svg>")
     path.write_text("\n".join(out) + "\n")
@@ -189,6 +204,18 @@ def draw_png(plan: RoofPlan, path: Path) -> None:
     )
     if len(v["nails"]):
         ax.scatter(v["nails"][:, 0], v["nails"][:, 1], s=0.4, c=v["nail_colour"], linewidths=0)
+    if len(v["hand_nails"]):
+        ax.scatter(
+            v["hand_nails"][:, 0],
+            v["hand_nails"][:, 1],
+            s=4,
+            facecolors="none",
+            edgecolors=_HAND_NAIL,
+            linewidths=0.4,
+            label=f"hand nail ({len(v['hand_nails'])}: within "
+            f"{100 * plan.roof.rules.layout.deck_edge_margin_m:g} cm of a deck edge)",
+        )
+        ax.legend(loc="upper right", fontsize=8)
     ax.autoscale()
     ax.set_aspect("equal")
     ax.set_xlabel("east (m)")

@@ -17,7 +17,13 @@ mission's ``shingle`` section):
   above the butt); on a cut piece the pattern nails that stay ``cut_edge_margin_m`` from every
   cut edge and ``obstacle_clearance_m`` from obstacles, plus a nail at each end of the part of
   the nail line that is left (so each end of a cut piece is held). A piece with fewer than
-  ``min_nails_per_piece`` nails is flagged for hand nailing, never dropped.
+  ``min_nails_per_piece`` nails is flagged for hand nailing, never dropped;
+- hand nails: a nail closer than ``deck_edge_margin_m`` to the DECK outline (the cut-edge
+  margin is measured from the grown outline, so rake-end nails sit ~17 mm inside the deck)
+  is not given to the vehicle, whose last relay gate refuses a tip that near the deck's edge
+  (:mod:`aeroroof.executive.tip_face`): it stays in the piece, flagged per nail
+  (``LaidShingle.vehicle_nail``), for the crew. A piece none of whose nails is a vehicle nail
+  is flagged for hand nailing as a whole.
 
 Shingles are numbered in the order the crew lays them (course by course from the eave, along
 +y_R), nails in the same order, each shingle's from its left end.
@@ -36,7 +42,14 @@ from aeroroof.geometry.roof import FOUR_NAIL_OFFSETS_M, cutout_y_R, six_nail_off
 from aeroroof.roof.params import LayoutRules
 from aeroroof.roof.schema import OVERHANG_EDGES, EdgeType, PlaneSpec
 
-__all__ = ["LaidShingle", "PieceKind", "PlaneLayout", "layout_plane", "nail_offsets_y"]
+__all__ = [
+    "LaidShingle",
+    "PieceKind",
+    "PlaneLayout",
+    "layout_plane",
+    "nail_offsets_y",
+    "vehicle_nail_mask",
+]
 
 _MIN_PIECE_AREA_M2 = 1e-4
 """Slivers below 1 cm^2 left by clipping are rounding, not pieces."""
@@ -75,7 +88,11 @@ class LaidShingle:
     cut_by : tuple of str
         Edge types (and ``obstacle``) that cut the piece; empty for a full strip.
     hand_nail : bool
-        Fewer nails fit than the rule asks: flagged for hand nailing.
+        Fewer nails fit than the rule asks, or none is a vehicle nail: flagged for hand
+        nailing.
+    vehicle_nail : ndarray of bool, shape (n,)
+        Per nail of ``nails_R``: True where the vehicle sets it, False for a hand nail (closer
+        than ``deck_edge_margin_m`` to the deck outline).
     """
 
     plane: int
@@ -88,6 +105,17 @@ class LaidShingle:
     nails_R: np.ndarray
     cut_by: tuple[str, ...]
     hand_nail: bool
+    vehicle_nail: np.ndarray
+
+    @property
+    def vehicle_nails_R(self) -> np.ndarray:
+        """The nails the vehicle sets, shape (m, 2) (m)."""
+        return self.nails_R[self.vehicle_nail]
+
+    @property
+    def hand_nail_count(self) -> int:
+        """Nails left to the crew for the deck-edge margin."""
+        return int(len(self.nails_R) - np.count_nonzero(self.vehicle_nail))
 
 
 @dataclass(frozen=True)
@@ -202,6 +230,30 @@ def _nails_on_piece(
     return np.array([[x_line, y] for y in ys]).reshape(-1, 2)
 
 
+def vehicle_nail_mask(deck: Any, nails_R: np.ndarray, margin_m: float) -> np.ndarray:
+    """Whether each nail is at least ``margin_m`` inside the deck outline (every edge).
+
+    Parameters
+    ----------
+    deck : shapely Polygon
+        The plane's deck outline in R (m).
+    nails_R : ndarray, shape (n, 2)
+        Nail points ``(x_R, y_R)`` (m).
+    margin_m : float
+        Least distance from the outline (m), >= 0.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+        True for a vehicle nail: inside the deck and at least the margin from its boundary.
+    """
+    import shapely
+
+    pts = shapely.points(np.asarray(nails_R, float).reshape(-1, 2))
+    inside = shapely.contains_xy(deck, np.asarray(nails_R, float).reshape(-1, 2))
+    return inside & (shapely.distance(deck.exterior, pts) >= margin_m)
+
+
 def layout_plane(
     index: int,
     spec: PlaneSpec,
@@ -304,8 +356,7 @@ def layout_plane(
     pattern_ok = shapely.contains_xy(
         nail_ok, np.broadcast_to(x_line[:, None], pattern_y.shape), pattern_y
     ).all(axis=1)
-
-    shingles: list[LaidShingle] = []
+    laid: list[dict[str, Any]] = []
     for j in range(len(parts)):
         b = int(owner[j])
         course = int(course_arr[b])
@@ -328,18 +379,32 @@ def layout_plane(
                 )
             )
         kind = PieceKind.STARTER if course == 0 else PieceKind.FULL if full[j] else PieceKind.CUT
+        laid.append(
+            {
+                "plane": index,
+                "course": course,
+                "kind": kind,
+                "origin_R": (float(bx[b]), y0),
+                "length_m": L,
+                "height_m": float(bh[b]),
+                "polygon": parts[j],
+                "nails_R": nails,
+                "cut_by": cut_by,
+                "too_few": len(nails)
+                < (rules.min_nails_per_piece if not full[j] else len(offsets)),
+            }
+        )
+    # The deck-edge margin, all nails of the plane at once (an exact distance: a hand nail is
+    # one within the margin, no more).
+    n_of = [len(d["nails_R"]) for d in laid]
+    flat = np.concatenate([d["nails_R"] for d in laid]) if laid else np.empty((0, 2))
+    masks = np.split(vehicle_nail_mask(deck, flat, rules.deck_edge_margin_m), np.cumsum(n_of)[:-1])
+    shingles: list[LaidShingle] = []
+    for d, by_vehicle in zip(laid, masks, strict=True):
+        too_few = d.pop("too_few")
         shingles.append(
             LaidShingle(
-                plane=index,
-                course=course,
-                kind=kind,
-                origin_R=(float(bx[b]), y0),
-                length_m=L,
-                height_m=float(bh[b]),
-                polygon=parts[j],
-                nails_R=nails,
-                cut_by=cut_by,
-                hand_nail=len(nails) < (rules.min_nails_per_piece if not full[j] else len(offsets)),
+                **d, hand_nail=too_few or not bool(by_vehicle.any()), vehicle_nail=by_vehicle
             )
         )
     return PlaneLayout(

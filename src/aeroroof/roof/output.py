@@ -67,6 +67,7 @@ def sortie_file(plan: RoofPlan, sortie: Sortie) -> SortieFile:
                 "p_R_m": np.asarray(p, float).tolist(),  # unrounded: the flown = the costed
             }
             for j, p in enumerate(s.nails_R)
+            if s.vehicle_nail[j]  # hand nails (deck-edge margin) stay off the vehicle's file
         ]
         nails.sort(key=lambda n: n["order"])
         shingles.append(
@@ -217,6 +218,10 @@ def print_summary(plan: RoofPlan, console: Console) -> None:
             f"{s['nails_per_hour_airborne']:.0f} / {s['nails_per_hour_with_turnarounds']:.0f}",
         ),
         ("a roofer's nails per hour", "400-800"),
+        (
+            f"hand nails (within {100 * s['hand_nail_margin_m']:.0f} cm of a deck edge)",
+            s["hand_nails"],
+        ),
         ("pieces flagged for hand nailing", len(s["hand_nail_shingles"])),
         ("plan time", f"{s['plan_ms']:.0f} ms"),
     ]

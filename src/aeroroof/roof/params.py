@@ -60,6 +60,16 @@ class LayoutRules(Frozen):
         description="nails at least this far from a cut edge (m): end nails about 1 in "
         "(25-40 mm) from each end",
     )
+    deck_edge_margin_m: float = Field(
+        0.03,
+        ge=0.0,
+        le=0.5,
+        description="nails closer than this to the plane's deck outline (every edge) are hand "
+        "nails (m): the executive's last relay gate (ExecutiveConfig.tip_face_margin_m, 3 cm: "
+        "the estimate's 1-2 cm error plus margin) never fires there, so the vehicle is not "
+        "given them; the layout's cut-edge margin is measured from the grown outline (the "
+        "overhang), which leaves rake-end nails about 17 mm inside the deck",
+    )
     obstacle_clearance_m: float = Field(
         1.0 * _IN,
         ge=0.0,

@@ -120,6 +120,13 @@ class RoofPlan:
             if st.steep
         ]
         hand = [i + 1 for i, s in enumerate(self.shingles) if s.hand_nail]
+        # deck-edge hand nails on the planes the vehicle nails (a steep plane's are all by hand)
+        edge_hand = sum(
+            s.hand_nail_count
+            for lay, st in zip(self.layouts, self.status, strict=True)
+            if not st.steep
+            for s in lay.shingles
+        )
         deck_area = sum(lay.deck.area for lay in self.layouts)
         return {
             "roof": self.roof.name,
@@ -132,6 +139,8 @@ class RoofPlan:
             "starter_strips": sum(s.kind == "starter" for s in self.shingles),
             "nails": self.nail_count,
             "nails_by_vehicle": flown,
+            "hand_nails": edge_hand,
+            "hand_nail_margin_m": self.roof.rules.layout.deck_edge_margin_m,
             "sorties": len(self.sorties),
             "flight_time_s": round(flight, 1),
             "course_order_flight_time_s": round(base, 1),
@@ -218,7 +227,8 @@ def plan_roof(roof: RoofFile, mission: MissionConfig) -> RoofPlan:
         if st.steep:
             base += len(lay.shingles)
             continue
-        nails_all = [s.nails_R for s in lay.shingles]
+        # the vehicle's nails only: the deck-edge hand nails keep their numbers but no row
+        nails_all = [s.vehicle_nails_R for s in lay.shingles]
         pl = lay.spec
         flat = np.concatenate(nails_all) if nails_all else np.empty((0, 2))
         S, B = vehicle_points_G(
@@ -226,7 +236,7 @@ def plan_roof(roof: RoofFile, mission: MissionConfig) -> RoofPlan:
         )
         at = 0
         for j, s in enumerate(lay.shingles):
-            n = len(s.nails_R)
+            n = int(np.count_nonzero(s.vehicle_nail))
             if n:
                 g = base + j
                 entries.append((g, lay.index, s.course, n_rows))
@@ -234,7 +244,7 @@ def plan_roof(roof: RoofFile, mission: MissionConfig) -> RoofPlan:
                 rows_B.append(B[at : at + n])
                 shingle_of += [g] * n
                 plane_of += [lay.index] * n
-                numbers += list(range(first_nail[g], first_nail[g] + n))
+                numbers += (first_nail[g] + np.flatnonzero(s.vehicle_nail)).tolist()
                 n_rows += n
             at += n
         base += len(lay.shingles)
