@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from aeroroof.config.models import MissionConfig
+from aeroroof.config.vision_scene import VisionSceneConfig
 from aeroroof.vision.camera import CameraConfig, add_sensor_noise, undistort_normalized
 from aeroroof.vision.scene import Lighting, build_vision_model, mj_cam_pose, set_lighting
 
@@ -63,9 +64,20 @@ class CameraRenderer:
         The camera.
     tags : bool
         Draw the AprilTags (fiducial mode).
+    scene : VisionSceneConfig, optional
+        The roof around the target (:mod:`aeroroof.vision.roof`); None: the lone shingle.
+    seed : int
+        Seed of the roof's shingle tones.
     """
 
-    def __init__(self, mission: MissionConfig, cam: CameraConfig, tags: bool = False):
+    def __init__(
+        self,
+        mission: MissionConfig,
+        cam: CameraConfig,
+        tags: bool = False,
+        scene: VisionSceneConfig | None = None,
+        seed: int = 0,
+    ):
         import mujoco
 
         from aeroroof.replay.gl import make_context
@@ -73,7 +85,9 @@ class CameraRenderer:
         self.cam = cam
         self.map_x, self.map_y, self.cw, self.ch = distortion_map(cam)
         fovy = math.degrees(2 * math.atan(self.ch / 2 / cam.f_px))
-        self.vm = build_vision_model(mission, self.cw, self.ch, fovy, tags=tags)
+        self.vm = build_vision_model(
+            mission, self.cw, self.ch, fovy, tags=tags, scene=scene, seed=seed
+        )
         m = self.vm.model
         self.data = mujoco.MjData(m)
         self._gl, self.backend = make_context(self.cw, self.ch)

@@ -4,6 +4,8 @@
 with visual-only geoms (no collision, no mass), like :mod:`aeroroof.replay.scene`:
 
 - the deck in an OSB-like material (a procedural texture of random flakes);
+- with the roof scene (:mod:`aeroroof.vision.roof`), the target among its courses below and
+  its neighbours, every edge's foot in a thin shadow (dark on dark); else, lone on the deck,
 - the target shingle as its headlap and its tabs (the cutouts are gaps that show the deck),
   in an asphalt material: a procedural texture of random granules (about 1.5 mm), dark
   grey on darker grey, matte; its ends are dark-on-dark against the shadowed edge;
@@ -27,7 +29,14 @@ from typing import Any
 import numpy as np
 
 from aeroroof.config.models import MissionConfig
-from aeroroof.vision.shingle import SEALANT_WIDTH_M, SHINGLE_THICKNESS_M
+from aeroroof.config.vision_scene import VisionSceneConfig
+from aeroroof.vision.roof import PlacedShingle, add_roof
+from aeroroof.vision.shingle import (
+    SEALANT_HALF_THICKNESS_M,
+    SEALANT_RGBA,
+    SEALANT_WIDTH_M,
+    SHINGLE_THICKNESS_M,
+)
 
 __all__ = [
     "TAG_CELL_M",
@@ -54,14 +63,14 @@ OSB_RGB, OSB_MARK_RGB, OSB_RANDOM = (0.72, 0.58, 0.38), (0.52, 0.4, 0.24), 0.35
 TEXTURE_PX = 512
 ASPHALT_TEXREPEAT_PER_M = 1.0 / (TEXTURE_PX * 0.0015)  # 1.5 mm granules
 OSB_TEXREPEAT_PER_M = 1.0 / (TEXTURE_PX * 0.004)
-SEALANT_RGBA = (0.04, 0.04, 0.045, 1.0)
 SEALANT_SPECULAR, SEALANT_SHININESS = 1.0, 0.9
 ASPHALT_SPECULAR, ASPHALT_SHININESS = 0.05, 0.1
-SEALANT_HALF_THICKNESS_M = 0.0002
 #: Sky: a gradient skybox (RGB, top and horizon) and its texture size (px), as the replay's.
 SKY_TOP_RGB = (0.55, 0.7, 0.9)
 SKY_BOTTOM_RGB = (0.9, 0.92, 0.95)
 SKY_TEXTURE_PX = 64
+#: The lab's geoms around the deck, hidden in the roof scene.
+LAB_PROPS = ("hinge", "sawhorse0", "sawhorse1")
 
 
 class Lighting(Enum):
@@ -108,6 +117,8 @@ class VisionModel:
         The camera's id, its body's mocap index, the sun's light id.
     T_R2G_R, T_R2G_t : ndarray
         The roof's pose: rotation (3, 3), corner (3,) in G.
+    layout : list of PlacedShingle
+        The shingles drawn (the target first).
     """
 
     def __init__(self, model: Any, cam_id: int, cam_mocap: int, mission: MissionConfig):
@@ -120,6 +131,7 @@ class VisionModel:
         self.sun_id = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_LIGHT, "sun"))
         self.T_R2G_R = np.asarray(T.R, float)
         self.T_R2G_t = np.asarray(T.t, float)
+        self.layout: list[PlacedShingle] = []
 
 
 def mj_cam_pose(R_C2G: np.ndarray, p_C_G: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -170,7 +182,9 @@ def _material(spec: Any, name: str, rgb: tuple, mark: tuple, random: float, rep:
     mat.texrepeat = [rep, rep]
 
 
-def _dress(spec: Any, mission: MissionConfig, tags: bool) -> None:
+def _dress(
+    spec: Any, mission: MissionConfig, tags: bool, scene: VisionSceneConfig, seed: int
+) -> list[PlacedShingle]:
     _material(
         spec, "asphalt", ASPHALT_RGB, ASPHALT_MARK_RGB, ASPHALT_RANDOM, ASPHALT_TEXREPEAT_PER_M
     )
@@ -179,6 +193,14 @@ def _dress(spec: Any, mission: MissionConfig, tags: bool) -> None:
     asphalt.specular, asphalt.shininess = ASPHALT_SPECULAR, ASPHALT_SHININESS
     spec.geom("deck").material = "osb"
     world = spec.worldbody
+    if tags:
+        _add_tags(world, mission)
+    if scene.kind == "roof":
+
+        def box(name: str, lo: Any, hi: Any, **attrs: Any) -> None:
+            _box(world, mission, name, lo, hi, **attrs)
+
+        return add_roof(box, mission.shingle, scene, seed)
     s = mission.shingle
     x0, y0 = s.origin_R_m
     z = -SHINGLE_THICKNESS_M
@@ -194,8 +216,7 @@ def _dress(spec: Any, mission: MissionConfig, tags: bool) -> None:
     zs = z - SEALANT_HALF_THICKNESS_M
     _box(world, mission, "vis_sealant", [tar, y0 + 0.01, zs], [tar + SEALANT_WIDTH_M,
          y0 + s.length_m - 0.01, z], rgba=list(SEALANT_RGBA), material="sealant")  # fmt: skip
-    if tags:
-        _add_tags(world, mission)
+    return [PlacedShingle((x0, y0), 0, 0, 1.0)]
 
 
 def _add_tags(world: Any, mission: MissionConfig) -> None:
@@ -220,7 +241,13 @@ def _add_tags(world: Any, mission: MissionConfig) -> None:
 
 
 def build_vision_model(
-    mission: MissionConfig, width: int, height: int, fovy_deg: float, tags: bool = False
+    mission: MissionConfig,
+    width: int,
+    height: int,
+    fovy_deg: float,
+    tags: bool = False,
+    scene: VisionSceneConfig | None = None,
+    seed: int = 0,
 ) -> VisionModel:
     """Compile the camera's scene of ``mission`` (module doc).
 
@@ -234,6 +261,10 @@ def build_vision_model(
         The pinhole render's vertical field of view (deg).
     tags : bool
         Draw the AprilTags on the deck (fiducial mode).
+    scene : VisionSceneConfig, optional
+        The roof around the target; None: the lone shingle on the deck.
+    seed : int
+        Seed of the roof's shingle tones.
     """
     import mujoco
 
@@ -242,7 +273,10 @@ def build_vision_model(
     spec = model_spec(mission)
     sealant = spec.add_material(name="sealant")
     sealant.specular, sealant.shininess = SEALANT_SPECULAR, SEALANT_SHININESS
-    _dress(spec, mission, tags)
+    matte = spec.add_material(name="matte")  # the edges' shadows: no highlight
+    matte.specular, matte.shininess = 0.0, 0.0
+    scene = VisionSceneConfig(kind="lone") if scene is None else scene
+    layout = _dress(spec, mission, tags, scene, seed)
     spec.visual.global_.offwidth = int(width)
     spec.visual.global_.offheight = int(height)
     spec.visual.quality.shadowsize = 0
@@ -268,6 +302,10 @@ def build_vision_model(
     env = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "rotor_envelope")
     if env >= 0:
         m.geom_rgba[env, 3] = 0.0
+    for name in LAB_PROPS:  # the lab's deck stand would poke through the courses below
+        gid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name)
+        if scene.kind == "roof" and gid >= 0:
+            m.geom_rgba[gid, 3] = 0.0
     body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "vision_cam")
     vm = VisionModel(
         m,
@@ -275,6 +313,7 @@ def build_vision_model(
         cam_mocap=int(m.body_mocapid[body]),
         mission=mission,
     )
+    vm.layout = layout
     set_lighting(vm, Lighting.SUN_HIGH)
     return vm
 

@@ -15,12 +15,18 @@ import numpy as np
 
 from aeroroof.config.models import ShingleConfig
 
-__all__ = ["SEALANT_WIDTH_M", "SHINGLE_THICKNESS_M", "ShingleModel", "shingle_model"]
+__all__ = [
+    "SEALANT_HALF_THICKNESS_M",
+    "SEALANT_RGBA",
+    "SEALANT_WIDTH_M", "SHINGLE_THICKNESS_M", "ShingleModel", "shingle_model"]
 
 #: Thickness of an asphalt strip shingle (m), as the replay draws it.
 SHINGLE_THICKNESS_M = 0.003
 #: Width of the factory sealant strip up the slope (m): about 1/2 in (assumed).
 SEALANT_WIDTH_M = 0.0127
+#: The sealant strip's colour (RGBA: near black, drawn glossy) and half thickness (m).
+SEALANT_RGBA = (0.04, 0.04, 0.045, 1.0)
+SEALANT_HALF_THICKNESS_M = 0.0002
 
 
 @dataclass(frozen=True)
