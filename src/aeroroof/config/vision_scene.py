@@ -62,26 +62,28 @@ class VisionSceneConfig(Frozen):
         "laid from left to right and the target is its last shingle",
     )
     joint_gap_m: float = Field(
-        0.002,
+        0.004,
         ge=0.0,
         le=0.02,
         description="gap between the ends of neighbours in a course (m): strips are butted "
-        "loosely (assumption, about the 1/4 in length tolerance of roofing.md over several)",
+        "loosely (assumption, within the +-1/4 in length tolerance of roofing.md); the gap "
+        "shows the shadowed course below: the joint's dark line",
     )
     edge_shadow_m: float = Field(
-        0.003,
+        0.005,
         ge=0.0,
         le=0.02,
         description="width of the shadow at the foot of each shingle edge on the surface "
-        "below it (m): about the 3 mm step's height (a step occludes half the sky at its "
-        "foot; assumption); this is the dark-on-dark edge the detector sees",
+        "below it (m): the 3 mm step's own shadow (3 mm / tan(elevation): 1.7 mm at 60 deg "
+        "sun, 11 mm at 15 deg) and the occluded sky at its foot, plus the dark butt face; 5 mm "
+        "is an assumption between them; this is the dark-on-dark edge the detector sees",
     )
     edge_shadow_gray: float = Field(
-        0.45,
+        0.3,
         gt=0.0,
         le=1.0,
-        description="brightness of that shadow against the lit asphalt (-): half the sky "
-        "occluded plus some interreflection (assumption)",
+        description="brightness of that shadow against the lit asphalt (-): the direct sun "
+        "and half the sky occluded, some interreflection (assumption)",
     )
     tone_spread: float = Field(
         0.06,

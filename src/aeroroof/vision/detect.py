@@ -25,6 +25,7 @@ from enum import Enum
 
 import numpy as np
 
+from aeroroof.vision.among import roof_regions, select_target
 from aeroroof.vision.camera import CameraConfig, distort_normalized, undistort_normalized
 from aeroroof.vision.cutouts import cutout_points, line_intersection
 from aeroroof.vision.pose import PnPResult, solve_pose
@@ -44,7 +45,7 @@ APPROX_EPS_PX = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
 #: (fraction of the edge) are two notches; a notch is this close to its place in S (m).
 LINE_BAND_PX = 2.0
 NOTCH_DEPTH_PX = (2.0, 6.0)
-NOTCH_GAP = 0.02
+NOTCH_GAP = 0.05
 NOTCH_TOL_M = 0.03
 #: Sub-pixel edges: profiles across each edge at this many places over this range of the edge
 #: (fractions; the notches of the butt are found by the plateau test), half length and step (px),
@@ -54,6 +55,8 @@ EDGE_S_RANGE = (0.12, 0.88)
 EDGE_HALF_PX = 5.0
 EDGE_STEP_PX = 0.25
 EDGE_MIN_STEP = 12.0
+#: Least depth (grey levels) of a dark-on-dark edge's dip below the shingle's side.
+EDGE_MIN_DIP = 6.0
 #: Thresholds: Otsu's level, then Otsu's within the darker class, this deep; between two
 #: levels (and below the last, toward the darkest) these fractions of the way down.
 OTSU_DEPTH = 3
@@ -84,6 +87,7 @@ class NoFix(Enum):
     SHAPE = "no outline with the shingle's corners and cutouts"
     POSE = "the pose does not fit the corners well enough"
     NO_TAGS = "no AprilTag of the deck seen"
+    AMBIGUOUS = "several shingles fit and none is clearly the predicted one"
 
 
 @dataclass(frozen=True)
@@ -104,6 +108,8 @@ class Detection:
         Sealant strip's lower and upper edge found (x_S, m); None when not seen.
     tag_ids : list of int
         Tags used (fiducial mode).
+    neighbours : list of PnPResult
+        The other shingles found (their poses in C; with AMBIGUOUS, every candidate).
     """
 
     ok: bool
@@ -113,6 +119,7 @@ class Detection:
     points_px: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     sealant_x_m: tuple[float, float] | None = None
     tag_ids: list[int] = field(default_factory=list)
+    neighbours: list[PnPResult] = field(default_factory=list)
 
 
 def _gray(img: np.ndarray) -> np.ndarray:
@@ -142,17 +149,27 @@ def _fit_line(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray
 
 
 def _edge_subpixel(
-    gray: np.ndarray, line: tuple, a: np.ndarray, b: np.ndarray, cam: CameraConfig
+    gray: np.ndarray,
+    line: tuple,
+    a: np.ndarray,
+    b: np.ndarray,
+    cam: CameraConfig,
+    inside: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Refit an edge's line to its 50 % crossings between the dark and light sides.
 
     Profiles across the line (undistorted pixels) are sampled in the distorted image; the
-    crossing of the mid level between the two plateaus is unbiased by a symmetric blur.
+    crossing of the mid level between the two plateaus is unbiased by a symmetric blur. A
+    dark-on-dark edge (the shingle, then the shadow line at its foot, then asphalt again:
+    the profile dips) is the crossing of the mid level between the shingle's side (toward
+    ``inside``, a point inside the shingle) and the dip's bottom, on the shingle's side.
     """
     import cv2
 
     p0, d = line
     nrm = np.array([-d[1], d[0]])
+    if (np.asarray(inside, float) - p0) @ nrm > 0:
+        nrm = -nrm  # the profiles run from inside the shingle outward
     s = np.linspace(EDGE_S_RANGE[0], EDGE_S_RANGE[1], EDGE_SAMPLES)
     base = a + np.outer(s, b - a)
     base = p0 + np.outer((base - p0) @ d, d)  # onto the fitted line
@@ -168,6 +185,9 @@ def _edge_subpixel(
     out = []
     for i in range(len(s)):
         if abs(hi_side[i] - lo_side[i]) < EDGE_MIN_STEP:
+            j = _dip_crossing(prof[i], lo_side[i], q)
+            if j is not None:
+                out.append(base[i] + (off[0] + j * EDGE_STEP_PX) * nrm)
             continue
         sign = np.sign(prof[i] - mid[i])
         cross = np.flatnonzero(np.diff(sign) != 0)
@@ -180,6 +200,21 @@ def _edge_subpixel(
         return line
     vx, vy, x0, y0 = cv2.fitLine(np.array(out, np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01)
     return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
+
+
+def _dip_crossing(prof: np.ndarray, inner: float, q: int) -> float | None:
+    """Sub-sample index where a dipping profile (inside first) crosses half the dip, or None."""
+    j = int(np.argmin(prof))
+    depth = inner - float(prof[j])
+    if j < q or j >= len(prof) - 1 or depth < EDGE_MIN_DIP:
+        return None
+    half = inner - depth / 2
+    k = j
+    while k > 0 and prof[k - 1] < half:
+        k -= 1
+    if k == 0:
+        return None
+    return (k - 1) + (float(prof[k - 1]) - half) / (float(prof[k - 1]) - float(prof[k]))
 
 
 def _notches(pts: np.ndarray, a: np.ndarray, b: np.ndarray, inward: np.ndarray) -> list[float]:
@@ -281,17 +316,104 @@ def _pose_ok(pose: PnPResult) -> bool:
     )
 
 
-def _found(pose: PnPResult, gray: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
+def _found(
+    pose: PnPResult, gray: np.ndarray, cam: CameraConfig, sm: ShingleModel, others: list
+) -> Detection:
     import cv2
 
     rvec, _ = cv2.Rodrigues(pose.R_M2C)
     uv, _ = cv2.projectPoints(sm.outline_S, rvec, pose.t_M2C, cam.K(), cam.dist())
-    return Detection(
-        True, None, "classical", pose, uv.reshape(-1, 2), _find_sealant(gray, pose, cam, sm)
-    )
+    sealant = _find_sealant(gray, pose, cam, sm)
+    return Detection(True, None, "classical", pose, uv.reshape(-1, 2), sealant, neighbours=others)
 
 
-def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:
+def _pose_of(
+    contour: np.ndarray,
+    gray: np.ndarray,
+    cam: CameraConfig,
+    sm: ShingleModel,
+    top_x: float | None = None,
+) -> PnPResult | NoFix:
+    """Return the shingle's pose from one region's outline, or why not.
+
+    ``top_x``: the region's top edge is at this x_S (m), not the shingle's top (the sealant
+    strip's lower edge when it cuts the region).
+    """
+    import cv2
+
+    h, w = gray.shape
+    K, dist = cam.K(), cam.dist()
+    expected_y = np.array([c[0, 1] + c[2, 1] for c in sm.cutouts_S]) / 2
+    corners = sm.corners_S.copy()
+    if top_x is not None:
+        corners[2:, 0] = top_x
+    corners_xy = corners[:, :2].astype(np.float32)
+    model_pts = np.vstack([corners, *[[0.0, y, 0.0] for y in expected_y]])
+    x, y = contour[:, 0], contour[:, 1]
+    xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
+    und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
+    if (
+        x.min() < BORDER_PX
+        or y.min() < BORDER_PX
+        or x.max() > w - 1 - BORDER_PX
+        or (y.max() > h - 1 - BORDER_PX)
+    ):
+        part = cutout_points(contour, und, sm)  # the ends are out: the cutouts alone
+        pose = None if part is None else solve_pose(part[0], part[1], K, np.zeros(5))
+        return NoFix.CLIPPED if pose is None or not _pose_ok(pose) else pose
+    hull = cv2.convexHull(und.astype(np.float32)).reshape(-1, 1, 2)
+    quad = None
+    for eps in APPROX_EPS_PX:
+        approx = cv2.approxPolyDP(hull, eps * cv2.arcLength(hull, True) / 100.0, True)
+        if len(approx) == 4:
+            quad = approx.reshape(4, 2).astype(float)
+            break
+    if quad is None:
+        return NoFix.SHAPE
+    if _signed_area(quad) > 0:  # S's corner order (BL, BR, TR, TL) has negative area
+        quad = quad[::-1]
+    centroid = quad.mean(axis=0)
+    grayf = gray.astype(np.float32)
+    lines = [_fit_line(und, quad[i], quad[(i + 1) % 4]) for i in range(4)]
+    lines = [
+        _edge_subpixel(grayf, ln, quad[i], quad[(i + 1) % 4], cam, centroid)
+        for i, ln in enumerate(lines)
+    ]
+    refined = [line_intersection(lines[i - 1], lines[i]) for i in range(4)]
+    if any(r is None for r in refined):
+        return NoFix.SHAPE
+    raw, quad = quad, np.array(refined)
+    centroid = raw.mean(axis=0)
+    found = None
+    for k in range(4):  # the butt: the edge with the cutouts at their places (in S)
+        r, q = np.roll(raw, -k, axis=0), np.roll(quad, -k, axis=0)
+        a, b = r[0], r[1]  # the outline's own edge (the notches' depths are against it)
+        normal = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a)
+        inward = normal if (centroid - a) @ normal > 0 else -normal
+        pos = _notches(und, a, b, inward)
+        if len(pos) != len(expected_y):
+            continue
+        u = (q[1] - q[0]) / np.linalg.norm(q[1] - q[0])  # onto the refined butt line
+        on = [q[0] + float((a + p * (b - a) - q[0]) @ u) * u for p in pos]
+        H = cv2.getPerspectiveTransform(q.astype(np.float32), corners_xy)
+        pts = np.array(on, np.float32).reshape(-1, 1, 2)
+        y_S = cv2.perspectiveTransform(pts, H).reshape(-1, 2)[:, 1]
+        if np.all(np.abs(y_S - expected_y) < NOTCH_TOL_M):
+            found = (q, pts.reshape(-1, 2).astype(float))
+            break
+    if found is None:
+        return NoFix.SHAPE
+    quad, notch_px = found
+    pose = solve_pose(model_pts, np.vstack([quad, notch_px]), K, np.zeros(5))
+    return NoFix.POSE if pose is None or not _pose_ok(pose) else pose
+
+
+def detect_shingle(
+    img: np.ndarray,
+    cam: CameraConfig,
+    sm: ShingleModel,
+    prior: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Detection:
     """Find the shingle and its pose, the classical way (module doc).
 
     Parameters
@@ -302,83 +424,36 @@ def detect_shingle(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Dete
         Intrinsics and distortion.
     sm : ShingleModel
         The target shingle.
+    prior : (R_S2C (3, 3), t_S2C (3,)), optional
+        The target's predicted pose in C (the believed geometry seen from the estimate): of
+        several shingles found, the nearest is the target (:func:`aeroroof.vision.among.
+        select_target`); None: the one nearest the optical axis.
     """
-    import cv2
-
     gray = _gray(img)
-    grayf = gray.astype(np.float32)
-    h, w = gray.shape
-    K, dist = cam.K(), cam.dist()
-    expected_y = np.array([c[0, 1] + c[2, 1] for c in sm.cutouts_S]) / 2
-    corners_xy = sm.corners_S[:, :2].astype(np.float32)
-    model_pts = np.vstack([sm.corners_S, *[[0.0, y, 0.0] for y in expected_y]])
-    reasons: list[NoFix] = []  # the first: the largest region at Otsu's level, likeliest
-    for contour in _candidates(gray):
-        x, y = contour[:, 0], contour[:, 1]
-        if (
-            x.min() < BORDER_PX
-            or y.min() < BORDER_PX
-            or x.max() > w - 1 - BORDER_PX
-            or (y.max() > h - 1 - BORDER_PX)
-        ):
-            xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
-            und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
-            part = cutout_points(contour, und, sm)  # the ends are out: the cutouts alone
-            pose = None if part is None else solve_pose(part[0], part[1], K, np.zeros(5))
-            if pose is None or not _pose_ok(pose):
-                reasons.append(NoFix.CLIPPED)
-                continue
-            return _found(pose, gray, cam, sm)
-        xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
-        und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
-        hull = cv2.convexHull(und.astype(np.float32)).reshape(-1, 1, 2)
-        quad = None
-        for eps in APPROX_EPS_PX:
-            approx = cv2.approxPolyDP(hull, eps * cv2.arcLength(hull, True) / 100.0, True)
-            if len(approx) == 4:
-                quad = approx.reshape(4, 2).astype(float)
-                break
-        if quad is None:
-            reasons.append(NoFix.SHAPE)
-            continue
-        if _signed_area(quad) > 0:  # S's corner order (BL, BR, TR, TL) has negative area
-            quad = quad[::-1]
-        lines = [_fit_line(und, quad[i], quad[(i + 1) % 4]) for i in range(4)]
-        lines = [
-            _edge_subpixel(grayf, ln, quad[i], quad[(i + 1) % 4], cam) for i, ln in enumerate(lines)
-        ]
-        refined = [line_intersection(lines[i - 1], lines[i]) for i in range(4)]
-        if any(r is None for r in refined):
-            reasons.append(NoFix.SHAPE)
-            continue
-        quad = np.array(refined)
-        centroid = quad.mean(axis=0)
-        found = None
-        for k in range(4):  # the butt: the edge with the cutouts at their places (in S)
-            q = np.roll(quad, -k, axis=0)
-            a, b = q[0], q[1]
-            normal = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a)
-            inward = normal if (centroid - a) @ normal > 0 else -normal
-            pos = _notches(und, a, b, inward)
-            if len(pos) != len(expected_y):
-                continue
-            H = cv2.getPerspectiveTransform(q.astype(np.float32), corners_xy)
-            pts = np.array([a + p * (b - a) for p in pos], np.float32).reshape(-1, 1, 2)
-            y_S = cv2.perspectiveTransform(pts, H).reshape(-1, 2)[:, 1]
-            if np.all(np.abs(y_S - expected_y) < NOTCH_TOL_M):
-                found = (q, pts.reshape(-1, 2).astype(float))
-                break
-        if found is None:
-            reasons.append(NoFix.SHAPE)
-            continue
-        quad, notch_px = found
-        corners = np.vstack([quad, notch_px])
-        pose = solve_pose(model_pts, corners, K, np.zeros(5))
-        if pose is None or not _pose_ok(pose):
-            reasons.append(NoFix.POSE)
-            continue
-        return _found(pose, gray, cam, sm)
-    return Detection(False, reasons[0] if reasons else NoFix.NO_CANDIDATE, "classical")
+    poses: list[PnPResult] = []
+    reasons: list[NoFix] = []  # the first: the largest region, likeliest
+    for contour in _candidates(gray):  # a shingle alone, dark on a light deck
+        r = _pose_of(contour, gray, cam, sm)
+        if not isinstance(r, NoFix):
+            poses.append(r)
+            break
+        reasons.append(r)
+    if not poses:  # in a roof: the regions between the dark-on-dark edge lines
+        for contour in roof_regions(gray):
+            r = _pose_of(contour, gray, cam, sm)
+            if r is NoFix.SHAPE or r is NoFix.POSE:  # the part below the sealant strip?
+                r2 = _pose_of(contour, gray, cam, sm, sm.sealant_x_m[0])
+                r = r if isinstance(r2, NoFix) else r2
+            if isinstance(r, NoFix):
+                reasons.append(r)
+            else:
+                poses.append(r)
+    if not poses:
+        return Detection(False, reasons[0] if reasons else NoFix.NO_CANDIDATE, "classical")
+    target, others = select_target(poses, sm, prior)
+    if target is None:
+        return Detection(False, NoFix.AMBIGUOUS, "classical", neighbours=others)
+    return _found(target, gray, cam, sm, others)
 
 
 def detect_tags(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:

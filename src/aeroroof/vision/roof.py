@@ -90,7 +90,9 @@ def roof_layout(s: ShingleConfig, cfg: VisionSceneConfig, seed: int = 0) -> list
             out.append((x0 - c * s.exposure_m, y0 - shift + k * pitch, c, k))
     out.sort(key=lambda r: (r[2], abs(r[3])))
     tones = TONE_BASE - rng.uniform(0.0, cfg.tone_spread, len(out))
-    return [PlacedShingle((x, y), c, k, float(t)) for (x, y, c, k), t in zip(out, tones, strict=True)]
+    return [
+        PlacedShingle((x, y), c, k, float(t)) for (x, y, c, k), t in zip(out, tones, strict=True)
+    ]
 
 
 def add_roof(

@@ -18,7 +18,11 @@ from aeroroof.config.models import ShingleConfig
 __all__ = [
     "SEALANT_HALF_THICKNESS_M",
     "SEALANT_RGBA",
-    "SEALANT_WIDTH_M", "SHINGLE_THICKNESS_M", "ShingleModel", "shingle_model"]
+    "SEALANT_WIDTH_M",
+    "SHINGLE_THICKNESS_M",
+    "ShingleModel",
+    "shingle_model",
+]
 
 #: Thickness of an asphalt strip shingle (m), as the replay draws it.
 SHINGLE_THICKNESS_M = 0.003

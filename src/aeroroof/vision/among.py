@@ -1,0 +1,118 @@
+"""The target among its neighbours: a laid roof's shingle regions, and the choice of the target.
+
+On a roof the shingle to be nailed lies on the course below and beside its laid neighbours,
+all the same dark asphalt: no threshold separates it. What does are the thin shadows at the
+foot of every edge (:mod:`aeroroof.vision.roof`): dark lines a little darker than the
+asphalt around them. :func:`roof_regions` finds them as a black-hat (closing minus image)
+above a contrast, removes them from the asphalt (darker than Otsu's level, below the light
+deck), and gives the outlines of what is left: each shingle of the top course is one region
+with its own outline (butt, cutouts, ends, top: the cutouts end at the shingle line, the
+joints between shingles run the full height), the courses below fall apart into tabs. The
+sealant strip is dark too and may cut a shingle's region at the tar line: the detector then
+matches the part below it (:func:`aeroroof.vision.detect.detect_shingle`).
+
+Several shingles may fit: :func:`select_target` takes the one nearest the believed pose
+(the prediction from the estimate and the believed geometry, or the optical axis when none
+is given) and says "ambiguous" when the second is not clearly farther; the others are the
+neighbours seen.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+from aeroroof.vision.pose import PnPResult
+from aeroroof.vision.shingle import ShingleModel
+
+__all__ = ["AMBIGUITY_MARGIN_M", "SAME_SHINGLE_M", "roof_regions", "select_target"]
+
+#: Pre-blur and black-hat kernels (px, odd); an edge line is darker than its surroundings
+#: by this many times the median black-hat of the asphalt (the granules' texture), at least
+#: this many grey levels; and a line's blob spans at least this many pixels (granule clumps
+#: are smaller).
+BLUR_PX = 5
+BLACKHAT_PX = 9
+LINE_OVER_TEXTURE = 2.5
+LINE_MIN_GRAY = 3.0
+LINE_MIN_LENGTH_PX = 20
+#: Smallest region (fraction of the image), regions tried (largest first).
+MIN_AREA_FRACTION = 0.01
+REGIONS_MAX = 6
+#: Two poses whose origins are closer than this (m) are one shingle; the target must be
+#: nearer the prediction than any other shingle by this (m), else "ambiguous".
+SAME_SHINGLE_M = 0.1
+AMBIGUITY_MARGIN_M = 0.2
+
+
+def roof_regions(gray: np.ndarray) -> Iterator[np.ndarray]:
+    """Outlines (pixel points, (N, 2)) of the asphalt regions between edge lines, largest first."""
+    import cv2
+
+    blur = cv2.GaussianBlur(gray, (BLUR_PX, BLUR_PX), 0)
+    level, _ = cv2.threshold(blur, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (BLACKHAT_PX, BLACKHAT_PX))
+    hat = cv2.morphologyEx(blur, cv2.MORPH_BLACKHAT, k)
+    dark = blur < level
+    if not dark.any():
+        return
+    thr = max(LINE_MIN_GRAY, LINE_OVER_TEXTURE * float(np.median(hat[dark])))
+    n, lab, st, _ = cv2.connectedComponentsWithStats((hat > thr).astype(np.uint8))
+    keep = np.zeros(n, bool)
+    keep[1:] = np.maximum(st[1:, 2], st[1:, 3]) >= LINE_MIN_LENGTH_PX
+    lines = cv2.dilate(keep[lab].astype(np.uint8), np.ones((3, 3), np.uint8))
+    # Otsu's level, then Otsu's within its dark class (a deck in shade is darker than sky)
+    inner, _ = cv2.threshold(blur[dark].reshape(-1, 1), 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    min_area = MIN_AREA_FRACTION * gray.size
+    for lv in (level, inner):
+        mask = ((blur < lv) & (lines == 0)).astype(np.uint8)
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        big = [c for c in contours if cv2.contourArea(c) > min_area]
+        for c in sorted(big, key=cv2.contourArea, reverse=True)[:REGIONS_MAX]:
+            yield c.reshape(-1, 2).astype(float)
+
+
+def _centre_C(pose: PnPResult, sm: ShingleModel) -> np.ndarray:
+    return pose.R_M2C @ sm.centre_S + pose.t_M2C
+
+
+def select_target(
+    poses: list[PnPResult],
+    sm: ShingleModel,
+    prior: tuple[np.ndarray, np.ndarray] | None,
+) -> tuple[PnPResult | None, list[PnPResult]]:
+    """Pick the target among the shingles found (module doc).
+
+    Parameters
+    ----------
+    poses : list of PnPResult
+        Every shingle pose found (S in C), duplicates allowed.
+    sm : ShingleModel
+        The shingle.
+    prior : (R_S2C (3, 3), t_S2C (3,)) or None
+        The predicted pose of the target; None: the target is the one the camera looks at
+        (nearest the optical axis).
+
+    Returns
+    -------
+    target : PnPResult or None
+        None when ambiguous.
+    neighbours : list of PnPResult
+        The other shingles seen (one pose each).
+    """
+    distinct: list[PnPResult] = []
+    for p in sorted(poses, key=lambda q: q.rms_px):
+        c = _centre_C(p, sm)
+        if all(np.linalg.norm(c - _centre_C(q, sm)) > SAME_SHINGLE_M for q in distinct):
+            distinct.append(p)
+    if prior is None:
+        dist = [float(np.hypot(*_centre_C(p, sm)[:2])) for p in distinct]
+    else:
+        c0 = np.asarray(prior[0], float) @ sm.centre_S + np.asarray(prior[1], float)
+        dist = [float(np.linalg.norm(_centre_C(p, sm) - c0)) for p in distinct]
+    order = np.argsort(dist)
+    if len(order) > 1 and dist[order[1]] - dist[order[0]] < AMBIGUITY_MARGIN_M:
+        return None, distinct
+    best = distinct[int(order[0])]
+    return best, [p for p in distinct if p is not best]
