@@ -21,6 +21,7 @@ from enum import StrEnum
 from pydantic import Field
 
 from aeroroof.config.base import Frozen
+from aeroroof.config.vision_scene import VisionSceneConfig
 
 __all__ = [
     "CAMERA_RNG_TAG",
@@ -171,6 +172,11 @@ class VisionFixConfig(Frozen):
         "inherits over its lever from the tooltip (the part that does not cancel at contact); "
         "0.3 deg: an accelerometer bias of 0.05 m/s^2 (sim.sensors) tilts the level estimate "
         "so much; it makes near fixes weigh more than far ones",
+    )
+    scene: VisionSceneConfig = Field(
+        VisionSceneConfig(),
+        description="what the in-flight camera's scene holds around the target: the laid "
+        "roof by default (courses below, neighbours, dark-on-dark edges), or the lone shingle",
     )
     drift_m_rt_s: float = Field(
         0.004,

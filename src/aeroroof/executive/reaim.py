@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import replace
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -53,6 +53,9 @@ S = MissionState
 CAMERA_STATES = frozenset({S.HOLD, S.APPROACH, S.CONTACT})
 #: Estimates kept to look up the pose at a fix's exposure (s of history).
 HISTORY_S = 2.0
+#: The prediction is good enough to track the edges close in while the last fix used is at
+#: most this old (s): the estimate's drift, ~4 mm/s, stays within the tracker's search.
+TRACK_MAX_AGE_S = 1.5
 #: Spread added when a nail's aim starts from the previous nail's (1 sigma, m).
 NEW_NAIL_SIGMA_M = 0.02
 
@@ -65,6 +68,14 @@ class FixSource(Protocol):
     def poll(self, t: float) -> list[CameraFix]:
         """Return the fixes available by ``t`` (s)."""
         ...
+
+
+@runtime_checkable
+class PriorSource(Protocol):
+    """A fix source that takes the target's predicted pose in C (``R_S2C``, ``t_S2C``)."""
+
+    prior: tuple[np.ndarray, np.ndarray] | None
+    prior_good: bool
 
 
 class AimGate(Protocol):
@@ -108,6 +119,10 @@ class ReaimedAutopilot(AutopilotProxy):
         The camera's calibrated mount.
     p_tip_V : ndarray, shape (3,)
         The tooltip in V (m): a fix's attitude error counts over the lever from it.
+    T_S2G : (R_S2G (3, 3), origin (3,)), optional
+        The believed shingle's pose in G (the plan's frame): with it, each estimate sets the
+        source's ``prior`` (the target's predicted pose in C, re-aimed by the fused aim), so
+        the camera tells the target from its neighbours.
     """
 
     def __init__(
@@ -120,8 +135,10 @@ class ReaimedAutopilot(AutopilotProxy):
         R_C2V: np.ndarray,
         mount_V: np.ndarray,
         p_tip_V: np.ndarray,
+        T_S2G: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         super().__init__(inner)
+        self.T_S2G = T_S2G
         self.p_tip_V = np.asarray(p_tip_V, float)
         self.source = source
         self.cfg = cfg
@@ -243,7 +260,21 @@ class ReaimedAutopilot(AutopilotProxy):
         self._history.append((t, p.copy(), matrix_from_euler_zyx(yaw, pitch, roll)))
         while self._history and self._history[0][0] < t - HISTORY_S:
             self._history.popleft()
+        self._predict(p, self._history[-1][2])
         return replace(st, p_G=p - self.applied)
+
+    def _predict(self, p_G: np.ndarray, R_V2G: np.ndarray) -> None:
+        """Set the source's prior: the believed shingle, moved by the fused aim, seen from C."""
+        if self.T_S2G is None or not isinstance(self.source, PriorSource):
+            return
+        x = self._target()
+        R_S2G, o_G = self.T_S2G
+        o = np.asarray(o_G, float) + (self.applied if x is None else x)
+        R_C2G = R_V2G @ self.R_C2V
+        p_C = p_G + R_V2G @ self.mount_V
+        self.source.prior = (R_C2G.T @ np.asarray(R_S2G, float), R_C2G.T @ (o - p_C))
+        t = self._history[-1][0]
+        self.source.prior_good = x is not None and t - self.last_fix_t <= TRACK_MAX_AGE_S
 
     def send_setpoint(self, sp: Setpoint) -> None:
         """Move the target by the applied aim into the autopilot's frame."""

@@ -45,6 +45,7 @@ class Localised:
         self.stats = {
             "frames": float(self.camera.frames),
             "fixes": float(self.camera.fixes),
+            "tracked": float(self.camera.tracked),
             "fixes_used": float(sum(1 for e in log if e[2])),
             "aim_m": float(np.linalg.norm(self.reaim.applied)),
         }
@@ -74,5 +75,12 @@ def localised_autopilot(
     reaim = ReaimedAutopilot(
         inner, camera, loc.vision, nails_S, nails_G, camera.cam.R_C2V(),
         np.asarray(camera.cam.mount_pos_V_m, float), np.asarray(plan.p_tip_V, float),
+        _shingle_in_G(mission, origin),
     )  # fmt: skip
     return Localised(reaim, reaim, camera)
+
+
+def _shingle_in_G(mission: MissionConfig, origin_R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the believed shingle's frame S in G: R's axes, its butt-left corner (m)."""
+    T = mission.roof.T_R2G()
+    return np.asarray(T.R, float), np.asarray(T @ np.asarray(origin_R, float), float)

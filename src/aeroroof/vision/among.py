@@ -11,9 +11,12 @@ joints between shingles run the full height), the courses below fall apart into 
 sealant strip is dark too and may cut a shingle's region at the tar line: the detector then
 matches the part below it (:func:`aeroroof.vision.detect.detect_shingle`).
 
-Several shingles may fit: :func:`select_target` takes the one nearest the believed pose
+A match must lie in the top course (:func:`top_is_open`: the deck shows above its top
+edge), which rules out a false one a course lower. Several shingles may fit:
+:func:`select_target` takes the one nearest the believed pose
 (the prediction from the estimate and the believed geometry, or the optical axis when none
-is given) and says "ambiguous" when the second is not clearly farther; the others are the
+is given; distances along the roof) and says "ambiguous" when the second is not clearly
+farther, or when none is near the prediction (a neighbour alone in view); the others are the
 neighbours seen.
 """
 
@@ -23,20 +26,29 @@ from collections.abc import Iterator
 
 import numpy as np
 
+from aeroroof.vision.camera import CameraConfig
 from aeroroof.vision.pose import PnPResult
 from aeroroof.vision.shingle import ShingleModel
 
-__all__ = ["AMBIGUITY_MARGIN_M", "SAME_SHINGLE_M", "roof_regions", "select_target"]
+__all__ = [
+    "AMBIGUITY_MARGIN_M",
+    "SAME_SHINGLE_M",
+    "roof_regions",
+    "select_target",
+    "top_is_open",
+]
 
 #: Pre-blur and black-hat kernels (px, odd); an edge line is darker than its surroundings
 #: by this many times the median black-hat of the asphalt (the granules' texture), at least
 #: this many grey levels; and a line's blob spans at least this many pixels (granule clumps
 #: are smaller).
 BLUR_PX = 5
-BLACKHAT_PX = 9
-LINE_OVER_TEXTURE = 2.5
+BLACKHAT_PX = 7
+LINE_OVER_TEXTURE = 2.0
 LINE_MIN_GRAY = 3.0
 LINE_MIN_LENGTH_PX = 20
+#: The lines are widened by this square (px) to close their gaps.
+LINE_DILATE_PX = 3
 #: Smallest region (fraction of the image), regions tried (largest first).
 MIN_AREA_FRACTION = 0.01
 REGIONS_MAX = 6
@@ -44,6 +56,15 @@ REGIONS_MAX = 6
 #: nearer the prediction than any other shingle by this (m), else "ambiguous".
 SAME_SHINGLE_M = 0.1
 AMBIGUITY_MARGIN_M = 0.2
+#: With a prior, the target lies within this of it along the roof (m): less than half the
+#: 0.918 m pitch of the shingles in a course, so a lone neighbour in view is not taken.
+PRIOR_GATE_M = 0.4
+#: Top-course test: bands this far above and below the top edge (m, from the edge), this far
+#: from the ends (m), samples along; least step up to the deck (grey levels).
+TOP_BAND_M = (0.01, 0.03)
+TOP_BAND_END_M = 0.05
+TOP_BAND_SAMPLES = 12
+TOP_MIN_STEP = 8.0
 
 
 def roof_regions(gray: np.ndarray) -> Iterator[np.ndarray]:
@@ -61,7 +82,9 @@ def roof_regions(gray: np.ndarray) -> Iterator[np.ndarray]:
     n, lab, st, _ = cv2.connectedComponentsWithStats((hat > thr).astype(np.uint8))
     keep = np.zeros(n, bool)
     keep[1:] = np.maximum(st[1:, 2], st[1:, 3]) >= LINE_MIN_LENGTH_PX
-    lines = cv2.dilate(keep[lab].astype(np.uint8), np.ones((3, 3), np.uint8))
+    lines = keep[np.asarray(lab, np.intp)].astype(np.uint8)
+    if LINE_DILATE_PX > 1:
+        lines = cv2.dilate(lines, np.ones((LINE_DILATE_PX, LINE_DILATE_PX), np.uint8))
     # Otsu's level, then Otsu's within its dark class (a deck in shade is darker than sky)
     inner, _ = cv2.threshold(blur[dark].reshape(-1, 1), 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     min_area = MIN_AREA_FRACTION * gray.size
@@ -71,6 +94,35 @@ def roof_regions(gray: np.ndarray) -> Iterator[np.ndarray]:
         big = [c for c in contours if cv2.contourArea(c) > min_area]
         for c in sorted(big, key=cv2.contourArea, reverse=True)[:REGIONS_MAX]:
             yield c.reshape(-1, 2).astype(float)
+
+
+def top_is_open(gray: np.ndarray, pose: PnPResult, cam: CameraConfig, sm: ShingleModel) -> bool:
+    """Whether the deck shows above the shingle's top edge (it lies in the top course).
+
+    The target is the last shingle laid: above its top edge the deck is bare and lighter
+    than the asphalt; a false match one course lower (the course below's tabs with the
+    target's lower part) has the target's headlap there instead. Compares the median grey
+    of a band just above the top edge with one just below it; True when the band above is
+    out of view (nothing to tell).
+    """
+    import cv2
+
+    H, L = sm.corners_S[2, 0], sm.corners_S[2, 1]
+    ys = np.linspace(TOP_BAND_END_M, L - TOP_BAND_END_M, TOP_BAND_SAMPLES)
+    vals = []
+    for x0, x1 in ((H + TOP_BAND_M[0], H + TOP_BAND_M[1]), (H - TOP_BAND_M[1], H - TOP_BAND_M[0])):
+        X, Y = np.meshgrid(np.linspace(x0, x1, 3), ys, indexing="ij")
+        pts = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
+        rvec, _ = cv2.Rodrigues(pose.R_M2C)
+        uv, _ = cv2.projectPoints(pts, rvec, pose.t_M2C, cam.K(), cam.dist())
+        uv = uv.reshape(-1, 2)
+        h, w = gray.shape
+        inside = (uv[:, 0] >= 0) & (uv[:, 0] <= w - 1) & (uv[:, 1] >= 0) & (uv[:, 1] <= h - 1)
+        if inside.sum() < TOP_BAND_SAMPLES:
+            return True
+        u, v = np.rint(uv[inside]).astype(int).T
+        vals.append(float(np.median(gray[v, u])))
+    return vals[0] - vals[1] >= TOP_MIN_STEP
 
 
 def _centre_C(pose: PnPResult, sm: ShingleModel) -> np.ndarray:
@@ -87,7 +139,7 @@ def select_target(
     Parameters
     ----------
     poses : list of PnPResult
-        Every shingle pose found (S in C), duplicates allowed.
+        Every shingle pose found (S in C), duplicates allowed (the first of them is kept).
     sm : ShingleModel
         The shingle.
     prior : (R_S2C (3, 3), t_S2C (3,)) or None
@@ -97,22 +149,25 @@ def select_target(
     Returns
     -------
     target : PnPResult or None
-        None when ambiguous.
+        None when ambiguous, or (with a prior) when none lies within ``PRIOR_GATE_M``.
     neighbours : list of PnPResult
         The other shingles seen (one pose each).
     """
     distinct: list[PnPResult] = []
-    for p in sorted(poses, key=lambda q: q.rms_px):
+    for p in poses:  # the first of duplicates wins (the caller's order of trust)
         c = _centre_C(p, sm)
         if all(np.linalg.norm(c - _centre_C(q, sm)) > SAME_SHINGLE_M for q in distinct):
             distinct.append(p)
     if prior is None:
         dist = [float(np.hypot(*_centre_C(p, sm)[:2])) for p in distinct]
-    else:
-        c0 = np.asarray(prior[0], float) @ sm.centre_S + np.asarray(prior[1], float)
-        dist = [float(np.linalg.norm(_centre_C(p, sm) - c0)) for p in distinct]
+    else:  # along the roof (the prior's S plane): the neighbours and courses lie that way
+        R0 = np.asarray(prior[0], float)
+        c0 = R0 @ sm.centre_S + np.asarray(prior[1], float)
+        dist = [float(np.hypot(*(R0.T @ (_centre_C(p, sm) - c0))[:2])) for p in distinct]
     order = np.argsort(dist)
     if len(order) > 1 and dist[order[1]] - dist[order[0]] < AMBIGUITY_MARGIN_M:
+        return None, distinct
+    if prior is not None and dist[order[0]] > PRIOR_GATE_M:
         return None, distinct
     best = distinct[int(order[0])]
     return best, [p for p in distinct if p is not best]

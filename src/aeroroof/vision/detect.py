@@ -20,16 +20,17 @@ Either returns a :class:`Detection`; ``ok`` False with a :class:`NoFix` reason w
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 
 import numpy as np
 
-from aeroroof.vision.among import roof_regions, select_target
+from aeroroof.vision.among import roof_regions, select_target, top_is_open
 from aeroroof.vision.camera import CameraConfig, distort_normalized, undistort_normalized
 from aeroroof.vision.cutouts import cutout_points, line_intersection
 from aeroroof.vision.pose import PnPResult, solve_pose
 from aeroroof.vision.shingle import ShingleModel
+from aeroroof.vision.track import track_shingle
 
 __all__ = ["Detection", "NoFix", "detect_shingle", "detect_tags"]
 
@@ -57,6 +58,9 @@ EDGE_STEP_PX = 0.25
 EDGE_MIN_STEP = 12.0
 #: Least depth (grey levels) of a dark-on-dark edge's dip below the shingle's side.
 EDGE_MIN_DIP = 6.0
+#: A tracked pose may move this far from its prediction (m): a few times the drift between
+#: fixes (the search reaches about as far close in).
+TRACK_GATE_M = 0.03
 #: Thresholds: Otsu's level, then Otsu's within the darker class, this deep; between two
 #: levels (and below the last, toward the darkest) these fractions of the way down.
 OTSU_DEPTH = 3
@@ -87,7 +91,8 @@ class NoFix(Enum):
     SHAPE = "no outline with the shingle's corners and cutouts"
     POSE = "the pose does not fit the corners well enough"
     NO_TAGS = "no AprilTag of the deck seen"
-    AMBIGUOUS = "several shingles fit and none is clearly the predicted one"
+    NOT_TOP = "the shingle-like outline found has no bare deck above it (not the last course)"
+    AMBIGUOUS = "several shingles fit and none is clearly the predicted one, or none is near it"
 
 
 @dataclass(frozen=True)
@@ -99,7 +104,7 @@ class Detection:
     ok : bool
     reason : NoFix or None
     mode : str
-        ``classical`` or ``tags``.
+        ``classical``, ``tracked`` (refined from the edges near a good prior) or ``tags``.
     pose : PnPResult or None
         S in C with covariance.
     points_px : ndarray, shape (N, 2)
@@ -413,6 +418,7 @@ def detect_shingle(
     cam: CameraConfig,
     sm: ShingleModel,
     prior: tuple[np.ndarray, np.ndarray] | None = None,
+    track: bool = False,
 ) -> Detection:
     """Find the shingle and its pose, the classical way (module doc).
 
@@ -428,6 +434,10 @@ def detect_shingle(
         The target's predicted pose in C (the believed geometry seen from the estimate): of
         several shingles found, the nearest is the target (:func:`aeroroof.vision.among.
         select_target`); None: the one nearest the optical axis.
+    track : bool
+        The prior is good to a few millimetres (a recent fix carried by the estimate): when
+        no outline gives the target, refine the prior from the edges in view
+        (:func:`aeroroof.vision.track.track_shingle`, mode ``tracked``).
     """
     gray = _gray(img)
     poses: list[PnPResult] = []
@@ -438,22 +448,34 @@ def detect_shingle(
             poses.append(r)
             break
         reasons.append(r)
-    if not poses:  # in a roof: the regions between the dark-on-dark edge lines
-        for contour in roof_regions(gray):
-            r = _pose_of(contour, gray, cam, sm)
-            if r is NoFix.SHAPE or r is NoFix.POSE:  # the part below the sealant strip?
-                r2 = _pose_of(contour, gray, cam, sm, sm.sealant_x_m[0])
-                r = r if isinstance(r2, NoFix) else r2
-            if isinstance(r, NoFix):
-                reasons.append(r)
-            else:
-                poses.append(r)
+    for contour in roof_regions(gray):  # in a roof: the regions between the dark edge lines
+        r = _pose_of(contour, gray, cam, sm)
+        if r is NoFix.SHAPE or r is NoFix.POSE:  # the part below the sealant strip?
+            r2 = _pose_of(contour, gray, cam, sm, sm.sealant_x_m[0])
+            r = r if isinstance(r2, NoFix) else r2
+        if not isinstance(r, NoFix) and not top_is_open(gray, r, cam, sm):
+            r = NoFix.NOT_TOP
+        if isinstance(r, NoFix):
+            reasons.append(r)
+        else:
+            poses.append(r)
+    target, others = select_target(poses, sm, prior) if poses else (None, [])
+    if target is None and track and prior is not None:
+        tracked = track_shingle(gray, cam, sm, prior[0], prior[1])
+        if tracked is not None and _pose_ok(tracked) and _near(tracked, prior, sm):
+            return replace(_found(tracked, gray, cam, sm, others), mode="tracked")
     if not poses:
         return Detection(False, reasons[0] if reasons else NoFix.NO_CANDIDATE, "classical")
-    target, others = select_target(poses, sm, prior)
     if target is None:
         return Detection(False, NoFix.AMBIGUOUS, "classical", neighbours=others)
     return _found(target, gray, cam, sm, others)
+
+
+def _near(pose: PnPResult, prior: tuple[np.ndarray, np.ndarray], sm: ShingleModel) -> bool:
+    """Whether a tracked pose stayed within ``TRACK_GATE_M`` of its prediction (nail line)."""
+    c = pose.R_M2C @ sm.centre_S + pose.t_M2C
+    c0 = np.asarray(prior[0], float) @ sm.centre_S + np.asarray(prior[1], float)
+    return float(np.linalg.norm(c - c0)) <= TRACK_GATE_M
 
 
 def detect_tags(img: np.ndarray, cam: CameraConfig, sm: ShingleModel) -> Detection:

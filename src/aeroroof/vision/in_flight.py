@@ -99,14 +99,20 @@ class FlightCamera:
         self.cfg = cfg
         self.cam = flight_camera(mission, cfg)
         self.sm = shingle_model(mission.shingle)
-        self.renderer = CameraRenderer(world.true_mission, self.cam)
+        self.renderer = CameraRenderer(world.true_mission, self.cam, scene=cfg.scene, seed=seed)
         self.renderer.set_lighting(Lighting(cfg.lighting))
         self.rng = np.random.default_rng([seed, CAMERA_RNG_TAG])
         self.wanted = False
+        self.prior: tuple[np.ndarray, np.ndarray] | None = None
+        """The target's predicted pose in C (R_S2C, t_S2C), set by the executive's side from
+        its estimate and the believed geometry: of several shingles seen, the nearest."""
+        self.prior_good = False
+        """The prior is a recent fix carried by the estimate: track the edges close in."""
         self._next_t = -np.inf
         self._pending: list[CameraFix] = []
         self.frames = 0
         self.fixes = 0
+        self.tracked = 0
         R_R2G = np.asarray(world.true_mission.roof.T_R2G().R, float)
         self._n_G = R_R2G[:, 2]
         self._corner_G = np.asarray(world.true_mission.roof.T_R2G().t, float)
@@ -128,7 +134,9 @@ class FlightCamera:
             R_C2G, p_C_G, np.asarray(st.v_G, float), max(depth, 0.1),
             seed=int(self.rng.integers(_NOISE_SEED_MAX)),
         )  # fmt: skip
-        det = detect_shingle(img, self.cam, self.sm)
+        det = detect_shingle(img, self.cam, self.sm, self.prior, track=self.prior_good)
+        if det.ok and det.mode == "tracked":
+            self.tracked += 1
         self.frames += 1
         t_av = t + self.cfg.latency_s
         if not det.ok or det.pose is None:

@@ -1,0 +1,174 @@
+"""Close in: the target's pose from its edges near a good prediction, when it overfills the view.
+
+In the last part of an approach the camera is too close for the whole shingle (or both its
+cutouts) to fit the view; the outline matcher of :mod:`aeroroof.vision.detect` then gives no
+fix. With a prediction good to a few millimetres (the last fix carried by the estimate's
+relative motion), :func:`track_shingle` refines the pose from whatever edges of the target
+are in view (butt, cutout sides, ends, top), the way a model-based edge tracker does (RAPiD,
+Harris 1992): the model's edges are sampled in S, projected with the prediction, and each
+sample looks along the edge's normal, from inside the shingle outward, for the edge (a step
+to a lighter deck, or the half-depth of the dip of the dark-on-dark shadow line on the
+shingle's side); Gauss-Newton on the point-to-edge distances (the pixels' Jacobian from
+``cv2.projectPoints``) moves the pose, a few rounds with a narrowing search. It needs edges
+in two directions; its covariance is ``sigma^2 (J^T J)^-1``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aeroroof.vision.camera import CameraConfig
+from aeroroof.vision.pose import PIXEL_SIGMA_FLOOR_PX, PnPResult
+from aeroroof.vision.shingle import ShingleModel
+
+__all__ = ["edge_samples", "track_shingle"]
+
+#: Model sample spacing along the edges (m); search half-widths per round (px) and step (px).
+SAMPLE_STEP_M = 0.008
+SEARCH_PX = (12.0, 6.0, 3.0, 2.0)
+SEARCH_STEP_PX = 0.5
+#: Least contrast of a step (grey levels) and depth of a dip below the shingle's side.
+MIN_STEP = 12.0
+MIN_DIP = 6.0
+#: Samples this far (px) from the image's border are left out.
+BORDER_PX = 2.0
+#: Least samples found in each of the two edge directions; residuals over this (px) are
+#: outliers after the first round.
+MIN_PER_DIRECTION = 10
+OUTLIER_PX = 2.0
+
+
+def edge_samples(sm: ShingleModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Points on the shingle's edges in S, their inward directions, and edge direction classes.
+
+    Returns
+    -------
+    X_S : ndarray, shape (N, 3)
+        Points on the edges (m).
+    in_S : ndarray, shape (N, 3)
+        Unit vectors into the shingle, across the edge.
+    kind : ndarray of int, shape (N,)
+        0: edge along y_S (butt, top), 1: along x_S (ends, cutout sides).
+    """
+    H, L = sm.corners_S[2, 0], sm.corners_S[2, 1]
+    cuts = [(c[0, 1], c[2, 1], c[1, 0]) for c in sm.cutouts_S]  # y left, y right, depth
+    segs = []  # (a, b, inward)
+    ys = [0.0] + [y for yl, yr, _ in cuts for y in (yl, yr)] + [L]
+    for k in range(0, len(ys), 2):
+        segs.append(((0.0, ys[k]), (0.0, ys[k + 1]), (1.0, 0.0)))
+    for yl, yr, e in cuts:
+        segs.append(((0.0, yl), (e, yl), (0.0, -1.0)))
+        segs.append(((0.0, yr), (e, yr), (0.0, 1.0)))
+    segs += [((0.0, 0.0), (H, 0.0), (0.0, 1.0)), ((0.0, L), (H, L), (0.0, -1.0))]
+    segs.append(((H, 0.0), (H, L), (-1.0, 0.0)))
+    X, inward, kind = [], [], []
+    for a, b, n in segs:
+        a, b = np.asarray(a), np.asarray(b)
+        m = max(2, int(np.linalg.norm(b - a) / SAMPLE_STEP_M))
+        s = (np.arange(m) + 0.5) / m
+        p = a + np.outer(s, b - a)
+        X.append(np.column_stack([p, np.zeros(m)]))
+        inward.append(np.tile([n[0], n[1], 0.0], (m, 1)))
+        kind.append(np.full(m, 0 if abs(n[0]) > 0 else 1))
+    return np.vstack(X), np.vstack(inward), np.concatenate(kind)
+
+
+def _edge_offset(prof: np.ndarray, step: float) -> float | None:
+    """Offset (px, outward positive from the profile's middle) of the edge in ``prof``.
+
+    ``prof`` runs from inside the shingle outward. A step up (deck): the mid-level crossing
+    nearest the middle; a dip (shadow line): the half-depth crossing on the inside.
+    """
+    n = len(prof)
+    q = max(2, n // 6)
+    inner = float(np.median(prof[:q]))
+    outer = float(np.median(prof[-q:]))
+    mid_i = (n - 1) / 2
+    if outer - inner >= MIN_STEP:
+        level = (inner + outer) / 2
+        cross = np.flatnonzero((prof[:-1] < level) & (prof[1:] >= level))
+        if len(cross) == 0:
+            return None
+        j = int(cross[np.argmin(np.abs(cross - mid_i))])
+    else:
+        j_min = int(np.argmin(prof))
+        if j_min < q or inner - float(prof[j_min]) < MIN_DIP:
+            return None
+        level = inner - (inner - float(prof[j_min])) / 2
+        j = j_min
+        while j > 0 and prof[j - 1] < level:
+            j -= 1
+        if j == 0:
+            return None
+        j -= 1
+    f = (float(prof[j]) - level) / (float(prof[j]) - float(prof[j + 1]))
+    return (j + f - mid_i) * step
+
+
+def track_shingle(
+    gray: np.ndarray, cam: CameraConfig, sm: ShingleModel, R0: np.ndarray, t0: np.ndarray
+) -> PnPResult | None:
+    """Refine the predicted pose ``(R0, t0)`` of S in C from the target's edges (module doc).
+
+    Returns None when too few edges are found in either direction.
+    """
+    import cv2
+
+    X, inward, kind = edge_samples(sm)
+    K, dist = cam.K(), cam.dist()
+    h, w = gray.shape
+    g = gray.astype(np.float32)
+    rvec, _ = cv2.Rodrigues(np.asarray(R0, float))
+    tvec = np.asarray(t0, float).reshape(3, 1).copy()
+    rvec = rvec.reshape(3, 1)
+    res = np.zeros(0)
+    J = np.zeros((0, 6))
+    for rnd, half in enumerate(SEARCH_PX):
+        uv, jac = cv2.projectPoints(X, rvec, tvec, K, dist)
+        uv = uv.reshape(-1, 2)
+        uv_in, _ = cv2.projectPoints(X + 0.002 * inward, rvec, tvec, K, dist)
+        n_in = uv_in.reshape(-1, 2) - uv
+        n_in /= np.maximum(np.linalg.norm(n_in, axis=1, keepdims=True), 1e-9)
+        off = np.arange(-half, half + 1e-9, SEARCH_STEP_PX)
+        m = half + BORDER_PX
+        ok = (uv[:, 0] > m) & (uv[:, 0] < w - 1 - m) & (uv[:, 1] > m) & (uv[:, 1] < h - 1 - m)
+        idx = np.flatnonzero(ok)
+        if len(idx) == 0:
+            return None
+        pts = uv[idx, None, :] - off[None, :, None] * n_in[idx, None, :]  # inside -> outside
+        prof = cv2.remap(g, pts[..., 0].astype(np.float32), pts[..., 1].astype(np.float32),
+                         cv2.INTER_LINEAR)  # fmt: skip
+        rows, r = [], []
+        for k, i in enumerate(idx):
+            o = _edge_offset(prof[k], SEARCH_STEP_PX)
+            if o is not None:
+                rows.append(i)
+                r.append(o)  # the edge lies o px outward of the projection
+        rows_a = np.asarray(rows, int)
+        res = np.asarray(r, float)  # residual: projection minus edge, along the outward normal
+        if rnd > 0 and len(res):
+            keep = np.abs(res) <= OUTLIER_PX
+            rows_a, res = rows_a[keep], res[keep]
+        if min(np.sum(kind[rows_a] == 0), np.sum(kind[rows_a] == 1)) < MIN_PER_DIRECTION:
+            return None
+        jac = jac[:, :6].reshape(-1, 2, 6)
+        n_out = -n_in[rows_a]
+        J = np.einsum("ij,ijk->ik", n_out, jac[rows_a])
+        # residual f = n_out . (proj - edge) = -o ; minimise |f + J d|^2
+        f = -res
+        try:
+            d = -np.linalg.solve(J.T @ J, J.T @ f)
+        except np.linalg.LinAlgError:
+            return None
+        rvec = rvec + d[:3].reshape(3, 1)
+        tvec = tvec + d[3:].reshape(3, 1)
+        res = f + J @ d
+    dof = max(len(res) - 6, 1)
+    sigma2 = max(float(res @ res) / dof, PIXEL_SIGMA_FLOOR_PX**2)
+    try:
+        cov = sigma2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        return None
+    R, _ = cv2.Rodrigues(rvec)
+    rms = float(np.sqrt(np.mean(res**2)))
+    return PnPResult(np.asarray(R, float), tvec.reshape(3).astype(float), cov, rms)
