@@ -53,9 +53,10 @@ S = MissionState
 CAMERA_STATES = frozenset({S.HOLD, S.APPROACH, S.CONTACT})
 #: Estimates kept to look up the pose at a fix's exposure (s of history).
 HISTORY_S = 2.0
-#: The prediction is good enough to track the edges close in while the last fix used is at
-#: most this old (s): the estimate's drift, ~4 mm/s, stays within the tracker's search.
-TRACK_MAX_AGE_S = 1.5
+#: The prediction is good enough to track the edges while the last fix used (of any nail:
+#: the next nail's aim starts from the last one's) is at most this old (s): the estimate's
+#: drift, ~4 mm/s, stays within the tracker's gate (aeroroof.vision.detect.TRACK_GATE_M).
+TRACK_MAX_AGE_S = 5.0
 #: Spread added when a nail's aim starts from the previous nail's (1 sigma, m).
 NEW_NAIL_SIGMA_M = 0.02
 
@@ -151,6 +152,7 @@ class ReaimedAutopilot(AutopilotProxy):
         self.filters: dict[int, AimFilter] = {}
         self.nail: int | None = None
         self.last_fix_t = -np.inf
+        self.last_any_fix_t = -np.inf  # of any nail: the next nail's aim starts from it
         self._t_applied = float(inner.time_s())
         self._history: deque[tuple[float, np.ndarray, np.ndarray]] = deque()
         self.log: list[tuple[float, int, bool, str]] = []
@@ -228,6 +230,7 @@ class ReaimedAutopilot(AutopilotProxy):
         if not self.filters[self.nail].update(fix.t_exposure, z, cov_G[0]):
             return "outlier"
         self.last_fix_t = max(self.last_fix_t, fix.t_exposure)
+        self.last_any_fix_t = max(self.last_any_fix_t, fix.t_exposure)
         return ""
 
     def _slew(self, t: float) -> None:
@@ -274,7 +277,7 @@ class ReaimedAutopilot(AutopilotProxy):
         p_C = p_G + R_V2G @ self.mount_V
         self.source.prior = (R_C2G.T @ np.asarray(R_S2G, float), R_C2G.T @ (o - p_C))
         t = self._history[-1][0]
-        self.source.prior_good = x is not None and t - self.last_fix_t <= TRACK_MAX_AGE_S
+        self.source.prior_good = x is not None and t - self.last_any_fix_t <= TRACK_MAX_AGE_S
 
     def send_setpoint(self, sp: Setpoint) -> None:
         """Move the target by the applied aim into the autopilot's frame."""

@@ -76,6 +76,7 @@ def _camera(binning: int) -> Any:
 def _cmd_dataset(args: argparse.Namespace, console: Console) -> int:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
+    from aeroroof.config.vision_scene import VisionSceneConfig
     from aeroroof.vision.dataset import write_dataset
 
     _require_vision(simulator=True)
@@ -95,6 +96,7 @@ def _cmd_dataset(args: argparse.Namespace, console: Console) -> int:
             tags=args.tags,
             mission_path=args.mission,
             progress=lambda n: bar.advance(task, n),
+            scene=VisionSceneConfig(kind=args.scene),
         )
     console.print(f"aeroroof dataset: wrote {len(names)} samples to {out}")
     return 0
@@ -225,6 +227,9 @@ def add_vision_parsers(subparsers: Any) -> None:
                    help="render at 1/B resolution (default 1: 1280x800)")  # fmt: skip
     p.add_argument("--mission", default=None, metavar="MISSION.yaml",
                    help="mission file (default: the bundled one); slopes are set")  # fmt: skip
+    p.add_argument("--scene", choices=("roof", "lone"), default="roof",
+                   help="roof: the shingle among its courses below and neighbours (labelled "
+                   "too; default); lone: alone on the deck")  # fmt: skip
     p.add_argument("--force", action="store_true", help="write into a non-empty folder")
     p.set_defaults(func=_cmd_dataset)
 

@@ -4,7 +4,11 @@ Each sample is ``NNNNNN.png`` (the camera image, 8-bit monochrome) and ``NNNNNN.
 lighting, the roof slope, the distance, the camera's intrinsics (K, distortion, size), the
 camera pose in R and G, the vehicle pose in G, the shingle's pose in C, and in pixels
 (distorted image) the shingle's four corners, each cutout's four corners and the outline,
-with a flag per point for inside the image. ``index.json`` lists the samples and the
+with a flag per point for inside the image. With the roof scene (the default;
+:mod:`aeroroof.vision.roof`) ``neighbours`` lists every other shingle drawn: its course (0:
+the target's, k: k courses below), its place in the course, its butt-left corner in R, its
+corners and cutouts in pixels (a course below is partly covered by the one above: the flags
+say only whether a point is inside the image). ``index.json`` lists the samples and the
 camera. Samples are drawn from one seed: sample ``i`` uses ``seed + i``.
 """
 
@@ -17,7 +21,9 @@ from typing import Any
 
 import numpy as np
 
+from aeroroof.config.vision_scene import VisionSceneConfig
 from aeroroof.vision.camera import CameraConfig, project_points
+from aeroroof.vision.roof import PlacedShingle
 from aeroroof.vision.scene import Lighting
 from aeroroof.vision.shingle import ShingleModel
 from aeroroof.vision.views import View, sample_view
@@ -38,9 +44,24 @@ def _pixels(cam: CameraConfig, view: View, p_S: np.ndarray) -> dict[str, Any]:
 
 
 def label(
-    cam: CameraConfig, view: View, sm: ShingleModel, lighting: Lighting, slope_deg: float
+    cam: CameraConfig,
+    view: View,
+    sm: ShingleModel,
+    lighting: Lighting,
+    slope_deg: float,
+    layout: list[PlacedShingle] | None = None,
 ) -> dict[str, Any]:
-    """Build the JSON label of one sample (module doc)."""
+    """Build the JSON label of one sample (module doc); ``layout``: the roof drawn."""
+    neighbours = []
+    for p in layout or []:
+        if p.is_target:
+            continue
+        shift = np.array([p.origin_R[0] - sm.origin_R[0], p.origin_R[1] - sm.origin_R[1], 0.0])
+        neighbours.append({
+            "course": p.course, "offset": p.offset, "origin_R_m": list(p.origin_R),
+            "corners_px": _pixels(cam, view, sm.corners_S + shift),
+            "cutouts_px": [_pixels(cam, view, c + shift) for c in sm.cutouts_S],
+        })  # fmt: skip
     return {
         "lighting": lighting.value,
         "slope_deg": slope_deg,
@@ -63,6 +84,7 @@ def label(
         "corners_px": _pixels(cam, view, sm.corners_S),
         "cutouts_px": [_pixels(cam, view, c) for c in sm.cutouts_S],
         "outline_px": _pixels(cam, view, sm.outline_S),
+        "neighbours": neighbours,
     }
 
 
@@ -74,12 +96,15 @@ def write_dataset(
     tags: bool = False,
     mission_path: str | None = None,
     progress: Callable[[int], None] | None = None,
+    scene: VisionSceneConfig | None = None,
 ) -> list[str]:
     """Render ``count`` labelled samples into ``out``; the names written.
 
     Slopes cycle through :data:`SLOPES_DEG` (a renderer per slope), lighting through
     :class:`Lighting`; the distance is drawn between the first and last of
     :data:`DISTANCES_M`, the rest of the view by :func:`aeroroof.vision.views.sample_view`.
+    ``scene``: the roof around the target (None: the default roof; ``kind: lone`` for the
+    shingle alone on the deck).
     """
     import cv2
 
@@ -96,7 +121,8 @@ def write_dataset(
             continue
         mission = load_mission(mission_path, slope_deg=slope)
         sm = shingle_model(mission.shingle)
-        with CameraRenderer(mission, cam, tags=tags) as r:
+        scene = VisionSceneConfig() if scene is None else scene
+        with CameraRenderer(mission, cam, tags=tags, scene=scene, seed=seed + k) as r:
             for i in idx:
                 rng = np.random.default_rng(seed + i)
                 light = cases[(i // len(SLOPES_DEG)) % len(cases)]
@@ -106,7 +132,8 @@ def write_dataset(
                 img = r.render(view.R_C2G, view.p_C_G, view.v_C_G, d, seed=seed + i)
                 name = f"{i:06d}"
                 cv2.imwrite(str(out / f"{name}.png"), img)
-                lab = label(cam, view, sm, light, slope) | {"seed": seed + i, "tags": tags}
+                lab = label(cam, view, sm, light, slope, r.vm.layout)
+                lab |= {"seed": seed + i, "tags": tags, "scene": scene.model_dump(mode="json")}
                 (out / f"{name}.json").write_text(json.dumps(lab, indent=1))
                 names.append(name)
                 if progress is not None:
