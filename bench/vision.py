@@ -2,8 +2,12 @@
 
 Renders views of the target shingle at slopes 0-45 deg, distances 0.5-1.5 m, in each
 lighting case (sun_high, sun_low, overcast), with the default camera (OV9281-class, 1280x800,
-lens distortion, motion blur up to 0.5 m/s, shot and read noise), runs the classical
-detector and the AprilTag detector on each, and prints per case and per distance the
+lens distortion, motion blur up to 0.5 m/s, shot and read noise), in the roof scene (the
+target among its courses below and its left neighbours, dark-on-dark edges; ``--scene lone``:
+alone on the deck), runs the classical detector (given a believed pose off the truth by
+``PRIOR_SIGMA_M`` along the roof, a GNSS-grade prediction: it picks the target among the
+shingles found), the edge tracker (``tracked``: a prediction off by a few mm and 0.3 deg, as
+after a fix) and the AprilTag detector on each, and prints per case and per distance the
 detection rate, the pose error against truth (the error of the middle of the nail line in C,
 mm, and the rotation error, deg), render ms and detection ms per frame (OpenCV on one
 thread). The last line::
@@ -15,7 +19,7 @@ of the views at 1.0 m, the median detection time per frame (CPU time of this pro
 on one thread: a busy shared machine stretches wall time, not CPU time) and the median render
 time (wall: the renderer's threads run outside this thread).
 
-    PYTHONPATH=src python bench/vision.py [--count N] [--seed S] [--binning B]
+    PYTHONPATH=src python bench/vision.py [--count N] [--seed S] [--binning B] [--scene S]
 
 N views per (slope, lighting) pair, cycling through the distances. Targets of the issue:
 pose error <= 5 mm at 1 m, detection <= 50 ms per frame on one core.
@@ -30,6 +34,7 @@ from collections import defaultdict
 import numpy as np
 
 from aeroroof.config.loader import load_mission
+from aeroroof.config.vision_scene import VisionSceneConfig
 from aeroroof.vision.camera import CameraConfig
 from aeroroof.vision.dataset import DISTANCES_M, SLOPES_DEG
 from aeroroof.vision.detect import detect_shingle, detect_tags
@@ -39,6 +44,13 @@ from aeroroof.vision.shingle import shingle_model
 from aeroroof.vision.views import sample_view
 
 P95 = 95.0
+#: The classical mode's believed pose: off the truth along the roof by this (1 sigma, m); the
+#: tracked mode's: by this (m, per axis) and this rotation (rad, per axis).
+PRIOR_SIGMA_M = 0.1
+TRACK_PRIOR_SIGMA_M = 0.005
+TRACK_PRIOR_SIGMA_RAD = 0.005
+#: Generator tag of the priors (not the views').
+PRIOR_RNG_TAG = 16_004
 
 
 def _med(x: np.ndarray | list) -> float:
@@ -62,6 +74,7 @@ def main() -> None:
     ap.add_argument("--count", type=int, default=5, help="views per (slope, lighting)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--binning", type=int, default=1)
+    ap.add_argument("--scene", choices=("roof", "lone"), default="roof")
     args = ap.parse_args()
     import cv2
 
@@ -74,7 +87,8 @@ def main() -> None:
     for slope in SLOPES_DEG:
         mission = load_mission(slope_deg=slope)
         sm = shingle_model(mission.shingle)
-        with CameraRenderer(mission, cam, tags=True) as r:
+        scene = VisionSceneConfig(kind=args.scene)
+        with CameraRenderer(mission, cam, tags=True, scene=scene, seed=args.seed) as r:
             for light in Lighting:
                 r.set_lighting(light)
                 for k in range(args.count):
@@ -83,7 +97,16 @@ def main() -> None:
                     t0 = time.perf_counter()
                     img = r.render(view.R_C2G, view.p_C_G, view.v_C_G, d, seed=args.seed + i)
                     render_ms.append((time.perf_counter() - t0) * 1e3)
-                    for mode, fn in (("classical", detect_shingle), ("tags", detect_tags)):
+                    prng = np.random.default_rng([args.seed + i, PRIOR_RNG_TAG])
+                    off = view.R_S2C @ np.r_[prng.normal(0, PRIOR_SIGMA_M, 2), 0.0]
+                    prior = (view.R_S2C, view.t_S2C + off)
+                    dR, _ = cv2.Rodrigues(prng.normal(0, TRACK_PRIOR_SIGMA_RAD, 3))
+                    good = (dR @ view.R_S2C, view.t_S2C + prng.normal(0, TRACK_PRIOR_SIGMA_M, 3))
+                    for mode, fn in (
+                        ("classical", lambda im, c, m, p=prior: detect_shingle(im, c, m, p)),
+                        ("tracked", lambda im, c, m, p=good: detect_shingle(im, c, m, p, True)),
+                        ("tags", detect_tags),
+                    ):
                         t0, c0 = time.perf_counter(), time.process_time()
                         det = fn(img, cam, sm)
                         if mode == "classical":
@@ -100,7 +123,7 @@ def main() -> None:
     print(f"camera {cam.width_px}x{cam.height_px}, f {cam.f_px:.0f} px, {i} views")
     print(f"{'mode':10s} {'case':9s} {'n':>4s} {'rate':>6s} {'err_mm_med':>10s} "
           f"{'err_mm_p95':>10s} {'deg_med':>8s} {'deg_p95':>8s}")  # fmt: skip
-    for mode in ("classical", "tags"):
+    for mode in ("classical", "tracked", "tags"):
         for key in keys:
             a = np.array(rows[(mode, key)], float)
             ok = a[:, 0] > 0

@@ -11,6 +11,7 @@ appended to ``--jsonl`` as it lands. The last line::
     vision_in_band_0_30= vision_in_band_45= both_in_band_0_30= mocap_in_band_0_30= flights=
 
     PYTHONPATH=src python bench/vision_flight.py --start S --seeds N [--jsonl FILE]
+        [--modes mocap,vision,both] [--slopes 0,15,30,45]
 
 Use seeds no tuning looked at (the project's tuning seeds start at 20000).
 """
@@ -34,13 +35,17 @@ LIGHTING = ("sun_high", "sun_low", "overcast")
 STEEP_FROM_DEG = 45.0
 
 
-def cells() -> list[tuple[str, float, str]]:
+def cells(
+    modes: tuple[str, ...] = ("mocap", "vision", "both"), slopes: tuple[float, ...] = SLOPES_DEG
+) -> list[tuple[str, float, str]]:
     """(mode, slope, lighting) of every cell, mocap once per slope."""
     out = []
-    for slope in SLOPES_DEG:
-        out.append(("mocap", slope, "-"))
+    for slope in slopes:
+        if "mocap" in modes:
+            out.append(("mocap", slope, "-"))
         for mode in ("vision", "both"):
-            out += [(mode, slope, light) for light in LIGHTING]
+            if mode in modes:
+                out += [(mode, slope, light) for light in LIGHTING]
     return out
 
 
@@ -108,13 +113,16 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=5, help="seeds per cell")
     ap.add_argument("--jsonl", type=Path, help="append each flight's row here")
     ap.add_argument("--summary", type=Path, help="only summarise this JSONL, fly nothing")
+    ap.add_argument("--modes", default="mocap,vision,both", help="comma-separated modes")
+    ap.add_argument("--slopes", default="0,15,30,45", help="comma-separated slopes (deg)")
     args = ap.parse_args()
     if args.summary is not None:
         _summary([json.loads(x) for x in args.summary.read_text().splitlines() if x.strip()])
         return
     rows = []
     for seed in range(args.start, args.start + args.seeds):
-        for mode, slope, light in cells():
+        modes = tuple(args.modes.split(","))
+        for mode, slope, light in cells(modes, tuple(float(x) for x in args.slopes.split(","))):
             row = fly(mode, slope, light, seed)
             rows.append(row)
             print(f"seed {seed} {mode} {slope:g} {light}: {row['final']} "

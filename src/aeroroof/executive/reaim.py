@@ -56,7 +56,7 @@ HISTORY_S = 2.0
 #: The prediction is good enough to track the edges while the last fix used (of any nail:
 #: the next nail's aim starts from the last one's) is at most this old (s): the estimate's
 #: drift, ~4 mm/s, stays within the tracker's gate (aeroroof.vision.detect.TRACK_GATE_M).
-TRACK_MAX_AGE_S = 5.0
+TRACK_MAX_AGE_S = 10.0
 #: Spread added when a nail's aim starts from the previous nail's (1 sigma, m).
 NEW_NAIL_SIGMA_M = 0.02
 

@@ -60,7 +60,7 @@ EDGE_MIN_STEP = 12.0
 EDGE_MIN_DIP = 6.0
 #: A tracked pose may move this far from its prediction (m): a few times the drift between
 #: fixes (the search reaches about as far close in).
-TRACK_GATE_M = 0.04
+TRACK_GATE_M = 0.05
 #: Thresholds: Otsu's level, then Otsu's within the darker class, this deep; between two
 #: levels (and below the last, toward the darkest) these fractions of the way down.
 OTSU_DEPTH = 3

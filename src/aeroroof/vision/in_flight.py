@@ -1,11 +1,13 @@
 """The onboard camera in the simulated flight: frames from the TRUE pose, fixes with latency.
 
-:class:`FlightCamera` renders the real scene (the world's TRUE roof and shingle,
+:class:`FlightCamera` renders the real scene (the world's TRUE roof and shingle in the scene
+``cfg.scene``, by default the laid roof of :mod:`aeroroof.vision.roof`,
 :class:`aeroroof.vision.render.CameraRenderer`) from the TRUE camera pose (vehicle truth x
 camera mount), with motion blur at the vehicle's true velocity, lens distortion and sensor
 noise (seeds from ``default_rng([seed, CAMERA_RNG_TAG])``), in the configured lighting case,
 and runs the classical detector with PnP (:func:`aeroroof.vision.detect.detect_shingle`) on the
-image alone. A frame is exposed on an executive tick (the world's clock), at most
+image and the executive's prediction (:attr:`FlightCamera.prior`: which of the shingles seen
+is the target; with :attr:`FlightCamera.prior_good`, the edge tracker close in). A frame is exposed on an executive tick (the world's clock), at most
 ``fix_rate_hz``, while the executive asks for frames (:attr:`wanted`); its result, a
 :class:`CameraFix` stamped with the exposure time, becomes available ``latency_s`` later.
 
