@@ -126,6 +126,8 @@ def main() -> None:
     for mode in ("classical", "tracked", "tags"):
         for key in keys:
             a = np.array(rows[(mode, key)], float)
+            if a.size == 0:
+                continue
             ok = a[:, 0] > 0
             e, g = a[ok, 1], a[ok, 2]
             print(f"{mode:10s} {key:9s} {len(a):4d} {ok.mean():6.2f} {_med(e):10.2f} "

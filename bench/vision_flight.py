@@ -79,7 +79,8 @@ def _summary(rows: list[dict]) -> None:
     for r in rows:
         by[(r["mode"], r["slope"], r["lighting"])].append(r)
     print(f"{'mode':7s} {'slope':>5s} {'light':9s} {'n':>2s} {'fired':>6s} {'in_band':>7s} "
-          f"{'e_h_mm':>12s} {'e_v_mm':>12s} {'fixes':>9s} {'cpu_s':>6s}")  # fmt: skip
+          f"{'e_h_mm':>12s} {'e_v_mm':>12s} {'fixes':>9s} {'tracked':>7s} "
+          f"{'cpu_s':>6s}")  # fmt: skip
     for key in sorted(by, key=lambda k: (k[1], k[0], k[2])):
         rs = by[key]
         ns = [n for r in rs for n in r["nails"]]
@@ -88,10 +89,11 @@ def _summary(rows: list[dict]) -> None:
         ev = np.array([n["e_v"] for n in fired]) * 1e3
         band = np.mean([n["in_band"] for n in ns]) if ns else float("nan")
         fx = sum(r.get("fixes", 0) for r in rs) / max(sum(r.get("frames", 0) for r in rs), 1)
+        tr = sum(r.get("tracked", 0) for r in rs) / max(sum(r.get("fixes", 0) for r in rs), 1)
         eh_s = f"{eh.mean():+.1f}+-{eh.std():.1f}" if len(eh) else "-"
         ev_s = f"{ev.mean():+.1f}+-{ev.std():.1f}" if len(ev) else "-"
         print(f"{key[0]:7s} {key[1]:5.0f} {key[2]:9s} {len(rs):2d} {len(fired):3d}/{len(ns):<2d} "
-              f"{band:7.2f} {eh_s:>12s} {ev_s:>12s} {fx:9.2f} "
+              f"{band:7.2f} {eh_s:>12s} {ev_s:>12s} {fx:9.2f} {tr:7.2f} "
               f"{np.mean([r['cpu_s'] for r in rs]):6.1f}")  # fmt: skip
 
     def band(mode: str, slopes: tuple[float, ...]) -> float:

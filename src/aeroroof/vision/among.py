@@ -38,6 +38,9 @@ __all__ = [
     "top_is_open",
 ]
 
+#: Images wider than this (px) are binned to it first (the kernels below are for its scale:
+#: 640 px, the flight camera's).
+REGION_WIDTH_PX = 640
 #: Pre-blur and black-hat kernels (px, odd); an edge line is darker than its surroundings
 #: by this many times the median black-hat of the asphalt (the granules' texture), at least
 #: this many grey levels; and a line's blob spans at least this many pixels (granule clumps
@@ -71,6 +74,14 @@ def roof_regions(gray: np.ndarray) -> Iterator[np.ndarray]:
     """Outlines (pixel points, (N, 2)) of the asphalt regions between edge lines, largest first."""
     import cv2
 
+    f = max(1, int(np.ceil(gray.shape[1] / REGION_WIDTH_PX)))
+    if f > 1:  # at the scale the kernels are for; the outlines scale back
+        small = cv2.resize(
+            gray, (gray.shape[1] // f, gray.shape[0] // f), interpolation=cv2.INTER_AREA
+        )
+        for c in roof_regions(small):
+            yield c * f + (f - 1) / 2
+        return
     blur = cv2.GaussianBlur(gray, (BLUR_PX, BLUR_PX), 0)
     level, _ = cv2.threshold(blur, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (BLACKHAT_PX, BLACKHAT_PX))

@@ -7,7 +7,8 @@ camera mount), with motion blur at the vehicle's true velocity, lens distortion 
 noise (seeds from ``default_rng([seed, CAMERA_RNG_TAG])``), in the configured lighting case,
 and runs the classical detector with PnP (:func:`aeroroof.vision.detect.detect_shingle`) on the
 image and the executive's prediction (:attr:`FlightCamera.prior`: which of the shingles seen
-is the target; with :attr:`FlightCamera.prior_good`, the edge tracker close in). A frame is exposed on an executive tick (the world's clock), at most
+is the target; with :attr:`FlightCamera.prior_good`, the edge tracker close in). A frame is
+exposed on an executive tick (the world's clock), at most
 ``fix_rate_hz``, while the executive asks for frames (:attr:`wanted`); its result, a
 :class:`CameraFix` stamped with the exposure time, becomes available ``latency_s`` later.
 
