@@ -38,8 +38,8 @@ __all__ = [
     "top_is_open",
 ]
 
-#: Images wider than this (px) are binned to it first (the kernels below are for its scale:
-#: 640 px, the flight camera's).
+#: The kernels below are for images this wide (px: the flight camera's); wider ones are
+#: binned to it first (:func:`aeroroof.vision.detect.detect_shingle`).
 REGION_WIDTH_PX = 640
 #: Pre-blur and black-hat kernels (px, odd); an edge line is darker than its surroundings
 #: by this many times the median black-hat of the asphalt (the granules' texture), at least

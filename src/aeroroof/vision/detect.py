@@ -25,7 +25,7 @@ from enum import Enum
 
 import numpy as np
 
-from aeroroof.vision.among import roof_regions, select_target, top_is_open
+from aeroroof.vision.among import REGION_WIDTH_PX, roof_regions, select_target, top_is_open
 from aeroroof.vision.camera import CameraConfig, distort_normalized, undistort_normalized
 from aeroroof.vision.cutouts import cutout_points, line_intersection
 from aeroroof.vision.pose import PnPResult, solve_pose
@@ -448,7 +448,10 @@ def detect_shingle(
             poses.append(r)
             break
         reasons.append(r)
-    for contour in roof_regions(gray):  # in a roof: the regions between the dark edge lines
+    bin_f = int(np.ceil(gray.shape[1] / REGION_WIDTH_PX))
+    if bin_f > 1 and not poses:  # a roof in a larger image: at the kernels' scale, binned
+        return _binned(gray, cam, sm, prior, track, bin_f)
+    for contour in roof_regions(gray) if bin_f == 1 else ():  # in a roof: between dark lines
         r = _pose_of(contour, gray, cam, sm)
         if r is NoFix.SHAPE or r is NoFix.POSE:  # the part below the sealant strip?
             r2 = _pose_of(contour, gray, cam, sm, sm.sealant_x_m[0])
@@ -469,6 +472,23 @@ def detect_shingle(
     if target is None:
         return Detection(False, NoFix.AMBIGUOUS, "classical", neighbours=others)
     return _found(target, gray, cam, sm, others)
+
+
+def _binned(
+    gray: np.ndarray,
+    cam: CameraConfig,
+    sm: ShingleModel,
+    prior: tuple[np.ndarray, np.ndarray] | None,
+    track: bool,
+    f: int,
+) -> Detection:
+    """Detect in the image binned ``f`` x ``f`` (the pose is C's all the same); pixels back."""
+    import cv2
+
+    h, w = gray.shape[0] // f * f, gray.shape[1] // f * f
+    small = cv2.resize(gray[:h, :w], (w // f, h // f), interpolation=cv2.INTER_AREA)
+    det = detect_shingle(small, cam.binned(f), sm, prior, track)
+    return replace(det, points_px=(det.points_px + 0.5) * f - 0.5)
 
 
 def _near(pose: PnPResult, prior: tuple[np.ndarray, np.ndarray], sm: ShingleModel) -> bool:
