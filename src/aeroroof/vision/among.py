@@ -62,6 +62,10 @@ AMBIGUITY_MARGIN_M = 0.2
 #: With a prior, the target lies within this of it along the roof (m): less than half the
 #: 0.918 m pitch of the shingles in a course, so a lone neighbour in view is not taken.
 PRIOR_GATE_M = 0.4
+#: With a prior, a pose turned more than this from it (deg) is not the target: the
+#: estimate's attitude is good to a fraction of a degree, the shingle's outline is symmetric
+#: under a half turn.
+PRIOR_MAX_TURN_DEG = 20.0
 #: Top-course test: bands this far above and below the top edge (m, from the edge), this far
 #: from the ends (m), samples along; least step up to the deck (grey levels).
 TOP_BAND_M = (0.01, 0.03)
@@ -136,6 +140,10 @@ def top_is_open(gray: np.ndarray, pose: PnPResult, cam: CameraConfig, sm: Shingl
     return vals[0] - vals[1] >= TOP_MIN_STEP
 
 
+def _angle_deg(R: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))))
+
+
 def _centre_C(pose: PnPResult, sm: ShingleModel) -> np.ndarray:
     return pose.R_M2C @ sm.centre_S + pose.t_M2C
 
@@ -164,6 +172,9 @@ def select_target(
     neighbours : list of PnPResult
         The other shingles seen (one pose each).
     """
+    if prior is not None:  # a shingle turned half round fits its own outline too: not it
+        R0 = np.asarray(prior[0], float)
+        poses = [p for p in poses if _angle_deg(p.R_M2C @ R0.T) <= PRIOR_MAX_TURN_DEG]
     distinct: list[PnPResult] = []
     for p in poses:  # the first of duplicates wins (the caller's order of trust)
         c = _centre_C(p, sm)

@@ -25,7 +25,7 @@ __all__ = ["edge_samples", "track_shingle"]
 
 #: Model sample spacing along the edges (m); search half-widths per round (px) and step (px).
 SAMPLE_STEP_M = 0.008
-SEARCH_PX = (12.0, 6.0, 3.0, 2.0)
+SEARCH_PX = (24.0, 10.0, 4.0, 2.0)
 SEARCH_STEP_PX = 0.5
 #: Least contrast of a step (grey levels) and depth of a dip below the shingle's side.
 MIN_STEP = 12.0
@@ -36,6 +36,8 @@ BORDER_PX = 2.0
 #: outliers after the first round.
 MIN_PER_DIRECTION = 10
 OUTLIER_PX = 2.0
+#: Least fraction of the samples in view whose edge is found within ``OUTLIER_PX`` at the end.
+MIN_INLIER_FRACTION = 0.5
 
 
 def edge_samples(sm: ShingleModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -151,6 +153,8 @@ def track_shingle(
             rows_a, res = rows_a[keep], res[keep]
         if min(np.sum(kind[rows_a] == 0), np.sum(kind[rows_a] == 1)) < MIN_PER_DIRECTION:
             return None
+        if rnd == len(SEARCH_PX) - 1 and len(rows_a) < MIN_INLIER_FRACTION * len(idx):
+            return None  # most edges in view not where the pose puts them: stuck or wrong
         jac = jac[:, :6].reshape(-1, 2, 6)
         n_out = -n_in[rows_a]
         J = np.einsum("ij,ijk->ik", n_out, jac[rows_a])
