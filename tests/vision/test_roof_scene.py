@@ -128,6 +128,8 @@ def test_select_target_nearest_gated_and_ambiguous(mission30):
     assert select_target([_pose(0.0)], sm, far)[0] is None  # alone, but not near
     near = (np.eye(3), np.array([0.0, PRIOR_GATE_M - 0.05, 1.0]))
     assert select_target([_pose(0.0)], sm, near)[0] is not None
+    flipped = PnPResult(np.diag([-1.0, -1.0, 1.0]), np.array([0.0, 0.0, 1.0]), np.eye(6), 0.3)
+    assert select_target([flipped], sm, prior) == (None, [])  # half a turn off the prior
 
 
 def test_tracker_close_in_where_the_outline_runs_off(roof, mission30, small_cam):

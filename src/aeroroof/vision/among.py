@@ -180,6 +180,8 @@ def select_target(
         c = _centre_C(p, sm)
         if all(np.linalg.norm(c - _centre_C(q, sm)) > SAME_SHINGLE_M for q in distinct):
             distinct.append(p)
+    if not distinct:
+        return None, []
     if prior is None:
         dist = [float(np.hypot(*_centre_C(p, sm)[:2])) for p in distinct]
     else:  # along the roof (the prior's S plane): the neighbours and courses lie that way
