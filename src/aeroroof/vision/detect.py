@@ -26,8 +26,10 @@ from enum import Enum
 import numpy as np
 
 from aeroroof.vision.among import REGION_WIDTH_PX, roof_regions, select_target, top_is_open
-from aeroroof.vision.camera import CameraConfig, distort_normalized, undistort_normalized
+from aeroroof.vision.camera import CameraConfig, undistort_normalized
 from aeroroof.vision.cutouts import cutout_points, line_intersection
+from aeroroof.vision.edges import edge_subpixel as _edge_subpixel
+from aeroroof.vision.edges import fit_line as _fit_line
 from aeroroof.vision.pose import PnPResult, solve_pose
 from aeroroof.vision.shingle import ShingleModel
 from aeroroof.vision.track import track_shingle
@@ -41,23 +43,12 @@ BORDER_PX = 2
 #: Hull simplification tolerances tried (percent of its perimeter): the first giving a
 #: quadrilateral wins.
 APPROX_EPS_PX = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
-#: Band about an edge whose outline points its line is fitted to (px); a notch point is
-#: between these depths inside the butt edge (px); notch points further apart than this
-#: (fraction of the edge) are two notches; a notch is this close to its place in S (m).
-LINE_BAND_PX = 2.0
+#: A notch point is between these depths inside the butt edge (px); notch points further
+#: apart than this (fraction of the edge) are two notches; a notch is this close to its place
+#: in S (m).
 NOTCH_DEPTH_PX = (2.0, 6.0)
 NOTCH_GAP = 0.05
 NOTCH_TOL_M = 0.03
-#: Sub-pixel edges: profiles across each edge at this many places over this range of the edge
-#: (fractions; the notches of the butt are found by the plateau test), half length and step (px),
-#: least step between the plateaus (grey levels).
-EDGE_SAMPLES = 60
-EDGE_S_RANGE = (0.12, 0.88)
-EDGE_HALF_PX = 5.0
-EDGE_STEP_PX = 0.25
-EDGE_MIN_STEP = 12.0
-#: Least depth (grey levels) of a dark-on-dark edge's dip below the shingle's side.
-EDGE_MIN_DIP = 6.0
 #: A tracked pose may move this far from its prediction (m): a few times the drift between
 #: fixes (the search reaches about as far close in).
 TRACK_GATE_M = 0.05
@@ -74,8 +65,6 @@ CANDIDATES_PER_LEVEL = 3
 #: Largest reprojection after PnP (px) and translation standard deviation (m) of a fix.
 MAX_POSE_RMS_PX = 1.5
 MAX_SIGMA_T_M = 0.02
-#: Outline points this close to a vertex (fraction of the edge) are left out of its line fit.
-CORNER_TRIM = 0.15
 #: Sealant search: samples along the slope and across (count), the margin from the ends (m),
 #: and the least contrast against the headlap's median (grey levels).
 SEALANT_SAMPLES = (160, 12)
@@ -136,90 +125,6 @@ def _gray(img: np.ndarray) -> np.ndarray:
 def _signed_area(p: np.ndarray) -> float:
     x, y = p[:, 0], p[:, 1]
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-
-
-def _fit_line(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Line (point, unit direction) through the outline points along ``a`` -> ``b``."""
-    import cv2
-
-    ab = b - a
-    n = float(np.linalg.norm(ab))
-    s = (pts - a) @ ab / max(n * n, 1e-12)
-    d = np.abs((pts - a) @ np.array([-ab[1], ab[0]])) / max(n, 1e-12)
-    sel = pts[(s > CORNER_TRIM) & (s < 1 - CORNER_TRIM) & (d < LINE_BAND_PX)]
-    if len(sel) < 4:
-        return a, ab / max(n, 1e-12)
-    vx, vy, x0, y0 = cv2.fitLine(sel.astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01)
-    return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
-
-
-def _edge_subpixel(
-    gray: np.ndarray,
-    line: tuple,
-    a: np.ndarray,
-    b: np.ndarray,
-    cam: CameraConfig,
-    inside: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Refit an edge's line to its 50 % crossings between the dark and light sides.
-
-    Profiles across the line (undistorted pixels) are sampled in the distorted image; the
-    crossing of the mid level between the two plateaus is unbiased by a symmetric blur. A
-    dark-on-dark edge (the shingle, then the shadow line at its foot, then asphalt again:
-    the profile dips) is the crossing of the mid level between the shingle's side (toward
-    ``inside``, a point inside the shingle) and the dip's bottom, on the shingle's side.
-    """
-    import cv2
-
-    p0, d = line
-    nrm = np.array([-d[1], d[0]])
-    if (np.asarray(inside, float) - p0) @ nrm > 0:
-        nrm = -nrm  # the profiles run from inside the shingle outward
-    s = np.linspace(EDGE_S_RANGE[0], EDGE_S_RANGE[1], EDGE_SAMPLES)
-    base = a + np.outer(s, b - a)
-    base = p0 + np.outer((base - p0) @ d, d)  # onto the fitted line
-    off = np.arange(-EDGE_HALF_PX, EDGE_HALF_PX + 1e-9, EDGE_STEP_PX)
-    pts = base[:, None, :] + off[None, :, None] * nrm
-    K = cam.K()
-    xy = distort_normalized((pts.reshape(-1, 2) - K[:2, 2]) / [K[0, 0], K[1, 1]], cam.dist())
-    uv = (xy * [K[0, 0], K[1, 1]] + K[:2, 2]).reshape(pts.shape).astype(np.float32)
-    prof = cv2.remap(gray, uv[..., 0], uv[..., 1], cv2.INTER_LINEAR)
-    q = max(2, len(off) // 5)
-    lo_side, hi_side = prof[:, :q].mean(axis=1), prof[:, -q:].mean(axis=1)
-    mid = (lo_side + hi_side) / 2
-    out = []
-    for i in range(len(s)):
-        if abs(hi_side[i] - lo_side[i]) < EDGE_MIN_STEP:
-            j = _dip_crossing(prof[i], lo_side[i], q)
-            if j is not None:
-                out.append(base[i] + (off[0] + j * EDGE_STEP_PX) * nrm)
-            continue
-        sign = np.sign(prof[i] - mid[i])
-        cross = np.flatnonzero(np.diff(sign) != 0)
-        if len(cross) != 1:
-            continue
-        j = cross[0]
-        f = (mid[i] - prof[i, j]) / (prof[i, j + 1] - prof[i, j])
-        out.append(base[i] + (off[j] + f * EDGE_STEP_PX) * nrm)
-    if len(out) < 4:
-        return line
-    vx, vy, x0, y0 = cv2.fitLine(np.array(out, np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01)
-    return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
-
-
-def _dip_crossing(prof: np.ndarray, inner: float, q: int) -> float | None:
-    """Sub-sample index where a dipping profile (inside first) crosses half the dip, or None."""
-    j = int(np.argmin(prof))
-    depth = inner - float(prof[j])
-    if j < q or j >= len(prof) - 1 or depth < EDGE_MIN_DIP:
-        return None
-    half = inner - depth / 2
-    k = j
-    while k > 0 and prof[k - 1] < half:
-        k -= 1
-    if k == 0:
-        return None
-    return (k - 1) + (float(prof[k - 1]) - half) / (float(prof[k - 1]) - float(prof[k]))
 
 
 def _notches(pts: np.ndarray, a: np.ndarray, b: np.ndarray, inward: np.ndarray) -> list[float]:
