@@ -127,8 +127,8 @@ class VisionFixConfig(Frozen):
         le=30.0,
         description="freshness bound (s): the executive starts an approach only with a fix "
         "younger than this and ends the attempt (retract) when the last fix grows older while "
-        "approaching or pressing; the last ~0.4 m of the approach is too close for the whole "
-        "shingle to fit the view, about 3 s at 15 cm/s",
+        "approaching or pressing; in the last ~0.4 m of the approach the whole shingle does "
+        "not fit the view (about 3 s at 15 cm/s): the edge tracker keeps fixes coming there",
     )
     no_fix_wait_s: float = Field(
         6.0,
