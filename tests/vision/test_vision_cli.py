@@ -19,9 +19,7 @@ def test_dataset_writes_labelled_renders_and_detect_reads_them(tmp_path, capsys)
     left = [n for n in lab["neighbours"] if n["course"] == 0 and n["offset"] == -1]
     assert len(left) == 1  # the laid neighbour on the left: its butt-right corner is beside
     gap = lab["scene"]["joint_gap_m"]  # the target's butt-left corner, a joint gap away
-    assert left[0]["origin_R_m"][1] == pytest.approx(
-        lab["shingle_origin_R_m"][1] - 0.9144 - gap
-    )
+    assert left[0]["origin_R_m"][1] == pytest.approx(lab["shingle_origin_R_m"][1] - 0.9144 - gap)
     d_px = abs(left[0]["corners_px"]["uv"][1][0] - lab["corners_px"]["uv"][0][0])
     assert d_px < 2.0  # 4 mm at 0.5 m is 1.2 px of the 320-px camera (f = 150 px)
     assert any(n["course"] == 1 for n in lab["neighbours"])
