@@ -11,6 +11,7 @@ appended to ``--jsonl`` as it lands. The last line::
     vision_in_band_0_30= vision_in_band_45= both_in_band_0_30= mocap_in_band_0_30= flights=
 
     PYTHONPATH=src python bench/vision_flight.py --start S --seeds N [--jsonl FILE]
+        [--modes mocap,vision,both] [--slopes 0,15,30,45]
 
 Use seeds no tuning looked at (the project's tuning seeds start at 20000).
 """
@@ -34,13 +35,17 @@ LIGHTING = ("sun_high", "sun_low", "overcast")
 STEEP_FROM_DEG = 45.0
 
 
-def cells() -> list[tuple[str, float, str]]:
+def cells(
+    modes: tuple[str, ...] = ("mocap", "vision", "both"), slopes: tuple[float, ...] = SLOPES_DEG
+) -> list[tuple[str, float, str]]:
     """(mode, slope, lighting) of every cell, mocap once per slope."""
     out = []
-    for slope in SLOPES_DEG:
-        out.append(("mocap", slope, "-"))
+    for slope in slopes:
+        if "mocap" in modes:
+            out.append(("mocap", slope, "-"))
         for mode in ("vision", "both"):
-            out += [(mode, slope, light) for light in LIGHTING]
+            if mode in modes:
+                out += [(mode, slope, light) for light in LIGHTING]
     return out
 
 
@@ -74,7 +79,8 @@ def _summary(rows: list[dict]) -> None:
     for r in rows:
         by[(r["mode"], r["slope"], r["lighting"])].append(r)
     print(f"{'mode':7s} {'slope':>5s} {'light':9s} {'n':>2s} {'fired':>6s} {'in_band':>7s} "
-          f"{'e_h_mm':>12s} {'e_v_mm':>12s} {'fixes':>9s} {'cpu_s':>6s}")  # fmt: skip
+          f"{'e_h_mm':>12s} {'e_v_mm':>12s} {'fixes':>9s} {'tracked':>7s} "
+          f"{'cpu_s':>6s}")  # fmt: skip
     for key in sorted(by, key=lambda k: (k[1], k[0], k[2])):
         rs = by[key]
         ns = [n for r in rs for n in r["nails"]]
@@ -83,10 +89,11 @@ def _summary(rows: list[dict]) -> None:
         ev = np.array([n["e_v"] for n in fired]) * 1e3
         band = np.mean([n["in_band"] for n in ns]) if ns else float("nan")
         fx = sum(r.get("fixes", 0) for r in rs) / max(sum(r.get("frames", 0) for r in rs), 1)
+        tr = sum(r.get("tracked", 0) for r in rs) / max(sum(r.get("fixes", 0) for r in rs), 1)
         eh_s = f"{eh.mean():+.1f}+-{eh.std():.1f}" if len(eh) else "-"
         ev_s = f"{ev.mean():+.1f}+-{ev.std():.1f}" if len(ev) else "-"
         print(f"{key[0]:7s} {key[1]:5.0f} {key[2]:9s} {len(rs):2d} {len(fired):3d}/{len(ns):<2d} "
-              f"{band:7.2f} {eh_s:>12s} {ev_s:>12s} {fx:9.2f} "
+              f"{band:7.2f} {eh_s:>12s} {ev_s:>12s} {fx:9.2f} {tr:7.2f} "
               f"{np.mean([r['cpu_s'] for r in rs]):6.1f}")  # fmt: skip
 
     def band(mode: str, slopes: tuple[float, ...]) -> float:
@@ -108,13 +115,16 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=5, help="seeds per cell")
     ap.add_argument("--jsonl", type=Path, help="append each flight's row here")
     ap.add_argument("--summary", type=Path, help="only summarise this JSONL, fly nothing")
+    ap.add_argument("--modes", default="mocap,vision,both", help="comma-separated modes")
+    ap.add_argument("--slopes", default="0,15,30,45", help="comma-separated slopes (deg)")
     args = ap.parse_args()
     if args.summary is not None:
         _summary([json.loads(x) for x in args.summary.read_text().splitlines() if x.strip()])
         return
     rows = []
     for seed in range(args.start, args.start + args.seeds):
-        for mode, slope, light in cells():
+        modes = tuple(args.modes.split(","))
+        for mode, slope, light in cells(modes, tuple(float(x) for x in args.slopes.split(","))):
             row = fly(mode, slope, light, seed)
             rows.append(row)
             print(f"seed {seed} {mode} {slope:g} {light}: {row['final']} "

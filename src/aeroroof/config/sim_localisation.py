@@ -21,6 +21,7 @@ from enum import StrEnum
 from pydantic import Field
 
 from aeroroof.config.base import Frozen
+from aeroroof.config.vision_scene import VisionSceneConfig
 
 __all__ = [
     "CAMERA_RNG_TAG",
@@ -126,8 +127,8 @@ class VisionFixConfig(Frozen):
         le=30.0,
         description="freshness bound (s): the executive starts an approach only with a fix "
         "younger than this and ends the attempt (retract) when the last fix grows older while "
-        "approaching or pressing; the last ~0.4 m of the approach is too close for the whole "
-        "shingle to fit the view, about 3 s at 15 cm/s",
+        "approaching or pressing; in the last ~0.4 m of the approach the whole shingle does "
+        "not fit the view (about 3 s at 15 cm/s): the edge tracker keeps fixes coming there",
     )
     no_fix_wait_s: float = Field(
         6.0,
@@ -171,6 +172,11 @@ class VisionFixConfig(Frozen):
         "inherits over its lever from the tooltip (the part that does not cancel at contact); "
         "0.3 deg: an accelerometer bias of 0.05 m/s^2 (sim.sensors) tilts the level estimate "
         "so much; it makes near fixes weigh more than far ones",
+    )
+    scene: VisionSceneConfig = Field(
+        VisionSceneConfig(),
+        description="what the in-flight camera's scene holds around the target: the laid "
+        "roof by default (courses below, neighbours, dark-on-dark edges), or the lone shingle",
     )
     drift_m_rt_s: float = Field(
         0.004,
