@@ -88,11 +88,21 @@ def _fixes_in_tlog(path: Path) -> tuple[list[tuple[float, bool]], int]:
     return fixes, starts
 
 
+SCENE = "lone"
+"""The camera's scene in this flight: the lone shingle on a light deck. This test owns the
+fixes' carriage, the ground's re-aim from them and the fresh-fix rule, not the detector: in
+the default laid-roof scene (dark-on-dark neighbours) the classical detector finds the target
+in about 1 frame of 5 (bench/RESULTS.md, vision), and this 2 Hz flight then skips every nail
+(safely) and shows nothing of the link."""
+
+
 def _mission_file(tmp_path: Path) -> Path:
-    """The bundled mission with the camera at :data:`FIX_RATE_HZ`."""
+    """The bundled mission with the camera at :data:`FIX_RATE_HZ` in :data:`SCENE`."""
     data = yaml.safe_load(default_mission_text())
     sim = data.setdefault("sim", {})
-    sim.setdefault("localisation", {}).setdefault("vision", {})["fix_rate_hz"] = FIX_RATE_HZ
+    vision = sim.setdefault("localisation", {}).setdefault("vision", {})
+    vision["fix_rate_hz"] = FIX_RATE_HZ
+    vision["scene"] = {"kind": SCENE}
     path = tmp_path / "mission.yaml"
     path.write_text(yaml.safe_dump(data))
     return path
