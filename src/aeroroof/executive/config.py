@@ -13,6 +13,7 @@ from pydantic import Field, model_validator
 
 from aeroroof.config.base import Frozen
 from aeroroof.executive.press_config import PressConfig
+from aeroroof.executive.slip_forecast import SlipForecastConfig
 
 __all__ = ["ExecutiveConfig", "FaultPolicy"]
 
@@ -400,6 +401,12 @@ class ExecutiveConfig(Frozen):
         PressConfig(),
         description="the press after the first touch: along the plan (default, the paper's) "
         "or a GUIDED attitude/thrust press (aeroroof.executive.press)",
+    )
+    # --- rel45 ---
+    slip_forecast: SlipForecastConfig = Field(
+        SlipForecastConfig(),
+        description="abort a sliding press while the tool can still be stopped "
+        "(aeroroof.executive.slip_forecast)",
     )
 
     @model_validator(mode="after")

@@ -169,6 +169,7 @@ class NailingExecutive:
             plan.T_R2G,
             (float(plan.mission.roof.deck_length_m), float(plan.mission.roof.deck_width_m)),
         )
+        self._nailing.tool_hold_s = float(plan.mission.tool.fire_hold_s)
         press = self.config.press
         if press.mode is PressMode.THRUST and plan.mission.roof.slope_deg <= press.max_slope_deg:
             self._nailing.press = ThrustPress(

@@ -25,6 +25,8 @@ class Attempt:
     tip0_G: np.ndarray | None = None
     pressed: bool = False
     grace_start: float | None = None
+    press_t: float | None = None
+    """Autopilot clock when the ground saw this press's switch close (s)."""
     near_tip0_G: np.ndarray | None = None
     """Estimated tip (G, m) when it last came within ``approach_slip_range_m`` of the deck."""
     window_deadline_t: float | None = None

@@ -24,6 +24,7 @@ from aeroroof.executive.monitors import in_plane, tip_estimate_G
 from aeroroof.executive.paths import PlanIndex
 from aeroroof.executive.press import ThrustPress
 from aeroroof.executive.reaim import AimGate
+from aeroroof.executive.slip_forecast import slip_forecast
 from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
 from aeroroof.executive.tip_face import TipFace, tip_on_face
 from aeroroof.geometry.transforms import Transform
@@ -95,6 +96,8 @@ class NailSteps:
         self._press_over = False
         self.aim: AimGate | None = None
         """The camera's aim gate (set by the executive; None: no gate)."""
+        self.tool_hold_s = hold_s
+        """The tool's own hold time (s), for the slip forecast (set by the executive)."""
 
     def step(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
@@ -171,6 +174,7 @@ class NailSteps:
             attempt.pressed = True
             # Slip is drift while pressed: measured from the start of each press.
             attempt.tip0_G = tip_estimate_G(st, self.p_tip_V)
+            attempt.press_t = t
             self.machine.transition(S.CONTACT, Reason.SWITCH_PRESSED, f"plan time {tau:.3f} s")
             return self._contact(t, st, switch, seg, tau)
         slip = self._approach_slip(st, w.p_nail_G)
@@ -235,6 +239,11 @@ class NailSteps:
         if slip > c.slip_limit_m:
             detail = f"tip drift {slip:.4f} m in the roof plane > {c.slip_limit_m} m"
             return self._failed_attempt(st, Reason.TIP_SLIP, detail, c.on_slip)
+        if attempt.press_t is not None:
+            pressed_s = t - attempt.press_t
+            why = slip_forecast(slip, pressed_s, self.tool_hold_s, c.slip_limit_m, c.slip_forecast)
+            if why is not None:
+                return self._failed_attempt(st, Reason.TIP_SLIP, why, c.on_slip)
         if tau > seg.t_end:
             # The press may complete after the approach's end: the setpoint waits there.
             if attempt.grace_start is None:

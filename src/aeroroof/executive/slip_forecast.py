@@ -1,0 +1,97 @@
+"""Abort a sliding press while the tool can still be stopped: the slip forecast.
+
+The tool fires once its tip has been pressed with the trigger held for its hold time
+(``tool.fire_hold_s``, 0.5 s). Opening the relay stops it at once, unless the relay is welded
+closed, which the ground cannot sense; then only the tip leaving the deck stops it, and that
+takes the vehicle a while: from the retract's first setpoint to the switch opening, 0.19 s
+with the retract from the estimated state and 0.17 s even with a 0.3 m setpoint step away
+(tuning seed 24218, 45 deg outdoor; the tip is on its hard stop and the vehicle needs about
+0.1 s before the contact force even starts to fall). So a press aborted later than the hold
+less that delay fires a welded tool with the relay commanded open (an unsafe fire, seed
+24218: slip detected 0.34 s into the press, fire at 0.50 s).
+
+The slip check of CONTACT (``slip_limit_m``) waits for the drift to reach the limit; on a
+steep roof the tip slides at a steady 5-7 cm/s from the first touch and reaches 2 cm only
+past that point of no return. :func:`slip_forecast` extrapolates the drift at its mean rate
+since the press began to the instant the tool would fire and says to abort now, while the
+release can still beat the tool, when that forecast passes the limit. Past the point of no
+return it says nothing (the plain slip check still opens the relay, which stops a sound tool).
+"""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from aeroroof.config.base import Frozen
+
+__all__ = ["SlipForecastConfig", "slip_forecast"]
+
+
+class SlipForecastConfig(Frozen):
+    """When the slip forecast applies (``executive.slip_forecast``)."""
+
+    enabled: bool = Field(
+        True,
+        description="forecast the tip's drift at the tool's fire and abort a press that would "
+        "slide past slip_limit_m while the release can still beat the tool; false: only the "
+        "plain slip check",
+    )
+    release_s: float = Field(
+        0.25,
+        ge=0.0,
+        le=5.0,
+        description="time from an abort to the tooltip switch opening that the forecast "
+        "reserves (s): 0.17-0.19 s measured from the retract's first setpoint to the switch "
+        "opening on tuning seed 24218 (45 deg, tip on its hard stop), plus the switch "
+        "report's delay (the tool's hold started before the ground saw the press) and margin",
+    )
+    min_press_s: float = Field(
+        0.1,
+        gt=0.0,
+        le=5.0,
+        description="the forecast starts this long into the press (s): before, the mean drift "
+        "rate over a few ticks is the estimate's noise and the press's first settling "
+        "(0.1 s: the forecast aborts on a drift above slip_limit_m * 0.1 / fire_hold_s, 4 mm)",
+    )
+
+
+def slip_forecast(
+    slip_m: float,
+    pressed_s: float,
+    tool_hold_s: float,
+    limit_m: float,
+    config: SlipForecastConfig,
+) -> str | None:
+    """Describe a forecast slip that calls for an abort now (None: no abort).
+
+    Parameters
+    ----------
+    slip_m : float
+        Drift of the estimated tip in the roof plane since the press began (m).
+    pressed_s : float
+        Time since the ground saw the switch close (s).
+    tool_hold_s : float
+        The tool's hold time: pressed with the trigger held this long, it fires (s).
+    limit_m : float
+        The slip limit (m), ``slip_limit_m``.
+    config : SlipForecastConfig
+        When the forecast applies.
+
+    Returns
+    -------
+    str or None
+        Why the press is aborted, or None.
+    """
+    if not config.enabled or pressed_s < config.min_press_s:
+        return None
+    left = tool_hold_s - pressed_s
+    if left < config.release_s:
+        return None  # past the point of no return: an abort now could not beat the tool
+    forecast = slip_m + slip_m / pressed_s * left
+    if forecast <= limit_m:
+        return None
+    return (
+        f"tip drift {slip_m:.4f} m in {pressed_s:.3f} s of press, forecast {forecast:.4f} m at "
+        f"the tool's fire {tool_hold_s:.3f} s > {limit_m} m; aborted while the release "
+        f"({config.release_s} s) can still beat the tool"
+    )
