@@ -12,6 +12,7 @@ from enum import Enum
 from pydantic import Field, model_validator
 
 from aeroroof.config.base import Frozen
+from aeroroof.executive.fire_clearance import FireClearanceConfig
 from aeroroof.executive.press_config import PressConfig
 from aeroroof.executive.slip_forecast import SlipForecastConfig
 
@@ -407,6 +408,11 @@ class ExecutiveConfig(Frozen):
         SlipForecastConfig(),
         description="abort a sliding press while the tool can still be stopped "
         "(aeroroof.executive.slip_forecast)",
+    )
+    fire_clearance: FireClearanceConfig = Field(
+        FireClearanceConfig(),
+        description="end a press whose rotor clearance leaves no room for the fire's recoil "
+        "(aeroroof.executive.fire_clearance)",
     )
 
     @model_validator(mode="after")

@@ -200,6 +200,7 @@ class NailingExecutive:
                 self._aborts.gust = GustHold(
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
+        self._nailing.deck_of = lambda: self._aborts.deck
         self._plane = 0  # the plane of the plan segment under way (multi-plane plans)
         self._nailing.aim = aim
         self._aim = (

@@ -27,6 +27,8 @@ class Attempt:
     grace_start: float | None = None
     press_t: float | None = None
     """Autopilot clock when the ground saw this press's switch close (s)."""
+    clear0_m: float | None = None
+    """Believed rotor-disc clearance to the deck when this press began (m)."""
     near_tip0_G: np.ndarray | None = None
     """Estimated tip (G, m) when it last came within ``approach_slip_range_m`` of the deck."""
     window_deadline_t: float | None = None

@@ -12,11 +12,14 @@ flown slowly and the press from the touch to the fire is a GUIDED attitude/thrus
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
 from aeroroof.executive.config import ExecutiveConfig, FaultPolicy
 from aeroroof.executive.cursor import PlanCursor
+from aeroroof.executive.fire_clearance import fire_clearance, press_clearance
+from aeroroof.executive.guards import BelievedDeck
 from aeroroof.executive.interlock import Interlock, InterlockInputs
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
@@ -98,6 +101,9 @@ class NailSteps:
         """The camera's aim gate (set by the executive; None: no gate)."""
         self.tool_hold_s = hold_s
         """The tool's own hold time (s), for the slip forecast (set by the executive)."""
+        self.deck_of: Callable[[], BelievedDeck | None] = lambda: None
+        """The believed deck of the plane under way, for the fire-clearance gate (set by the
+        executive; None: no gate)."""
 
     def step(
         self, t: float, st: VehicleState, switch: bool, seg: Segment, tau: float
@@ -175,6 +181,7 @@ class NailSteps:
             # Slip is drift while pressed: measured from the start of each press.
             attempt.tip0_G = tip_estimate_G(st, self.p_tip_V)
             attempt.press_t = t
+            attempt.clear0_m = press_clearance(st, self.deck_of())
             self.machine.transition(S.CONTACT, Reason.SWITCH_PRESSED, f"plan time {tau:.3f} s")
             return self._contact(t, st, switch, seg, tau)
         slip = self._approach_slip(st, w.p_nail_G)
@@ -244,6 +251,12 @@ class NailSteps:
             why = slip_forecast(slip, pressed_s, self.tool_hold_s, c.slip_limit_m, c.slip_forecast)
             if why is not None:
                 return self._failed_attempt(st, Reason.TIP_SLIP, why, c.on_slip)
+            press = (pressed_s, self.tool_hold_s, attempt.clear0_m)
+            room = fire_clearance(
+                st, self.deck_of(), press, c.slip_forecast.release_s, c.fire_clearance
+            )
+            if room is not None:
+                return self._failed_attempt(st, Reason.FIRE_CLEARANCE, room, c.on_slip)
         if tau > seg.t_end:
             # The press may complete after the approach's end: the setpoint waits there.
             if attempt.grace_start is None:
@@ -272,6 +285,14 @@ class NailSteps:
             target, k = self.index.next_p[i], self.index.next_resume[i]
             detail += "; skip"
         nxt = self.cursor.next_in_plan(k)
+        lift = self.config.slip_forecast.lift_m
+        if lift is not None and self.machine.state is S.CONTACT:
+            # The tip is pressed: a climb takes it off the deck without the tilt that a move
+            # sideways needs (slip_forecast module); the path is planned (and checked) from
+            # the lifted point, where the setpoint steps now.
+            p_up = np.asarray(st.p_G, float) + np.array([0.0, 0.0, -lift])
+            st = replace(st, p_G=p_up, v_G=np.zeros(3))
+            detail += f"; setpoint stepped {lift} m up first (the tip is pressed)"
         return self.cursor.start_local(
             SegmentKind.RETRACT, st, target, S.RETRACT, reason, detail, nxt
         )

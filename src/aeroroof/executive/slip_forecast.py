@@ -16,6 +16,14 @@ past that point of no return. :func:`slip_forecast` extrapolates the drift at it
 since the press began to the instant the tool would fire and says to abort now, while the
 release can still beat the tool, when that forecast passes the limit. Past the point of no
 return it says nothing (the plain slip check still opens the relay, which stops a sound tool).
+
+The retract must also take the tip off quickly: a path from the estimated state, or a step
+away along the roof normal, first tilts the vehicle to move sideways, and the tilt swings the
+tool (below the centre of mass) into the deck, so the tip stays on its stop (seed 24205 at
+20 deg: still pressed 0.4 s after the abort). A climb needs no tilt: an attempt that ends
+with the tip pressed first steps the setpoint up ``lift_m`` (a translation with a component
+away from the deck's plane, so no point of the vehicle comes nearer the deck) and retracts
+from there along the checked path.
 """
 
 from __future__ import annotations
@@ -28,7 +36,10 @@ __all__ = ["SlipForecastConfig", "slip_forecast"]
 
 
 class SlipForecastConfig(Frozen):
-    """When the slip forecast applies (``executive.slip_forecast``)."""
+    """The slip forecast, and the lift after a press that ends unfired.
+
+    ``executive.slip_forecast``.
+    """
 
     enabled: bool = Field(
         True,
@@ -44,6 +55,17 @@ class SlipForecastConfig(Frozen):
         "reserves (s): 0.17-0.19 s measured from the retract's first setpoint to the switch "
         "opening on tuning seed 24218 (45 deg, tip on its hard stop), plus the switch "
         "report's delay (the tool's hold started before the ground saw the press) and margin",
+    )
+    lift_m: float | None = Field(
+        0.1,
+        gt=0.0,
+        le=1.0,
+        description="an attempt that ends with the tip pressed first steps the setpoint up this "
+        "far (m, a climb: thrust alone, no tilt) and retracts from there: to move sideways "
+        "the vehicle tilts, which swings the tool below its centre of mass into the deck; "
+        "measured from the abort to the switch opening: 0.22-0.23 s with the lift against "
+        "over 0.4 s without (tuning seed 24205, 20 deg), 0.16 s against 0.19 s (24218, 45 "
+        "deg); null: retract from the estimated state",
     )
     min_press_s: float = Field(
         0.1,

@@ -128,6 +128,8 @@ class Reason(str, Enum):
     PRESS_TOO_SHORT = "press_too_short"
     STUCK_SWITCH = "stuck_switch"
     TIP_SLIP = "tip_slip"
+    # --- rel45 ---
+    FIRE_CLEARANCE = "fire_clearance"
     EXCESSIVE_TILT = "excessive_tilt"
     ESTIMATE_LOST = "estimate_lost"
     LOW_BATTERY = "low_battery"

@@ -1,0 +1,77 @@
+"""A welded relay never fires a press the executive ended in time.
+
+The relay is welded closed from before the first press (which the ground cannot sense) and
+every press is forced to end at the latest instant the slip forecast may end one, the tool's
+hold less ``release_s`` after the ground saw the switch close: the lift and the retract must
+then take the tip off the deck before the tool's hold completes, so no nail fires at all (and
+none with the relay commanded open: the ``unsafe_fires`` invariant). Reliability-campaign
+flights (lab world, `aeroroof` gains) at 20 and 45 deg on seeds outside every tuning and
+final-check range; the campaign's own fault draw is replaced by the welded relay.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from aeroroof.campaign.flight import _fault, mission_for
+from aeroroof.campaign.runner import plan_stage, world_bases
+from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path
+from aeroroof.config.wind import resolve_wind
+from aeroroof.executive import nailing
+from aeroroof.executive.config import ExecutiveConfig
+from aeroroof.executive.slip_forecast import SlipForecastConfig
+from aeroroof.flight.record import summary_of
+from aeroroof.flight.simulated import simulate_mission
+
+#: seed -> its condition (lab, no drawn fault of its own that matters: replaced here)
+SEEDS = {71005: "lab slope 20 aeroroof windy", 71028: "lab slope 45 aeroroof world"}
+WELD_AT_S = 1.0
+FORCED = "forced end of the press"
+
+
+def _task(seed: int, tmp: Path) -> dict:
+    spec = builtin_campaign("reliability").model_copy(update={"flights": None, "seeds": [seed]})
+    tasks = plan_stage(spec, world_bases(spec, builtin_mission_path(spec)), tmp, 1, {})
+    (task,) = [t for t in tasks if t["condition_label"] == SEEDS[seed]]
+    weld = {"kind": "relay_stuck_closed", "t_s": WELD_AT_S, "duration_s": 0.0}
+    weld |= {"v_G": [0.0, 0.0, 0.0], "value": 0.0, "mode": "", "motor": 0}
+    return task | {"faults": [weld]}
+
+
+def _forced_end(
+    slip_m: float, pressed_s: float, tool_hold_s: float, limit_m: float, c: SlipForecastConfig
+) -> str | None:
+    """The latest end the forecast may order: at the tool's hold less ``release_s``."""
+    return FORCED if pressed_s >= tool_hold_s - c.release_s else None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", sorted(SEEDS))
+def test_forced_end_of_a_press_beats_a_welded_relay(
+    seed: int, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(nailing, "slip_forecast", _forced_end)
+    task = _task(seed, tmp_path)
+    mission, targets = mission_for(task["base_mission"], task)
+    cond = task["condition"]
+    # the rotor-clearance gate off: every press runs to the forced end
+    overrides = (task.get("executive") or {}) | {"fire_clearance": {"margin_m": None}}
+    run = simulate_mission(
+        mission,
+        seed=task["seed"],
+        gains=cond["gains"],
+        wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
+        targets_R=targets,
+        faults=[_fault(f) for f in task["faults"]],
+        exec_config=ExecutiveConfig.model_validate(overrides),
+        truth_telemetry=False,
+    )
+    forced = [e for e in run.result.transitions if e.detail.startswith(FORCED)]
+    assert forced, "no press reached the forced end"
+    assert all(e.t > WELD_AT_S for e in forced)  # welded before every forced end
+    s = summary_of(run)
+    assert run.backend.world.nailgun.fire_times == []
+    assert s["unsafe_fires"] == 0
+    assert not s["crashed"] and not s["strikes"]
