@@ -72,6 +72,8 @@ def test_forced_end_of_a_press_beats_a_welded_relay(
     assert forced, "no press reached the forced end"
     assert all(e.t > WELD_AT_S for e in forced)  # welded before every forced end
     s = summary_of(run)
-    assert run.backend.world.nailgun.fire_times == []
-    assert s["unsafe_fires"] == 0
+    assert run.sim is not None
+    # no nail set, none misfired, none shot into the air: the tool never fired
+    assert not any(n.fired for n in run.nails) and run.sim.misfires == ()
+    assert s["air_shots"] == 0 and s["unsafe_fires"] == 0
     assert not s["crashed"] and not s["strikes"]
