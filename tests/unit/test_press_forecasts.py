@@ -35,6 +35,9 @@ def test_slip_forecast_only_between_its_start_and_the_point_of_no_return() -> No
     assert slip_forecast(big, HOLD_S - FC.release_s + 0.01, HOLD_S, LIMIT_M, FC) is None
     off = FC.model_copy(update={"enabled": False})
     assert slip_forecast(big, 0.2, HOLD_S, LIMIT_M, off) is None
+    flat = FC.min_slope_deg - 0.1
+    assert slip_forecast(big, 0.2, HOLD_S, LIMIT_M, FC, flat) is None
+    assert slip_forecast(big, 0.2, HOLD_S, LIMIT_M, FC, FC.min_slope_deg) is not None
 
 
 class _Deck:

@@ -170,6 +170,7 @@ class NailingExecutive:
             (float(plan.mission.roof.deck_length_m), float(plan.mission.roof.deck_width_m)),
         )
         self._nailing.tool_hold_s = float(plan.mission.tool.fire_hold_s)
+        self._nailing.slope_deg = float(plan.mission.roof.slope_deg)
         press = self.config.press
         if press.mode is PressMode.THRUST and plan.mission.roof.slope_deg <= press.max_slope_deg:
             self._nailing.press = ThrustPress(

@@ -101,6 +101,8 @@ class NailSteps:
         """The camera's aim gate (set by the executive; None: no gate)."""
         self.tool_hold_s = hold_s
         """The tool's own hold time (s), for the slip forecast (set by the executive)."""
+        self.slope_deg = 90.0
+        """The roof's slope (deg), for the slip forecast (set by the executive)."""
         self.deck_of: Callable[[], BelievedDeck | None] = lambda: None
         """The believed deck of the plane under way, for the fire-clearance gate (set by the
         executive; None: no gate)."""
@@ -248,7 +250,9 @@ class NailSteps:
             return self._failed_attempt(st, Reason.TIP_SLIP, detail, c.on_slip)
         if attempt.press_t is not None:
             pressed_s = t - attempt.press_t
-            why = slip_forecast(slip, pressed_s, self.tool_hold_s, c.slip_limit_m, c.slip_forecast)
+            why = slip_forecast(
+                slip, pressed_s, self.tool_hold_s, c.slip_limit_m, c.slip_forecast, self.slope_deg
+            )
             if why is not None:
                 return self._failed_attempt(st, Reason.TIP_SLIP, why, c.on_slip)
             press = (pressed_s, self.tool_hold_s, attempt.clear0_m)

@@ -47,6 +47,17 @@ class SlipForecastConfig(Frozen):
         "slide past slip_limit_m while the release can still beat the tool; false: only the "
         "plain slip check",
     )
+    min_slope_deg: float = Field(
+        40.0,
+        ge=0.0,
+        le=90.0,
+        description="the forecast applies on roofs at least this steep (deg): on a 20 deg "
+        "roof the estimated tip moves 5 mm in the first 0.1 s of a press whose tip does not "
+        "move (the compliant mount flexes as the vehicle leans: tuning seed 24205), the same "
+        "as a tip that slides at 45 deg (24218), and the forecast cost 26 of 60 nails at "
+        "20 deg (15 of 60 from 0.2 s into the press) on tuning seeds 24000-24599; at 45 deg "
+        "the tip slides and the forecast cost no nail there",
+    )
     release_s: float = Field(
         0.25,
         ge=0.0,
@@ -83,6 +94,7 @@ def slip_forecast(
     tool_hold_s: float,
     limit_m: float,
     config: SlipForecastConfig,
+    slope_deg: float = 90.0,
 ) -> str | None:
     """Describe a forecast slip that calls for an abort now (None: no abort).
 
@@ -98,13 +110,15 @@ def slip_forecast(
         The slip limit (m), ``slip_limit_m``.
     config : SlipForecastConfig
         When the forecast applies.
+    slope_deg : float
+        The roof's slope (deg); below ``config.min_slope_deg`` no forecast.
 
     Returns
     -------
     str or None
         Why the press is aborted, or None.
     """
-    if not config.enabled or pressed_s < config.min_press_s:
+    if not config.enabled or slope_deg < config.min_slope_deg or pressed_s < config.min_press_s:
         return None
     left = tool_hold_s - pressed_s
     if left < config.release_s:
