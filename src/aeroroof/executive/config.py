@@ -12,7 +12,9 @@ from enum import Enum
 from pydantic import Field, model_validator
 
 from aeroroof.config.base import Frozen
+from aeroroof.executive.fire_clearance import FireClearanceConfig
 from aeroroof.executive.press_config import PressConfig
+from aeroroof.executive.slip_forecast import SlipForecastConfig
 
 __all__ = ["ExecutiveConfig", "FaultPolicy"]
 
@@ -412,6 +414,17 @@ class ExecutiveConfig(Frozen):
         PressConfig(),
         description="the press after the first touch: along the plan (default, the paper's) "
         "or a GUIDED attitude/thrust press (aeroroof.executive.press)",
+    )
+    # --- rel45 ---
+    slip_forecast: SlipForecastConfig = Field(
+        SlipForecastConfig(),
+        description="abort a sliding press while the tool can still be stopped "
+        "(aeroroof.executive.slip_forecast)",
+    )
+    fire_clearance: FireClearanceConfig = Field(
+        FireClearanceConfig(),
+        description="end a press whose rotor clearance leaves no room for the fire's recoil "
+        "(aeroroof.executive.fire_clearance)",
     )
 
     @model_validator(mode="after")

@@ -177,6 +177,8 @@ class NailingExecutive:
             plan.T_R2G,
             (float(plan.mission.roof.deck_length_m), float(plan.mission.roof.deck_width_m)),
         )
+        self._nailing.tool_hold_s = float(plan.mission.tool.fire_hold_s)
+        self._nailing.slope_deg = float(plan.mission.roof.slope_deg)
         press = self.config.press
         if press.mode is PressMode.THRUST and plan.mission.roof.slope_deg <= press.max_slope_deg:
             self._nailing.press = ThrustPress(
@@ -210,6 +212,7 @@ class NailingExecutive:
                 self._aborts.gust = GustHold(
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
+        self._nailing.deck_of = lambda: self._aborts.deck
         self._plane = 0  # the plane of the plan segment under way (multi-plane plans)
         self._nailing.aim = aim
         self._aim = (
