@@ -41,9 +41,15 @@ def _task(seed: int, tmp: Path) -> dict:
 
 
 def _forced_end(
-    slip_m: float, pressed_s: float, tool_hold_s: float, limit_m: float, c: SlipForecastConfig
+    slip_m: float,
+    pressed_s: float,
+    tool_hold_s: float,
+    limit_m: float,
+    c: SlipForecastConfig,
+    slope_deg: float = 90.0,
 ) -> str | None:
-    """The latest end the forecast may order: at the tool's hold less ``release_s``."""
+    """The latest end the forecast may order: at the tool's hold less ``release_s`` (at any
+    slope: the forecast itself acts only from ``min_slope_deg``)."""
     return FORCED if pressed_s >= tool_hold_s - c.release_s else None
 
 

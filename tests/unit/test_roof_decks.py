@@ -29,22 +29,17 @@ FENCE_ONLY = ExecutiveConfig(prop_clearance_margin_m=None, geofence=True)
 
 @functools.cache
 def sortie_plan(tmp: str = "/tmp"):
-    """The plan of the gable house's first sortie over both planes (lab world)."""
+    """The plan of a sortie of the gable house over both planes (lab world): the packing's own
+    if it made one, else two shingles either side of the ridge
+    (:func:`support.sorties.spanning_sortie`)."""
     import tempfile
     from pathlib import Path
 
-    from aeroroof.roof.loader import load_roof
-    from aeroroof.roof.output import sortie_file
-    from aeroroof.roof.plan import plan_roof
-    from aeroroof.roof.sortie_file import dump_sortie
+    from support.sorties import plan_builtin, spanning_sortie
 
-    roof = plan_roof(load_roof(builtin="gable-house"), load_mission())
-    multi = next(
-        s for s in roof.sorties if len({roof.shingles[g].plane for g in s.shingle_order}) > 1
-    )
-    path = Path(tempfile.mkdtemp(dir=tmp)) / "sortie.yaml"
-    path.write_text(dump_sortie(sortie_file(roof, multi)))
-    plan = plan_mission(load_mission(path))
+    out = Path(tempfile.mkdtemp(dir=tmp)) / "roof"
+    plan_builtin("gable-house", out)
+    plan = plan_mission(load_mission(spanning_sortie(out)))
     assert plan.multi and len(plan.planes) == 2
     return plan
 
