@@ -9,6 +9,7 @@ the vehicle settles, a press completing after the approach's end). A re-planned 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
 
@@ -35,6 +36,10 @@ _STATE_OF_KIND = {
     SegmentKind.RETURN: S.RETURN,
     SegmentKind.LAND: S.LAND,
 }
+
+
+def _nothing() -> None:
+    """Do nothing (the default :attr:`PlanCursor.before_path`)."""
 
 
 class HoldPurpose(str, Enum):
@@ -111,6 +116,13 @@ class PlanCursor:
         self.land_end_t: float | None = None
         self.last_sp: Setpoint | None = None
         self.guard: PathGuard | None = None
+        self.before_path: Callable[[], None] = _nothing
+        """Called before a re-planned path is computed: the executive opens the relay here.
+        Planning a checked path can take a tick's worth of wall time or more on a loaded
+        ground (0.19 s seen); the relay's OPEN must not wait behind it, or an ENABLE already
+        on the wire can hold the relay closed while the ground lifts off (the vehicle
+        closed it 14 ms of vehicle time after the ground's decision, and the OPEN came
+        280 ms later)."""
 
     @property
     def yaw(self) -> float:
@@ -178,6 +190,7 @@ class PlanCursor:
             The path's first setpoint.
         """
         m = self.machine
+        self.before_path()
         if self.guard is None:
             self.local = path_from_state(
                 kind, m.t, st.p_G, st.v_G, target_G, self.v_max, self.a_max, self.t_min, m.nail

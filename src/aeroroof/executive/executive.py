@@ -213,6 +213,7 @@ class NailingExecutive:
                     standoff, self.index, c, self._machine, self._cursor, self._ledger
                 )
         self._nailing.deck_of = lambda: self._aborts.deck
+        self._cursor.before_path = lambda: self.nailer.set_relay(False)
         self._plane = 0  # the plane of the plan segment under way (multi-plane plans)
         self._nailing.aim = aim
         self._aim = (
