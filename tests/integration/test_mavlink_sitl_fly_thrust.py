@@ -36,6 +36,8 @@ SPEEDUP = 4.0
 with --speedup and the pre-flight judges them against the measured clock rate."""
 FLY_TIMEOUT_S = 290.0
 SITL_STOP_TIMEOUT_S = 20.0
+CLOCK_RESOLUTION_S = 1e-3
+"""The ground's clock is the vehicle's time_boot_ms (whole milliseconds)."""
 
 pytestmark = pytest.mark.slow
 
@@ -99,8 +101,14 @@ def test_fly_aeroroof_presses_with_thrust_against_sitl(tmp_path: Path) -> None:
     closed = [t for t in closed if t > t_armed]  # the disarmed function test is not a press
     assert closed
     grace = ExecutiveConfig().window_grace_s
+    # A closure or fire is judged against the ground's command 1 ms before it: the ground's
+    # clock is the newest time_boot_ms (whole ms), so a tick stamped with the fire's own ms ran
+    # after the vehicle reached it and is the ground's reaction to the fire's report (the press
+    # ends on it), not the command the fire met; its OPEN reaches the vehicle later still (one
+    # failure in five fresh-clone runs: a fire at 88.545 s against the tick of 88.545 s).
+    events_t = [t - CLOCK_RESOLUTION_S for t in closed + fires]
     why = unsafe_fire_reasons(
-        closed + fires, np.asarray(tel["t"]), np.asarray(tel["relay"], bool),
+        events_t, np.asarray(tel["t"]), np.asarray(tel["relay"], bool),
         np.asarray(tel["nail"], int), np.asarray(tel["plan_t"]), windows, grace,
     )  # fmt: skip
     assert why == []
