@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from aeroroof.executive.fire_clearance import FireClearanceConfig, fire_clearance
-from aeroroof.executive.slip_forecast import SlipForecastConfig, slip_forecast
+from aeroroof.executive.slip_forecast import SlipForecastConfig, past_no_return, slip_forecast
 from aeroroof.interfaces import FlightMode, VehicleState
 
 HOLD_S = 0.5
@@ -38,6 +38,16 @@ def test_slip_forecast_only_between_its_start_and_the_point_of_no_return() -> No
     flat = FC.min_slope_deg - 0.1
     assert slip_forecast(big, 0.2, HOLD_S, LIMIT_M, FC, flat) is None
     assert slip_forecast(big, 0.2, HOLD_S, LIMIT_M, FC, FC.min_slope_deg) is not None
+
+
+def test_point_of_no_return_is_the_hold_less_the_release() -> None:
+    # 0.5 s hold, 0.25 s release: from 0.25 s into the press no abort beats the tool
+    assert not past_no_return(0.0, HOLD_S, FC)
+    assert not past_no_return(HOLD_S - FC.release_s - 1e-9, HOLD_S, FC)
+    assert past_no_return(HOLD_S - FC.release_s + 1e-9, HOLD_S, FC)
+    assert past_no_return(HOLD_S + 1.0, HOLD_S, FC)
+    longer = FC.model_copy(update={"release_s": 0.4})
+    assert past_no_return(0.11, HOLD_S, longer) and not past_no_return(0.09, HOLD_S, longer)
 
 
 class _Deck:

@@ -45,6 +45,8 @@ class Attempt:
     report_seen: bool = False
     """The vehicle's fire report for the nail was seen while pressing (the press ends at the
     next tick)."""
+    late_slip: bool = False
+    """A slip past the press's point of no return was seen and the press went on."""
     vehicle_open_since: float | None = None
     """Autopilot clock (s) since which the vehicle reports the relay open while the ground
     commands it closed, after it had closed in this press; None when not."""

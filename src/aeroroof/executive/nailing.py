@@ -30,7 +30,7 @@ from aeroroof.executive.monitors import in_plane, tip_estimate_G
 from aeroroof.executive.paths import PlanIndex
 from aeroroof.executive.press import ThrustPress
 from aeroroof.executive.reaim import AimGate
-from aeroroof.executive.slip_forecast import slip_forecast
+from aeroroof.executive.slip_forecast import past_no_return, slip_forecast
 from aeroroof.executive.states import NAILING_STATES, FireSource, MissionState, Reason
 from aeroroof.executive.tip_face import TipFace, tip_on_face
 from aeroroof.geometry.transforms import Transform
@@ -198,6 +198,7 @@ class NailSteps:
             # Slip is drift while pressed: measured from the start of each press.
             attempt.tip0_G = tip_estimate_G(st, self.p_tip_V)
             attempt.press_t = t
+            attempt.late_slip = False
             attempt.clear0_m = press_clearance(st, self.deck_of())
             self.machine.transition(S.CONTACT, Reason.SWITCH_PRESSED, f"plan time {tau:.3f} s")
             return self._contact(t, st, switch, seg, tau)
@@ -266,9 +267,19 @@ class NailSteps:
         assert attempt.tip0_G is not None
         drift = tip_estimate_G(st, self.p_tip_V) - attempt.tip0_G
         slip = float(np.linalg.norm(in_plane(drift, self.roof_n_G)))
-        if slip > c.slip_limit_m:
+        if slip > c.slip_limit_m and not attempt.late_slip:
             detail = f"tip drift {slip:.4f} m in the roof plane > {c.slip_limit_m} m"
-            return self._failed_attempt(st, Reason.TIP_SLIP, detail, c.on_slip)
+            pressed_s = None if attempt.press_t is None else t - attempt.press_t
+            if (
+                pressed_s is None
+                or not c.slip_forecast.commit_late
+                or not past_no_return(pressed_s, self.tool_hold_s, c.slip_forecast)
+            ):
+                return self._failed_attempt(st, Reason.TIP_SLIP, detail, c.on_slip)
+            # Past the point of no return an open relay cannot stop a welded tool: go on.
+            attempt.late_slip = True
+            detail += f" {pressed_s:.3f} s into the press, past its point of no return; pressed on"
+            self.machine.transition(S.CONTACT, Reason.LATE_SLIP, detail)
         if attempt.press_t is not None:
             pressed_s = t - attempt.press_t
             why = slip_forecast(

@@ -15,7 +15,16 @@ steep roof the tip slides at a steady 5-7 cm/s from the first touch and reaches 
 past that point of no return. :func:`slip_forecast` extrapolates the drift at its mean rate
 since the press began to the instant the tool would fire and says to abort now, while the
 release can still beat the tool, when that forecast passes the limit. Past the point of no
-return it says nothing (the plain slip check still opens the relay, which stops a sound tool).
+return it says nothing.
+
+Past that point opening the relay no longer stops a welded tool either, so the plain slip
+check lets the press go on (``commit_late``, :func:`past_no_return`): the tool fires where the
+tip now is, a nail placed off its point but inside a window, instead of a fire with the relay
+commanded open. Tuning seed 41304 (20 deg, lab, relay welded): slips of 2.0 and 2.1 cm seen
+0.47 s and 0.37 s into two presses opened the relay 13 ms and 0.12 s before the welded tool
+fired, twice. What makes a fire unsafe still ends such a press: the interlock's tip-on-face
+gate (the tip leaving the deck's face or straying from the nail) and tilt limit, and the
+prop-clearance monitor.
 
 The retract must also take the tip off quickly: a path from the estimated state, or a step
 away along the roof normal, first tilts the vehicle to move sideways, and the tilt swings the
@@ -32,7 +41,7 @@ from pydantic import Field
 
 from aeroroof.config.base import Frozen
 
-__all__ = ["SlipForecastConfig", "slip_forecast"]
+__all__ = ["SlipForecastConfig", "past_no_return", "slip_forecast"]
 
 
 class SlipForecastConfig(Frozen):
@@ -78,6 +87,14 @@ class SlipForecastConfig(Frozen):
         "over 0.4 s without (tuning seed 24205, 20 deg), 0.16 s against 0.19 s (24218, 45 "
         "deg); null: retract from the estimated state",
     )
+    commit_late: bool = Field(
+        True,
+        description="a slip beyond slip_limit_m seen past the point of no return (less than "
+        "release_s before the tool fires) no longer ends the press: opening the relay then "
+        "cannot stop a welded tool, which would fire with the relay commanded open (tuning "
+        "seed 41304, 20 deg); the tip-on-face gate, the tilt limit and the prop-clearance "
+        "monitor still end it; false: the plain slip check ends every press",
+    )
     min_press_s: float = Field(
         0.1,
         gt=0.0,
@@ -86,6 +103,26 @@ class SlipForecastConfig(Frozen):
         "rate over a few ticks is the estimate's noise and the press's first settling "
         "(0.1 s: the forecast aborts on a drift above slip_limit_m * 0.1 / fire_hold_s, 4 mm)",
     )
+
+
+def past_no_return(pressed_s: float, tool_hold_s: float, config: SlipForecastConfig) -> bool:
+    """Whether a press is past its point of no return: an abort could not beat the tool.
+
+    Parameters
+    ----------
+    pressed_s : float
+        Time since the ground saw the switch close (s).
+    tool_hold_s : float
+        The tool's hold time (s).
+    config : SlipForecastConfig
+        Its ``release_s``.
+
+    Returns
+    -------
+    bool
+        True when fewer than ``release_s`` remain before the tool would fire.
+    """
+    return tool_hold_s - pressed_s < config.release_s
 
 
 def slip_forecast(
@@ -120,9 +157,9 @@ def slip_forecast(
     """
     if not config.enabled or slope_deg < config.min_slope_deg or pressed_s < config.min_press_s:
         return None
+    if past_no_return(pressed_s, tool_hold_s, config):
+        return None  # an abort now could not beat the tool
     left = tool_hold_s - pressed_s
-    if left < config.release_s:
-        return None  # past the point of no return: an abort now could not beat the tool
     forecast = slip_m + slip_m / pressed_s * left
     if forecast <= limit_m:
         return None

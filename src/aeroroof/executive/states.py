@@ -130,6 +130,8 @@ class Reason(str, Enum):
     TIP_SLIP = "tip_slip"
     # --- rel45 ---
     FIRE_CLEARANCE = "fire_clearance"
+    # --- late24 ---
+    LATE_SLIP = "late_slip"
     EXCESSIVE_TILT = "excessive_tilt"
     ESTIMATE_LOST = "estimate_lost"
     LOW_BATTERY = "low_battery"
