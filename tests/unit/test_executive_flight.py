@@ -340,7 +340,7 @@ CASES = [
         ExitReason.ABORTED_LANDED,
         Reason.EXCESSIVE_TILT,
         (),
-        (Reason.EXCESSIVE_TILT, Reason.HOLD_DONE),
+        (Reason.EXCESSIVE_TILT, Reason.CALM),  # near the deck: the gust standoff, then home
     ),
     FaultCase(
         "estimate_lost_in_contact",

@@ -162,7 +162,14 @@ class AbortHandler:
         if outcome is FaultOutcome.HOLD_THEN_LAND_MODE:
             self._lost(fault.reason, fault.detail, st)
         elif outcome is FaultOutcome.RETRACT_HOLD_RETURN:
-            self.abort(fault.reason, fault.detail, st, Next(S.ABORT_HOLD, None, HoldPurpose.TILT))
+            if self.gust is not None and s in NEAR_ROOF:
+                # a tilt past the limit near the deck is what a gust does first: out along the
+                # normal to the standoff, not in a path 8 cm off it (gust_hold module doc)
+                self.machine.nailing_enabled = False
+                self.gust.abort(fault.reason, fault.detail, st)
+            else:
+                nxt = Next(S.ABORT_HOLD, None, HoldPurpose.TILT)
+                self.abort(fault.reason, fault.detail, st, nxt)
         elif outcome is FaultOutcome.RETRACT_RETURN:
             self.abort(fault.reason, fault.detail, st, Next(S.ABORT_RETURN))
         else:

@@ -16,10 +16,14 @@ does not settle) with the standoff geometry of :mod:`aeroroof.executive.gust_sta
 
 A gust also blows through the other aborts: in a gust the vehicle often tilts past
 ``max_tilt_deg``, or its predicted clearance trips, before the tracking error has lasted
-``gust_persist_s``, and the timed hover of those aborts (25 cm off the deck, or 0.3 m back) and
-their return then meet the rest of the gust. :meth:`GustHold.escalation` watches their abort
-states for the same tracking error (:data:`ESCALATION_SCOPE`); the hold it starts never resumes
-nailing (those aborts disabled it) and ends in ABORT_RETURN via the standoff points.
+``gust_persist_s``. A tilt abort near the deck (APPROACH to RETRACT) therefore steps out to the
+standoff too, with nailing disabled (its hold ends in ABORT_RETURN): its retract to the safety
+point passed 7-8 cm from the deck by the path check, and a 12 m/s gust put an arm on a 10 deg
+deck 0.6 s into it (tuning seed 44963). Elsewhere the timed hover of those aborts (25 cm off
+the deck, or 0.3 m back) and their return may meet the rest of the gust.
+:meth:`GustHold.escalation` watches their abort states for the same tracking error
+(:data:`ESCALATION_SCOPE`); the hold it starts never resumes nailing (those aborts disabled
+it) and ends in ABORT_RETURN via the standoff points.
 """
 
 from __future__ import annotations

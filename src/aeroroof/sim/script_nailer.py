@@ -12,6 +12,13 @@ schedule, so it keeps running when the executive stops ticking. The switch, rela
 the executive sees are the script's NAMED_VALUE_FLOAT reports. Messages reach the script at
 its next update and reports the ground at once, unless the link is down
 (:class:`~aeroroof.sim.ground_link.GroundLinkAutopilot`): then both are lost.
+
+It is a *confirming* nailer (:mod:`aeroroof.executive.fire_confirm`), as
+:class:`~aeroroof.mavlink.ground.nailer.MavlinkNailer` is over MAVLink: every ENABLE carries the
+executive's nail number, :meth:`ScriptLinkNailer.relay_reported_closed` is the script's NAILRLY
+for the closure under way (NAILSEQ at or past its ENABLE), and a fire is the script's NAILFIRE,
+labelled by its NAILNAIL. The executive then counts the press only while the vehicle says its
+relay is closed and places a nail only when the vehicle says it fired it.
 """
 
 from __future__ import annotations
@@ -63,7 +70,10 @@ class ScriptLinkNailer:
         self._fires: list[FireEvent] = []
         self._closed = False
         self._seq = 0
+        self._close_seq = 0
         self._nail = 0
+        self._closures = 0
+        self._labels: dict[int, int | None] = {}
         self._last_send_t = -float("inf")
         self.host = NailScriptHost(
             physical,
@@ -107,7 +117,9 @@ class ScriptLinkNailer:
             count = int(value)
             if self._fire_count is not None and count > self._fire_count:
                 t = self._ap.time_s()
-                self._fires.extend(FireEvent(t, self.nail) for _ in range(count - self._fire_count))
+                # labelled with the nail number the executive gave the fired ENABLE (NAILNAIL)
+                nail = self._labels.get(int(self._reports.get(NailReport.NAIL.value, 0.0)))
+                self._fires.extend(FireEvent(t, nail) for _ in range(count - self._fire_count))
             self._fire_count = count
 
     def _send(self, request: NailRequest, nail: int) -> None:
@@ -126,16 +138,19 @@ class ScriptLinkNailer:
     def set_relay(self, closed: bool) -> None:
         """Send ENABLE or OPEN as the executive commands the relay.
 
-        ENABLE: a new nail number on a change to closed, re-sent at 10 Hz. OPEN: on a change to
-        open, re-sent at 10 Hz while the switch reads pressed (the press watchdog's
-        supervision).
+        ENABLE: on a change to closed, with the executive's nail number (:attr:`nail`; a
+        counter of closures where it has none), re-sent at 10 Hz. OPEN: on a change to open,
+        re-sent at 10 Hz while the switch reads pressed (the press watchdog's supervision).
         """
         t = self._ap.time_s()
         if closed:
             if not self._closed:
                 self._closed = True
-                self._nail += 1
+                self._closures += 1
+                self._nail = self.nail if self.nail is not None else self._closures
+                self._labels[self._nail] = self.nail
                 self._send(NailRequest.ENABLE, self._nail)
+                self._close_seq = self._seq
             elif t - self._last_send_t >= ENABLE_RESEND_S:
                 self._send(NailRequest.ENABLE, self._nail)
         elif self._closed:
@@ -148,6 +163,18 @@ class ScriptLinkNailer:
     def relay_closed(self) -> bool:
         """Commanded relay state."""
         return self._closed
+
+    def relay_reported_closed(self) -> bool | None:
+        """Whether the script reports the relay closed for the closure under way.
+
+        True: commanded closed, NAILRLY 1 and NAILSEQ at or past the ENABLE that began this
+        closure; False otherwise; None before the script's first NAILRLY.
+        """
+        relay = self._reports.get(NailReport.RELAY.value)
+        if relay is None:
+            return None
+        fresh = int(self._reports.get(NailReport.SEQ.value, 0.0)) >= self._close_seq
+        return self._closed and relay >= 0.5 and fresh
 
     @property
     def reports_fires(self) -> bool:
