@@ -17,6 +17,7 @@ import pytest
 import aeroroof.campaign
 from aeroroof.config import load_mission
 from aeroroof.config.models import MissionConfig
+from aeroroof.executive.states import FireSource
 from aeroroof.flight.execute import run_executive
 from aeroroof.guidance.plan import plan_mission
 from aeroroof.interfaces import FlightMode
@@ -76,6 +77,11 @@ def test_script_owns_the_relay_in_a_simulated_flight() -> None:
     # Each fire the interlock counted is confirmed by the script's report (the nailer says it
     # reports fires only once its first report arrived: asked at each fire, not at the start).
     assert len(result.fire_confirmed) == 4 and all(result.fire_confirmed.values())
+    # A confirming nailer (issue 12 item 2): each placed nail is the script's NAILFIRE, labelled
+    # with the nail number the executive's ENABLE carried, not the ground's own count.
+    assert [f.source for f in result.fires] == [FireSource.NAILER_REPORT] * 4
+    assert [f.nail for f in result.fires] == [1, 2, 3, 4]
+    assert [e.nail for e in result.nailer_fires] == [1, 2, 3, 4]
 
 
 def test_no_shot_while_the_link_is_out() -> None:

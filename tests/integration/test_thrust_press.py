@@ -36,7 +36,7 @@ PRESS_SEEDS = tuple(s for s in ACCEPTANCE_SEEDS if s not in tuned_seeds("aeroroo
 
 _BOUNCE_OPEN = pytest.mark.xfail(
     reason="open (issue 13 item 5): a first touch can still swing the switch open once before "
-    "the press arrives over the link (lab seed 6: one nail)",
+    "the press arrives over the link (lab seed 6: 3 of 4 nails)",
     strict=True,
 )
 

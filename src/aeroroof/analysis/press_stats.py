@@ -18,6 +18,9 @@ from aeroroof.flight.record import RunRecord
 __all__ = ["PressStats", "press_stats", "press_windows"]
 
 _NAILING = ("approach", "contact")
+_REPORT_LEAD_S = 0.2
+"""Longest the executive's press may end before the nail leaves (s): the tool's drive delay
+(median 40 ms, all but ~1e-4 under 0.1 s: worlds/lab/nailer.yaml) with margin."""
 
 
 @dataclass(frozen=True)
@@ -56,6 +59,10 @@ def press_windows(run: RunRecord) -> list[tuple[int, np.ndarray, np.ndarray, np.
             continue
         k_fire = int(np.searchsorted(t, n.t_fire, side="right")) - 1
         k = k_fire
+        # The vehicle's fire report can end the press (FIRED, RETRACT) a few ticks before the
+        # nail leaves the tool (its drive delay): step back to the press first.
+        while k > 0 and state[k] not in _NAILING and t[k_fire] - t[k] < _REPORT_LEAD_S:
+            k -= 1
         while k > 0 and state[k - 1] in _NAILING:
             k -= 1
         closed = np.flatnonzero(sw[k : k_fire + 1])

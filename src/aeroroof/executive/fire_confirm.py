@@ -2,12 +2,13 @@
 
 Which nailers. A nailer that reports the vehicle's relay, ``relay_reported_closed()`` returning
 True/False (:class:`~aeroroof.mavlink.ground.nailer.MavlinkNailer`: the vehicle script's
-NAILRLY), is *confirming*: the vehicle, not the ground, fires the tool, and the ground hears of
-it only through the script's NAILFIRE (with NAILNAIL the nail). A nailer without one keeps the
+NAILRLY; :class:`~aeroroof.sim.script_nailer.ScriptLinkNailer`, the same script in process), is
+*confirming*: the vehicle, not the ground, fires the tool, and the ground hears of it only
+through the script's NAILFIRE (with NAILNAIL the nail). A nailer without one keeps the
 ground's own count (the in-process :class:`~aeroroof.sim.backend.SimNailer`, whose reports are
-every real fire; :class:`~aeroroof.sim.script_nailer.ScriptLinkNailer`; a GPIO nailer, which may
-report nothing): there a counted fire is recorded at the count and only *logged* unconfirmed
-(``FIRE_UNCONFIRMED``) when a promised report does not come, as before.
+every real fire; a GPIO nailer, which may report nothing): there a counted fire is recorded
+at the count and only *logged* unconfirmed (``FIRE_UNCONFIRMED``) when a promised report does
+not come, as before.
 
 The rule with a confirming nailer:
 
