@@ -11,52 +11,7 @@ after a gust), after which the plan resumes at the start of the segment that fol
 Setpoints are never sampled across a segment boundary into a retract of the plan: a retract
 is always re-planned from the vehicle's estimated state (:mod:`aeroroof.executive.paths`).
 
-Faults and their outcomes (limits in :class:`ExecutiveConfig`):
-
-=====================  ===================================================================
-fault                  outcome
-=====================  ===================================================================
-no contact by window   relay stays open; retract from the actual state; retry the nail
-close (or press too    once (``on_no_contact: retry``) or skip it (``skip``)
-short, early contact)
-stuck switch (pressed  nailing disabled; ABORT_RETURN, ABORT_LAND, ABORTED
-before the approach)
-tip slip while         relay opens; retract; retry or skip (``on_slip``)
-pressed
-vehicle opens its      (a nailer reporting the vehicle's relay) the press count restarts;
-relay mid-press        a press that cannot complete ends at the window close: retry or skip
-counted press, no      the nail is not placed: hold ``fire_confirm_timeout_s``, then retract
-vehicle fire report    to its safety point and press again (``fire_confirm_represses``),
-                       then skip it (:mod:`aeroroof.executive.fire_confirm`)
-excessive tilt         relay opens, nailing disabled; ABORT_RETRACT (away from the roof, or
-                       a stop), ABORT_HOLD ``abort_hold_s``, ABORT_RETURN, ABORT_LAND
-estimate lost / link   relay opens, nailing disabled; ABORT_HOLD at the last good position
-lost                   until a fresh, healthy estimate is back: ABORT_RETURN (path guard:
-                       away from the roof first), ABORT_LAND at home; still lost after
-                       ``estimate_loss_hold_s``: with the link up, LAND mode as the last
-                       resort (left for the return if the estimate comes back); with the
-                       link down, hold on (the vehicle's GCS failsafe, RTL, climbs first)
-low battery            nailing disabled; setpoint stepped ``degraded_backoff_m``
-                       horizontally away from the roof at the present height (a sagged pack
-                       cannot climb; roofs under 10 deg: ABORT_RETRACT near the roof);
-                       ABORT_RETURN, ABORT_LAND
-lost authority (a      as low battery, then ABORT_HOLD, ABORT_RETURN, ABORT_LAND
-lasting sink below the (:mod:`aeroroof.executive.degraded`: a lost motor); a predicted
-setpoint)              strike while sinking takes this way out too
-gust (tracking error   relay opens; ABORT_RETRACT: setpoint stepped out along the roof
-beyond limits)         normal to ``gust_standoff_m`` above the deck's top (rims tilted
-                       ``gust_tilt_deg``), ABORT_HOLD there (the anchor gives way to the
-                       blown vehicle) until calm for ``calm_s``, then continue with the first
-                       unfinished nail via its standoff point; if not calm within
-                       ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN via the
-                       waypoint's standoff point (:mod:`aeroroof.executive.gust_hold`; a gust
-                       in the timed hover or an abort return of another abort escalates to
-                       this hold, without resuming)
-predicted strike or    relay opens, nailing disabled; setpoint stepped ``path_backoff_m``
-geofence entry         away from the roof; ABORT_HOLD, ABORT_RETURN, ABORT_LAND
-pilot override (a      relay opens, nailing disabled, no setpoints or mode commands; PILOT
-mode not commanded)    until landed and disarmed (or ``pilot_timeout_s``), OVERRIDDEN
-=====================  ===================================================================
+Faults and their outcomes: the table in :mod:`aeroroof.executive.faults`.
 
 Every re-planned path is checked against the believed deck
 (:mod:`aeroroof.executive.safe_paths`); the interlock's window is a deadline on the autopilot
@@ -72,7 +27,7 @@ import numpy as np
 from aeroroof.executive.aborts import AbortHandler
 from aeroroof.executive.aim_hold import AimHold
 from aeroroof.executive.config import ExecutiveConfig
-from aeroroof.executive.cursor import HoldPurpose, Next, PlanCursor, state_of
+from aeroroof.executive.cursor import HoldPurpose, PlanCursor
 from aeroroof.executive.fire_confirm import relay_report_of
 from aeroroof.executive.ground import GroundSteps
 from aeroroof.executive.guards import BelievedDeck
@@ -81,10 +36,10 @@ from aeroroof.executive.gust_standoff import GustStandoff
 from aeroroof.executive.interlock import Interlock
 from aeroroof.executive.ledger import NailLedger
 from aeroroof.executive.machine import MissionMachine
-from aeroroof.executive.monitors import tracking_error
 from aeroroof.executive.nailing import NailSteps
 from aeroroof.executive.override import ModeRecorder
 from aeroroof.executive.paths import index_plan
+from aeroroof.executive.plan_follow import PlanFollower
 from aeroroof.executive.plane_switch import use_plane
 from aeroroof.executive.press import ThrustPress
 from aeroroof.executive.press import hover_throttle_reader as _hover_throttle_reader
@@ -96,7 +51,6 @@ from aeroroof.executive.safe_paths import PathGuard
 from aeroroof.executive.states import (
     ABORT_STATES,
     FLYING_STATES,
-    NAILING_STATES,
     TERMINAL_STATES,
     ExitReason,
     MissionState,
@@ -104,7 +58,6 @@ from aeroroof.executive.states import (
     Transition,
 )
 from aeroroof.guidance.plan import MissionPlan
-from aeroroof.guidance.segments import Segment, SegmentKind
 from aeroroof.interfaces import (
     Autopilot,
     FireEvent,
@@ -221,6 +174,10 @@ class NailingExecutive:
             if aim is None
             else AimHold(aim, plan, self.index, self._machine, self._cursor, self._ledger)
         )
+        self._follow = PlanFollower(
+            plan, c, self._machine, self._cursor, self._ledger, self._nailing, self._aborts,
+            self._aim,
+        )  # fmt: skip
         self._last_st: VehicleState | None = None
         self._recorder = TelemetryRecorder()
         self._t_first: float | None = None
@@ -451,14 +408,14 @@ class NailingExecutive:
             return None
         if m.state is S.ARMING:
             if self._ground.arming(t):
-                self._resume_plan(0, S.TAKEOFF, Reason.ARMED)
+                self._follow.resume(0, S.TAKEOFF, Reason.ARMED)
             return None
         if m.state is S.FIRED:
             return self._nailing.retract_after_fire(st)
         if cur.local is not None:
             if t < cur.local.t_end:
                 return cur.setpoint(cur.local, t)
-            self._finish_local(st)
+            self._follow.finish_local(st)
             if cur.local is not None:
                 return cur.setpoint(cur.local, t)
         if self._aborts.land_by_mode:
@@ -467,80 +424,4 @@ class NailingExecutive:
             return self._aborts.hold(t, st)
         if m.state in TERMINAL_STATES:
             return None
-        return self._follow_plan(t, st, switch)
-
-    def _resume_plan(self, k: int, state: MissionState, reason: Reason, detail: str = "") -> None:
-        m = self._machine
-        seg = self._cursor.resume(k, m.t)
-        m.nail = seg.nail
-        if state is S.APPROACH:
-            self._ledger.begin_attempt(m.nail)
-        m.transition(state, reason, detail)
-
-    def _finish_local(self, st: VehicleState) -> None:
-        end, nxt = self._cursor.take_local()
-        if nxt.plan_index is not None:
-            self._resume_plan(nxt.plan_index, nxt.state, Reason.PLAN_SEGMENT_DONE)
-        elif nxt.state is S.ABORT_HOLD:
-            self._aborts.enter_hold(end, nxt.hold)
-        else:
-            self._aborts.start_return(st, Reason.PLAN_SEGMENT_DONE, "")
-
-    def _follow_plan(self, t: float, st: VehicleState, switch: bool) -> Setpoint | None:
-        m, cur = self._machine, self._cursor
-        assert cur.t_offset is not None
-        seg = self.plan.segments[cur.k]
-        tau = t - cur.t_offset
-        if m.state in NAILING_STATES:
-            return self._nailing.step(t, st, switch, seg, tau)
-        if tau >= seg.t_end:
-            if seg.kind is SegmentKind.LAND:
-                return self._aborts.landing(t, st, seg)
-            wait = self._aim.step(t, st, seg) if self._aim is not None else None
-            if wait is not None:
-                return wait
-            if seg.kind is SegmentKind.HOLD and not self._settled(seg, st):
-                tau = self._extend_hold(t, st, seg)
-                if m.state is not S.HOLD:
-                    return cur.setpoint(cur.local, t) if cur.local is not None else None
-            else:
-                settled = seg.kind is SegmentKind.HOLD
-                seg = self._advance(Reason.SETTLED if settled else Reason.PLAN_SEGMENT_DONE)
-        return cur.plan_setpoint(seg, tau)
-
-    def _advance(self, reason: Reason) -> Segment:
-        """Move to the next plan segment without changing the plan time; returns it.
-
-        ``reason`` is SETTLED at the end of a hold (logged with detail ``"settled"``), else
-        PLAN_SEGMENT_DONE.
-        """
-        m = self._machine
-        seg = self._cursor.advance()
-        state = state_of(seg)
-        m.nail = seg.nail
-        if state is S.APPROACH:
-            self._ledger.begin_attempt(m.nail)
-        m.transition(state, reason, "settled" if reason is Reason.SETTLED else "")
-        return seg
-
-    def _settled(self, seg: Segment, st: VehicleState) -> bool:
-        sp = self._cursor.setpoint(seg, seg.t_end)
-        ep, ev = tracking_error(sp, st)
-        c = self.config
-        return ep <= c.settle_position_tol_m and ev <= c.settle_velocity_tol_m_s
-
-    def _extend_hold(self, t: float, st: VehicleState, seg: Segment) -> float:
-        """Wait at the hold's end (plan time frozen) until settled; a gust hold if too long."""
-        cur = self._cursor
-        if cur.settle_since is None:
-            cur.settle_since = t
-        cur.hold_at_end(t, seg)
-        waited = t - cur.settle_since
-        if waited > self.config.max_settle_extension_s:
-            sp = cur.setpoint(seg, seg.t_end)
-            ep, ev = tracking_error(sp, st)
-            detail = f"not settled after {waited:.2f} s: error {ep:.3f} m, {ev:.3f} m/s"
-            self._aborts.abort(
-                Reason.NOT_SETTLED, detail, st, Next(S.ABORT_HOLD, None, HoldPurpose.GUST)
-            )
-        return seg.t_end
+        return self._follow.step(t, st, switch)

@@ -6,6 +6,59 @@ contact, press too short, tip slip) belong to the approach itself and are detect
 
 Priority (first match wins): link lost, estimate lost (from every flying state, abort states
 included), then, in nominal flight only, excessive tilt, low battery, stuck switch, gust.
+
+Faults and their outcomes (limits in :class:`~aeroroof.executive.config.ExecutiveConfig`; the
+executive, :mod:`aeroroof.executive.aborts` and :mod:`aeroroof.executive.nailing` carry them
+out):
+
+=====================  ===================================================================
+fault                  outcome
+=====================  ===================================================================
+no contact by window   relay stays open; retract from the actual state; retry the nail
+close (or press too    once (``on_no_contact: retry``) or skip it (``skip``)
+short, early contact)
+stuck switch (pressed  nailing disabled; ABORT_RETURN, ABORT_LAND, ABORTED
+before the approach)
+tip slip while         relay opens; retract; retry or skip (``on_slip``); seen past the
+pressed                press's point of no return (``slip_forecast.commit_late``), the press
+                       goes on (LATE_SLIP: an open relay could not stop a welded tool)
+vehicle opens its      (a nailer reporting the vehicle's relay) the press count restarts;
+relay mid-press        a press that cannot complete ends at the window close: retry or skip
+counted press, no      the nail is not placed: hold ``fire_confirm_timeout_s``, then retract
+vehicle fire report    to its safety point and press again (``fire_confirm_represses``),
+                       then skip it (:mod:`aeroroof.executive.fire_confirm`)
+excessive tilt         relay opens, nailing disabled; near the roof (APPROACH to RETRACT)
+                       with the gust standoff: the gust's ABORT_RETRACT and ABORT_HOLD below,
+                       then ABORT_RETURN via the standoff; elsewhere ABORT_RETRACT (away from
+                       the roof, or a stop), ABORT_HOLD ``abort_hold_s``, ABORT_RETURN,
+                       ABORT_LAND
+estimate lost / link   relay opens, nailing disabled; ABORT_HOLD at the last good position
+lost                   until a fresh, healthy estimate is back: ABORT_RETURN (path guard:
+                       away from the roof first), ABORT_LAND at home; still lost after
+                       ``estimate_loss_hold_s``: with the link up, LAND mode as the last
+                       resort (left for the return if the estimate comes back); with the
+                       link down, hold on (the vehicle's GCS failsafe, RTL, climbs first)
+low battery            nailing disabled; setpoint stepped ``degraded_backoff_m``
+                       horizontally away from the roof at the present height (a sagged pack
+                       cannot climb; roofs under 10 deg: ABORT_RETRACT near the roof);
+                       ABORT_RETURN, ABORT_LAND
+lost authority (a      as low battery, then ABORT_HOLD, ABORT_RETURN, ABORT_LAND
+lasting sink below the (:mod:`aeroroof.executive.degraded`: a lost motor); a predicted
+setpoint)              strike while sinking takes this way out too
+gust (tracking error   relay opens; ABORT_RETRACT: setpoint stepped out along the roof
+beyond limits)         normal to ``gust_standoff_m`` above the deck's top (rims tilted
+                       ``gust_tilt_deg``), ABORT_HOLD there (the anchor gives way to the
+                       blown vehicle) until calm for ``calm_s``, then continue with the first
+                       unfinished nail via its standoff point; if not calm within
+                       ``gust_hold_timeout_s`` (or resumes used up), ABORT_RETURN via the
+                       waypoint's standoff point (:mod:`aeroroof.executive.gust_hold`; a gust
+                       in the timed hover or an abort return of another abort escalates to
+                       this hold, without resuming)
+predicted strike or    relay opens, nailing disabled; setpoint stepped ``path_backoff_m``
+geofence entry         away from the roof; ABORT_HOLD, ABORT_RETURN, ABORT_LAND
+pilot override (a      relay opens, nailing disabled, no setpoints or mode commands; PILOT
+mode not commanded)    until landed and disarmed (or ``pilot_timeout_s``), OVERRIDDEN
+=====================  ===================================================================
 """
 
 from __future__ import annotations
