@@ -75,11 +75,15 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--binning", type=int, default=1)
     ap.add_argument("--scene", choices=("roof", "lone"), default="roof")
+    ap.add_argument(
+        "--fixed-exposure", action="store_true", help="AEC off: the nominal 2 ms at unit gain"
+    )
     args = ap.parse_args()
     import cv2
 
     cv2.setNumThreads(1)
-    cam = CameraConfig() if args.binning == 1 else CameraConfig().binned(args.binning)
+    cam = CameraConfig(auto_exposure=not args.fixed_exposure)
+    cam = cam if args.binning == 1 else cam.binned(args.binning)
     rows = defaultdict(list)  # (mode, key) -> list of (ok, err_mm, err_deg)
     render_ms, detect_ms, detect_wall_ms = [], [], []
     reasons = defaultdict(int)

@@ -29,7 +29,10 @@ SCENE = VisionSceneConfig(right_laid=1)
 
 @pytest.fixture(scope="module")
 def roof(mission30, small_cam):
-    r = CameraRenderer(mission30, small_cam, scene=SCENE, seed=3)
+    # the exposure fixed at the nominal: these tests are of the geometry and of the choice
+    # among the shingles found, on the image they were written for (the AEC: test_exposure)
+    cam = small_cam.model_copy(update={"auto_exposure": False})
+    r = CameraRenderer(mission30, cam, scene=SCENE, seed=3)
     yield r
     r.close()
 

@@ -86,6 +86,33 @@ class CameraConfig(Frozen):
         6000.0, gt=0.0, le=1e6, description="electrons at full scale (e-); assumed"
     )
     read_noise_e: float = Field(3.0, ge=0.0, le=100.0, description="read noise (e- rms); assumed")
+    auto_exposure: bool = Field(
+        True,
+        description="AEC/AGC on (vision/exposure.py): the exposure, then the analog gain, "
+        "rise from the nominal exposure_s until the frame's mean reaches aec_target_mean, as "
+        "a real module's loop does; off: the fixed nominal exposure at unit gain",
+    )
+    aec_target_mean: float = Field(
+        100.0,
+        gt=0.0,
+        le=255.0,
+        description="the AEC's target frame mean (grey levels): 100, about 40 % of full "
+        "scale, inside the usual 35-50 % stable band of a sensor's AEC (assumed)",
+    )
+    aec_max_exposure_s: float = Field(
+        8.0e-3,
+        gt=0.0,
+        le=0.05,
+        description="longest exposure the AEC sets (s): 8 ms, half the 60 Hz frame period; "
+        "motion blur 0.7 px at full resolution at the approach's 0.15 m/s at 1 m (f 600 px)",
+    )
+    aec_max_gain: float = Field(
+        8.0,
+        ge=1.0,
+        le=64.0,
+        description="highest analog gain the AGC sets (-): 8x, a conservative figure for an "
+        "OV-class global-shutter sensor's analog gain (assumed, below the datasheet range)",
+    )
     blur_subframes_max: int = Field(
         6, ge=1, le=32, description="most sub-frame renders averaged for motion blur"
     )

@@ -6,8 +6,11 @@ ideal pinhole of the camera's focal length on a canvas large enough to hold ever
 distorted image sees, then resamples it through Brown-Conrady distortion
 (``cv2.remap`` with the map of :func:`distortion_map`). Motion blur: the average of
 sub-frame renders at camera positions spread over the exposure along the camera's velocity
-(as many as the blur in pixels asks, at most ``blur_subframes_max``). Then shot and read
-noise (:func:`aeroroof.vision.camera.add_sensor_noise`). Nothing is simulated.
+(as many as the blur in pixels asks, at most ``blur_subframes_max``). With ``auto_exposure``
+the mid-exposure render is metered first and the AEC's settled exposure and gain
+(:mod:`aeroroof.vision.exposure`) set the blur's length and the brightness; then shot and read
+noise (:func:`aeroroof.vision.exposure.expose`; without the AEC
+:func:`aeroroof.vision.camera.add_sensor_noise`). Nothing is simulated.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import numpy as np
 from aeroroof.config.models import MissionConfig
 from aeroroof.config.vision_scene import VisionSceneConfig
 from aeroroof.vision.camera import CameraConfig, add_sensor_noise, undistort_normalized
+from aeroroof.vision.exposure import ExposureSettings, aec_settings, expose
 from aeroroof.vision.scene import Lighting, build_vision_model, mj_cam_pose, set_lighting
 
 __all__ = ["CameraRenderer", "distortion_map"]
@@ -101,6 +105,8 @@ class CameraRenderer:
         self._rect = mujoco.MjrRect(0, 0, self.cw, self.ch)
         self._pixels = np.zeros((self.ch, self.cw, 3), np.uint8)
         self.lighting = Lighting.SUN_HIGH
+        self.last_exposure = ExposureSettings(cam.exposure_s, 1.0)
+        """The exposure and gain of the last frame rendered."""
         mujoco.mj_kinematics(m, self.data)
 
     def close(self) -> None:
@@ -128,6 +134,8 @@ class CameraRenderer:
         """Render the undistorted canvas from C (axes (3, 3), centre (3,) in G): (ch, cw, 3)."""
         import mujoco
 
+        if self._gl is not None:  # another renderer may have made its own context current
+            self._gl.make_current()
         pos, quat = mj_cam_pose(R_C2G, p_C_G)
         self.data.mocap_pos[self.vm.cam_mocap] = pos
         self.data.mocap_quat[self.vm.cam_mocap] = quat
@@ -146,13 +154,29 @@ class CameraRenderer:
         mujoco.mjr_readPixels(self._pixels, None, self._rect, self._ctx)
         return np.flipud(self._pixels).copy()
 
-    def subframes(self, p_C_G: np.ndarray, v_C_G: np.ndarray | None, depth_m: float) -> int:
-        """Sub-frames the blur of velocity ``v_C_G`` (m/s) at ``depth_m`` asks for."""
+    def subframes(
+        self,
+        p_C_G: np.ndarray,
+        v_C_G: np.ndarray | None,
+        depth_m: float,
+        exposure_s: float | None = None,
+    ) -> int:
+        """Sub-frames the blur of velocity ``v_C_G`` (m/s) at ``depth_m`` asks for.
+
+        ``exposure_s``: the exposure time (s); None: the camera's nominal one.
+        """
         if v_C_G is None:
             return 1
-        blur_px = float(np.linalg.norm(v_C_G)) * self.cam.exposure_s * self.cam.f_px / depth_m
+        t = self.cam.exposure_s if exposure_s is None else exposure_s
+        blur_px = float(np.linalg.norm(v_C_G)) * t * self.cam.f_px / depth_m
         n = 1 + int(blur_px * SUBFRAMES_PER_BLUR_PX)
         return min(n, self.cam.blur_subframes_max)
+
+    def _image(self, canvas: np.ndarray, gray: bool) -> np.ndarray:
+        import cv2
+
+        img = cv2.remap(canvas.astype(np.float32), self.map_x, self.map_y, cv2.INTER_LINEAR)
+        return cv2.cvtColor(img, cv2.COLOR_RGB2GRAY) if gray else img
 
     def render(
         self,
@@ -182,18 +206,25 @@ class CameraRenderer:
         -------
         ndarray of uint8, shape (height_px, width_px) or (height_px, width_px, 3)
         """
-        import cv2
-
-        n = self.subframes(p_C_G, v_C_G, depth_m)
-        acc = np.zeros((self.ch, self.cw, 3), float)
-        for k in range(n):
-            shift = 0.0 if n == 1 else (k / (n - 1) - 0.5) * self.cam.exposure_s
-            p = np.asarray(p_C_G, float) + (0.0 if v_C_G is None else shift * np.asarray(v_C_G))
-            acc += self.pinhole(R_C2G, p)
-        canvas = (acc / n).astype(np.float32)
-        img = cv2.remap(canvas, self.map_x, self.map_y, cv2.INTER_LINEAR)
-        if gray:
-            img = cv2.cvtColor(img, cv2.COLOR_RGB2GRAY)
-        if seed is None:
-            return np.clip(np.rint(img), 0, 255).astype(np.uint8)
-        return add_sensor_noise(img, self.cam, seed)
+        settings = ExposureSettings(self.cam.exposure_s, 1.0)
+        metered = None
+        if self.cam.auto_exposure:  # the AEC meters the scene at mid-exposure
+            metered = self._image(self.pinhole(R_C2G, p_C_G).astype(float), gray)
+            settings = aec_settings(float(np.mean(metered)), self.cam)
+        self.last_exposure = settings
+        n = self.subframes(p_C_G, v_C_G, depth_m, settings.exposure_s)
+        if metered is not None and n == 1:
+            img = metered
+        else:
+            acc = np.zeros((self.ch, self.cw, 3), float)
+            for k in range(n):
+                shift = 0.0 if n == 1 else (k / (n - 1) - 0.5) * settings.exposure_s
+                p = np.asarray(p_C_G, float)
+                p = p + (0.0 if v_C_G is None else shift * np.asarray(v_C_G))
+                acc += self.pinhole(R_C2G, p)
+            img = self._image(acc / n, gray)
+        if not self.cam.auto_exposure:
+            if seed is None:
+                return np.clip(np.rint(img), 0, 255).astype(np.uint8)
+            return add_sensor_noise(img, self.cam, seed)
+        return expose(img, self.cam, settings, seed)
