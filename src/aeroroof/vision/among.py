@@ -45,9 +45,13 @@ REGION_WIDTH_PX = 640
 #: by this many times the median black-hat of the asphalt (the granules' texture), at least
 #: this many grey levels; and a line's blob spans at least this many pixels (granule clumps
 #: are smaller).
-BLUR_PX = 5
+#: (3 px and 2.5x, session 24: at the safety point, 1.5 m, a 5 mm shadow line is 1 px wide in
+#: the binned image; a 5 px blur washed it into the granules and a 2x threshold let granule
+#: clumps cut the target's region: the target's own region came out of 0.16-0.20 of the
+#: flight frames there, 0.42-0.55 now, tuning seed 20010, 15 deg, sun_high and sun_low)
+BLUR_PX = 3
 BLACKHAT_PX = 7
-LINE_OVER_TEXTURE = 2.0
+LINE_OVER_TEXTURE = 2.5
 LINE_MIN_GRAY = 3.0
 LINE_MIN_LENGTH_PX = 20
 #: The lines are widened by this square (px) to close their gaps.
