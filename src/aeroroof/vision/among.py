@@ -32,6 +32,7 @@ from aeroroof.vision.shingle import ShingleModel
 
 __all__ = [
     "AMBIGUITY_MARGIN_M",
+    "min_outline_points",
     "SAME_SHINGLE_M",
     "roof_regions",
     "select_target",
@@ -41,17 +42,18 @@ __all__ = [
 #: The kernels below are for images this wide (px: the flight camera's); wider ones are
 #: binned to it first (:func:`aeroroof.vision.detect.detect_shingle`).
 REGION_WIDTH_PX = 640
-#: Pre-blur and black-hat kernels (px, odd); an edge line is darker than its surroundings
-#: by this many times the median black-hat of the asphalt (the granules' texture), at least
-#: this many grey levels; and a line's blob spans at least this many pixels (granule clumps
-#: are smaller).
-#: (3 px and 2.5x, session 24: at the safety point, 1.5 m, a 5 mm shadow line is 1 px wide in
-#: the binned image; a 5 px blur washed it into the granules and a 2x threshold let granule
-#: clumps cut the target's region: the target's own region came out of 0.16-0.20 of the
-#: flight frames there, 0.42-0.55 now, tuning seed 20010, 15 deg, sun_high and sun_low)
-BLUR_PX = 3
+#: Line passes, each (pre-blur kernel px, odd; threshold): an edge line is darker than its
+#: surroundings by the threshold times the median black-hat of the asphalt (the granules'
+#: texture), at least ``LINE_MIN_GRAY`` grey levels; a line's blob spans at least
+#: ``LINE_MIN_LENGTH_PX`` (granule clumps are smaller). Every pass gives its regions: a line
+#: broken in one is often whole in another. At the safety point (1.5 m) a 5 mm shadow line is
+#: 1 px wide in the binned image: a 5 px blur washes it into the granules, a low threshold
+#: lets granule clumps cut the target's region; a joint hidden under a neighbour's end is
+#: faint and wants the 5 px blur. Session 24, tuning seed 20010 (15 deg, sun_high / sun_low,
+#: the frames at the safety point): the target's own region in 0.16 / 0.20 of the frames with
+#: the one pass (5, 2.0) alone, 0.69 / 0.73 with the three.
+LINE_PASSES = ((3, 2.5), (3, 3.0), (5, 2.0))
 BLACKHAT_PX = 7
-LINE_OVER_TEXTURE = 2.5
 LINE_MIN_GRAY = 3.0
 LINE_MIN_LENGTH_PX = 20
 #: The lines are widened by this square (px) to close their gaps.
@@ -59,6 +61,8 @@ LINE_DILATE_PX = 3
 #: Smallest region (fraction of the image), regions tried (largest first).
 MIN_AREA_FRACTION = 0.01
 REGIONS_MAX = 6
+#: A region whose bounding box is within this (px, each side) of one already given is the same.
+SAME_REGION_PX = 2.0
 #: Two poses whose origins are closer than this (m) are one shingle; the target must be
 #: nearer the prediction than any other shingle by this (m), else "ambiguous".
 SAME_SHINGLE_M = 0.1
@@ -78,6 +82,15 @@ TOP_BAND_SAMPLES = 12
 TOP_MIN_STEP = 8.0
 
 
+def min_outline_points(area_px: float) -> int:
+    """Fewest points of an outline (8-connected, every pixel) that can enclose ``area_px``.
+
+    A closed curve of length P encloses at most P^2 / (4 pi) (the isoperimetric inequality);
+    an outline of N pixel steps is at most sqrt(2) N long: N >= sqrt(4 pi A / 2).
+    """
+    return int(np.floor(np.sqrt(2.0 * np.pi * max(area_px, 0.0))))
+
+
 def roof_regions(gray: np.ndarray) -> Iterator[np.ndarray]:
     """Outlines (pixel points, (N, 2)) of the asphalt regions between edge lines, largest first."""
     import cv2
@@ -90,29 +103,42 @@ def roof_regions(gray: np.ndarray) -> Iterator[np.ndarray]:
         for c in roof_regions(small):
             yield c * f + (f - 1) / 2
         return
-    blur = cv2.GaussianBlur(gray, (BLUR_PX, BLUR_PX), 0)
-    level, _ = cv2.threshold(blur, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (BLACKHAT_PX, BLACKHAT_PX))
-    hat = cv2.morphologyEx(blur, cv2.MORPH_BLACKHAT, k)
-    dark = blur < level
-    if not dark.any():
-        return
-    thr = max(LINE_MIN_GRAY, LINE_OVER_TEXTURE * float(np.median(hat[dark])))
-    n, lab, st, _ = cv2.connectedComponentsWithStats((hat > thr).astype(np.uint8))
-    keep = np.zeros(n, bool)
-    keep[1:] = np.maximum(st[1:, 2], st[1:, 3]) >= LINE_MIN_LENGTH_PX
-    lines = keep[np.asarray(lab, np.intp)].astype(np.uint8)
-    if LINE_DILATE_PX > 1:
-        lines = cv2.dilate(lines, np.ones((LINE_DILATE_PX, LINE_DILATE_PX), np.uint8))
-    # Otsu's level, then Otsu's within its dark class (a deck in shade is darker than sky)
-    inner, _ = cv2.threshold(blur[dark].reshape(-1, 1), 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     min_area = MIN_AREA_FRACTION * gray.size
-    for lv in (level, inner):
-        mask = ((blur < lv) & (lines == 0)).astype(np.uint8)
-        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-        big = [c for c in contours if cv2.contourArea(c) > min_area]
-        for c in sorted(big, key=cv2.contourArea, reverse=True)[:REGIONS_MAX]:
-            yield c.reshape(-1, 2).astype(float)
+    min_len = min_outline_points(min_area)  # fewer points cannot enclose it
+    seen: list[np.ndarray] = []  # bounding boxes yielded (a region found again is not)
+    blurred: dict[int, tuple] = {}
+    for blur_px, over in LINE_PASSES:
+        if blur_px not in blurred:
+            blur = cv2.GaussianBlur(gray, (blur_px, blur_px), 0)
+            level, _ = cv2.threshold(blur, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+            dark = blur < level
+            if not dark.any():
+                return
+            # Otsu's level, then Otsu's within its dark class (a deck in shade is darker)
+            inner, _ = cv2.threshold(
+                blur[dark].reshape(-1, 1), 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU
+            )
+            hat = cv2.morphologyEx(blur, cv2.MORPH_BLACKHAT, k)
+            blurred[blur_px] = (blur, hat, (level, inner), float(np.median(hat[dark])))
+        blur, hat, levels, texture = blurred[blur_px]
+        thr = max(LINE_MIN_GRAY, over * texture)
+        n, lab, st, _ = cv2.connectedComponentsWithStats((hat > thr).astype(np.uint8))
+        keep = np.zeros(n, bool)
+        keep[1:] = np.maximum(st[1:, 2], st[1:, 3]) >= LINE_MIN_LENGTH_PX
+        lines = keep[np.asarray(lab, np.intp)].astype(np.uint8)
+        if LINE_DILATE_PX > 1:
+            lines = cv2.dilate(lines, np.ones((LINE_DILATE_PX, LINE_DILATE_PX), np.uint8))
+        for lv in levels:
+            mask = ((blur < lv) & (lines == 0)).astype(np.uint8)
+            contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+            big = [c for c in contours if len(c) >= min_len and cv2.contourArea(c) > min_area]
+            for c in sorted(big, key=cv2.contourArea, reverse=True)[:REGIONS_MAX]:
+                box = np.asarray(cv2.boundingRect(c), float)
+                if any(np.abs(box - b).max() <= SAME_REGION_PX for b in seen):
+                    continue
+                seen.append(box)
+                yield c.reshape(-1, 2).astype(float)
 
 
 def top_is_open(gray: np.ndarray, pose: PnPResult, cam: CameraConfig, sm: ShingleModel) -> bool:
