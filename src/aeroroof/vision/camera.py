@@ -18,6 +18,8 @@ noise (Gaussian, electrons), then 8-bit quantisation; seeded.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from pydantic import Field, model_validator
 
@@ -31,6 +33,7 @@ __all__ = [
     "distort_normalized",
     "project_points",
     "undistort_normalized",
+    "undistort_pixels",
 ]
 
 #: C's axes in V with the mount at zero angles: optical axis forward (x_V), image right = y_V
@@ -243,6 +246,46 @@ def undistort_normalized(xy_d: np.ndarray, dist: np.ndarray) -> np.ndarray:
         dy = p1 * (r2 + 2 * y * y) + 2 * p2 * x * y
         x, y = (xd - dx) / radial, (yd - dy) / radial
     return np.column_stack([x, y])
+
+
+@lru_cache(maxsize=8)
+def _undistort_table(cam: CameraConfig) -> np.ndarray:
+    """:func:`undistort_normalized` of every pixel centre, shape (height_px, width_px, 2)."""
+    K = cam.K()
+    u, v = np.meshgrid(np.arange(cam.width_px, dtype=float), np.arange(cam.height_px, dtype=float))
+    uv = np.column_stack([u.ravel(), v.ravel()])
+    xy = undistort_normalized((uv - K[:2, 2]) / [K[0, 0], K[1, 1]], cam.dist())
+    return xy.reshape(cam.height_px, cam.width_px, 2)
+
+
+def undistort_pixels(cam: CameraConfig, px: np.ndarray) -> np.ndarray:
+    """Pinhole (undistorted) normalised coordinates of distorted pixels.
+
+    The same values as :func:`undistort_normalized` of ``(px - c) / f``; for whole pixels
+    inside the image (an outline's points) they come from a table computed once per camera
+    (the fixed-point iteration costs ~2 ms per outline).
+
+    Parameters
+    ----------
+    cam : CameraConfig
+        Intrinsics and distortion.
+    px : ndarray, shape (N, 2)
+        Pixel coordinates (u, v).
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+    """
+    px = np.asarray(px, float).reshape(-1, 2)
+    iu = px.astype(np.intp)
+    whole = bool(np.all(iu == px))
+    inside = whole and bool(
+        np.all((iu >= 0) & (iu < [cam.width_px, cam.height_px]))
+    )  # fmt: skip
+    if inside:
+        return _undistort_table(cam)[iu[:, 1], iu[:, 0]]
+    K = cam.K()
+    return undistort_normalized((px - K[:2, 2]) / [K[0, 0], K[1, 1]], cam.dist())
 
 
 def project_points(cam: CameraConfig, p_C: np.ndarray) -> np.ndarray:

@@ -25,8 +25,14 @@ from enum import Enum
 
 import numpy as np
 
-from aeroroof.vision.among import REGION_WIDTH_PX, roof_regions, select_target, top_is_open
-from aeroroof.vision.camera import CameraConfig, undistort_normalized
+from aeroroof.vision.among import (
+    REGION_WIDTH_PX,
+    min_outline_points,
+    roof_regions,
+    select_target,
+    top_is_open,
+)
+from aeroroof.vision.camera import CameraConfig, undistort_pixels
 from aeroroof.vision.cutouts import cutout_points, line_intersection
 from aeroroof.vision.edges import edge_subpixel as _edge_subpixel
 from aeroroof.vision.edges import fit_line as _fit_line
@@ -179,10 +185,11 @@ def _candidates(gray: np.ndarray) -> Iterator[np.ndarray]:
     blur = cv2.GaussianBlur(gray, (5, 5), 0)
     hist = cv2.calcHist([blur], [0], None, [256], [0, 256]).ravel()
     min_area = MIN_AREA_FRACTION * gray.size
+    min_len = min_outline_points(min_area)  # fewer points cannot enclose it
     for level in _levels(hist):
         _, mask = cv2.threshold(blur, level, 1, cv2.THRESH_BINARY_INV)
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-        big = [c for c in contours if cv2.contourArea(c) > min_area]
+        big = [c for c in contours if len(c) >= min_len and cv2.contourArea(c) > min_area]
         for c in sorted(big, key=cv2.contourArea, reverse=True)[:CANDIDATES_PER_LEVEL]:
             yield c.reshape(-1, 2).astype(float)
 
@@ -252,7 +259,7 @@ def _pose_of(
     import cv2
 
     h, w = gray.shape
-    K, dist = cam.K(), cam.dist()
+    K = cam.K()
     expected_y = np.array([c[0, 1] + c[2, 1] for c in sm.cutouts_S]) / 2
     corners = sm.corners_S.copy()
     if top_x is not None:
@@ -260,7 +267,7 @@ def _pose_of(
     corners_xy = corners[:, :2].astype(np.float32)
     model_pts = np.vstack([corners, *[[0.0, y, 0.0] for y in expected_y]])
     x, y = contour[:, 0], contour[:, 1]
-    xy = undistort_normalized((contour - K[:2, 2]) / [K[0, 0], K[1, 1]], dist)
+    xy = undistort_pixels(cam, contour)
     und = xy * [K[0, 0], K[1, 1]] + K[:2, 2]
     if (
         x.min() < BORDER_PX

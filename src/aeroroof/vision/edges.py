@@ -5,7 +5,7 @@ refits it to the 50 % crossings of profiles across it, sampled in the distorted 
 step (dark shingle, light deck) is the mid-level crossing between the plateaus, unbiased by
 a symmetric blur; a dark-on-dark edge (the shingle, the shadow line at its foot, asphalt
 again: the profile dips) is the half-depth crossing on the shingle's side
-(:func:`dip_crossing`).
+(:func:`dip_crossings`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 
 from aeroroof.vision.camera import CameraConfig, distort_normalized
 
-__all__ = ["dip_crossing", "edge_subpixel", "fit_line"]
+__all__ = ["dip_crossings", "edge_subpixel", "fit_line"]
 
 #: Band about an edge whose outline points its line is fitted to (px).
 LINE_BAND_PX = 2.0
@@ -81,36 +81,59 @@ def edge_subpixel(
     q = max(2, len(off) // 5)
     lo_side, hi_side = prof[:, :q].mean(axis=1), prof[:, -q:].mean(axis=1)
     mid = (lo_side + hi_side) / 2
-    out = []
-    for i in range(len(s)):
-        if abs(hi_side[i] - lo_side[i]) < EDGE_MIN_STEP:
-            j = dip_crossing(prof[i], lo_side[i], q)
-            if j is not None:
-                out.append(base[i] + (off[0] + j * EDGE_STEP_PX) * nrm)
-            continue
-        sign = np.sign(prof[i] - mid[i])
-        cross = np.flatnonzero(np.diff(sign) != 0)
-        if len(cross) != 1:
-            continue
-        j = cross[0]
-        f = (mid[i] - prof[i, j]) / (prof[i, j + 1] - prof[i, j])
-        out.append(base[i] + (off[j] + f * EDGE_STEP_PX) * nrm)
+    prof = prof.astype(np.float64)
+    lo_side, mid = lo_side.astype(np.float64), mid.astype(np.float64)
+    rows = np.arange(len(s))
+    # a step between plateaus: the one crossing of the mid level
+    sign = np.sign(prof - mid[:, None])
+    cross = np.diff(sign, axis=1) != 0
+    j_s = np.argmax(cross, axis=1)
+    a, b = prof[rows, j_s], prof[rows, j_s + 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at_s = off[j_s] + (mid - a) / (b - a) * EDGE_STEP_PX
+    is_step = np.abs(hi_side - lo_side) >= EDGE_MIN_STEP
+    ok_s = is_step & (cross.sum(axis=1) == 1)
+    # a dark-on-dark edge: the dip's half-depth crossing on the shingle's side
+    j_d = dip_crossings(prof, lo_side, q)
+    ok_d = ~is_step & np.isfinite(j_d)
+    at = np.where(ok_s, at_s, off[0] + np.where(ok_d, j_d, 0.0) * EDGE_STEP_PX)
+    keep = ok_s | ok_d
+    out = base[keep] + at[keep, None] * nrm
     if len(out) < 4:
         return line
     vx, vy, x0, y0 = cv2.fitLine(np.array(out, np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01)
     return np.array([x0[0], y0[0]]), np.array([vx[0], vy[0]])
 
 
-def dip_crossing(prof: np.ndarray, inner: float, q: int) -> float | None:
-    """Sub-sample index where a dipping profile (inside first) crosses half the dip, or None."""
-    j = int(np.argmin(prof))
-    depth = inner - float(prof[j])
-    if j < q or j >= len(prof) - 1 or depth < EDGE_MIN_DIP:
-        return None
+def dip_crossings(prof: np.ndarray, inner: np.ndarray, q: int) -> np.ndarray:
+    """Sub-sample indices where dipping profiles (inside first) cross half the dip.
+
+    Parameters
+    ----------
+    prof : ndarray, shape (N, M)
+        Profiles, each from inside the shingle outward.
+    inner : ndarray, shape (N,)
+        The grey level on the inside of each.
+    q : int
+        The dip's bottom must lie at least this many samples in.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The crossing, between the last sample at or above half depth before the bottom and
+        the next; NaN where the dip is too shallow, at an end, or never comes up inside.
+    """
+    prof = np.asarray(prof, np.float64)
+    n, m = prof.shape
+    rows = np.arange(n)
+    j = np.argmin(prof, axis=1)
+    depth = np.asarray(inner, np.float64) - prof[rows, j]
     half = inner - depth / 2
-    k = j
-    while k > 0 and prof[k - 1] < half:
-        k -= 1
-    if k == 0:
-        return None
-    return (k - 1) + (float(prof[k - 1]) - half) / (float(prof[k - 1]) - float(prof[k]))
+    above = (prof >= half[:, None]) & (np.arange(m)[None, :] < j[:, None])
+    k = m - 1 - np.argmax(above[:, ::-1], axis=1)  # the last one above, before the bottom
+    ok = (j >= q) & (j < m - 1) & (depth >= EDGE_MIN_DIP) & above.any(axis=1)
+    out = np.full(n, np.nan)
+    r = np.flatnonzero(ok)
+    a, b = prof[r, k[r]], prof[r, k[r] + 1]
+    out[r] = k[r] + (a - half[r]) / (a - b)
+    return out

@@ -21,7 +21,7 @@ from aeroroof.vision.camera import CameraConfig
 from aeroroof.vision.pose import PIXEL_SIGMA_FLOOR_PX, PnPResult
 from aeroroof.vision.shingle import ShingleModel
 
-__all__ = ["edge_samples", "track_shingle"]
+__all__ = ["edge_offsets", "edge_samples", "track_shingle"]
 
 #: Model sample spacing along the edges (m); search half-widths per round (px) and step (px).
 SAMPLE_STEP_M = 0.008
@@ -75,36 +75,52 @@ def edge_samples(sm: ShingleModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.vstack(X), np.vstack(inward), np.concatenate(kind)
 
 
-def _edge_offset(prof: np.ndarray, step: float) -> float | None:
-    """Offset (px, outward positive from the profile's middle) of the edge in ``prof``.
+def edge_offsets(prof: np.ndarray, step: float) -> np.ndarray:
+    """Offsets (px, outward positive from each profile's middle) of the edge in each profile.
 
-    ``prof`` runs from inside the shingle outward. A step up (deck): the mid-level crossing
-    nearest the middle; a dip (shadow line): the half-depth crossing on the inside.
+    Parameters
+    ----------
+    prof : ndarray, shape (N, M)
+        Profiles across the edge, each from inside the shingle outward, ``step`` px apart.
+    step : float
+        Sample spacing (px).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        A step up (deck): the mid-level crossing nearest the middle; a dip (shadow line): the
+        half-depth crossing on the inside; NaN where neither is found.
     """
-    n = len(prof)
-    q = max(2, n // 6)
-    inner = float(np.median(prof[:q]))
-    outer = float(np.median(prof[-q:]))
-    mid_i = (n - 1) / 2
-    if outer - inner >= MIN_STEP:
-        level = (inner + outer) / 2
-        cross = np.flatnonzero((prof[:-1] < level) & (prof[1:] >= level))
-        if len(cross) == 0:
-            return None
-        j = int(cross[np.argmin(np.abs(cross - mid_i))])
-    else:
-        j_min = int(np.argmin(prof))
-        if j_min < q or inner - float(prof[j_min]) < MIN_DIP:
-            return None
-        level = inner - (inner - float(prof[j_min])) / 2
-        j = j_min
-        while j > 0 and prof[j - 1] < level:
-            j -= 1
-        if j == 0:
-            return None
-        j -= 1
-    f = (float(prof[j]) - level) / (float(prof[j]) - float(prof[j + 1]))
-    return (j + f - mid_i) * step
+    prof = np.asarray(prof, np.float64)
+    n, m = prof.shape
+    q = max(2, m // 6)
+    inner = np.median(prof[:, :q], axis=1)
+    outer = np.median(prof[:, -q:], axis=1)
+    mid_i = (m - 1) / 2
+    idx = np.arange(m)
+    out = np.full(n, np.nan)
+    # a step up to a lighter side: the crossing of the mid level nearest the middle
+    is_step = outer - inner >= MIN_STEP
+    level_s = (inner + outer) / 2
+    cross = (prof[:, :-1] < level_s[:, None]) & (prof[:, 1:] >= level_s[:, None])
+    dist = np.where(cross, np.abs(idx[:-1] - mid_i), np.inf)
+    j_s = np.argmin(dist, axis=1)
+    ok_s = is_step & np.isfinite(dist[np.arange(n), j_s])
+    # a dip: the last sample inside the dip's minimum at or above half its depth
+    j_min = np.argmin(prof, axis=1)
+    low = prof[np.arange(n), j_min]
+    level_d = inner - (inner - low) / 2
+    above = (prof >= level_d[:, None]) & (idx[None, :] < j_min[:, None])
+    has = above.any(axis=1)
+    j_d = m - 1 - np.argmax(above[:, ::-1], axis=1)
+    ok_d = ~is_step & (j_min >= q) & (inner - low >= MIN_DIP) & has
+    j = np.where(is_step, j_s, j_d)
+    level = np.where(is_step, level_s, level_d)
+    ok = np.where(is_step, ok_s, ok_d) & (j < m - 1)
+    r = np.flatnonzero(ok)
+    a, b = prof[r, j[r]], prof[r, j[r] + 1]
+    out[r] = (j[r] + (a - level[r]) / (a - b) - mid_i) * step
+    return out
 
 
 def track_shingle(
@@ -140,14 +156,10 @@ def track_shingle(
         pts = uv[idx, None, :] - off[None, :, None] * n_in[idx, None, :]  # inside -> outside
         prof = cv2.remap(g, pts[..., 0].astype(np.float32), pts[..., 1].astype(np.float32),
                          cv2.INTER_LINEAR)  # fmt: skip
-        rows, r = [], []
-        for k, i in enumerate(idx):
-            o = _edge_offset(prof[k], SEARCH_STEP_PX)
-            if o is not None:
-                rows.append(i)
-                r.append(o)  # the edge lies o px outward of the projection
-        rows_a = np.asarray(rows, int)
-        res = np.asarray(r, float)  # residual: projection minus edge, along the outward normal
+        o = edge_offsets(prof, SEARCH_STEP_PX)  # the edge lies o px outward of the projection
+        found = np.isfinite(o)
+        rows_a = idx[found]
+        res = o[found]  # residual: projection minus edge, along the outward normal
         if rnd > 0 and len(res):
             keep = np.abs(res) <= OUTLIER_PX
             rows_a, res = rows_a[keep], res[keep]
