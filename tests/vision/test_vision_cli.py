@@ -15,6 +15,11 @@ def test_dataset_writes_labelled_renders_and_detect_reads_them(tmp_path, capsys)
     assert lab["camera"]["width_px"] == 320 and len(lab["corners_px"]["uv"]) == 4
     assert len(lab["cutouts_px"]) == 2 and len(lab["corners_px"]["inside"]) == 4
     assert 0.5 <= lab["distance_m"] <= 1.5  # (a corner may be outside the image)
+    from aeroroof.vision.camera import CameraConfig
+
+    c = CameraConfig()  # the AEC's setting within the module's bounds
+    assert c.exposure_s <= lab["camera"]["exposure_s"] <= c.aec_max_exposure_s
+    assert 1.0 <= lab["camera"]["gain"] <= c.aec_max_gain
     assert json.loads((out / "index.json").read_text())["samples"] == ["000000", "000001"]
     left = [n for n in lab["neighbours"] if n["course"] == 0 and n["offset"] == -1]
     assert len(left) == 1  # the laid neighbour on the left: its butt-right corner is beside

@@ -134,6 +134,8 @@ def write_dataset(
                 cv2.imwrite(str(out / f"{name}.png"), img)
                 lab = label(cam, view, sm, light, slope, r.vm.layout)
                 lab |= {"seed": seed + i, "tags": tags, "scene": scene.model_dump(mode="json")}
+                ex = r.last_exposure  # what the AEC settled on for this frame
+                lab["camera"] |= {"exposure_s": ex.exposure_s, "gain": ex.gain}
                 (out / f"{name}.json").write_text(json.dumps(lab, indent=1))
                 names.append(name)
                 if progress is not None:
