@@ -137,7 +137,7 @@ def main() -> None:
             print(f"{mode:10s} {key:9s} {len(a):4d} {ok.mean():6.2f} {_med(e):10.2f} "
                   f"{_p95(e):10.2f} {_med(g):8.3f} {_p95(g):8.3f}")  # fmt: skip
     print("no fix:", dict(reasons))
-    a = np.array(rows[("classical", "1.00m")], float)
+    a = np.array(rows[("classical", "1.00m")], float).reshape(-1, 3)  # none with --count < 3
     e1 = a[a[:, 0] > 0, 1]
     rate = np.mean(np.array(rows[("classical", "all")], float)[:, 0])
     err = float(np.percentile(e1, P95)) if len(e1) else float("nan")
