@@ -75,11 +75,15 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--binning", type=int, default=1)
     ap.add_argument("--scene", choices=("roof", "lone"), default="roof")
+    ap.add_argument(
+        "--fixed-exposure", action="store_true", help="AEC off: the nominal 2 ms at unit gain"
+    )
     args = ap.parse_args()
     import cv2
 
     cv2.setNumThreads(1)
-    cam = CameraConfig() if args.binning == 1 else CameraConfig().binned(args.binning)
+    cam = CameraConfig(auto_exposure=not args.fixed_exposure)
+    cam = cam if args.binning == 1 else cam.binned(args.binning)
     rows = defaultdict(list)  # (mode, key) -> list of (ok, err_mm, err_deg)
     render_ms, detect_ms, detect_wall_ms = [], [], []
     reasons = defaultdict(int)
@@ -133,7 +137,7 @@ def main() -> None:
             print(f"{mode:10s} {key:9s} {len(a):4d} {ok.mean():6.2f} {_med(e):10.2f} "
                   f"{_p95(e):10.2f} {_med(g):8.3f} {_p95(g):8.3f}")  # fmt: skip
     print("no fix:", dict(reasons))
-    a = np.array(rows[("classical", "1.00m")], float)
+    a = np.array(rows[("classical", "1.00m")], float).reshape(-1, 3)  # none with --count < 3
     e1 = a[a[:, 0] > 0, 1]
     rate = np.mean(np.array(rows[("classical", "all")], float)[:, 0])
     err = float(np.percentile(e1, P95)) if len(e1) else float("nan")
