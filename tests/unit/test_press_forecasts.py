@@ -42,12 +42,12 @@ def test_slip_forecast_only_between_its_start_and_the_point_of_no_return() -> No
 
 def test_point_of_no_return_is_the_hold_less_the_release() -> None:
     # 0.5 s hold, 0.25 s release: from 0.25 s into the press no abort beats the tool
-    assert not past_no_return(0.0, HOLD_S, FC)
-    assert not past_no_return(HOLD_S - FC.release_s - 1e-9, HOLD_S, FC)
-    assert past_no_return(HOLD_S - FC.release_s + 1e-9, HOLD_S, FC)
-    assert past_no_return(HOLD_S + 1.0, HOLD_S, FC)
-    longer = FC.model_copy(update={"release_s": 0.4})
-    assert past_no_return(0.11, HOLD_S, longer) and not past_no_return(0.09, HOLD_S, longer)
+    rel = FC.release_s
+    assert not past_no_return(0.0, HOLD_S, rel)
+    assert not past_no_return(HOLD_S - rel - 1e-9, HOLD_S, rel)
+    assert past_no_return(HOLD_S - rel + 1e-9, HOLD_S, rel)
+    assert past_no_return(HOLD_S + 1.0, HOLD_S, rel)
+    assert past_no_return(0.11, HOLD_S, 0.4) and not past_no_return(0.09, HOLD_S, 0.4)
 
 
 class _Deck:

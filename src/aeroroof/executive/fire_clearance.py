@@ -32,6 +32,7 @@ from pydantic import Field
 
 from aeroroof.config.base import Frozen
 from aeroroof.executive.guards import BelievedDeck, predict_pose
+from aeroroof.executive.slip_forecast import past_no_return
 from aeroroof.interfaces import VehicleState
 
 __all__ = ["FireClearanceConfig", "fire_clearance", "press_clearance"]
@@ -90,9 +91,9 @@ def fire_clearance(
     pressed_s, hold_s, clear0 = press
     if config.margin_m is None or deck is None or not est.position_healthy:
         return None
+    if past_no_return(pressed_s, hold_s, release_s):
+        return None  # only the prop-clearance monitor acts
     left = hold_s - pressed_s
-    if left < release_s:
-        return None  # past the point of no return: only the prop-clearance monitor acts
     p0, v0 = np.asarray(est.p_G, float), np.asarray(est.v_G, float)
     now = deck.disc_clearance(*predict_pose(p0, v0, est.euler, 0.0))
     ahead = deck.disc_clearance(*predict_pose(p0, v0, est.euler, config.horizon_s))

@@ -267,21 +267,20 @@ class NailSteps:
         assert attempt.tip0_G is not None
         drift = tip_estimate_G(st, self.p_tip_V) - attempt.tip0_G
         slip = float(np.linalg.norm(in_plane(drift, self.roof_n_G)))
+        pressed_s = None if attempt.press_t is None else t - attempt.press_t
         if slip > c.slip_limit_m and not attempt.late_slip:
             detail = f"tip drift {slip:.4f} m in the roof plane > {c.slip_limit_m} m"
-            pressed_s = None if attempt.press_t is None else t - attempt.press_t
             if (
                 pressed_s is None
                 or not c.slip_forecast.commit_late
-                or not past_no_return(pressed_s, self.tool_hold_s, c.slip_forecast)
+                or not past_no_return(pressed_s, self.tool_hold_s, c.slip_forecast.release_s)
             ):
                 return self._failed_attempt(st, Reason.TIP_SLIP, detail, c.on_slip)
             # Past the point of no return an open relay cannot stop a welded tool: go on.
             attempt.late_slip = True
             detail += f" {pressed_s:.3f} s into the press, past its point of no return; pressed on"
             self.machine.transition(S.CONTACT, Reason.LATE_SLIP, detail)
-        if attempt.press_t is not None:
-            pressed_s = t - attempt.press_t
+        if pressed_s is not None:
             why = slip_forecast(
                 slip, pressed_s, self.tool_hold_s, c.slip_limit_m, c.slip_forecast, self.slope_deg
             )

@@ -105,7 +105,7 @@ class SlipForecastConfig(Frozen):
     )
 
 
-def past_no_return(pressed_s: float, tool_hold_s: float, config: SlipForecastConfig) -> bool:
+def past_no_return(pressed_s: float, tool_hold_s: float, release_s: float) -> bool:
     """Whether a press is past its point of no return: an abort could not beat the tool.
 
     Parameters
@@ -114,15 +114,15 @@ def past_no_return(pressed_s: float, tool_hold_s: float, config: SlipForecastCon
         Time since the ground saw the switch close (s).
     tool_hold_s : float
         The tool's hold time (s).
-    config : SlipForecastConfig
-        Its ``release_s``.
+    release_s : float
+        Time an abort needs to take the tip off the deck (s), ``SlipForecastConfig.release_s``.
 
     Returns
     -------
     bool
         True when fewer than ``release_s`` remain before the tool would fire.
     """
-    return tool_hold_s - pressed_s < config.release_s
+    return tool_hold_s - pressed_s < release_s
 
 
 def slip_forecast(
@@ -157,7 +157,7 @@ def slip_forecast(
     """
     if not config.enabled or slope_deg < config.min_slope_deg or pressed_s < config.min_press_s:
         return None
-    if past_no_return(pressed_s, tool_hold_s, config):
+    if past_no_return(pressed_s, tool_hold_s, config.release_s):
         return None  # an abort now could not beat the tool
     left = tool_hold_s - pressed_s
     forecast = slip_m + slip_m / pressed_s * left
