@@ -23,26 +23,9 @@ def tasks_for(seeds: list[int], flights: int):
 
 
 def fly(task):
-    from aeroroof.campaign.flight import _fault, mission_for
-    from aeroroof.config.wind import resolve_wind
-    from aeroroof.executive.config import ExecutiveConfig
-    from aeroroof.flight.simulated import simulate_mission
+    from aeroroof.campaign.flight import simulate_task
 
-    mission, targets = mission_for(task["base_mission"], task)
-    cond = task["condition"]
-    faults = [_fault(f) for f in task.get("faults", [])]
-    ov = task.get("executive") or {}
-    run = simulate_mission(
-        mission,
-        seed=task["seed"],
-        gains=cond["gains"],
-        wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
-        targets_R=targets,
-        faults=faults,
-        exec_config=ExecutiveConfig.model_validate(ov) if ov else None,
-        truth_telemetry=True,
-    )
-    return run
+    return simulate_task(task, truth_telemetry=True)
 
 
 def main() -> int:

@@ -18,15 +18,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aeroroof.campaign.flight import _fault, mission_for
-from aeroroof.campaign.runner import plan_stage, world_bases
-from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path
-from aeroroof.config.wind import resolve_wind
+from aeroroof.campaign.flight import simulate_task
 from aeroroof.executive import nailing
 from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.states import Reason
 from aeroroof.flight.record import summary_of
-from aeroroof.flight.simulated import simulate_mission
+from support.reliability_tasks import reliability_task
 
 SEED, LABEL = 71040, "lab slope 20 aeroroof world"
 WELD_AT_S = 1.0
@@ -34,15 +31,6 @@ JUMP_M = 0.05
 #: seconds before the tool's hold completes (from the ground's view of the press) that the
 #: jump comes: just past the point of no return (release_s = 0.25 s), and late in the press
 BEFORE_FIRE_S = (0.24, 0.08)
-
-
-def _task(tmp: Path) -> dict:
-    spec = builtin_campaign("reliability").model_copy(update={"flights": None, "seeds": [SEED]})
-    tasks = plan_stage(spec, world_bases(spec, builtin_mission_path(spec)), tmp, 1, {})
-    (task,) = [t for t in tasks if t["condition_label"] == LABEL]
-    weld = {"kind": "relay_stuck_closed", "t_s": WELD_AT_S, "duration_s": 0.0}
-    weld |= {"v_G": [0.0, 0.0, 0.0], "value": 0.0, "mode": "", "motor": 0}
-    return task | {"faults": [weld]}
 
 
 def _fly(tmp: Path, monkeypatch: pytest.MonkeyPatch, commit_late: bool, before_s: float):
@@ -60,20 +48,9 @@ def _fly(tmp: Path, monkeypatch: pytest.MonkeyPatch, commit_late: bool, before_s
         return orig(self, t, st, switch, seg, tau)
 
     monkeypatch.setattr(nailing.NailSteps, "_contact", contact)
-    task = _task(tmp)
-    mission, targets = mission_for(task["base_mission"], task)
-    cond = task["condition"]
+    task = reliability_task(SEED, LABEL, tmp, {"kind": "relay_stuck_closed", "t_s": WELD_AT_S})
     overrides = (task.get("executive") or {}) | {"slip_forecast": {"commit_late": commit_late}}
-    run = simulate_mission(
-        mission,
-        seed=task["seed"],
-        gains=cond["gains"],
-        wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
-        targets_R=targets,
-        faults=[_fault(f) for f in task["faults"]],
-        exec_config=ExecutiveConfig.model_validate(overrides),
-        truth_telemetry=False,
-    )
+    run = simulate_task(task | {"executive": overrides})
     return run, jumped
 
 

@@ -15,29 +15,17 @@ from pathlib import Path
 
 import pytest
 
-from aeroroof.campaign.flight import _fault, mission_for
-from aeroroof.campaign.runner import plan_stage, world_bases
-from aeroroof.campaign.spec import builtin_campaign, builtin_mission_path
-from aeroroof.config.wind import resolve_wind
+from aeroroof.campaign.flight import simulate_task
 from aeroroof.executive import nailing
-from aeroroof.executive.config import ExecutiveConfig
 from aeroroof.executive.slip_forecast import SlipForecastConfig
 from aeroroof.flight.record import summary_of
-from aeroroof.flight.simulated import simulate_mission
+from support.reliability_tasks import reliability_task
 
 #: seed -> its condition (lab, no drawn fault of its own that matters: replaced here)
 SEEDS = {71005: "lab slope 20 aeroroof windy", 71028: "lab slope 45 aeroroof world"}
 WELD_AT_S = 1.0
+WELD = {"kind": "relay_stuck_closed", "t_s": WELD_AT_S}
 FORCED = "forced end of the press"
-
-
-def _task(seed: int, tmp: Path) -> dict:
-    spec = builtin_campaign("reliability").model_copy(update={"flights": None, "seeds": [seed]})
-    tasks = plan_stage(spec, world_bases(spec, builtin_mission_path(spec)), tmp, 1, {})
-    (task,) = [t for t in tasks if t["condition_label"] == SEEDS[seed]]
-    weld = {"kind": "relay_stuck_closed", "t_s": WELD_AT_S, "duration_s": 0.0}
-    weld |= {"v_G": [0.0, 0.0, 0.0], "value": 0.0, "mode": "", "motor": 0}
-    return task | {"faults": [weld]}
 
 
 def _forced_end(
@@ -59,21 +47,10 @@ def test_forced_end_of_a_press_beats_a_welded_relay(
     seed: int, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setattr(nailing, "slip_forecast", _forced_end)
-    task = _task(seed, tmp_path)
-    mission, targets = mission_for(task["base_mission"], task)
-    cond = task["condition"]
+    task = reliability_task(seed, SEEDS[seed], tmp_path, WELD)
     # the rotor-clearance gate off: every press runs to the forced end
     overrides = (task.get("executive") or {}) | {"fire_clearance": {"margin_m": None}}
-    run = simulate_mission(
-        mission,
-        seed=task["seed"],
-        gains=cond["gains"],
-        wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
-        targets_R=targets,
-        faults=[_fault(f) for f in task["faults"]],
-        exec_config=ExecutiveConfig.model_validate(overrides),
-        truth_telemetry=False,
-    )
+    run = simulate_task(task | {"executive": overrides})
     forced = [e for e in run.result.transitions if e.detail.startswith(FORCED)]
     assert forced, "no press reached the forced end"
     assert all(e.t > WELD_AT_S for e in forced)  # welded before every forced end

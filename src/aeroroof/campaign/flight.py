@@ -29,7 +29,7 @@ from aeroroof.flight.shingles import nail_targets
 if TYPE_CHECKING:
     from aeroroof.flight.record import RunRecord
 
-__all__ = ["mission_for", "fly_task", "result_path"]
+__all__ = ["fly_task", "mission_for", "result_path", "simulate_task"]
 
 SORTIE_SLOPE_TOL_DEG = 1e-6
 """A campaign condition's slope names a sortie's plane slope when within this (deg): the
@@ -133,6 +133,43 @@ def result_path(out: Path, flight_id: str) -> Path:
     return out / "flights" / f"{flight_id}.json"
 
 
+def simulate_task(task: FlightTask, truth_telemetry: bool = False) -> RunRecord:
+    """Fly one campaign flight in the simulator, as :func:`fly_task` does, and return its run.
+
+    The task's mission, condition (gains, wind), faults and ``executive`` overrides are applied;
+    nothing is written.
+
+    Parameters
+    ----------
+    task : FlightTask
+        The flight.
+    truth_telemetry : bool
+        Keep the simulator's truth columns (the campaign keeps none).
+
+    Returns
+    -------
+    RunRecord
+        The simulated run.
+    """
+    from aeroroof.config.wind import resolve_wind
+    from aeroroof.executive.config import ExecutiveConfig
+    from aeroroof.flight.simulated import simulate_mission
+
+    mission, targets = mission_for(task["base_mission"], task)
+    cond = task["condition"]
+    overrides = task.get("executive") or {}
+    return simulate_mission(
+        mission,
+        seed=task["seed"],
+        gains=cond["gains"],
+        wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
+        targets_R=targets,
+        faults=[_fault(f) for f in task.get("faults", [])],
+        exec_config=ExecutiveConfig.model_validate(overrides) if overrides else None,
+        truth_telemetry=truth_telemetry,
+    )
+
+
 def fly_task(task: FlightTask) -> FlightRecord:
     """Fly one flight and write its record atomically to ``task['out']``.
 
@@ -149,27 +186,10 @@ def fly_task(task: FlightTask) -> FlightRecord:
         :func:`result_path`.
     """
     from aeroroof.analysis.rundir import json_ready
-    from aeroroof.config.wind import resolve_wind
     from aeroroof.flight.record import summary_of
-    from aeroroof.flight.simulated import simulate_mission
 
-    mission, targets = mission_for(task["base_mission"], task)
-    cond = task["condition"]
-    from aeroroof.executive.config import ExecutiveConfig
-
-    faults = [_fault(f) for f in task.get("faults", [])]
-    overrides = task.get("executive") or {}
-    exec_config = ExecutiveConfig.model_validate(overrides) if overrides else None
-    run = simulate_mission(
-        mission,
-        seed=task["seed"],
-        gains=cond["gains"],
-        wind=resolve_wind(cond["wind"], mission.sim.wind, "matrix.wind"),
-        targets_R=targets,
-        faults=faults,
-        exec_config=exec_config,
-        truth_telemetry=False,  # the campaign keeps no telemetry
-    )
+    run = simulate_task(task)
+    mission, cond = run.mission, task["condition"]
     config_hash = hashlib.sha256(
         json.dumps(mission.model_dump(mode="json"), sort_keys=True).encode()
     ).hexdigest()[:12]
